@@ -1,0 +1,38 @@
+# ancfdae: flexible multibody dynamics with tapered ANCF beam elements.
+cmake_minimum_required(VERSION 3.18)
+project(ancfdae VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Release by default)" FORCE)
+endif()
+
+option(ANCFDAE_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(ANCFDAE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ANCFDAE_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+
+find_package(SUNDIALS 6.4 REQUIRED CONFIG
+  COMPONENTS ida kinsol nvecserial sunmatrixdense sunmatrixsparse sunlinsoldense sunlinsolklu)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+
+# Warning flags shared by every target of the project.
+add_library(ancfdae_warnings INTERFACE)
+target_compile_options(ancfdae_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${ANCFDAE_WERROR}>:-Werror>)
+
+add_subdirectory(engine)
+add_subdirectory(scenarios)
+
+if(ANCFDAE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED CONFIG)
+  add_subdirectory(test)
+endif()
+if(ANCFDAE_BUILD_BENCH)
+  find_package(benchmark REQUIRED CONFIG)
+  add_subdirectory(bench)
+endif()

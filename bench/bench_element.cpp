@@ -1,0 +1,62 @@
+// Element kernel timings: internal force, and internal force plus tangent, per element and per
+// taper variant, on the paper's tapered element at a deformed state (4 x 2 x 2 Gauss points).
+#include <random>
+
+#include <benchmark/benchmark.h>
+
+#include "engine/element/beam_element.hpp"
+
+namespace {
+
+using ancf::Vec24;
+
+ancf::BeamElement PaperElement(ancf::Taper taper) {
+  Vec24 e0 = Vec24::Zero();
+  for (int node = 0; node < 2; ++node) {
+    e0(12 * node) = node * 1.0;
+    e0(12 * node + 3) = e0(12 * node + 7) = e0(12 * node + 11) = 1.0;
+  }
+  return ancf::BeamElement(e0, ancf::Section{0.01, 0.03, 0.01, 0.03}, ancf::Material{}, taper);
+}
+
+Vec24 DeformedState(const ancf::BeamElement& el) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  Vec24 e = el.reference();
+  for (int i = 0; i < 24; ++i) e(i) += u(rng);
+  return e;
+}
+
+void BM_InternalForce(benchmark::State& state) {
+  const ancf::BeamElement el = PaperElement(static_cast<ancf::Taper>(state.range(0)));
+  const Vec24 e = DeformedState(el);
+  Vec24 f;
+  for (auto _ : state) {
+    el.CalcInternalForce(e, f);
+    benchmark::DoNotOptimize(f.data());
+  }
+  state.SetLabel(std::string(ancf::ToString(el.taper())));
+}
+
+void BM_ForceAndTangent(benchmark::State& state) {
+  const ancf::BeamElement el = PaperElement(static_cast<ancf::Taper>(state.range(0)));
+  const Vec24 e = DeformedState(el);
+  const Vec24 v = Vec24::Zero();
+  Vec24 f;
+  ancf::Mat24 K;
+  for (auto _ : state) {
+    el.CalcInternalForce(e, f);
+    K.setZero();
+    el.AddTangent(e, v, 1.0, 0.0, K);
+    benchmark::DoNotOptimize(f.data());
+    benchmark::DoNotOptimize(K.data());
+  }
+  state.SetLabel(std::string(ancf::ToString(el.taper())));
+}
+
+BENCHMARK(BM_InternalForce)->DenseRange(0, 2);
+BENCHMARK(BM_ForceAndTangent)->DenseRange(0, 2);
+
+}  // namespace
+
+BENCHMARK_MAIN();

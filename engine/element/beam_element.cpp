@@ -1,0 +1,218 @@
+// Precomputation and kernels of the tapered ANCF beam element (see beam_element.hpp).
+#include "engine/element/beam_element.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/LU>
+
+#include "engine/io/format.hpp"
+
+namespace ancf {
+namespace {
+
+// Mass and gravity are integrated with 5 x 2 x 2 points: for a straight reference the
+// integrands are polynomials of degree <= 8 in xi and <= 2 in eta and zeta, so this is exact.
+constexpr Quadrature kMassQuadrature{5, 2, 2};
+
+// Green-Lagrange strain E = (C - C0) / 2 and S = lambda tr(E) I + 2 mu E.
+Mat3 StVenantKirchhoff(const Mat3& E, double lambda, double mu) {
+  return lambda * E.trace() * Mat3::Identity() + 2.0 * mu * E;
+}
+
+}  // namespace
+
+BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material& material,
+                         Taper taper, const Quadrature& quadrature)
+    : e0_(e0), section_(section), material_(material), taper_(taper), quadrature_(quadrature) {
+  Validate(section_);
+  Validate(material_);
+  Validate(quadrature_);
+  if (!e0_.allFinite()) throw std::invalid_argument("element reference coordinates: must be finite");
+  length_ = (e0_.segment<3>(12) - e0_.segment<3>(0)).norm();
+  if (!(length_ > 0.0)) {
+    throw std::invalid_argument("element length = 0 m: the two nodes coincide; must be > 0");
+  }
+
+  // Stiffness rule: Gauss-Legendre points mapped to xi in [0,1], eta, zeta in [-1/2, 1/2].
+  const GaussRule1D gx = GaussLegendre(quadrature_.nx);
+  const GaussRule1D gy = GaussLegendre(quadrature_.ny);
+  const GaussRule1D gz = GaussLegendre(quadrature_.nz);
+  points_.reserve(static_cast<std::size_t>(quadrature_.nx * quadrature_.ny * quadrature_.nz));
+  for (int i = 0; i < quadrature_.nx; ++i) {
+    for (int j = 0; j < quadrature_.ny; ++j) {
+      for (int k = 0; k < quadrature_.nz; ++k) {
+        const double xi = 0.5 * (gx.points[i] + 1.0);
+        const double eta = 0.5 * gy.points[j];
+        const double zeta = 0.5 * gz.points[k];
+        const PointGeometry geo = Geometry(xi, eta, zeta);
+        points_.push_back({geo.D, geo.C0, 0.125 * gx.weights[i] * gy.weights[j] * gz.weights[k] * geo.det_j0});
+      }
+    }
+  }
+
+  // Mass block and gravity shape vector: int rho s s^T dV and int rho s dV.
+  const GaussRule1D mx = GaussLegendre(kMassQuadrature.nx);
+  const GaussRule1D my = GaussLegendre(kMassQuadrature.ny);
+  const GaussRule1D mz = GaussLegendre(kMassQuadrature.nz);
+  mass_block_.setZero();
+  gravity_shape_.setZero();
+  total_mass_ = 0.0;
+  for (int i = 0; i < kMassQuadrature.nx; ++i) {
+    for (int j = 0; j < kMassQuadrature.ny; ++j) {
+      for (int k = 0; k < kMassQuadrature.nz; ++k) {
+        const double xi = 0.5 * (mx.points[i] + 1.0);
+        const double eta = 0.5 * my.points[j];
+        const double zeta = 0.5 * mz.points[k];
+        const ShapeAt shape = EvalShape(taper_, length_, section_, xi, eta, zeta);
+        const Mat3 j0 = AsNodalVectors(e0_) * shape.ds;
+        const double w = material_.rho * 0.125 * mx.weights[i] * my.weights[j] * mz.weights[k] * j0.determinant();
+        mass_block_.noalias() += w * shape.s * shape.s.transpose();
+        gravity_shape_ += w * shape.s;
+        total_mass_ += w;
+      }
+    }
+  }
+}
+
+BeamElement::PointGeometry BeamElement::Geometry(double xi, double eta, double zeta) const {
+  const ShapeAt shape = EvalShape(taper_, length_, section_, xi, eta, zeta);
+  // J0 = dX/d(xi, eta, zeta) of the reference body X = S e0.
+  const Mat3 j0 = AsNodalVectors(e0_) * shape.ds;
+  PointGeometry geo;
+  geo.det_j0 = j0.determinant();
+  if (!(geo.det_j0 > 0.0)) {
+    throw std::invalid_argument("element reference: det J0 = " + FormatNumber(geo.det_j0) + " m^3 at xi = " +
+                                FormatNumber(xi) + ": the reference element is degenerate or inverted; must be > 0");
+  }
+  // D_k: exact gradients with respect to X (I, II-consistent), or the published model-II
+  // slope derivatives in the element frame (II).
+  if (taper_ == Taper::kII) {
+    geo.D = PublishedModelIIGradients(length_, section_, xi, eta, zeta);
+  } else {
+    geo.D = shape.ds * j0.inverse();
+  }
+  const Mat3 f0 = AsNodalVectors(e0_) * geo.D;
+  geo.C0 = f0.transpose() * f0;
+  return geo;
+}
+
+void BeamElement::CalcMass(Mat24& M) const {
+  M.setZero();
+  for (int k = 0; k < kShapeFunctions; ++k) {
+    for (int l = 0; l < kShapeFunctions; ++l) {
+      M.block<3, 3>(3 * k, 3 * l).diagonal().setConstant(mass_block_(k, l));
+    }
+  }
+}
+
+void BeamElement::CalcGravityForce(const Vec3& g, Vec24& Q) const {
+  for (int k = 0; k < kShapeFunctions; ++k) Q.segment<3>(3 * k) = gravity_shape_(k) * g;
+}
+
+double BeamElement::StrainEnergy(const Vec24& e) const {
+  const double lambda = material_.lambda(), mu = material_.mu();
+  double U = 0.0;
+  for (const GaussPoint& gp : points_) {
+    const Mat3 F = AsNodalVectors(e) * gp.D;
+    const Mat3 E = 0.5 * (F.transpose() * F - gp.C0);
+    const Mat3 S = StVenantKirchhoff(E, lambda, mu);
+    U += 0.5 * gp.w * (S.cwiseProduct(E)).sum();
+  }
+  return U;
+}
+
+void BeamElement::CalcInternalForce(const Vec24& e, Vec24& f) const {
+  f.setZero();
+  Evaluate(e, nullptr, 0.0, 0.0, &f, nullptr);
+}
+
+void BeamElement::CalcStiffness(const Vec24& e, Mat24& K) const {
+  K.setZero();
+  Evaluate(e, nullptr, 1.0, 0.0, nullptr, &K);
+}
+
+void BeamElement::CalcForce(const Vec24& e, const Vec24& v, Vec24& f) const {
+  f.setZero();
+  Evaluate(e, material_.damping > 0.0 ? &v : nullptr, 0.0, 0.0, &f, nullptr);
+}
+
+void BeamElement::AddTangent(const Vec24& e, const Vec24& v, double wK, double wC, Mat24& H) const {
+  Evaluate(e, material_.damping > 0.0 ? &v : nullptr, wK, wC, nullptr, &H);
+}
+
+double BeamElement::MinDetF(const Vec24& e) const {
+  double min_det = std::numeric_limits<double>::infinity();
+  for (const GaussPoint& gp : points_) {
+    const Mat3 F = AsNodalVectors(e) * gp.D;
+    min_det = std::min(min_det, F.determinant());
+  }
+  return min_det;
+}
+
+void BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f,
+                           Mat24* H) const {
+  const double lambda = material_.lambda(), mu = material_.mu();
+  const double alpha = v ? material_.damping : 0.0;
+  const Eigen::Map<const Mat38> nodal = AsNodalVectors(e);
+  Mat38 force = Mat38::Zero();
+  for (const GaussPoint& gp : points_) {
+    // Deformation gradient, strain and stress at the Gauss point.
+    const Mat3 F = nodal * gp.D;
+    const Mat3 E = 0.5 * (F.transpose() * F - gp.C0);
+    Mat3 S = StVenantKirchhoff(E, lambda, mu);
+    Mat3 Fdot = Mat3::Zero();
+    // Kelvin-Voigt: S_d = alpha (lambda tr(Edot) I + 2 mu Edot), Edot = sym(F^T Fdot).
+    if (alpha > 0.0) {
+      Fdot.noalias() = Eigen::Map<const Mat38>(v->data()) * gp.D;
+      const Mat3 FtFdot = F.transpose() * Fdot;
+      const Mat3 Edot = 0.5 * (FtFdot + FtFdot.transpose());
+      S += alpha * StVenantKirchhoff(Edot, lambda, mu);
+    }
+    // Force: f = int F S D^T dV.
+    if (f) force.noalias() += gp.w * (F * S) * gp.D.transpose();
+    if (!H) continue;
+    // Tangent blocks (k, l), each 3 x 3 over (i, j):
+    //   wK (D S D^T)_kl I                                      geometric part
+    //   (wK + wC alpha) [lambda g_k g_l^T + mu g_l g_k^T + mu (DD^T)_kl F F^T]   material part
+    //   wK alpha [lambda g_k gd_l^T + mu g_l gd_k^T + mu (DD^T)_kl F Fdot^T]     d(S_d)/de part
+    const Mat38 g = F * gp.D.transpose();
+    const Mat8 DD = gp.D * gp.D.transpose();
+    const Mat8 DSD = gp.D * S * gp.D.transpose();
+    const Mat3 FFt = F * F.transpose();
+    const double wm = gp.w * (wK + wC * alpha);
+    const double wg = gp.w * wK;
+    for (int l = 0; l < kShapeFunctions; ++l) {
+      for (int k = 0; k < kShapeFunctions; ++k) {
+        Mat3 block = wm * (lambda * g.col(k) * g.col(l).transpose() + mu * g.col(l) * g.col(k).transpose() +
+                           (mu * DD(k, l)) * FFt);
+        block.diagonal().array() += wg * DSD(k, l);
+        H->block<3, 3>(3 * k, 3 * l) += block;
+      }
+    }
+    if (alpha > 0.0 && wK != 0.0) {
+      const Mat38 gd = Fdot * gp.D.transpose();
+      const Mat3 FFdt = F * Fdot.transpose();
+      const double wd = gp.w * wK * alpha;
+      for (int l = 0; l < kShapeFunctions; ++l) {
+        for (int k = 0; k < kShapeFunctions; ++k) {
+          H->block<3, 3>(3 * k, 3 * l) += wd * (lambda * g.col(k) * gd.col(l).transpose() +
+                                                 mu * g.col(l) * gd.col(k).transpose() + (mu * DD(k, l)) * FFdt);
+        }
+      }
+    }
+  }
+  if (f) *f += Eigen::Map<const Vec24>(force.data());
+}
+
+StrainStress BeamElement::CalcStrainStress(const Vec24& e, double xi, double eta, double zeta) const {
+  const PointGeometry geo = Geometry(xi, eta, zeta);
+  const Mat3 F = AsNodalVectors(e) * geo.D;
+  StrainStress out;
+  out.strain = 0.5 * (F.transpose() * F - geo.C0);
+  out.stress = StVenantKirchhoff(out.strain, material_.lambda(), material_.mu());
+  return out;
+}
+
+}  // namespace ancf

@@ -1,0 +1,93 @@
+// The fully parameterized 3-D ANCF beam element on a linearly tapered section, one kernel for
+// the three taper variants of DESIGN §3.2 (Orzechowski & Fraczek; Shabana & Yakoub 2001).
+//   Deformation gradient F = sum_k e_k D_k^T at each Gauss point, Green-Lagrange
+//   E = (F^T F - C0) / 2 with C0 = F0^T F0 of the reference, St. Venant-Kirchhoff
+//   S = lambda tr(E) I + 2 mu E, strain energy U = int S:E/2 dV, internal force
+//   f = dU/de = int F S D^T dV, tangent K = df/de = int (D S D^T) (x) I3 dV + material part
+//   w [lambda g_ik g_jl + mu ((F F^T)_ij (D D^T)_kl + g_il g_jk)] with g = F D^T (DESIGN §3.3).
+//   Kelvin-Voigt damping adds S_d = alpha C : dE/dt to S.
+// Mass M = (int rho s s^T dV) (x) I3 and gravity (int rho s dV) (x) g (DESIGN §3.4).
+#pragma once
+
+#include <vector>
+
+#include "engine/element/material.hpp"
+#include "engine/element/quadrature.hpp"
+#include "engine/element/shape_functions.hpp"
+#include "engine/element/types.hpp"
+
+namespace ancf {
+
+// Green-Lagrange strain and second Piola-Kirchhoff stress (elastic part) at one point.
+struct StrainStress {
+  Mat3 strain;  // E [-], in the element's reference frame
+  Mat3 stress;  // S [Pa]
+};
+
+class BeamElement {
+ public:
+  // e0: reference coordinates (straight or not); the reference state is stress-free.
+  // Throws std::invalid_argument on an invalid section, material, quadrature or a degenerate
+  // reference (zero length, det J0 <= 0 at a Gauss point).
+  BeamElement(const Vec24& e0, const Section& section, const Material& material, Taper taper,
+              const Quadrature& quadrature = {});
+
+  const Vec24& reference() const { return e0_; }
+  const Section& section() const { return section_; }
+  const Material& material() const { return material_; }
+  Taper taper() const { return taper_; }
+  const Quadrature& quadrature() const { return quadrature_; }
+  double length() const { return length_; }          // [m]
+  double mass() const { return total_mass_; }  // [kg]
+  const Mat8& mass_block() const { return mass_block_; }          // int rho s s^T dV [kg, kg m, ...]
+  const Vec8& gravity_shape() const { return gravity_shape_; }    // int rho s dV
+
+  // M = mass_block (x) I3 [kg-based units], 24 x 24.
+  void CalcMass(Mat24& M) const;
+  // Q_g = gravity_shape (x) g for the acceleration g [m/s^2]; Q_g in N (N m on slopes).
+  void CalcGravityForce(const Vec3& g, Vec24& Q) const;
+
+  // Strain energy U(e) [J].
+  double StrainEnergy(const Vec24& e) const;
+  // Elastic internal force f = dU/de [N] (the paper's elastic force is Q_e = -f).
+  void CalcInternalForce(const Vec24& e, Vec24& f) const;
+  // Elastic tangent K = df/de [N/m].
+  void CalcStiffness(const Vec24& e, Mat24& K) const;
+  // Internal force with Kelvin-Voigt damping at velocities v: f(e) + f_d(e, v) [N].
+  void CalcForce(const Vec24& e, const Vec24& v, Vec24& f) const;
+  // H += wK * d(f + f_d)/de + wC * d(f_d)/dv (DESIGN §1.3 with Q = -f - f_d).
+  void AddTangent(const Vec24& e, const Vec24& v, double wK, double wC, Mat24& H) const;
+  // Smallest det F over the Gauss points; <= 0 means the element has inverted.
+  double MinDetF(const Vec24& e) const;
+
+  // Strain and stress at the parametric point (xi in [0,1], eta, zeta in [-1/2, 1/2]).
+  StrainStress CalcStrainStress(const Vec24& e, double xi, double eta, double zeta) const;
+
+ private:
+  struct GaussPoint {
+    Mat83 D;   // shape-function gradients D_k (row k) with respect to the reference
+    Mat3 C0;   // reference metric F0^T F0
+    double w;  // weight x det J0 [m^3]
+  };
+  struct PointGeometry {
+    Mat83 D;
+    Mat3 C0;
+    double det_j0;
+  };
+  PointGeometry Geometry(double xi, double eta, double zeta) const;
+  // f += force, H += wK dF/de + wC dF/dv, for the non-null outputs; v == nullptr: no damping.
+  void Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const;
+
+  Vec24 e0_;
+  Section section_;
+  Material material_;
+  Taper taper_;
+  Quadrature quadrature_;
+  double length_ = 0.0;
+  double total_mass_ = 0.0;
+  Mat8 mass_block_;
+  Vec8 gravity_shape_;
+  std::vector<GaussPoint> points_;
+};
+
+}  // namespace ancf

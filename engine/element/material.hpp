@@ -1,0 +1,40 @@
+// Section (linear taper of a rectangular cross section) and St. Venant-Kirchhoff material with
+// optional Kelvin-Voigt damping (DESIGN §3.1, §3.3). Validation messages name the parameter,
+// its value and its unit (DESIGN §1.5).
+#pragma once
+
+namespace ancf {
+
+// Rectangular cross section whose sides vary linearly between the element's two nodes:
+// a along the section's y axis, b along z; a0, b0 at node A (xi = 0), a1, b1 at node B.
+struct Section {
+  double a0 = 0.01;  // [m]
+  double a1 = 0.01;  // [m]
+  double b0 = 0.01;  // [m]
+  double b1 = 0.01;  // [m]
+
+  // Side along y at xi in [0, 1] [m].
+  double a(double xi) const { return (1.0 - xi) * a0 + xi * a1; }
+  // Side along z at xi in [0, 1] [m].
+  double b(double xi) const { return (1.0 - xi) * b0 + xi * b1; }
+};
+
+// Isotropic St. Venant-Kirchhoff material; damping is the Kelvin-Voigt coefficient alpha in
+// S_d = alpha * C : dE/dt.
+struct Material {
+  double E = 2.1e11;     // Young's modulus [Pa]
+  double nu = 0.3;       // Poisson's ratio [-]
+  double rho = 7850.0;   // density [kg/m^3]
+  double damping = 0.0;  // Kelvin-Voigt coefficient alpha [s]
+
+  // Lame constants [Pa].
+  double lambda() const { return E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)); }
+  double mu() const { return E / (2.0 * (1.0 + nu)); }
+};
+
+// Throw std::invalid_argument unless every side is finite and > 0.
+void Validate(const Section& section);
+// Throw std::invalid_argument unless E > 0, rho > 0, 0 <= nu < 0.5, damping >= 0, all finite.
+void Validate(const Material& material);
+
+}  // namespace ancf

@@ -1,0 +1,17 @@
+// Shortest round-trip formatting through std::to_chars.
+#include "engine/io/format.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace ancf {
+
+std::string FormatNumber(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, r.ptr);
+}
+
+}  // namespace ancf

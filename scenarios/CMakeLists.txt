@@ -1,0 +1,11 @@
+# Executables: one per scenario, sharing the option vocabulary of DESIGN §1.6 (scenarios/common).
+add_library(ancfdae_cli STATIC common/cli.cpp)
+target_link_libraries(ancfdae_cli PUBLIC ancfdae::engine CLI11::CLI11 nlohmann_json::nlohmann_json
+  PRIVATE ancfdae_warnings)
+
+function(ancfdae_scenario name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ancfdae_cli ancfdae_warnings)
+endfunction()
+
+ancfdae_scenario(element element/main.cpp)

@@ -1,0 +1,138 @@
+// Shared command-line handling (see cli.hpp).
+#include "scenarios/common/cli.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "engine/version.hpp"
+
+namespace ancf::cli {
+namespace {
+
+// Rejects NaN and infinities, whatever the option.
+const CLI::Validator kFinite(
+    [](std::string& text) {
+      double value = 0.0;
+      if (CLI::detail::lexical_cast(text, value) && !std::isfinite(value)) {
+        return text + " is not a finite number";
+      }
+      return std::string();
+    },
+    "");
+
+}  // namespace
+
+void Configure(CLI::App& app) {
+  app.set_version_flag("--version", std::string(kVersion));
+  app.get_formatter()->column_width(34);
+}
+
+int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+    return body();
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << app.get_name() << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << app.get_name() << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+CLI::Option* AddNumber(CLI::App& app, const std::string& name, double& value, const std::string& unit,
+                       const std::string& text) {
+  const std::string unit_text = unit.empty() ? "[-] " : "[" + unit + "] ";
+  return app.add_option(name, value, unit_text + text + " (default " + FormatNumber(value) + ")")
+      ->check(kFinite)
+      ->type_name("FLOAT");
+}
+
+CLI::Option* AddVector3(CLI::App& app, const std::string& name, Vec3& value, const std::string& unit,
+                        const std::string& text) {
+  const std::string shown = FormatNumber(value.x()) + "," + FormatNumber(value.y()) + "," + FormatNumber(value.z());
+  CLI::Option* option = app.add_option_function<std::vector<double>>(
+      name,
+      [&value, name](const std::vector<double>& v) {
+        if (v.size() != 3) {
+          throw CLI::ValidationError(name, "expected 3 comma-separated numbers x,y,z, got " +
+                                               std::to_string(v.size()));
+        }
+        value = Vec3(v[0], v[1], v[2]);
+      },
+      "[" + unit + "] " + text + " as x,y,z (default " + shown + ")");
+  option->delimiter(',')->expected(1, 3)->check(kFinite)->type_name("X,Y,Z");
+  return option;
+}
+
+CLI::Option* AddTaper(CLI::App& app, Taper& taper) {
+  return app.add_option_function<std::string>(
+      "--taper", [&taper](const std::string& name) { taper = ParseTaper(name); },
+      "taper model: I, II (as published) or II-consistent (default " + std::string(ToString(taper)) + ")");
+}
+
+void AddSection(CLI::App& app, Section& section) {
+  AddNumber(app, "--a0", section.a0, "m", "section side along y at x = 0");
+  AddNumber(app, "--a1", section.a1, "m", "section side along y at x = L");
+  AddNumber(app, "--b0", section.b0, "m", "section side along z at x = 0");
+  AddNumber(app, "--b1", section.b1, "m", "section side along z at x = L");
+}
+
+void AddMaterial(CLI::App& app, Material& material, bool with_damping) {
+  AddNumber(app, "--E", material.E, "Pa", "Young's modulus");
+  AddNumber(app, "--nu", material.nu, "", "Poisson's ratio");
+  AddNumber(app, "--rho", material.rho, "kg/m3", "density");
+  if (with_damping) AddNumber(app, "--damping", material.damping, "s", "Kelvin-Voigt damping coefficient");
+}
+
+CLI::Option* AddQuadrature(CLI::App& app, Quadrature& quadrature) {
+  const std::string shown = std::to_string(quadrature.nx) + "," + std::to_string(quadrature.ny) + "," +
+                            std::to_string(quadrature.nz);
+  CLI::Option* option = app.add_option_function<std::vector<int>>(
+      "--quadrature",
+      [&quadrature](const std::vector<int>& n) {
+        if (n.size() != 3) {
+          throw CLI::ValidationError("--quadrature", "expected 3 comma-separated counts nx,ny,nz, got " +
+                                                         std::to_string(n.size()));
+        }
+        quadrature = Quadrature{n[0], n[1], n[2]};
+        Validate(quadrature);
+      },
+      "Gauss points along x,y,z (default " + shown + ")");
+  option->delimiter(',')->expected(1, 3)->type_name("NX,NY,NZ");
+  return option;
+}
+
+void WriteJson(const nlohmann::json& json, const std::string& path) {
+  const std::string text = json.dump(2) + "\n";
+  if (path == "-") {
+    std::cout << text << std::flush;
+    return;
+  }
+  // Write next to the target, then rename: an interrupted run never leaves a truncated file.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::invalid_argument("--json " + path + ": cannot open the file for writing");
+    out << text;
+    out.flush();
+    if (!out) throw std::invalid_argument("--json " + path + ": write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::invalid_argument("--json " + path + ": cannot rename the temporary file: " + ec.message());
+}
+
+}  // namespace ancf::cli

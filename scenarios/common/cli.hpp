@@ -1,0 +1,49 @@
+// The shared command-line vocabulary of every executable (DESIGN §1.6): option names, units in
+// the help text, vector syntax "x,y,z", exit codes (0 success, 2 bad input, 3 solver failure),
+// and JSON output to a file (written atomically) or to stdout ("-").
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "engine/element/material.hpp"
+#include "engine/element/quadrature.hpp"
+#include "engine/element/shape_functions.hpp"
+#include "engine/element/types.hpp"
+#include "engine/io/format.hpp"
+
+namespace ancf::cli {
+
+inline constexpr int kExitSuccess = 0;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitSolverFailure = 3;
+
+// A CLI::App with --version and the project's help formatting.
+void Configure(CLI::App& app);
+
+// Parse argv and run body. Help and version exit 0; a parse error or a std::invalid_argument
+// from body prints one line "<app>: error: <message>" on stderr and returns kExitBadInput.
+int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+// "--name [unit] text (default value)" for a double.
+CLI::Option* AddNumber(CLI::App& app, const std::string& name, double& value, const std::string& unit,
+                       const std::string& text);
+// A 3-vector given as "x,y,z".
+CLI::Option* AddVector3(CLI::App& app, const std::string& name, Vec3& value, const std::string& unit,
+                        const std::string& text);
+// --taper I|II|II-consistent.
+CLI::Option* AddTaper(CLI::App& app, Taper& taper);
+// --a0 --a1 --b0 --b1 [m].
+void AddSection(CLI::App& app, Section& section);
+// --E [Pa], --nu [-], --rho [kg/m3], and --damping [s] when with_damping.
+void AddMaterial(CLI::App& app, Material& material, bool with_damping);
+// --quadrature nx,ny,nz.
+CLI::Option* AddQuadrature(CLI::App& app, Quadrature& quadrature);
+
+// Write json to path ("-" = stdout), via a temporary file renamed into place.
+void WriteJson(const nlohmann::json& json, const std::string& path);
+
+}  // namespace ancf::cli
