@@ -25,6 +25,7 @@ target_compile_options(ancfdae_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${ANCFDAE_WERROR}>:-Werror>)
 
 add_subdirectory(engine)
+add_subdirectory(constraints)
 add_subdirectory(scenarios)
 
 if(ANCFDAE_BUILD_TESTS)

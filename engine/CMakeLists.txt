@@ -5,6 +5,16 @@ add_library(ancfdae_engine
   element/shape_functions.cpp
   element/beam_element.cpp
   io/format.cpp
+  model/time_function.cpp
+  model/loads.cpp
+  model/model.cpp
+  model/kinematics.cpp
+  assembly/pattern.cpp
+  assembly/assembly.cpp
+  assembly/constraint_rank.cpp
+  sundials/sundials.cpp
+  statics/statics.cpp
+  theory/beam_theory.cpp
 )
 add_library(ancfdae::engine ALIAS ancfdae_engine)
 set_target_properties(ancfdae_engine PROPERTIES OUTPUT_NAME ancfdae EXPORT_NAME engine)
@@ -12,5 +22,6 @@ target_include_directories(ancfdae_engine PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_definitions(ancfdae_engine PUBLIC ANCFDAE_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(ancfdae_engine
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen SUNDIALS::ida SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
+         SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolklu
   PRIVATE ancfdae_warnings)

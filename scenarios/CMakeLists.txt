@@ -9,3 +9,4 @@ function(ancfdae_scenario name)
 endfunction()
 
 ancfdae_scenario(element element/main.cpp)
+ancfdae_scenario(clamped_beam clamped_beam/main.cpp)

@@ -1,0 +1,13 @@
+# Joints and supports (DESIGN §1.4, §3.5), compiled into ancfdae::engine.
+target_sources(ancfdae_engine PRIVATE
+  constraint.cpp
+  common.cpp
+  clamp.cpp
+  spherical_to_ground.cpp
+  roller.cpp
+  torsion_lock.cpp
+  revolute_to_ground.cpp
+  node_spherical.cpp
+  node_weld.cpp
+  prescribed_motion.cpp
+)

@@ -1,0 +1,66 @@
+// Argument checks and formatting shared by the constraint kinds' constructors.
+#include "constraints/common.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "engine/io/format.hpp"
+#include "engine/model/dofs.hpp"
+
+namespace ancf {
+
+std::string FormatVector(const Vec3& v) {
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "(" + std::string&&.
+  std::string text(1, '(');
+  text += FormatNumber(v.x());
+  text += ',';
+  text += FormatNumber(v.y());
+  text += ',';
+  text += FormatNumber(v.z());
+  text += ')';
+  return text;
+}
+
+int RequireNode(std::string_view owner, std::string_view name, int node) {
+  if (node >= 0) return node;
+  throw std::invalid_argument(std::string(owner) + " " + std::string(name) + " = " + std::to_string(node) +
+                              ": must be a node index >= 0");
+}
+
+void RequireFinite(std::string_view owner, std::string_view name, const Vec3& v, std::string_view unit) {
+  if (v.allFinite()) return;
+  throw std::invalid_argument(std::string(owner) + " " + std::string(name) + " = " + FormatVector(v) + " " +
+                              std::string(unit) + ": must be finite");
+}
+
+void RequireFinite(std::string_view owner, std::string_view name, const NodeVector& q) {
+  // Report the first non-finite coordinate by its component index and unit.
+  for (int c = 0; c < kNodeDofs; ++c) {
+    if (std::isfinite(q(c))) continue;
+    throw std::invalid_argument(std::string(owner) + " " + std::string(name) + " component " + std::to_string(c) +
+                                " = " + FormatNumber(q(c)) + (c < kSlopeX ? " m" : " (dimensionless)") +
+                                ": must be finite");
+  }
+}
+
+int RequireDistinct(std::string_view owner, int node_a, int node_b) {
+  if (node_a != node_b) return node_b;
+  throw std::invalid_argument(std::string(owner) + " node_b = " + std::to_string(node_b) +
+                              ": must differ from node_a = " + std::to_string(node_a));
+}
+
+std::vector<int> NodePairDofs(int node_a, int node_b, int first, int count) {
+  std::vector<int> dofs = NodeDofRange(std::min(node_a, node_b), first, count);
+  const std::vector<int> upper = NodeDofRange(std::max(node_a, node_b), first, count);
+  dofs.insert(dofs.end(), upper.begin(), upper.end());
+  return dofs;
+}
+
+std::vector<int> NodeDofRange(int node, int first, int count) {
+  std::vector<int> dofs(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) dofs[static_cast<std::size_t>(i)] = NodeDof(node, first + i);
+  return dofs;
+}
+
+}  // namespace ancf

@@ -1,0 +1,41 @@
+// Shared by the constraint kinds: the 12 coordinates of one node as a type, and the checks and
+// formatting of constructor arguments (DESIGN §1.5: the message names parameter, value, unit).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/element/types.hpp"
+
+namespace ancf {
+
+// One node's coordinates [r (m), r_x (-), r_y (-), r_z (-)].
+using NodeVector = Eigen::Matrix<double, kNodeDofs, 1>;
+
+// "(x,y,z)" with each entry as FormatNumber writes it.
+std::string FormatVector(const Vec3& v);
+
+// Return node; throw "<owner> <name> = <node>: must be a node index >= 0" if node < 0.
+int RequireNode(std::string_view owner, std::string_view name, int node);
+
+// Throw "<owner> <name> = (x,y,z) <unit>: must be finite" unless every entry is finite.
+void RequireFinite(std::string_view owner, std::string_view name, const Vec3& v, std::string_view unit);
+
+// Throw "<owner> <name> component <c> = <value> <unit>: must be finite" for the first
+// non-finite one of the 12 nodal coordinates.
+void RequireFinite(std::string_view owner, std::string_view name, const NodeVector& q);
+
+// Return node_b; throw "<owner> node_b = <b>: must differ from node_a = <a>" if they are equal.
+int RequireDistinct(std::string_view owner, int node_a, int node_b);
+
+// Dofs of the coordinates first .. first + count - 1 of two distinct nodes, the lower node's
+// block first so that the list is ascending.
+std::vector<int> NodePairDofs(int node_a, int node_b, int first, int count);
+
+// Global indices NodeDof(node, first) .. NodeDof(node, first + count - 1), ascending.
+std::vector<int> NodeDofRange(int node, int first, int count);
+
+}  // namespace ancf

@@ -1,0 +1,67 @@
+// The one interface behind which every joint and support kind lives (DESIGN §1.4, §3.5).
+// A constraint depends on a fixed list of global coordinates x = q[dofs()] and provides
+//   Phi(x, t)                       size() equations, written as lengths where possible,
+//   Phi_q = dPhi/dx                 a dense size() x dofs().size() block,
+//   Phi_t                           (rheonomic constraints only),
+//   gamma = -(Phi_q v)_q v - 2 Phi_qt v - Phi_tt   so that Phi_q a = gamma,
+//   AddHessian: H += w d(Phi_q^T lambda)/dx      (zero for linear constraints).
+// Rheonomic terms are multiplied by Instant::scale, the static load factor (1 in dynamics).
+// Engine code never branches on the kind.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace ancf {
+
+// Where rheonomic terms are evaluated: time t [s] and load factor scale [-].
+struct Instant {
+  double t = 0.0;
+  double scale = 1.0;
+};
+
+using VecRef = Eigen::Ref<Eigen::VectorXd>;
+using ConstVecRef = Eigen::Ref<const Eigen::VectorXd>;
+using MatRef = Eigen::Ref<Eigen::MatrixXd>;
+
+class Constraint {
+ public:
+  virtual ~Constraint() = default;
+
+  // Kind name as used in model files and messages ("clamp", "spherical", ...).
+  virtual std::string kind() const = 0;
+  // Human description naming the nodes: "clamp at node 0".
+  virtual std::string Describe() const = 0;
+  // Number of equations.
+  int size() const { return size_; }
+  // Global coordinates the constraint depends on (fixed, sorted as the implementation likes).
+  const std::vector<int>& dofs() const { return dofs_; }
+  // Nodes it refers to (for model validation).
+  const std::vector<int>& nodes() const { return nodes_; }
+  // True when Phi is linear in q (constant Phi_q, zero Hessian).
+  virtual bool is_linear() const = 0;
+
+  // phi = Phi(x, at); phi has size() entries.
+  virtual void CalcPhi(const ConstVecRef& x, const Instant& at, VecRef phi) const = 0;
+  // G = Phi_q(x), size() x dofs().size(); G is overwritten completely.
+  virtual void CalcJacobian(const ConstVecRef& x, const Instant& at, MatRef G) const = 0;
+  // phi_t = dPhi/dt; zero unless rheonomic.
+  virtual void CalcPhiT(const ConstVecRef& x, const Instant& at, VecRef phi_t) const;
+  // gamma = -(Phi_q xdot)_q xdot - 2 Phi_qt xdot - Phi_tt.
+  virtual void CalcGamma(const ConstVecRef& x, const ConstVecRef& xdot, const Instant& at, VecRef gamma) const = 0;
+  // H += w d(Phi_q^T lambda)/dx, H is dofs().size() square; nothing for linear constraints.
+  virtual void AddHessian(const ConstVecRef& x, const ConstVecRef& lambda, double w, MatRef H) const;
+
+ protected:
+  Constraint(int size, std::vector<int> dofs, std::vector<int> nodes)
+      : size_(size), dofs_(std::move(dofs)), nodes_(std::move(nodes)) {}
+
+ private:
+  int size_;
+  std::vector<int> dofs_;
+  std::vector<int> nodes_;
+};
+
+}  // namespace ancf

@@ -1,0 +1,82 @@
+// Assembly of a validated model into fixed sparse patterns (DESIGN §1.2, §1.3): the DOF map
+// (12 coordinates per node), the coordinate pattern qq (element blocks, nodal blocks, Hessian
+// blocks of nonlinear constraints) and the constraint-Jacobian pattern G (m x n), with
+// precomputed slot indices so that every evaluation scatters into preallocated values.
+// Equations of motion, written once: M a - Q(t, q, v) + Phi_q^T lambda = 0, Phi(q, t) = 0, with
+//   Q = Q_ext(t, q) - f_int(q) - f_damp(q, v),
+// and tangents H += wK (-dQ/dq) + wC (-dQ/dv) + wM M for whatever weights an analysis needs.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "constraints/constraint.hpp"
+#include "engine/assembly/pattern.hpp"
+#include "engine/model/model.hpp"
+
+namespace ancf {
+
+class Assembly {
+ public:
+  // Validates the model (Model::Validate); the model must outlive the assembly.
+  explicit Assembly(const Model& model);
+
+  const Model& model() const { return model_; }
+  int num_q() const { return n_; }
+  int num_lambda() const { return m_; }
+  // First multiplier row of constraint c.
+  int constraint_offset(int c) const { return constraint_offset_[static_cast<std::size_t>(c)]; }
+  const CscPattern& qq_pattern() const { return qq_; }
+  const CscPattern& g_pattern() const { return g_; }
+  // The mass matrix values in qq_pattern() order (constant for ANCF).
+  std::span<const double> mass_values() const { return mass_values_; }
+
+  // Q_ext: gravity, nodal forces, follower moments, each scaled by its time function and by
+  // at.scale. Returns false when a loaded node frame is inverted (det [r_x r_y r_z] <= 0).
+  bool CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> Q) const;
+  // Q = Q_ext - f_int - f_damp. Returns false on a non-finite value or an inverted frame.
+  bool CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                  Eigen::Ref<Eigen::VectorXd> Q) const;
+  // kvals += wK (-dQ/dq) + wC (-dQ/dv) + wM M (load stiffness included). false as CalcForces.
+  bool AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC,
+                  double wM, std::span<double> kvals) const;
+  // kvals += w d(Phi_q^T lambda)/dq.
+  void AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& lambda, double w,
+                            std::span<double> kvals) const;
+
+  // Phi(q, at), Phi_t, and gamma = -(Phi_q v)_q v - 2 Phi_qt v - Phi_tt (m entries each).
+  void CalcPhi(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> phi) const;
+  void CalcPhiT(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> phi_t) const;
+  void CalcGamma(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                 Eigen::Ref<Eigen::VectorXd> gamma) const;
+  // gvals = Phi_q(q) in g_pattern() order (overwritten).
+  void CalcConstraintJacobian(const Instant& at, const Eigen::VectorXd& q, std::span<double> gvals) const;
+
+  // Energies [J]: kinetic 1/2 v^T M v, elastic U(q), gravity potential -Q_g(t)^T q.
+  double KineticEnergy(const Eigen::VectorXd& v) const;
+  double StrainEnergy(const Eigen::VectorXd& q) const;
+  double GravityPotential(const Instant& at, const Eigen::VectorXd& q) const;
+
+ private:
+  Vec24 Gather(const Eigen::VectorXd& q, int element) const;
+  void ScatterElement(int element, const Mat24& H, std::span<double> kvals) const;
+
+  const Model& model_;
+  int n_ = 0;
+  int m_ = 0;
+  std::vector<int> constraint_offset_;
+  CscPattern qq_;
+  CscPattern g_;
+  std::vector<double> mass_values_;
+  std::vector<std::array<Index, kElementDofs * kElementDofs>> element_slots_;  // column-major local order
+  std::vector<std::vector<Index>> constraint_g_slots_;     // column-major local order
+  std::vector<std::vector<Index>> constraint_h_slots_;     // nonlinear constraints only
+  std::vector<std::array<Index, 81>> moment_slots_;        // slope block of each loaded node
+  // Scratch sized once: gathered coordinates and local blocks per constraint.
+  mutable std::vector<Eigen::VectorXd> scratch_x_, scratch_v_, scratch_phi_, scratch_lambda_;
+  mutable std::vector<Eigen::MatrixXd> scratch_g_, scratch_h_;
+};
+
+}  // namespace ancf

@@ -1,0 +1,82 @@
+// CSC pattern construction and block placement.
+#include "engine/assembly/pattern.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace ancf {
+
+Index CscPattern::Find(Index row, Index col) const {
+  if (col < 0 || col >= cols) return -1;
+  const auto begin = rowind.begin() + colptr[col], end = rowind.begin() + colptr[col + 1];
+  const auto it = std::lower_bound(begin, end, row);
+  return (it != end && *it == row) ? static_cast<Index>(it - rowind.begin()) : -1;
+}
+
+CscPattern MakePattern(Index rows, Index cols, std::vector<std::pair<Index, Index>> entries) {
+  // Sort by (column, row) and drop duplicates: the CSC order.
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+    return a.second != b.second ? a.second < b.second : a.first < b.first;
+  });
+  entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
+  CscPattern p;
+  p.rows = rows;
+  p.cols = cols;
+  p.colptr.assign(static_cast<std::size_t>(cols + 1), 0);
+  p.rowind.reserve(entries.size());
+  for (const auto& [r, c] : entries) {
+    if (r < 0 || r >= rows || c < 0 || c >= cols) throw std::out_of_range("sparse pattern entry out of range");
+    p.rowind.push_back(r);
+    ++p.colptr[static_cast<std::size_t>(c + 1)];
+  }
+  for (Index c = 0; c < cols; ++c) p.colptr[c + 1] += p.colptr[c];
+  return p;
+}
+
+CscPattern IdentityPattern(Index n) {
+  CscPattern p;
+  p.rows = p.cols = n;
+  p.colptr.resize(static_cast<std::size_t>(n + 1));
+  p.rowind.resize(static_cast<std::size_t>(n));
+  for (Index i = 0; i <= n; ++i) p.colptr[i] = i;
+  for (Index i = 0; i < n; ++i) p.rowind[i] = i;
+  return p;
+}
+
+Eigen::Map<const SparseMatrix> View(const CscPattern& pattern, std::span<const double> values) {
+  return Eigen::Map<const SparseMatrix>(pattern.rows, pattern.cols, pattern.nnz(), pattern.colptr.data(),
+                                        pattern.rowind.data(), values.data());
+}
+
+BlockSystem::BlockSystem(Index size, const std::vector<Placement>& blocks) {
+  // Each block entry k at its placed (row, col).
+  auto placed = [](const Placement& b, Index r, Index c) {
+    return b.transposed ? std::pair<Index, Index>{b.row_offset + c, b.col_offset + r}
+                        : std::pair<Index, Index>{b.row_offset + r, b.col_offset + c};
+  };
+  std::vector<std::pair<Index, Index>> entries;
+  for (const Placement& b : blocks) {
+    for (Index c = 0; c < b.pattern->cols; ++c) {
+      for (Index k = b.pattern->colptr[c]; k < b.pattern->colptr[c + 1]; ++k) entries.push_back(placed(b, b.pattern->rowind[k], c));
+    }
+  }
+  pattern_ = MakePattern(size, size, std::move(entries));
+  slots_.resize(blocks.size());
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const Placement& b = blocks[i];
+    slots_[i].resize(static_cast<std::size_t>(b.pattern->nnz()));
+    for (Index c = 0; c < b.pattern->cols; ++c) {
+      for (Index k = b.pattern->colptr[c]; k < b.pattern->colptr[c + 1]; ++k) {
+        const auto [row, col] = placed(b, b.pattern->rowind[k], c);
+        slots_[i][k] = pattern_.Find(row, col);
+      }
+    }
+  }
+}
+
+void BlockSystem::Scatter(int block, double w, std::span<const double> block_values, std::span<double> values) const {
+  const std::vector<Index>& slots = slots_[static_cast<std::size_t>(block)];
+  for (std::size_t k = 0; k < slots.size(); ++k) values[slots[k]] += w * block_values[k];
+}
+
+}  // namespace ancf

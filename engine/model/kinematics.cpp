@@ -1,0 +1,31 @@
+// Nodal frames by Gram-Schmidt and rotation vectors via Eigen's angle-axis conversion.
+#include "engine/model/kinematics.hpp"
+
+#include <Eigen/Geometry>
+
+#include "engine/model/dofs.hpp"
+
+namespace ancf {
+
+Vec3 NodePosition(const Eigen::VectorXd& q, int node) { return q.segment<3>(NodeDof(node, kPosition)); }
+
+Mat3 NodeFrame(const Eigen::VectorXd& q, int node) {
+  const Vec3 rx = q.segment<3>(NodeDof(node, kSlopeX));
+  const Vec3 ry = q.segment<3>(NodeDof(node, kSlopeY));
+  Mat3 R;
+  R.col(0) = rx.normalized();
+  R.col(1) = (ry - ry.dot(R.col(0)) * R.col(0)).normalized();
+  R.col(2) = R.col(0).cross(R.col(1));
+  return R;
+}
+
+Vec3 RotationVector(const Mat3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Vec3 NodeRotation(const Eigen::VectorXd& q, const Eigen::VectorXd& q0, int node) {
+  return RotationVector(NodeFrame(q, node) * NodeFrame(q0, node).transpose());
+}
+
+}  // namespace ancf

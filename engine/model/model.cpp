@@ -1,0 +1,154 @@
+// Model building (tapered-beam builder) and validation.
+#include "engine/model/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "engine/io/format.hpp"
+#include "engine/model/dofs.hpp"
+
+namespace ancf {
+namespace {
+
+// Unit vectors must have |n| = 1 within this relative tolerance.
+constexpr double kUnitTolerance = 1e-9;
+// Upper bound on elements per beam (about 1 GB of precomputed element data).
+constexpr int kMaxElementsPerBeam = 100000;
+
+std::string FormatVec(const Vec3& v) {
+  return "(" + FormatNumber(v.x()) + "," + FormatNumber(v.y()) + "," + FormatNumber(v.z()) + ")";
+}
+
+void RequireUnit(const Vec3& v, const std::string& what) {
+  if (!v.allFinite() || std::abs(v.norm() - 1.0) > kUnitTolerance) {
+    throw std::invalid_argument(what + " = " + FormatVec(v) + ": must be a unit vector");
+  }
+}
+
+}  // namespace
+
+int Model::AddTaperedBeam(const TaperedBeamSpec& spec) {
+  const std::string where = "beam '" + spec.name + "' ";
+  if (spec.elements < 1 || spec.elements > kMaxElementsPerBeam) {
+    throw std::invalid_argument(where + "elements = " + std::to_string(spec.elements) + ": must be in [1, " +
+                                std::to_string(kMaxElementsPerBeam) + "]");
+  }
+  if (!std::isfinite(spec.length) || !(spec.length > 0.0)) {
+    throw std::invalid_argument(where + "length = " + FormatNumber(spec.length) + " m: must be > 0");
+  }
+  if (!spec.start.allFinite()) throw std::invalid_argument(where + "start = " + FormatVec(spec.start) + " m: must be finite");
+  RequireUnit(spec.axis, where + "axis");
+  RequireUnit(spec.y_axis, where + "y_axis");
+  // Section frame: y made perpendicular to the axis, z = axis x y.
+  Vec3 y = spec.y_axis - spec.y_axis.dot(spec.axis) * spec.axis;
+  if (y.norm() < 1e-6) {
+    throw std::invalid_argument(where + "y_axis = " + FormatVec(spec.y_axis) + " is parallel to axis = " +
+                                FormatVec(spec.axis) + ": must not be");
+  }
+  y.normalize();
+  const Vec3 z = spec.axis.cross(y);
+  ancf::Validate(spec.section);
+  ancf::Validate(spec.material);
+  ancf::Validate(spec.quadrature);
+
+  Body body;
+  body.name = spec.name;
+  body.spec = spec;
+  body.frame.col(0) = spec.axis;
+  body.frame.col(1) = y;
+  body.frame.col(2) = z;
+
+  // Nodes: equally spaced on the axis with the frame as gradients.
+  const int first = num_nodes();
+  const int n_nodes = spec.elements + 1;
+  reference_.conservativeResize(reference_.size() + kNodeDofs * n_nodes);
+  for (int i = 0; i < n_nodes; ++i) {
+    const int node = first + i;
+    const double x = spec.length * i / spec.elements;
+    reference_.segment<3>(NodeDof(node, kPosition)) = spec.start + x * spec.axis;
+    reference_.segment<3>(NodeDof(node, kSlopeX)) = spec.axis;
+    reference_.segment<3>(NodeDof(node, kSlopeY)) = y;
+    reference_.segment<3>(NodeDof(node, kSlopeZ)) = z;
+    body.nodes.push_back(node);
+  }
+  // Elements: the linear taper of the beam evaluated at each element's ends.
+  const Section& s = spec.section;
+  for (int i = 0; i < spec.elements; ++i) {
+    const double x0 = static_cast<double>(i) / spec.elements, x1 = static_cast<double>(i + 1) / spec.elements;
+    const Section local{s.a(x0), s.a(x1), s.b(x0), s.b(x1)};
+    Vec24 e0;
+    e0.head<12>() = node_reference(first + i);
+    e0.tail<12>() = node_reference(first + i + 1);
+    body.elements.push_back(static_cast<int>(elements_.size()));
+    elements_.push_back(ModelElement{BeamElement(e0, local, spec.material, spec.taper, spec.quadrature),
+                                     static_cast<int>(bodies_.size()), {first + i, first + i + 1}});
+  }
+  bodies_.push_back(std::move(body));
+  return static_cast<int>(bodies_.size()) - 1;
+}
+
+int Model::AddConstraint(std::unique_ptr<Constraint> constraint) {
+  if (!constraint) throw std::invalid_argument("constraint: must not be null");
+  constraints_.push_back(std::move(constraint));
+  return static_cast<int>(constraints_.size()) - 1;
+}
+
+double Model::mass() const {
+  double m = 0.0;
+  for (const ModelElement& e : elements_) m += e.element.mass();
+  return m;
+}
+
+void Model::Validate() const {
+  if (elements_.empty()) throw std::invalid_argument("model: has no elements; add at least one beam");
+  const int n = num_nodes();
+  auto check_node = [n](int node, const std::string& what) {
+    if (node < 0 || node >= n) {
+      throw std::invalid_argument(what + ": node " + std::to_string(node) + " does not exist (the model has nodes 0.." +
+                                  std::to_string(n - 1) + ")");
+    }
+  };
+  // Constraints: nodes and coordinates exist, no two of the same kind on the same coordinates.
+  for (std::size_t c = 0; c < constraints_.size(); ++c) {
+    const Constraint& con = *constraints_[c];
+    const std::string what = "constraint " + std::to_string(c) + " (" + con.Describe() + ")";
+    for (int node : con.nodes()) check_node(node, what);
+    for (int dof : con.dofs()) {
+      if (dof < 0 || dof >= num_dofs()) throw std::invalid_argument(what + ": coordinate " + std::to_string(dof) + " does not exist");
+    }
+    for (std::size_t d = 0; d < c; ++d) {
+      const Constraint& other = *constraints_[d];
+      std::vector<int> a = con.dofs(), b = other.dofs();
+      std::sort(a.begin(), a.end());
+      std::sort(b.begin(), b.end());
+      if (other.kind() == con.kind() && a == b) {
+        throw std::invalid_argument(what + " duplicates constraint " + std::to_string(d) + " (" + other.Describe() + ")");
+      }
+    }
+  }
+  // Loads: existing nodes, finite values, valid time functions.
+  for (const GravityLoad& g : gravity_) {
+    if (!g.g.allFinite()) throw std::invalid_argument("gravity = " + FormatVec(g.g) + " m/s2: must be finite");
+    ancf::Validate(g.f);
+  }
+  for (std::size_t i = 0; i < forces_.size(); ++i) {
+    const std::string what = "nodal force " + std::to_string(i);
+    check_node(forces_[i].node, what);
+    if (!forces_[i].force.allFinite()) throw std::invalid_argument(what + " = " + FormatVec(forces_[i].force) + " N: must be finite");
+    ancf::Validate(forces_[i].f);
+  }
+  for (std::size_t i = 0; i < moments_.size(); ++i) {
+    const std::string what = "nodal moment " + std::to_string(i);
+    check_node(moments_[i].node, what);
+    if (!moments_[i].moment.allFinite()) {
+      throw std::invalid_argument(what + " = " + FormatVec(moments_[i].moment) + " N m: must be finite");
+    }
+    ancf::Validate(moments_[i].f);
+  }
+}
+
+}  // namespace ancf

@@ -1,0 +1,94 @@
+// The multibody model (DESIGN §1.2): nodes with 12 coordinates, bodies meshed with tapered ANCF
+// beam elements sharing nodes, constraints, and loads. Built by Add* calls, then checked once by
+// Validate(); analyses read it as const.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "constraints/constraint.hpp"
+#include "engine/element/beam_element.hpp"
+#include "engine/model/loads.hpp"
+
+namespace ancf {
+
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+
+// A straight beam of N equal elements from start along the unit axis; y_axis (unit) gives the
+// section's y direction (made perpendicular to axis by Gram-Schmidt), z = axis x y. The section
+// tapers linearly over the whole beam: a0, b0 at the start, a1, b1 at the end, so each element
+// gets its own end sides. The reference is stress-free: positions on the axis, gradients equal
+// to the frame (axis, y, z).
+struct TaperedBeamSpec {
+  std::string name = "beam";
+  Vec3 start = Vec3::Zero();      // [m]
+  Vec3 axis = Vec3::UnitX();      // unit [-]
+  Vec3 y_axis = Vec3::UnitY();    // unit [-]
+  double length = 1.0;            // [m]
+  int elements = 1;
+  Section section{0.01, 0.03, 0.01, 0.03};  // sides at start (a0, b0) and end (a1, b1) [m]
+  Material material;
+  Taper taper = Taper::kII;
+  Quadrature quadrature;
+};
+
+struct Body {
+  std::string name;
+  TaperedBeamSpec spec;
+  std::vector<int> nodes;     // global node indices from start to end
+  std::vector<int> elements;  // global element indices from start to end
+  Mat3 frame;                 // reference frame (axis, y, z) as columns
+};
+
+struct ModelElement {
+  BeamElement element;
+  int body;
+  std::array<int, 2> nodes;  // global node indices of nodes A and B
+};
+
+class Model {
+ public:
+  Model() = default;
+  Model(Model&&) = default;
+  Model& operator=(Model&&) = default;
+
+  // Add a tapered beam; returns its body index. Throws std::invalid_argument on a bad spec.
+  int AddTaperedBeam(const TaperedBeamSpec& spec);
+  // Add a constraint (owned by the model); returns its index.
+  int AddConstraint(std::unique_ptr<Constraint> constraint);
+  void AddGravity(const GravityLoad& load) { gravity_.push_back(load); }
+  void AddNodalForce(const NodalForce& load) { forces_.push_back(load); }
+  void AddNodalMoment(const NodalMoment& load) { moments_.push_back(load); }
+
+  // Throws std::invalid_argument naming the first problem: no elements, a constraint or load on
+  // a missing node, duplicated constraints, non-finite load values, invalid time functions.
+  void Validate() const;
+
+  int num_nodes() const { return static_cast<int>(reference_.size() / kNodeDofs); }
+  int num_dofs() const { return static_cast<int>(reference_.size()); }
+  const Eigen::VectorXd& reference() const { return reference_; }
+  Vec12 node_reference(int node) const { return reference_.segment<kNodeDofs>(kNodeDofs * node); }
+  const std::vector<Body>& bodies() const { return bodies_; }
+  const std::vector<ModelElement>& elements() const { return elements_; }
+  const std::vector<std::unique_ptr<Constraint>>& constraints() const { return constraints_; }
+  const std::vector<GravityLoad>& gravity() const { return gravity_; }
+  const std::vector<NodalForce>& forces() const { return forces_; }
+  const std::vector<NodalMoment>& moments() const { return moments_; }
+  // Sum of the element masses [kg].
+  double mass() const;
+
+ private:
+  Eigen::VectorXd reference_;
+  std::vector<Body> bodies_;
+  std::vector<ModelElement> elements_;
+  std::vector<std::unique_ptr<Constraint>> constraints_;
+  std::vector<GravityLoad> gravity_;
+  std::vector<NodalForce> forces_;
+  std::vector<NodalMoment> moments_;
+};
+
+}  // namespace ancf

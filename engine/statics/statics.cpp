@@ -1,0 +1,238 @@
+// KINSOL + KLU statics with load stepping and bisection (see statics.hpp; notes/solvers.md §2.8).
+#include "engine/statics/statics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <kinsol/kinsol.h>
+#include <kinsol/kinsol_ls.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "engine/assembly/constraint_rank.hpp"
+#include "engine/io/format.hpp"
+#include "engine/model/dofs.hpp"
+#include "engine/sundials/sundials.hpp"
+
+namespace ancf {
+namespace {
+
+// Smallest reference force, as a fraction of the largest axial stiffness E A of the elements,
+// so that an unloaded model (prescribed motion only) still has a meaningful force scale [-].
+constexpr double kMinReferenceForce = 1e-6;
+// KINSOL's scaled step tolerance: a Newton step below it (positions relative to L_ref, slopes
+// absolute, multipliers relative to F_ref) ends the iteration with KIN_STEP_LT_STPTOL.
+constexpr double kScaledStepTolerance = 1e-12;
+// Such a stalled iteration is accepted as converged when the scaled residual is below this
+// bound: the increments are at round-off level while the residual sits on the round-off floor
+// of the large internal forces of the stiff slope rows.
+constexpr double kStallResidual = 1e-6;
+
+struct KinsolDeleter {
+  void operator()(void* mem) const { KINFree(&mem); }
+};
+
+// Everything the KINSOL callbacks read and write, sized once.
+struct StaticProblem {
+  const Assembly& assembly;
+  Instant at;
+  int n, m;
+  Eigen::VectorXd q, lambda, v0, Q, phi;
+  std::vector<double> kvals, gvals;
+  BlockSystem system;
+  std::string last_error;
+
+  StaticProblem(const Assembly& a, double time)
+      : assembly(a),
+        at{time, 0.0},
+        n(a.num_q()),
+        m(a.num_lambda()),
+        q(n),
+        lambda(m),
+        v0(Eigen::VectorXd::Zero(n)),
+        Q(n),
+        phi(m),
+        kvals(static_cast<std::size_t>(a.qq_pattern().nnz())),
+        gvals(static_cast<std::size_t>(a.g_pattern().nnz())),
+        system(n + m, {{&a.qq_pattern(), 0, 0, false}, {&a.g_pattern(), n, 0, false}, {&a.g_pattern(), 0, n, true}}) {}
+
+  void Unpack(N_Vector u) {
+    const auto x = sundials::AsEigen(u);
+    q = x.head(n);
+    lambda = x.tail(m);
+  }
+
+  // R = [-Q(q) + Phi_q^T lambda; Phi(q)]; false on a non-finite value or inverted frame.
+  bool Residual(Eigen::Ref<Eigen::VectorXd> r) {
+    const bool ok = assembly.CalcForces(at, q, v0, Q);
+    assembly.CalcConstraintJacobian(at, q, gvals);
+    r.head(n) = -Q;
+    if (m > 0) {
+      r.head(n) += View(assembly.g_pattern(), gvals).transpose() * lambda;
+      assembly.CalcPhi(at, q, phi);
+      r.tail(m) = phi;
+    }
+    return ok && r.allFinite();
+  }
+};
+
+int ResidualCallback(N_Vector u, N_Vector fval, void* data) {
+  auto* p = static_cast<StaticProblem*>(data);
+  p->Unpack(u);
+  return p->Residual(sundials::AsEigen(fval)) ? 0 : 1;
+}
+
+int JacobianCallback(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector) {
+  auto* p = static_cast<StaticProblem*>(data);
+  p->Unpack(u);
+  std::fill(p->kvals.begin(), p->kvals.end(), 0.0);
+  const bool ok = p->assembly.AddTangent(p->at, p->q, p->v0, 1.0, 0.0, 0.0, p->kvals);
+  p->assembly.AddConstraintHessian(p->at, p->q, p->lambda, 1.0, p->kvals);
+  p->assembly.CalcConstraintJacobian(p->at, p->q, p->gvals);
+  // Pattern arrays first (SUNDIALS zeroes them), then [K, G^T; G, 0].
+  sundials::WritePattern(p->system.pattern(), J);
+  std::span<double> values(SUNSparseMatrix_Data(J), static_cast<std::size_t>(p->system.pattern().nnz()));
+  p->system.Scatter(0, 1.0, p->kvals, values);
+  p->system.Scatter(1, 1.0, p->gvals, values);
+  p->system.Scatter(2, 1.0, p->gvals, values);
+  return ok ? 0 : 1;
+}
+
+void ErrorHandler(int, const char* module, const char* function, char* msg, void* data) {
+  static_cast<StaticProblem*>(data)->last_error = std::string(module) + ":" + function + ": " + msg;
+}
+
+void Check(int flag, const char* call) {
+  if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + sundials::KinsolFlagName(flag));
+}
+
+}  // namespace
+
+void Validate(const StaticSettings& s) {
+  if (s.load_steps < 1) throw std::invalid_argument("load_steps = " + std::to_string(s.load_steps) + ": must be >= 1");
+  if (!(s.min_step_fraction > 0.0 && s.min_step_fraction <= 1.0)) {
+    throw std::invalid_argument("min_step_fraction = " + FormatNumber(s.min_step_fraction) + ": must be in (0, 1]");
+  }
+  if (s.max_iterations < 1) {
+    throw std::invalid_argument("max_iterations = " + std::to_string(s.max_iterations) + ": must be >= 1");
+  }
+  if (!(s.tolerance > 0.0 && s.tolerance < 1.0)) {
+    throw std::invalid_argument("tolerance = " + FormatNumber(s.tolerance) + ": must be in (0, 1)");
+  }
+  if (!std::isfinite(s.time)) throw std::invalid_argument("time = " + FormatNumber(s.time) + " s: must be finite");
+}
+
+StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settings, const Eigen::VectorXd* q_start) {
+  Validate(settings);
+  const Model& model = assembly.model();
+  const int n = assembly.num_q(), m = assembly.num_lambda();
+  StaticProblem problem(assembly, settings.time);
+  const Eigen::VectorXd q0 = q_start ? *q_start : model.reference();
+  if (q0.size() != n) throw std::invalid_argument("statics: start vector has " + std::to_string(q0.size()) + " entries, expected " + std::to_string(n));
+  CheckConstraintRank(assembly, problem.at, q0);
+
+  // Reference scales: force F_ref from the full external load, length L_ref of the longest body.
+  Eigen::VectorXd Qext(n);
+  assembly.CalcExternalForces(Instant{settings.time, 1.0}, q0, Qext);
+  double max_stiffness = 0.0, L_ref = 0.0;
+  for (const ModelElement& e : model.elements()) {
+    const Section& s = e.element.section();
+    max_stiffness = std::max(max_stiffness, e.element.material().E * std::max(s.a0 * s.b0, s.a1 * s.b1));
+  }
+  for (const Body& b : model.bodies()) L_ref = std::max(L_ref, b.spec.length);
+  const double F_ref = std::max(Qext.cwiseAbs().maxCoeff(), kMinReferenceForce * max_stiffness);
+
+  // KINSOL objects.
+  sundials::Context ctx;
+  sundials::Vector u = sundials::MakeVector(n + m, ctx);
+  sundials::Vector u_scale = sundials::MakeVector(n + m, ctx);
+  sundials::Vector f_scale = sundials::MakeVector(n + m, ctx);
+  {
+    auto us = sundials::AsEigen(u_scale.get()), fs = sundials::AsEigen(f_scale.get());
+    for (int i = 0; i < n; ++i) us(i) = (i % kNodeDofs) < kSlopeX ? 1.0 / L_ref : 1.0;
+    us.tail(m).setConstant(1.0 / F_ref);
+    fs.head(n).setConstant(1.0 / F_ref);
+    fs.tail(m).setConstant(1.0);
+    auto x = sundials::AsEigen(u.get());
+    x.head(n) = q0;
+    x.tail(m).setZero();
+  }
+  sundials::Matrix J = sundials::MakeSparseMatrix(problem.system.pattern(), ctx);
+  sundials::LinearSolver ls = sundials::MakeKlu(u.get(), J.get(), ctx);
+  std::unique_ptr<void, KinsolDeleter> kin(KINCreate(ctx));
+  if (!kin) throw std::runtime_error("KINCreate failed");
+  Check(KINInit(kin.get(), ResidualCallback, u.get()), "KINInit");
+  Check(KINSetUserData(kin.get(), &problem), "KINSetUserData");
+  Check(KINSetErrHandlerFn(kin.get(), ErrorHandler, &problem), "KINSetErrHandlerFn");
+  Check(KINSetPrintLevel(kin.get(), 0), "KINSetPrintLevel");
+  Check(KINSetLinearSolver(kin.get(), ls.get(), J.get()), "KINSetLinearSolver");
+  Check(KINSetJacFn(kin.get(), JacobianCallback), "KINSetJacFn");
+  Check(KINSetFuncNormTol(kin.get(), settings.tolerance), "KINSetFuncNormTol");
+  Check(KINSetScaledStepTol(kin.get(), kScaledStepTolerance), "KINSetScaledStepTol");
+  Check(KINSetMaxSetupCalls(kin.get(), 1), "KINSetMaxSetupCalls");
+  Check(KINSetNumMaxIters(kin.get(), settings.max_iterations), "KINSetNumMaxIters");
+
+  StaticResult result;
+  result.q = q0;
+  result.lambda = Eigen::VectorXd::Zero(m);
+  const double nominal = 1.0 / settings.load_steps;
+  double s = 0.0, ds = nominal;
+  Eigen::VectorXd accepted = sundials::AsEigen(u.get());
+  Eigen::VectorXd residual(n + m);
+  std::string last_flag = "KIN_SUCCESS";
+  // Load steps: s -> min(s + ds, 1); a failed step restores the last state and halves ds.
+  while (s < 1.0) {
+    const double target = std::min(1.0, s + ds);
+    problem.at.scale = target;
+    problem.last_error.clear();
+    const int flag = KINSol(kin.get(), u.get(), settings.line_search ? KIN_LINESEARCH : KIN_NONE, u_scale.get(),
+                            f_scale.get());
+    long iters = 0;
+    double fnorm = 0.0;
+    KINGetNumNonlinSolvIters(kin.get(), &iters);
+    KINGetFuncNorm(kin.get(), &fnorm);
+    result.report.iterations += iters;
+    const bool converged = flag == KIN_SUCCESS || flag == KIN_INITIAL_GUESS_OK ||
+                           (flag == KIN_STEP_LT_STPTOL && fnorm <= kStallResidual);
+    last_flag = sundials::KinsolFlagName(flag);
+    if (converged) {
+      problem.Unpack(u.get());
+      problem.Residual(residual);
+      s = target;
+      accepted = sundials::AsEigen(u.get());
+      result.steps.push_back({s, iters, residual.cwiseAbs().maxCoeff()});
+      ds = std::min(nominal, 2.0 * ds);
+      continue;
+    }
+    // Failed: back to the last accepted state, bisect the increment.
+    sundials::AsEigen(u.get()) = accepted;
+    ds *= 0.5;
+    if (ds < settings.min_step_fraction) {
+      result.report.status = SolveReport::Status::kFailed;
+      result.report.flag = last_flag;
+      result.report.message = "statics did not converge beyond load factor " + FormatNumber(s) + ": the step to " +
+                              FormatNumber(target) + " failed (" + last_flag +
+                              (problem.last_error.empty() ? "" : ": " + problem.last_error) +
+                              ") and bisection reached the minimum increment " +
+                              FormatNumber(settings.min_step_fraction);
+      break;
+    }
+  }
+  result.load_factor = s;
+  result.q = accepted.head(n);
+  result.lambda = accepted.tail(m);
+  if (s >= 1.0) {
+    result.report.status = SolveReport::Status::kSuccess;
+    result.report.flag = last_flag;
+    result.report.residual_norm = result.steps.empty() ? 0.0 : result.steps.back().residual_norm;
+    result.report.message = "converged in " + std::to_string(result.steps.size()) + " load steps, " +
+                            std::to_string(result.report.iterations) + " Newton iterations";
+  } else if (!result.steps.empty()) {
+    result.report.residual_norm = result.steps.back().residual_norm;
+  }
+  return result;
+}
+
+}  // namespace ancf

@@ -1,0 +1,56 @@
+// Static equilibrium (DESIGN §3.7): unknowns u = [q, lambda],
+//   R_q   = f_int(q) - s Q_ext(q, t) + Phi_q^T lambda = 0,
+//   R_lam = Phi(q, t; s) = 0,
+// solved by KINSOL (Newton, exact Jacobian every iteration, KLU) with the
+// tangent [K + K_load + (Phi_q^T lambda)_q, Phi_q^T; Phi_q, 0]. The load factor s runs from 0 to
+// 1 in load steps (external loads and prescribed motions scale with s); a failed step is bisected
+// down to a minimum fraction, then the solve reports failure with what it reached.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/assembly/assembly.hpp"
+#include "engine/solve_report.hpp"
+
+namespace ancf {
+
+struct StaticSettings {
+  int load_steps = 10;                 // equal load increments to s = 1, >= 1
+  double min_step_fraction = 1.0 / 1024.0;  // smallest increment of s after bisection, in (0, 1]
+  int max_iterations = 50;             // Newton iterations per load step, >= 1
+  // Relative tolerance on the scaled residual max-norm: |R_q|_inf <= tolerance * F_ref (F_ref
+  // the largest external load component, at least kMinReferenceForce of E A) and
+  // |Phi|_inf <= tolerance (m); KINSOL's fnormtol. Default 1e-10.
+  double tolerance = 1e-10;
+  double time = 0.0;                   // time at which the load functions are evaluated [s]
+  // KINSOL's backtracking line search on the scaled residual norm. Off by default: the slope
+  // rows of ANCF elements are orders of magnitude stiffer than bending, so a good Newton step
+  // often raises the residual norm and the line search stalls; load stepping with bisection is
+  // the globalization instead.
+  bool line_search = false;
+};
+
+// Throws std::invalid_argument naming a setting out of range.
+void Validate(const StaticSettings& settings);
+
+struct LoadStep {
+  double load_factor = 0.0;     // s reached by this step
+  long iterations = 0;          // Newton iterations of the step
+  double residual_norm = 0.0;   // unscaled max-norm of [R_q, R_lam] at the end of the step
+};
+
+struct StaticResult {
+  SolveReport report;
+  double load_factor = 0.0;     // last converged load factor (1 on success)
+  Eigen::VectorXd q;            // coordinates at the last converged load factor
+  Eigen::VectorXd lambda;       // multipliers (constraint forces, N for position constraints)
+  std::vector<LoadStep> steps;  // accepted steps
+};
+
+// Solves from the model's reference configuration (or q_start when given).
+StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settings = {},
+                          const Eigen::VectorXd* q_start = nullptr);
+
+}  // namespace ancf

@@ -1,0 +1,226 @@
+// clamped_beam: a tapered beam clamped at x = 0 (all coordinates of node 0 fixed) and loaded at
+// x = L by a follower moment, a dead force and/or gravity, solved by KINSOL statics for each
+// requested number of elements; compares the tip with beam theory (the paper's Fig. 1).
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "constraints/clamp.hpp"
+#include "engine/assembly/assembly.hpp"
+#include "engine/model/kinematics.hpp"
+#include "engine/model/model.hpp"
+#include "engine/statics/statics.hpp"
+#include "engine/theory/beam_theory.hpp"
+#include "scenarios/common/cli.hpp"
+
+namespace {
+
+using ancf::Vec3;
+
+// A linear tip rotation above this is "large": the elastica is printed instead [rad].
+constexpr double kLargeRotation = 0.01;
+
+struct Options {
+  ancf::TaperedBeamSpec beam;
+  std::vector<int> elements{1, 2, 4, 8, 16, 32};
+  Vec3 moment = Vec3::Zero(), force = Vec3::Zero(), gravity = Vec3::Zero();
+  bool has_moment = false, has_force = false, has_gravity = false;
+  ancf::StaticSettings statics;
+  std::string json_path, csv_path;
+};
+
+struct Reference {
+  std::string model = "none";  // elastica, linear-euler-bernoulli, linear-timoshenko, none
+  Vec3 tip_displacement = Vec3::Zero();
+  Vec3 tip_rotation = Vec3::Zero();
+};
+
+struct Run {
+  int elements = 0, dofs = 0;
+  Vec3 tip_position, tip_displacement, tip_rotation;
+  long newton_iterations = 0;
+  int load_steps = 0;
+  double seconds = 0.0, relative_error = std::nan("");
+  ancf::SolveReport report;
+};
+
+std::vector<double> Values(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// Beam theory for the applied tip loads: the elastica for a large pure moment about z, the linear
+// Euler-Bernoulli (moment only) or Timoshenko (with force) solution otherwise; none with gravity.
+Reference ComputeReference(const Options& o) {
+  Reference ref;
+  if (o.has_gravity) return ref;
+  const ancf::CantileverInput in{o.beam.length, o.beam.section, o.beam.material};
+  const bool pure_moment_z = o.force.isZero(0.0) && o.moment.x() == 0.0 && o.moment.y() == 0.0;
+  const ancf::CantileverResponse linear = ancf::LinearCantilever(in, o.force, o.moment, !o.force.isZero(0.0));
+  if (pure_moment_z && std::abs(linear.tip_rotation.z()) > kLargeRotation) {
+    const ancf::CantileverResponse el = ancf::ElasticaEndMoment(in, o.moment.z());
+    ref = {"elastica", el.tip_displacement, el.tip_rotation};
+  } else {
+    ref = {o.force.isZero(0.0) ? "linear-euler-bernoulli" : "linear-timoshenko", linear.tip_displacement,
+           linear.tip_rotation};
+  }
+  return ref;
+}
+
+Run Solve(const Options& o, int elements, const Reference& ref) {
+  const auto start = std::chrono::steady_clock::now();
+  ancf::Model model;
+  ancf::TaperedBeamSpec spec = o.beam;
+  spec.elements = elements;
+  const int body = model.AddTaperedBeam(spec);
+  const int root = model.bodies()[body].nodes.front(), tip = model.bodies()[body].nodes.back();
+  model.AddConstraint(std::make_unique<ancf::Clamp>(root, model.node_reference(root)));
+  if (o.has_moment) model.AddNodalMoment({tip, o.moment, {}});
+  if (o.has_force) model.AddNodalForce({tip, o.force, {}});
+  if (o.has_gravity) model.AddGravity({o.gravity, {}});
+  const ancf::Assembly assembly(model);
+  const ancf::StaticResult result = ancf::SolveStatics(assembly, o.statics);
+  Run run;
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.elements = elements;
+  run.dofs = model.num_dofs();
+  run.tip_position = ancf::NodePosition(result.q, tip);
+  run.tip_displacement = run.tip_position - ancf::NodePosition(model.reference(), tip);
+  run.tip_rotation = ancf::NodeRotation(result.q, model.reference(), tip);
+  run.newton_iterations = result.report.iterations;
+  run.load_steps = static_cast<int>(result.steps.size());
+  run.report = result.report;
+  if (ref.model != "none" && ref.tip_displacement.norm() > 0.0) {
+    run.relative_error = (run.tip_displacement - ref.tip_displacement).norm() / ref.tip_displacement.norm();
+  }
+  return run;
+}
+
+void PrintTable(const Options& o, const Reference& ref, const std::vector<Run>& runs) {
+  std::cout << "clamped_beam: taper " << ancf::ToString(o.beam.taper) << ", L = " << o.beam.length << " m, section "
+            << o.beam.section.a0 << " x " << o.beam.section.b0 << " -> " << o.beam.section.a1 << " x "
+            << o.beam.section.b1 << " m, E = " << o.beam.material.E << " Pa, nu = " << o.beam.material.nu << "\n";
+  std::cout << "reference (" << ref.model << "): tip displacement (" << ref.tip_displacement.x() << ", "
+            << ref.tip_displacement.y() << ", " << ref.tip_displacement.z() << ") m, rotation (" << ref.tip_rotation.x()
+            << ", " << ref.tip_rotation.y() << ", " << ref.tip_rotation.z() << ") rad\n";
+  std::cout << std::setw(8) << "elements" << std::setw(7) << "DOFs" << std::setw(14) << "ux [m]" << std::setw(14)
+            << "uy [m]" << std::setw(14) << "uz [m]" << std::setw(12) << "rot [rad]" << std::setw(12) << "rel. error"
+            << std::setw(8) << "Newton" << std::setw(10) << "time [s]" << "  status\n";
+  for (const Run& r : runs) {
+    std::cout << std::setw(8) << r.elements << std::setw(7) << r.dofs << std::setw(14) << std::setprecision(6)
+              << r.tip_displacement.x() << std::setw(14) << r.tip_displacement.y() << std::setw(14)
+              << r.tip_displacement.z() << std::setw(12) << r.tip_rotation.norm() << std::setw(12)
+              << std::setprecision(3) << r.relative_error << std::setw(8) << r.newton_iterations << std::setw(10)
+              << std::setprecision(3) << r.seconds << "  " << (r.report.ok() ? "converged" : "failed: " + r.report.message)
+              << "\n";
+  }
+}
+
+nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<Run>& runs) {
+  nlohmann::json j;
+  j["scenario"] = "clamped_beam";
+  j["input"] = {{"taper", std::string(ancf::ToString(o.beam.taper))},
+                {"elements", o.elements},
+                {"length", o.beam.length},
+                {"a0", o.beam.section.a0}, {"a1", o.beam.section.a1},
+                {"b0", o.beam.section.b0}, {"b1", o.beam.section.b1},
+                {"E", o.beam.material.E}, {"nu", o.beam.material.nu}, {"rho", o.beam.material.rho},
+                {"moment", Values(o.has_moment ? o.moment : Vec3::Zero())},
+                {"force", Values(o.has_force ? o.force : Vec3::Zero())},
+                {"gravity", Values(o.has_gravity ? o.gravity : Vec3::Zero())},
+                {"load_steps", o.statics.load_steps},
+                {"max_iterations", o.statics.max_iterations},
+                {"quadrature", {o.beam.quadrature.nx, o.beam.quadrature.ny, o.beam.quadrature.nz}}};
+  j["reference"] = {{"model", ref.model},
+                    {"tip_displacement", Values(ref.tip_displacement)},
+                    {"tip_rotation", Values(ref.tip_rotation)}};
+  j["runs"] = nlohmann::json::array();
+  for (const Run& r : runs) {
+    nlohmann::json run = {{"elements", r.elements},
+                          {"dofs", r.dofs},
+                          {"tip_position", Values(r.tip_position)},
+                          {"tip_displacement", Values(r.tip_displacement)},
+                          {"tip_rotation", Values(r.tip_rotation)},
+                          {"newton_iterations", r.newton_iterations},
+                          {"load_steps", r.load_steps},
+                          {"seconds", r.seconds},
+                          {"status", r.report.ok() ? "converged" : "failed"}};
+    run["relative_error"] = std::isfinite(r.relative_error) ? nlohmann::json(r.relative_error) : nlohmann::json();
+    if (!r.report.ok()) run["message"] = r.report.message;
+    j["runs"].push_back(run);
+  }
+  return j;
+}
+
+void WriteCsv(const std::string& path, const std::vector<Run>& runs) {
+  std::ofstream out(path);
+  if (!out) throw std::invalid_argument("--csv " + path + ": cannot open the file for writing");
+  out << "elements,dofs,tip_x,tip_y,tip_z,ux,uy,uz,rx,ry,rz,relative_error,newton_iterations,load_steps,seconds,status\n";
+  out << std::setprecision(17);
+  for (const Run& r : runs) {
+    out << r.elements << "," << r.dofs << "," << r.tip_position.x() << "," << r.tip_position.y() << ","
+        << r.tip_position.z() << "," << r.tip_displacement.x() << "," << r.tip_displacement.y() << ","
+        << r.tip_displacement.z() << "," << r.tip_rotation.x() << "," << r.tip_rotation.y() << ","
+        << r.tip_rotation.z() << "," << (std::isfinite(r.relative_error) ? ancf::FormatNumber(r.relative_error) : "")
+        << "," << r.newton_iterations << "," << r.load_steps << "," << r.seconds << ","
+        << (r.report.ok() ? "converged" : "failed") << "\n";
+    out.flush();
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Tapered cantilever under tip loads: KINSOL statics against beam theory", "clamped_beam"};
+  ancf::cli::Configure(app);
+  Options o;
+  o.beam.name = "beam";
+  o.beam.material.nu = 0.0;
+  ancf::cli::AddTaper(app, o.beam.taper);
+  app.add_option("--elements", o.elements, "numbers of elements, one run each (default 1,2,4,8,16,32)")
+      ->delimiter(',')
+      ->type_name("N[,N...]");
+  ancf::cli::AddNumber(app, "--length", o.beam.length, "m", "beam length");
+  ancf::cli::AddSection(app, o.beam.section);
+  ancf::cli::AddMaterial(app, o.beam.material, false);
+  ancf::cli::AddQuadrature(app, o.beam.quadrature);
+  CLI::Option* moment = ancf::cli::AddVector3(app, "--moment", o.moment, "N m", "follower moment at the tip");
+  CLI::Option* force = ancf::cli::AddVector3(app, "--force", o.force, "N", "dead force at the tip");
+  CLI::Option* gravity = ancf::cli::AddVector3(app, "--gravity", o.gravity, "m/s2", "gravitational acceleration");
+  app.add_option("--load-steps", o.statics.load_steps, "load increments (default 10)");
+  app.add_option("--max-iterations", o.statics.max_iterations, "Newton iterations per load step (default 50)");
+  app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
+  app.add_option("--csv", o.csv_path, "CSV results file, one row per run")->type_name("FILE");
+  moment->description("[N m] follower moment at the tip as x,y,z (default 0,0,1000 when no load is given)");
+
+  return ancf::cli::Run(app, argc, argv, [&]() {
+    o.has_moment = moment->count() > 0;
+    o.has_force = force->count() > 0;
+    o.has_gravity = gravity->count() > 0;
+    if (!o.has_moment && !o.has_force && !o.has_gravity) {
+      o.moment = Vec3(0.0, 0.0, 1000.0);
+      o.has_moment = true;
+    }
+    if (o.elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
+    ancf::Validate(o.statics);
+    const Reference ref = ComputeReference(o);
+    std::vector<Run> runs;
+    for (int n : o.elements) {
+      runs.push_back(Solve(o, n, ref));
+      if (o.json_path != "-") {
+        std::cerr << "\rclamped_beam: " << runs.size() << "/" << o.elements.size() << " runs" << std::flush;
+      }
+    }
+    if (o.json_path != "-") std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
+    if (o.json_path != "-") PrintTable(o, ref, runs);
+    if (!o.json_path.empty()) ancf::cli::WriteJson(ToJson(o, ref, runs), o.json_path);
+    if (!o.csv_path.empty()) WriteCsv(o.csv_path, runs);
+    for (const Run& r : runs) {
+      if (!r.report.ok()) return ancf::cli::kExitSolverFailure;
+    }
+    return ancf::cli::kExitSuccess;
+  });
+}

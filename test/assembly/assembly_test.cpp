@@ -1,0 +1,138 @@
+// Assembly: fixed patterns, the assembled tangent against finite differences of the assembled
+// forces (elements, damping, follower moments, gravity), mass and energies, constraint blocks.
+#include "engine/assembly/assembly.hpp"
+
+#include <memory>
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "constraints/clamp.hpp"
+#include "constraints/spherical_to_ground.hpp"
+#include "engine/model/dofs.hpp"
+
+namespace ancf {
+namespace {
+
+// Central-difference step on coordinates of order 1 (m or -), and the relative tolerance of the
+// difference quotient on entries of the order of the largest one (truncation h^2, round-off eps/h).
+constexpr double kFdStep = 1e-6;
+constexpr double kFdRelTolerance = 1e-6;
+constexpr double kRelRoundoff = 1e-12;
+
+Model TwoBeamModel(double damping) {
+  Model model;
+  TaperedBeamSpec a;
+  a.name = "a";
+  a.elements = 3;
+  a.material.damping = damping;
+  model.AddTaperedBeam(a);
+  TaperedBeamSpec b;
+  b.name = "b";
+  b.elements = 2;
+  b.material.damping = damping;
+  b.start = Vec3(0.0, 0.5, 0.0);
+  b.axis = Vec3(0.0, 0.6, 0.8);
+  b.y_axis = Vec3(1.0, 0.0, 0.0);
+  b.taper = Taper::kI;
+  model.AddTaperedBeam(b);
+  model.AddGravity({Vec3(0.0, -9.81, 0.0), TimeFunction::Ramp(0.0, 2.0)});
+  model.AddNodalForce({3, Vec3(1.0, 2.0, -3.0), {}});
+  model.AddNodalMoment({3, Vec3(50.0, -20.0, 100.0), {}});
+  model.AddNodalMoment({6, Vec3(0.0, 30.0, 0.0), {}});
+  model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
+  model.AddConstraint(std::make_unique<SphericalToGround>(4, Vec3(0.0, 0.5, 0.0)));
+  return model;
+}
+
+Eigen::MatrixXd Dense(const CscPattern& p, std::span<const double> values) {
+  return Eigen::MatrixXd(View(p, values));
+}
+
+TEST(Assembly, TangentMatchesFiniteDifferencesOfForces) {
+  const Model model = TwoBeamModel(1e-3);
+  const Assembly assembly(model);
+  const int n = assembly.num_q();
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  Eigen::VectorXd q = model.reference(), v(n);
+  for (int i = 0; i < n; ++i) {
+    q(i) += u(rng);
+    v(i) = 20 * u(rng);
+  }
+  const Instant at{0.7, 0.8};
+  std::vector<double> K(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0), C = K;
+  ASSERT_TRUE(assembly.AddTangent(at, q, v, 1.0, 0.0, 0.0, K));
+  ASSERT_TRUE(assembly.AddTangent(at, q, v, 0.0, 1.0, 0.0, C));
+  const Eigen::MatrixXd Kd = Dense(assembly.qq_pattern(), K), Cd = Dense(assembly.qq_pattern(), C);
+  Eigen::MatrixXd Kfd(n, n), Cfd(n, n);
+  Eigen::VectorXd Qp(n), Qm(n);
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd qp = q, qm = q, vp = v, vm = v;
+    qp(j) += kFdStep;
+    qm(j) -= kFdStep;
+    vp(j) += kFdStep;
+    vm(j) -= kFdStep;
+    assembly.CalcForces(at, qp, v, Qp);
+    assembly.CalcForces(at, qm, v, Qm);
+    Kfd.col(j) = -(Qp - Qm) / (2 * kFdStep);
+    assembly.CalcForces(at, q, vp, Qp);
+    assembly.CalcForces(at, q, vm, Qm);
+    Cfd.col(j) = -(Qp - Qm) / (2 * kFdStep);
+  }
+  EXPECT_LT((Kfd - Kd).cwiseAbs().maxCoeff(), kFdRelTolerance * Kd.cwiseAbs().maxCoeff());
+  EXPECT_LT((Cfd - Cd).cwiseAbs().maxCoeff(), kFdRelTolerance * Cd.cwiseAbs().maxCoeff());
+  // Weights combine linearly and the mass enters with wM.
+  std::vector<double> H(K.size(), 0.0);
+  assembly.AddTangent(at, q, v, 2.0, 3.0, 5.0, H);
+  const Eigen::MatrixXd M = Dense(assembly.qq_pattern(), assembly.mass_values());
+  EXPECT_LT((Dense(assembly.qq_pattern(), H) - 2 * Kd - 3 * Cd - 5 * M).cwiseAbs().maxCoeff(),
+            kRelRoundoff * Kd.cwiseAbs().maxCoeff());
+}
+
+TEST(Assembly, MassEnergiesAndGravityAreConsistent) {
+  const Model model = TwoBeamModel(0.0);
+  const Assembly assembly(model);
+  const int n = assembly.num_q();
+  const Eigen::MatrixXd M = Dense(assembly.qq_pattern(), assembly.mass_values());
+  // A unit translation along z: v^T M v = total mass.
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+  for (int node = 0; node < model.num_nodes(); ++node) v(NodeDof(node, 2)) = 1.0;
+  EXPECT_NEAR(2.0 * assembly.KineticEnergy(v), model.mass(), kRelRoundoff * model.mass());
+  EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), kRelRoundoff * M.cwiseAbs().maxCoeff());
+  // Gravity potential: V = -Q_g^T q, so lifting everything by 1 m along y changes V by m g.
+  const Instant at{2.5, 1.0};
+  Eigen::VectorXd q = model.reference(), lifted = q;
+  for (int node = 0; node < model.num_nodes(); ++node) lifted(NodeDof(node, 1)) += 1.0;
+  EXPECT_NEAR(assembly.GravityPotential(at, lifted) - assembly.GravityPotential(at, q), 9.81 * model.mass(),
+              kRelRoundoff * 9.81 * model.mass());
+  // Ramp: half the gravity at t = 1 s, none at t = 0.
+  EXPECT_NEAR(assembly.GravityPotential({1.0, 1.0}, lifted) - assembly.GravityPotential({1.0, 1.0}, q),
+              0.5 * 9.81 * model.mass(), 1e-9);
+  EXPECT_EQ(assembly.GravityPotential({0.0, 1.0}, lifted), 0.0);
+  EXPECT_NEAR(assembly.StrainEnergy(q), 0.0, 1e-20);
+}
+
+TEST(Assembly, ConstraintBlocksAndPatterns) {
+  const Model model = TwoBeamModel(0.0);
+  const Assembly assembly(model);
+  EXPECT_EQ(assembly.num_lambda(), 15);
+  EXPECT_EQ(assembly.constraint_offset(1), 12);
+  EXPECT_EQ(assembly.g_pattern().rows, 15);
+  EXPECT_EQ(assembly.g_pattern().nnz(), 12 * 12 + 3 * 3);  // dense rows x coordinates per constraint
+  std::vector<double> g(static_cast<std::size_t>(assembly.g_pattern().nnz()));
+  assembly.CalcConstraintJacobian({}, model.reference(), g);
+  const Eigen::MatrixXd G = Dense(assembly.g_pattern(), g);
+  EXPECT_EQ(G(12, NodeDof(4, 0)), 1.0);
+  EXPECT_EQ(G(5, 5), 1.0);
+  Eigen::VectorXd phi(15);
+  assembly.CalcPhi({}, model.reference(), phi);
+  EXPECT_EQ(phi.cwiseAbs().maxCoeff(), 0.0);
+  // Every node block and every element block is in the coordinate pattern.
+  EXPECT_GE(assembly.qq_pattern().Find(NodeDof(1, 11), NodeDof(0, 0)), 0);
+  EXPECT_EQ(assembly.qq_pattern().Find(NodeDof(0, 0), NodeDof(2, 0)), -1);
+}
+
+}  // namespace
+}  // namespace ancf
