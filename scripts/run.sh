@@ -4,4 +4,4 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/build.sh"
-exec "$root/build/scenarios/element" "$@"
+exec "$root/build/scenarios/clamped_beam" "$@"

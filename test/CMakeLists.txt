@@ -7,11 +7,16 @@ add_executable(ancfdae_tests
   element/beam_element_test.cpp
   scenarios/element_cli_test.cpp
   assembly/assembly_test.cpp
+  assembly/pattern_test.cpp
+  model/model_test.cpp
+  statics/statics_test.cpp
+  theory/beam_theory_test.cpp
+  scenarios/clamped_beam_cli_test.cpp
 )
 target_include_directories(ancfdae_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ancfdae_tests PRIVATE ANCFDAE_TEST_BIN_DIR="$<TARGET_FILE_DIR:element>")
 target_link_libraries(ancfdae_tests PRIVATE ancfdae::engine GTest::gtest_main nlohmann_json::nlohmann_json
   ancfdae_warnings)
-add_dependencies(ancfdae_tests element)
+add_dependencies(ancfdae_tests element clamped_beam)
 add_subdirectory(constraints)
 gtest_discover_tests(ancfdae_tests DISCOVERY_TIMEOUT 60)

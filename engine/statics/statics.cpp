@@ -19,9 +19,11 @@
 namespace ancf {
 namespace {
 
-// Smallest reference force, as a fraction of the largest axial stiffness E A of the elements,
-// so that an unloaded model (prescribed motion only) still has a meaningful force scale [-].
-constexpr double kMinReferenceForce = 1e-6;
+// Smallest reference force, as a fraction of the largest axial stiffness E A of the elements.
+// The internal forces carry a round-off floor of a few eps E A (the strain E = (F^T F - C0)/2 is
+// computed from terms of order one), so tolerance * F_ref must stay well above it: with 1e-4
+// and the default tolerance 1e-10 the residual bound is 1e-14 E A, about 100 eps E A [-].
+constexpr double kMinReferenceForce = 1e-4;
 // KINSOL's scaled step tolerance: a Newton step below it (positions relative to L_ref, slopes
 // absolute, multipliers relative to F_ref) ends the iteration with KIN_STEP_LT_STPTOL.
 constexpr double kScaledStepTolerance = 1e-12;

@@ -21,7 +21,7 @@ struct StaticSettings {
   double min_step_fraction = 1.0 / 1024.0;  // smallest increment of s after bisection, in (0, 1]
   int max_iterations = 50;             // Newton iterations per load step, >= 1
   // Relative tolerance on the scaled residual max-norm: |R_q|_inf <= tolerance * F_ref (F_ref
-  // the largest external load component, at least kMinReferenceForce of E A) and
+  // the largest external load component, at least 1e-4 of the largest element E A) and
   // |Phi|_inf <= tolerance (m); KINSOL's fnormtol. Default 1e-10.
   double tolerance = 1e-10;
   double time = 0.0;                   // time at which the load functions are evaluated [s]

@@ -1,0 +1,144 @@
+// Model building and validation: the tapered-beam builder (nodes, per-element taper, frames),
+// time functions, the follower moment's load stiffness, and rejection of bad models.
+#include "engine/model/model.hpp"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "constraints/all.hpp"
+#include "engine/model/dofs.hpp"
+#include "engine/model/kinematics.hpp"
+
+namespace ancf {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TaperedBeamBuilder, PlacesNodesAndTapersEachElement) {
+  Model model;
+  TaperedBeamSpec spec;
+  spec.elements = 4;
+  spec.length = 2.0;
+  spec.start = Vec3(1.0, 2.0, 3.0);
+  spec.axis = Vec3(0.0, 0.0, 1.0);
+  spec.y_axis = Vec3(1.0, 0.0, 0.0);
+  spec.section = Section{0.01, 0.05, 0.02, 0.06};
+  model.AddTaperedBeam(spec);
+  ASSERT_EQ(model.num_nodes(), 5);
+  EXPECT_EQ(model.num_dofs(), 60);
+  EXPECT_LT((NodePosition(model.reference(), 2) - Vec3(1.0, 2.0, 4.0)).norm(), 1e-15);
+  // Frame: axis, y, z = axis x y.
+  EXPECT_LT((model.reference().segment<3>(NodeDof(3, kSlopeZ)) - Vec3(0.0, 1.0, 0.0)).norm(), 1e-15);
+  // Element 1 spans x/L in [0.25, 0.5].
+  const Section& s1 = model.elements()[1].element.section();
+  EXPECT_NEAR(s1.a0, 0.02, 1e-15);
+  EXPECT_NEAR(s1.a1, 0.03, 1e-15);
+  EXPECT_NEAR(s1.b0, 0.03, 1e-15);
+  EXPECT_NEAR(s1.b1, 0.04, 1e-15);
+  EXPECT_EQ(model.elements()[1].nodes[0], 1);
+  // Total mass = rho int a b dx.
+  const double volume = 2.0 * (0.01 * 0.02 / 3 + (0.01 * 0.06 + 0.05 * 0.02) / 6 + 0.05 * 0.06 / 3);
+  EXPECT_NEAR(model.mass(), 7850 * volume, 1e-12 * model.mass());
+}
+
+TEST(TaperedBeamBuilder, OrthogonalizesTheSectionAxis) {
+  Model model;
+  TaperedBeamSpec spec;
+  spec.y_axis = Vec3(0.6, 0.8, 0.0);
+  model.AddTaperedBeam(spec);
+  EXPECT_LT((model.reference().segment<3>(NodeDof(0, kSlopeY)) - Vec3(0.0, 1.0, 0.0)).norm(), 1e-15);
+}
+
+TEST(ModelValidation, RejectsBadBeamsAndModels) {
+  auto beam_error = [](auto change) {
+    return ErrorOf([&] {
+      Model model;
+      TaperedBeamSpec spec;
+      change(spec);
+      model.AddTaperedBeam(spec);
+    });
+  };
+  EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.elements = 0; }).find("elements = 0"), std::string::npos);
+  EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.length = -1; }).find("length = -1 m"), std::string::npos);
+  EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.axis = Vec3(2, 0, 0); }).find("axis = (2,0,0)"), std::string::npos);
+  EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.y_axis = Vec3(1, 0, 0); }).find("parallel"), std::string::npos);
+  EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.section.b1 = 0; }).find("b1 = 0 m"), std::string::npos);
+  EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.material.nu = 0.5; }).find("nu = 0.5"), std::string::npos);
+
+  EXPECT_NE(ErrorOf([] { Model().Validate(); }).find("no elements"), std::string::npos);
+  Model model;
+  model.AddTaperedBeam(TaperedBeamSpec{});
+  model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
+  model.AddConstraint(std::make_unique<SphericalToGround>(7, Vec3::Zero()));
+  EXPECT_NE(ErrorOf([&] { model.Validate(); }).find("node 7 does not exist"), std::string::npos);
+
+  Model dup;
+  dup.AddTaperedBeam(TaperedBeamSpec{});
+  dup.AddConstraint(std::make_unique<Clamp>(1, dup.node_reference(1)));
+  dup.AddConstraint(std::make_unique<Clamp>(1, dup.node_reference(1)));
+  EXPECT_NE(ErrorOf([&] { dup.Validate(); }).find("duplicates constraint 0"), std::string::npos);
+
+  Model load;
+  load.AddTaperedBeam(TaperedBeamSpec{});
+  load.AddNodalForce({5, Vec3(1, 0, 0), {}});
+  EXPECT_NE(ErrorOf([&] { load.Validate(); }).find("nodal force 0: node 5"), std::string::npos);
+  Model ramp;
+  ramp.AddTaperedBeam(TaperedBeamSpec{});
+  ramp.AddGravity({Vec3(0, -9.81, 0), TimeFunction::Ramp(1.0, 1.0)});
+  EXPECT_NE(ErrorOf([&] { ramp.Validate(); }).find("t1 > t0"), std::string::npos);
+}
+
+TEST(TimeFunctions, ConstantAndRamp) {
+  const TimeFunction c = TimeFunction::Constant(), r = TimeFunction::Ramp(1.0, 3.0);
+  EXPECT_EQ(c.Value(-5.0), 1.0);
+  EXPECT_EQ(c.Rate(2.0), 0.0);
+  EXPECT_EQ(r.Value(0.5), 0.0);
+  EXPECT_DOUBLE_EQ(r.Value(2.0), 0.5);
+  EXPECT_EQ(r.Value(4.0), 1.0);
+  EXPECT_DOUBLE_EQ(r.Rate(2.0), 0.5);
+  EXPECT_EQ(r.Rate(3.5), 0.0);
+  EXPECT_EQ(r.Describe(), "ramp(1,3)");
+}
+
+TEST(FollowerMoment, ForceDoesTheVirtualWorkOfARotationAndJacobianMatchesFiniteDifferences) {
+  // A rotated, slightly sheared node frame.
+  Vec9 s;
+  s << 0.9, 0.3, 0.1, -0.25, 1.05, 0.05, 0.02, -0.1, 0.97;
+  const Vec3 M(3.0, -2.0, 5.0);
+  Vec9 Q;
+  ASSERT_TRUE(CalcFollowerMomentForce(s, M, Q));
+  // A rigid virtual rotation delta r_k = w x r_k does work M . w.
+  const Vec3 w(0.1, 0.2, -0.3);
+  double work = 0.0;
+  for (int k = 0; k < 3; ++k) work += Q.segment<3>(3 * k).dot(w.cross(Vec3(s.segment<3>(3 * k))));
+  EXPECT_NEAR(work, M.dot(w), 1e-12);
+  // Jacobian against central differences (step 1e-6 on slopes of order one, relative 1e-8).
+  Mat9 J;
+  ASSERT_TRUE(CalcFollowerMomentJacobian(s, M, J));
+  for (int j = 0; j < 9; ++j) {
+    Vec9 sp = s, sm = s, Qp, Qm;
+    sp(j) += 1e-6;
+    sm(j) -= 1e-6;
+    CalcFollowerMomentForce(sp, M, Qp);
+    CalcFollowerMomentForce(sm, M, Qm);
+    EXPECT_LT(((Qp - Qm) / 2e-6 - J.col(j)).cwiseAbs().maxCoeff(), 1e-8 * J.cwiseAbs().maxCoeff()) << j;
+  }
+  // An inverted frame is reported, not evaluated.
+  Vec9 inverted = s;
+  inverted.segment<3>(6) *= -1.0;
+  EXPECT_FALSE(CalcFollowerMomentForce(inverted, M, Q));
+}
+
+}  // namespace
+}  // namespace ancf
