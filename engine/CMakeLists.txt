@@ -15,6 +15,12 @@ add_library(ancfdae_engine
   sundials/sundials.cpp
   statics/statics.cpp
   theory/beam_theory.cpp
+  linalg/klu_solver.cpp
+  dynamics/trajectory.cpp
+  dynamics/initial_conditions.cpp
+  dynamics/ggl_residual.cpp
+  dynamics/ida_integrator.cpp
+  dynamics/generalized_alpha.cpp
 )
 add_library(ancfdae::engine ALIAS ancfdae_engine)
 set_target_properties(ancfdae_engine PROPERTIES OUTPUT_NAME ancfdae EXPORT_NAME engine)
@@ -23,5 +29,5 @@ target_include_directories(ancfdae_engine PUBLIC
 target_compile_definitions(ancfdae_engine PUBLIC ANCFDAE_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(ancfdae_engine
   PUBLIC Eigen3::Eigen SUNDIALS::ida SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-         SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolklu
+         SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolklu SUNDIALS::KLU
   PRIVATE ancfdae_warnings)

@@ -10,3 +10,4 @@ endfunction()
 
 ancfdae_scenario(element element/main.cpp)
 ancfdae_scenario(clamped_beam clamped_beam/main.cpp)
+ancfdae_scenario(pendulum pendulum/main.cpp)

@@ -253,6 +253,35 @@ void Assembly::CalcConstraintJacobian(const Instant& at, const Eigen::VectorXd& 
   }
 }
 
+void Assembly::CalcVelocityConstraintJacobian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                              std::span<double> gq_vals) const {
+  (void)at;
+  const auto& constraints = model_.constraints();
+  for (std::size_t c = 0; c < constraints.size(); ++c) {
+    const Constraint& con = *constraints[c];
+    const std::vector<Index>& slots = constraint_g_slots_[c];
+    if (con.is_linear()) {
+      for (Index slot : slots) gq_vals[slot] = 0.0;
+      continue;
+    }
+    // Row i of (G v)_q is (H_i v)^T with H_i the Hessian of Phi_i (AddHessian with lambda = e_i).
+    const std::vector<int>& dofs = con.dofs();
+    for (std::size_t i = 0; i < dofs.size(); ++i) {
+      scratch_x_[c](static_cast<Index>(i)) = q(dofs[i]);
+      scratch_v_[c](static_cast<Index>(i)) = v(dofs[i]);
+    }
+    for (int row = 0; row < con.size(); ++row) {
+      scratch_lambda_[c].setZero();
+      scratch_lambda_[c](row) = 1.0;
+      scratch_h_[c].setZero();
+      con.AddHessian(scratch_x_[c], scratch_lambda_[c], 1.0, scratch_h_[c]);
+      scratch_g_[c].row(row) = (scratch_h_[c] * scratch_v_[c]).transpose();
+    }
+    const double* g = scratch_g_[c].data();
+    for (std::size_t k = 0; k < slots.size(); ++k) gq_vals[slots[k]] = g[k];
+  }
+}
+
 double Assembly::KineticEnergy(const Eigen::VectorXd& v) const {
   return 0.5 * v.dot(View(qq_, mass_values_) * v);
 }

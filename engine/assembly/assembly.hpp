@@ -54,6 +54,11 @@ class Assembly {
   // gvals = Phi_q(q) in g_pattern() order (overwritten).
   void CalcConstraintJacobian(const Instant& at, const Eigen::VectorXd& q, std::span<double> gvals) const;
 
+  // gq_vals = (Phi_q v)_q in g_pattern() order (overwritten): row i is v^T d^2 Phi_i / dq^2,
+  // zero for linear constraints.
+  void CalcVelocityConstraintJacobian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                      std::span<double> gq_vals) const;
+
   // Energies [J]: kinetic 1/2 v^T M v, elastic U(q), gravity potential -Q_g(t)^T q.
   double KineticEnergy(const Eigen::VectorXd& v) const;
   double StrainEnergy(const Eigen::VectorXd& q) const;

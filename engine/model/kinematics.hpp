@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "engine/element/types.hpp"
+#include "engine/model/model.hpp"
 
 namespace ancf {
 
@@ -17,5 +18,7 @@ Mat3 NodeFrame(const Eigen::VectorXd& q, int node);
 Vec3 RotationVector(const Mat3& R);
 // Rotation vector of a node's frame relative to its frame in q0 [rad].
 Vec3 NodeRotation(const Eigen::VectorXd& q, const Eigen::VectorXd& q0, int node);
+// Centre of mass (1/m) int rho r dV = (1/m) sum_k (int rho s_k dV) e_k over the elements [m].
+Vec3 CenterOfMass(const Model& model, const Eigen::VectorXd& q);
 
 }  // namespace ancf

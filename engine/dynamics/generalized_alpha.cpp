@@ -1,0 +1,534 @@
+// Constant-step Newmark / HHT / generalized-alpha integration of the index-3 DAE
+//   M qdd - Q(t, q, v) + Phi_q^T lambda = 0,   Phi(q, t) = 0
+// (DESIGN §3.8, notes/solvers.md §3). All three schemes share the Newmark formulas for an
+// acceleration-like variable a,
+//   q_{n+1} = q_n + h v_n + h^2 [(1/2 - beta) a_n + beta a_{n+1}],
+//   v_{n+1} = v_n + h [(1 - gamma) a_n + gamma a_{n+1}],
+//   (1 - alpha_m) a_{n+1} + alpha_m a_n = (1 - alpha_f) qdd_{n+1} + alpha_f qdd_n,
+// with alpha_m = alpha_f = 0 (a = qdd) for Newmark and HHT. Equilibrium at t_{n+1}:
+//   w_M M qdd_{n+1} + [Phi_q^T lambda - Q]_{n+1} + w_H [Phi_q^T lambda - Q]_n = 0,
+// w_M = 1, w_H = 0 except HHT (forces averaged, the equation divided by 1 + alpha):
+// w_M = 1/(1 + alpha), w_H = -alpha/(1 + alpha) (Negrut et al., J. Comput. Nonlinear Dyn. 2
+// (2007) 73-85). Generalized-alpha is Algorithm 1 of Arnold & Bruls, Multibody Syst. Dyn. 18
+// (2007) 185-202: alpha_m = (2 rho - 1)/(rho + 1), alpha_f = rho/(rho + 1),
+// gamma = 1/2 + alpha_f - alpha_m, beta = (gamma + 1/2)^2 / 4.
+// Newton on the position increment dq with q += dq, v += gamma' dq, qdd += beta' dq
+// (gamma' = gamma/(beta h), beta' = (1 - alpha_m)/((1 - alpha_f) beta h^2)); the iteration
+// matrix [S_t G^T; G 0], S_t = w_M beta' M + gamma' C_t + K_t + (G^T lambda)_q, is used with the
+// equilibrium rows scaled by s = beta h^2 and the multiplier unknown dlambda~ = s dlambda
+// (Bottasso, Bauchau & Cardona, SIAM J. Sci. Comput. 29 (2007) 397-414), so s S_t = O(1).
+#include "engine/dynamics/generalized_alpha.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/dynamics/initial_conditions.hpp"
+#include "engine/io/format.hpp"
+#include "engine/linalg/klu_solver.hpp"
+#include "engine/model/dofs.hpp"
+
+namespace ancf {
+namespace {
+
+// Step-count bound of one run (the header's "step count above 1e8").
+constexpr long kMaxSteps = 100000000;
+// Consecutive successful steps after which a halved nominal step is doubled again (Chrono's
+// HHT stepper uses 5, notes/solvers.md §3.3).
+constexpr int kStepsBeforeDoubling = 5;
+// Relative landing tolerance [-] (fixed 1e-6): when the time left to the next output time is
+// <= (1 + kLandingFraction) times the nominal step, the step is exactly that time left (so no
+// sliver step of round-off size is ever taken).
+constexpr double kLandingFraction = 1e-6;
+
+// The constants of one scheme (step-size independent).
+struct Coefficients {
+  double beta = 0.25;       // Newmark beta of the a-variable [-]
+  double gamma = 0.5;       // Newmark gamma of the a-variable [-]
+  double alpha_m = 0.0;     // generalized-alpha weight of a_n [-]
+  double alpha_f = 0.0;     // generalized-alpha weight of qdd_n [-]
+  double mass_weight = 1.0;  // w_M: factor of M qdd_{n+1} in the equilibrium [-]
+  double history_weight = 0.0;  // w_H: factor of [Phi_q^T lambda - Q]_n in the equilibrium [-]
+};
+
+Coefficients MakeCoefficients(const GeneralizedAlphaSettings& settings) {
+  Coefficients c;
+  switch (settings.scheme) {
+    // Newmark: the user's beta, gamma, equilibrium at t_{n+1}.
+    case AlphaScheme::kNewmark:
+      c.beta = settings.beta;
+      c.gamma = settings.gamma;
+      break;
+    // HHT: beta, gamma from alpha, averaged forces, equation divided by 1 + alpha.
+    case AlphaScheme::kHht:
+      c.gamma = 0.5 * (1.0 - 2.0 * settings.alpha);
+      c.beta = 0.25 * (1.0 - settings.alpha) * (1.0 - settings.alpha);
+      c.mass_weight = 1.0 / (1.0 + settings.alpha);
+      c.history_weight = -settings.alpha / (1.0 + settings.alpha);
+      break;
+    // Generalized-alpha (Chung & Hulbert parameters from rho_inf, Arnold & Bruls form).
+    case AlphaScheme::kGeneralizedAlpha: {
+      const double rho = settings.rho_inf;
+      c.alpha_m = (2.0 * rho - 1.0) / (rho + 1.0);
+      c.alpha_f = rho / (rho + 1.0);
+      c.gamma = 0.5 + c.alpha_f - c.alpha_m;
+      c.beta = 0.25 * (c.gamma + 0.5) * (c.gamma + 0.5);
+      break;
+    }
+  }
+  return c;
+}
+
+// Everything a step reads and writes, sized once before the time loop.
+struct Workspace {
+  int n;
+  int m;
+  // Accepted state at t_n; history_n = [Phi_q^T lambda - Q]_n.
+  Eigen::VectorXd q_n, v_n, qdd_n, a_n, lambda_n, history_n;
+  // Newton iterate at t_{n+1}, its algorithmic acceleration and force history.
+  Eigen::VectorXd q, v, qdd, a, lambda, history;
+  // Forces Q [N], M qdd [N], residual [r_q (N); r_lambda (m)], Newton right-hand side.
+  Eigen::VectorXd Q, Mqdd, r, rhs;
+  // Absolute increment tolerances atol_q [m or -] and atol_lambda [N].
+  Eigen::VectorXd atol_q, atol_lambda;
+  // Values of the coordinate block, of G = Phi_q and of the KKT matrix.
+  std::vector<double> kvals, gvals, kkt_values;
+  BlockSystem kkt;
+  KluSolver klu;
+
+  explicit Workspace(const Assembly& assembly)
+      : n(assembly.num_q()),
+        m(assembly.num_lambda()),
+        q_n(n), v_n(n), qdd_n(n), a_n(n), lambda_n(m), history_n(n),
+        q(n), v(n), qdd(n), a(n), lambda(m), history(n),
+        Q(n), Mqdd(n), r(n + m), rhs(n + m),
+        atol_q(n),
+        atol_lambda(m),
+        kvals(static_cast<std::size_t>(assembly.qq_pattern().nnz())),
+        gvals(static_cast<std::size_t>(assembly.g_pattern().nnz())),
+        kkt(n + m, {{&assembly.qq_pattern(), 0, 0, false},
+                    {&assembly.g_pattern(), n, 0, false},
+                    {&assembly.g_pattern(), 0, n, true}}),
+        klu(kkt.pattern()) {
+    kkt_values.resize(static_cast<std::size_t>(kkt.pattern().nnz()));
+  }
+};
+
+enum class StepFailure { kNone, kForces, kNonFinite, kSingular, kNoConvergence };
+
+struct StepResult {
+  StepFailure failure = StepFailure::kNone;
+  int iterations = 0;
+  double increment_norm = std::numeric_limits<double>::quiet_NaN();  // WRMS of the last increment [-]
+  double residual_norm = std::numeric_limits<double>::quiet_NaN();   // max |r| of the last residual, unscaled
+};
+
+// Reference length [m]: the longest body (positions get atol = rtol L_ref).
+double ReferenceLength(const Model& model) {
+  double L_ref = 0.0;
+  for (const Body& b : model.bodies()) L_ref = std::max(L_ref, b.spec.length);
+  return L_ref > 0.0 ? L_ref : 1.0;
+}
+
+// Reference force [N]: the total weight m |g| of the model, or 1 N without gravity.
+double ReferenceForce(const Model& model) {
+  Vec3 g = Vec3::Zero();
+  for (const GravityLoad& load : model.gravity()) g += load.g;
+  const double weight = model.mass() * g.norm();
+  return weight > 0.0 ? weight : 1.0;
+}
+
+// Forces at the iterate, G = Phi_q, and the unscaled residual
+// r = [w_M M qdd - Q + G^T lambda + w_H history_n; Phi]; false when the forces cannot be
+// evaluated (non-finite value or inverted element frame).
+bool CalcResidual(const Assembly& assembly, const Coefficients& c, const Instant& at, Workspace& ws,
+                  IntegratorStats& stats) {
+  ++stats.residual_evaluations;
+  if (!assembly.CalcForces(at, ws.q, ws.v, ws.Q)) return false;
+  assembly.CalcConstraintJacobian(at, ws.q, ws.gvals);
+  // Equilibrium rows.
+  ws.Mqdd.noalias() = View(assembly.qq_pattern(), assembly.mass_values()) * ws.qdd;
+  ws.r.head(ws.n) = c.mass_weight * ws.Mqdd - ws.Q + c.history_weight * ws.history_n;
+  if (ws.m > 0) {
+    ws.r.head(ws.n).noalias() += View(assembly.g_pattern(), ws.gvals).transpose() * ws.lambda;
+    // Constraint rows.
+    assembly.CalcPhi(at, ws.q, ws.r.tail(ws.m));
+  }
+  return true;
+}
+
+// Weighted RMS norm of an increment with weights 1 / (rtol |x_i| + atol_i) [-].
+double WrmsNorm(const Eigen::Ref<const Eigen::VectorXd>& dx, const Eigen::VectorXd& x, double rtol,
+                const Eigen::Ref<const Eigen::VectorXd>& atol) {
+  if (dx.size() == 0) return 0.0;
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < dx.size(); ++i) {
+    const double w = dx(i) / (rtol * std::abs(x(i)) + atol(i));
+    sum += w * w;
+  }
+  return std::sqrt(sum / static_cast<double>(dx.size()));
+}
+
+// One step from the accepted state (t_n, ws.*_n) to t_new = t_n + h [s]; on success the iterate
+// vectors hold the new state (with a and history updated); on failure their values are
+// meaningless and the accepted state is untouched.
+StepResult TryStep(const Assembly& assembly, const Coefficients& c, const GeneralizedAlphaSettings& settings,
+                   double t_new, double h, Workspace& ws, IntegratorStats& stats) {
+  const Instant at{t_new, 1.0};
+  const int n = ws.n, m = ws.m;
+  // Scaling s = beta h^2 [s^2] and the derivatives of v and qdd with respect to q.
+  const double s = c.beta * h * h;
+  const double dv_dq = c.gamma / (c.beta * h);
+  const double dqdd_dq = (1.0 - c.alpha_m) / ((1.0 - c.alpha_f) * s);
+  // Weights of the scaled iteration matrix s S_t = wM M + wC C_t + wK K_t.
+  const double wK = s;
+  const double wC = s * dv_dq;
+  const double wM = s * c.mass_weight * dqdd_dq;
+  StepResult result;
+
+  // Predictor: qdd_{n+1} = qdd_n, lambda_{n+1} = lambda_n, then a, v, q from the scheme.
+  ws.qdd = ws.qdd_n;
+  ws.lambda = ws.lambda_n;
+  ws.a = (ws.qdd_n - c.alpha_m * ws.a_n) / (1.0 - c.alpha_m);
+  ws.v = ws.v_n + h * (1.0 - c.gamma) * ws.a_n + h * c.gamma * ws.a;
+  ws.q = ws.q_n + h * ws.v_n + h * h * (0.5 - c.beta) * ws.a_n + h * h * c.beta * ws.a;
+
+  // Full Newton: residual, fresh matrix and factorization, increment, WRMS test.
+  for (int k = 1; k <= settings.max_iterations; ++k) {
+    result.iterations = k;
+    ++stats.newton_iterations;
+    // Unscaled residual at the iterate.
+    if (!CalcResidual(assembly, c, at, ws, stats)) {
+      result.failure = StepFailure::kForces;
+      return result;
+    }
+    result.residual_norm = ws.r.cwiseAbs().maxCoeff();
+    if (!std::isfinite(result.residual_norm)) {
+      result.failure = StepFailure::kNonFinite;
+      return result;
+    }
+    // Scaled coordinate block s S_t (the constraint Hessian included).
+    std::fill(ws.kvals.begin(), ws.kvals.end(), 0.0);
+    ++stats.jacobian_evaluations;
+    if (!assembly.AddTangent(at, ws.q, ws.v, wK, wC, wM, ws.kvals)) {
+      result.failure = StepFailure::kForces;
+      return result;
+    }
+    if (m > 0) assembly.AddConstraintHessian(at, ws.q, ws.lambda, s, ws.kvals);
+    // KKT matrix [s S_t, G^T; G, 0] and its numerical factorization.
+    std::fill(ws.kkt_values.begin(), ws.kkt_values.end(), 0.0);
+    ws.kkt.Scatter(0, 1.0, ws.kvals, ws.kkt_values);
+    ws.kkt.Scatter(1, 1.0, ws.gvals, ws.kkt_values);
+    ws.kkt.Scatter(2, 1.0, ws.gvals, ws.kkt_values);
+    if (!ws.klu.Factor(ws.kkt_values)) {
+      result.failure = StepFailure::kSingular;
+      return result;
+    }
+    // Increment: solve [s S_t, G^T; G, 0] [dq; dlambda~] = -[s r_q; r_lambda].
+    ws.rhs.head(n) = -s * ws.r.head(n);
+    ws.rhs.tail(m) = -ws.r.tail(m);
+    if (!ws.klu.Solve(ws.rhs) || !ws.rhs.allFinite()) {
+      result.failure = StepFailure::kNonFinite;
+      return result;
+    }
+    // Kinematic updates and the unscaled multiplier increment dlambda = dlambda~ / s.
+    ws.q += ws.rhs.head(n);
+    ws.v += dv_dq * ws.rhs.head(n);
+    ws.qdd += dqdd_dq * ws.rhs.head(n);
+    ws.rhs.tail(m) /= s;
+    ws.lambda += ws.rhs.tail(m);
+    // Convergence: WRMS of dq and of dlambda, each <= 1.
+    const double norm_q = WrmsNorm(ws.rhs.head(n), ws.q, settings.rtol, ws.atol_q);
+    double norm_lambda = 0.0;
+    if (m > 0) {
+      norm_lambda = WrmsNorm(ws.rhs.tail(m), ws.lambda, settings.rtol, ws.atol_lambda);
+    }
+    result.increment_norm = std::max(norm_q, norm_lambda);
+    if (!std::isfinite(result.increment_norm)) {
+      result.failure = StepFailure::kNonFinite;
+      return result;
+    }
+    if (result.increment_norm <= 1.0) break;
+    if (k == settings.max_iterations) {
+      result.failure = StepFailure::kNoConvergence;
+      return result;
+    }
+  }
+
+  // Converged: residual and force history at the new state, algorithmic acceleration a_{n+1}.
+  if (!CalcResidual(assembly, c, at, ws, stats)) {
+    result.failure = StepFailure::kForces;
+    return result;
+  }
+  result.residual_norm = ws.r.cwiseAbs().maxCoeff();
+  if (!std::isfinite(result.residual_norm) || !ws.q.allFinite() || !ws.v.allFinite() || !ws.lambda.allFinite()) {
+    result.failure = StepFailure::kNonFinite;
+    return result;
+  }
+  ws.history = -ws.Q;
+  if (m > 0) ws.history.noalias() += View(assembly.g_pattern(), ws.gvals).transpose() * ws.lambda;
+  ws.a = ((1.0 - c.alpha_f) * ws.qdd + c.alpha_f * ws.qdd_n - c.alpha_m * ws.a_n) / (1.0 - c.alpha_m);
+  return result;
+}
+
+// A value rounded to a number of significant digits for messages ("3.2e+02", "0.02").
+std::string Rounded(double value, int digits = 3) {
+  if (!std::isfinite(value)) return FormatNumber(value);
+  char buffer[32];
+  const std::to_chars_result r =
+      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, digits);
+  double rounded = value;
+  std::from_chars(buffer, r.ptr, rounded);
+  return FormatNumber(rounded);
+}
+
+// The report of a failed step in words, and its short flag.
+std::pair<std::string, std::string> DescribeFailure(AlphaScheme scheme, const StepResult& step, double t_new, double h,
+                                                    int halvings) {
+  // Where: " at t = ... s (step ... s[ after N halvings])", without round-off digits.
+  std::string where(" at t = ");
+  where += Rounded(t_new, 12);
+  where += " s (step ";
+  where += Rounded(h, 6);
+  where += " s";
+  if (halvings > 0) {
+    where += " after ";
+    where += std::to_string(halvings);
+    where += " halvings";
+  }
+  where += ")";
+  std::string iteration(" in Newton iteration ");
+  iteration += std::to_string(step.iterations);
+  std::string message(ToString(scheme));
+  // Why, with the norms that tell how far off the iteration was.
+  switch (step.failure) {
+    case StepFailure::kForces:
+      message += " step failed" + where + ": the forces could not be evaluated (non-finite value or inverted " +
+                 "element frame)" + iteration;
+      return {message, "FORCE_FAIL"};
+    case StepFailure::kNonFinite:
+      message += " step failed" + where + ": non-finite residual or increment" + iteration + " (max residual " +
+                 Rounded(step.residual_norm) + ")";
+      return {message, "NON_FINITE"};
+    case StepFailure::kSingular:
+      message += " step failed" + where + ": singular iteration matrix" + iteration;
+      return {message, "SINGULAR"};
+    case StepFailure::kNoConvergence:
+    case StepFailure::kNone:
+      break;
+  }
+  message += " Newton iteration did not converge" + where + ": WRMS increment " + Rounded(step.increment_norm) +
+             " after " + std::to_string(step.iterations) + " iterations (max residual " +
+             Rounded(step.residual_norm) + ")";
+  return {message, "NEWTON_FAIL"};
+}
+
+// Ends the run: failed report with message and flag, time reached.
+void Fail(Trajectory& trajectory, double t_reached, std::string message, std::string flag) {
+  trajectory.report.status = SolveReport::Status::kFailed;
+  trajectory.report.message = std::move(message);
+  trajectory.report.flag = std::move(flag);
+  trajectory.t_reached = t_reached;
+  trajectory.report.iterations = trajectory.stats.newton_iterations;
+}
+
+}  // namespace
+
+std::string_view ToString(AlphaScheme scheme) {
+  switch (scheme) {
+    case AlphaScheme::kNewmark:
+      return "newmark";
+    case AlphaScheme::kHht:
+      return "hht";
+    case AlphaScheme::kGeneralizedAlpha:
+      return "generalized-alpha";
+  }
+  return "unknown";
+}
+
+AlphaScheme ParseAlphaScheme(std::string_view name) {
+  for (AlphaScheme scheme : {AlphaScheme::kNewmark, AlphaScheme::kHht, AlphaScheme::kGeneralizedAlpha}) {
+    if (name == ToString(scheme)) return scheme;
+  }
+  std::string message("integration scheme \"");
+  message += name;
+  message += "\": unknown (choices: newmark, hht, generalized-alpha)";
+  throw std::invalid_argument(message);
+}
+
+void Validate(const GeneralizedAlphaSettings& s) {
+  if (!std::isfinite(s.dt) || !(s.dt > 0.0)) {
+    throw std::invalid_argument("time step dt = " + FormatNumber(s.dt) + " s: must be finite and > 0");
+  }
+  if (!(s.rho_inf >= 0.0 && s.rho_inf <= 1.0)) {
+    throw std::invalid_argument("spectral radius rho_inf = " + FormatNumber(s.rho_inf) + ": must be in [0, 1]");
+  }
+  if (!(s.alpha >= -1.0 / 3.0 && s.alpha <= 0.0)) {
+    throw std::invalid_argument("HHT alpha = " + FormatNumber(s.alpha) + ": must be in [-1/3, 0]");
+  }
+  if (!std::isfinite(s.beta) || !(s.beta > 0.0)) {
+    throw std::invalid_argument("Newmark beta = " + FormatNumber(s.beta) + ": must be finite and > 0");
+  }
+  if (!std::isfinite(s.gamma) || !(s.gamma >= 0.5)) {
+    throw std::invalid_argument("Newmark gamma = " + FormatNumber(s.gamma) + ": must be finite and >= 1/2");
+  }
+  if (!(s.rtol > 0.0 && s.rtol < 1.0)) {
+    throw std::invalid_argument("relative tolerance rtol = " + FormatNumber(s.rtol) + ": must be in (0, 1)");
+  }
+  if (s.max_iterations < 1) {
+    throw std::invalid_argument("max_iterations = " + std::to_string(s.max_iterations) + ": must be >= 1");
+  }
+  if (s.max_halvings < 0) {
+    throw std::invalid_argument("max_halvings = " + std::to_string(s.max_halvings) + ": must be >= 0");
+  }
+}
+
+Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSettings& dyn,
+                                     const GeneralizedAlphaSettings& settings, const SampleCallback& on_sample) {
+  const int n = assembly.num_q(), m = assembly.num_lambda();
+  Validate(dyn, n);
+  Validate(settings);
+  const Model& model = assembly.model();
+  const Coefficients c = MakeCoefficients(settings);
+  const auto clock_start = std::chrono::steady_clock::now();
+
+  // Consistent initial state at t0 (a_0 = qdd_0).
+  const Eigen::VectorXd q_start = dyn.q0.size() != 0 ? dyn.q0 : model.reference();
+  const Eigen::VectorXd v_start = dyn.v0.size() != 0 ? dyn.v0 : Eigen::VectorXd::Zero(n);
+  const State initial = ConsistentState(assembly, dyn.t0, q_start, v_start);
+
+  // Workspace, tolerances and the start values of the history.
+  Workspace ws(assembly);
+  const double L_ref = ReferenceLength(model);
+  for (int i = 0; i < n; ++i) {
+    ws.atol_q(i) = (i % kNodeDofs) < kSlopeX ? settings.rtol * L_ref : settings.rtol;
+  }
+  ws.atol_lambda.setConstant(settings.rtol * ReferenceForce(model));
+  ws.q_n = initial.q;
+  ws.v_n = initial.v;
+  ws.qdd_n = initial.a;
+  ws.a_n = initial.a;
+  ws.lambda_n = initial.lambda;
+  Trajectory trajectory;
+  trajectory.stats.last_order = 2;
+  trajectory.t_reached = dyn.t0;
+  {
+    const Instant at0{dyn.t0, 1.0};
+    std::vector<double> g0(static_cast<std::size_t>(assembly.g_pattern().nnz()));
+    if (!assembly.CalcForces(at0, ws.q_n, ws.v_n, ws.Q)) {
+      Fail(trajectory, dyn.t0, "the forces at t0 could not be evaluated (non-finite value or inverted element frame)",
+           "FORCE_FAIL");
+      return trajectory;
+    }
+    assembly.CalcConstraintJacobian(at0, ws.q_n, g0);
+    ws.history_n = -ws.Q;
+    if (m > 0) ws.history_n.noalias() += View(assembly.g_pattern(), g0).transpose() * ws.lambda_n;
+  }
+
+  // The first sample.
+  const std::vector<double> output_times = OutputTimes(dyn);
+  trajectory.samples.reserve(output_times.size() + 1);
+  const auto emit = [&](double t) {
+    trajectory.samples.push_back(MakeSample(assembly, t, ws.q_n, ws.v_n, ws.lambda_n));
+    if (on_sample) on_sample(trajectory.samples.back());
+  };
+  emit(dyn.t0);
+
+  // Time loop: steps of dt, shortened to land on every output time.
+  double t = dyn.t0;
+  double last_residual = 0.0;
+  // Nominal step [s] (dt unless reduced by halvings), its lower bound and the count of
+  // consecutive successful steps since the last change.
+  double h_run = settings.dt;
+  const double h_min = std::ldexp(settings.dt, -settings.max_halvings);
+  int successes = 0;
+  IntegratorStats& stats = trajectory.stats;
+  for (double t_out : output_times) {
+    while (t < t_out) {
+      // Wall-time and step-count bounds.
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+      if (elapsed > dyn.max_seconds) {
+        Fail(trajectory, t,
+             "wall-time limit max_seconds = " + FormatNumber(dyn.max_seconds) + " s reached at t = " +
+                 FormatNumber(t) + " s after " + std::to_string(stats.steps) + " steps",
+             "TIME_LIMIT");
+        return trajectory;
+      }
+      if (stats.steps >= kMaxSteps) {
+        Fail(trajectory, t,
+             "step limit of " + std::to_string(kMaxSteps) + " steps reached at t = " + FormatNumber(t) + " s",
+             "TOO_MANY_STEPS");
+        return trajectory;
+      }
+      // Step size: the nominal h_run, or exactly the time left when it is within the landing
+      // tolerance.
+      const double left = t_out - t;
+      double h = left <= (1.0 + kLandingFraction) * h_run ? left : h_run;
+      // Attempts: the step, then optionally its halvings down to h_min.
+      int halvings = 0;
+      double t_new = 0.0;
+      for (;;) {
+        t_new = h == left ? t_out : t + h;
+        const StepResult step = TryStep(assembly, c, settings, t_new, h, ws, stats);
+        if (step.failure == StepFailure::kNone) {
+          last_residual = step.residual_norm;
+          break;
+        }
+        ++stats.convergence_failures;
+        // Halve while h/2 >= h_min (relative slack kLandingFraction: a landing step carries the
+        // round-off of t).
+        if (settings.halve_on_failure && 0.5 * h >= (1.0 - kLandingFraction) * h_min) {
+          h *= 0.5;
+          ++halvings;
+          continue;
+        }
+        auto [message, flag] = DescribeFailure(settings.scheme, step, t_new, h, halvings);
+        Fail(trajectory, t, std::move(message), std::move(flag));
+        trajectory.report.residual_norm = step.residual_norm;
+        return trajectory;
+      }
+      // Nominal step after halvings: keep the step that worked, double it again after
+      // kStepsBeforeDoubling consecutive successful steps (at most up to dt).
+      if (halvings > 0) {
+        h_run = h;
+        successes = 0;
+      } else if (h_run < settings.dt && ++successes >= kStepsBeforeDoubling) {
+        h_run = std::min(2.0 * h_run, settings.dt);
+        successes = 0;
+      }
+      // Accept: the iterate becomes the state at t_n.
+      ws.q_n.swap(ws.q);
+      ws.v_n.swap(ws.v);
+      ws.qdd_n.swap(ws.qdd);
+      ws.a_n.swap(ws.a);
+      ws.lambda_n.swap(ws.lambda);
+      ws.history_n.swap(ws.history);
+      t = t_new;
+      trajectory.t_reached = t;
+      ++stats.steps;
+      stats.last_step = h;
+    }
+    // The sample at the output time.
+    emit(t_out);
+  }
+
+  // Success report.
+  trajectory.report.status = SolveReport::Status::kSuccess;
+  trajectory.report.flag = "SUCCESS";
+  trajectory.report.iterations = stats.newton_iterations;
+  trajectory.report.residual_norm = last_residual;
+  trajectory.report.message = std::string(ToString(settings.scheme)) + ": reached t = " + FormatNumber(t) + " s in " +
+                              std::to_string(stats.steps) + " steps, " + std::to_string(stats.newton_iterations) +
+                              " Newton iterations, " + std::to_string(stats.convergence_failures) +
+                              " convergence failures";
+  return trajectory;
+}
+
+}  // namespace ancf

@@ -1,0 +1,125 @@
+// GGL residual and Jacobian assembly (see ggl_residual.hpp).
+#include "engine/dynamics/ggl_residual.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace ancf {
+namespace {
+
+// Block indices of the placements below.
+enum Block { kQqDiag, kQvIdentity, kQmu, kVq, kVv, kVlambda, kLambdaQ, kMuQ, kMuV, kQqHessian };
+
+// Coordinate pairs of the nonlinear constraints (where (G^T mu)_q can be nonzero).
+CscPattern HessianPattern(const Assembly& assembly) {
+  std::vector<std::pair<Index, Index>> entries;
+  for (const auto& c : assembly.model().constraints()) {
+    if (c->is_linear()) continue;
+    for (int a : c->dofs()) {
+      for (int b : c->dofs()) entries.emplace_back(a, b);
+    }
+  }
+  return MakePattern(assembly.num_q(), assembly.num_q(), std::move(entries));
+}
+
+}  // namespace
+
+GglSystem::GglSystem(const Assembly& assembly)
+    : assembly_(assembly),
+      n_(assembly.num_q()),
+      m_(assembly.num_lambda()),
+      identity_(IdentityPattern(n_)),
+      hessian_(HessianPattern(assembly)),
+      system_(2 * n_ + 2 * m_,
+              {
+                  {&identity_, 0, 0, false},                          // cj I
+                  {&identity_, 0, n_, false},                         // -I
+                  {&assembly.g_pattern(), 0, 2 * n_ + m_, true},      // G^T (mu)
+                  {&assembly.qq_pattern(), n_, 0, false},             // K_t + (G^T lambda)_q
+                  {&assembly.qq_pattern(), n_, n_, false},            // cj M + C_t
+                  {&assembly.g_pattern(), n_, 2 * n_, true},          // G^T (lambda)
+                  {&assembly.g_pattern(), 2 * n_, 0, false},          // G
+                  {&assembly.g_pattern(), 2 * n_ + m_, 0, false},     // (G v)_q
+                  {&assembly.g_pattern(), 2 * n_ + m_, n_, false},    // G
+                  {&hessian_, 0, 0, false},                           // (G^T mu)_q
+              }),
+      q_(n_),
+      v_(n_),
+      lambda_(m_),
+      mu_(m_),
+      Q_(n_),
+      phi_(m_),
+      phi_t_(m_),
+      kvals_(static_cast<std::size_t>(assembly.qq_pattern().nnz())),
+      gvals_(static_cast<std::size_t>(assembly.g_pattern().nnz())),
+      gq_vals_(gvals_.size(), 0.0),
+      hvals_(static_cast<std::size_t>(hessian_.nnz())),
+      ones_(static_cast<std::size_t>(n_), 1.0) {
+  for (Index c = 0; c < hessian_.cols; ++c) {
+    for (Index k = hessian_.colptr[c]; k < hessian_.colptr[c + 1]; ++k) {
+      hessian_slots_.push_back(assembly.qq_pattern().Find(hessian_.rowind[k], c));
+    }
+  }
+}
+
+bool GglSystem::Residual(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
+                         const Eigen::Ref<const Eigen::VectorXd>& yp, Eigen::Ref<Eigen::VectorXd> r) {
+  const Instant at{t, 1.0};
+  q_ = y.segment(0, n_);
+  v_ = y.segment(n_, n_);
+  lambda_ = y.segment(2 * n_, m_);
+  mu_ = y.segment(2 * n_ + m_, m_);
+  const bool ok = assembly_.CalcForces(at, q_, v_, Q_);
+  assembly_.CalcConstraintJacobian(at, q_, gvals_);
+  const auto G = View(assembly_.g_pattern(), gvals_);
+  // F_q = q' - v + G^T mu, F_v = M v' - Q + G^T lambda.
+  r.segment(0, n_) = yp.segment(0, n_) - v_ + G.transpose() * mu_;
+  r.segment(n_, n_) = View(assembly_.qq_pattern(), assembly_.mass_values()) * yp.segment(n_, n_) - Q_ +
+                      G.transpose() * lambda_;
+  if (m_ > 0) {
+    // F_lam = Phi, F_mu = G v + Phi_t.
+    assembly_.CalcPhi(at, q_, phi_);
+    assembly_.CalcPhiT(at, q_, phi_t_);
+    r.segment(2 * n_, m_) = phi_;
+    r.segment(2 * n_ + m_, m_) = G * v_ + phi_t_;
+  }
+  return ok && r.allFinite();
+}
+
+bool GglSystem::Jacobian(double t, double cj, const Eigen::Ref<const Eigen::VectorXd>& y, std::span<double> values) {
+  const Instant at{t, 1.0};
+  q_ = y.segment(0, n_);
+  v_ = y.segment(n_, n_);
+  lambda_ = y.segment(2 * n_, m_);
+  mu_ = y.segment(2 * n_ + m_, m_);
+  std::fill(values.begin(), values.end(), 0.0);
+  assembly_.CalcConstraintJacobian(at, q_, gvals_);
+  // Row block F_q: cj I + (G^T mu)_q, -I, G^T.
+  system_.Scatter(kQqDiag, cj, ones_, values);
+  system_.Scatter(kQvIdentity, -1.0, ones_, values);
+  system_.Scatter(kQmu, 1.0, gvals_, values);
+  if (hessian_.nnz() > 0) {
+    std::fill(kvals_.begin(), kvals_.end(), 0.0);
+    assembly_.AddConstraintHessian(at, q_, mu_, 1.0, kvals_);
+    for (std::size_t k = 0; k < hessian_slots_.size(); ++k) hvals_[k] = kvals_[hessian_slots_[k]];
+    system_.Scatter(kQqHessian, 1.0, hvals_, values);
+  }
+  // Row block F_v: K_t + (G^T lambda)_q, cj M + C_t, G^T.
+  std::fill(kvals_.begin(), kvals_.end(), 0.0);
+  bool ok = assembly_.AddTangent(at, q_, v_, 1.0, 0.0, 0.0, kvals_);
+  assembly_.AddConstraintHessian(at, q_, lambda_, 1.0, kvals_);
+  system_.Scatter(kVq, 1.0, kvals_, values);
+  std::fill(kvals_.begin(), kvals_.end(), 0.0);
+  ok = assembly_.AddTangent(at, q_, v_, 0.0, 1.0, cj, kvals_) && ok;
+  system_.Scatter(kVv, 1.0, kvals_, values);
+  system_.Scatter(kVlambda, 1.0, gvals_, values);
+  // Row blocks F_lam: G; F_mu: (G v)_q, G.
+  system_.Scatter(kLambdaQ, 1.0, gvals_, values);
+  assembly_.CalcVelocityConstraintJacobian(at, q_, v_, gq_vals_);
+  system_.Scatter(kMuQ, 1.0, gq_vals_, values);
+  system_.Scatter(kMuV, 1.0, gvals_, values);
+  return ok && std::all_of(values.begin(), values.end(), [](double x) { return std::isfinite(x); });
+}
+
+}  // namespace ancf

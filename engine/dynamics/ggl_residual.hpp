@@ -1,0 +1,54 @@
+// The stabilized index-2 (Gear-Gupta-Leimkuhler) residual DAE handed to IDA (DESIGN §3.6,
+// notes/solvers.md §1.1), y = [q, v, lambda, mu]:
+//   F_q   = q' - v + G^T mu
+//   F_v   = M v' - Q(t, q, v) + G^T lambda
+//   F_lam = Phi(q, t)
+//   F_mu  = G v + Phi_t
+// with G = Phi_q, and its Jacobian dF/dy + cj dF/dy' into one fixed CSC pattern:
+//   [ cj I + (G^T mu)_q       -I            0     G^T ]
+//   [ K_t + (G^T lambda)_q    cj M + C_t    G^T   0   ]
+//   [ G                       0             0     0   ]
+//   [ (G v)_q                 G             0     0   ]
+// (Phi_t is taken independent of q: true for every constraint kind of constraints/.)
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/assembly/assembly.hpp"
+
+namespace ancf {
+
+class GglSystem {
+ public:
+  explicit GglSystem(const Assembly& assembly);
+
+  int size() const { return 2 * n_ + 2 * m_; }
+  int num_q() const { return n_; }
+  int num_lambda() const { return m_; }
+  const CscPattern& pattern() const { return system_.pattern(); }
+  const Assembly& assembly() const { return assembly_; }
+
+  // r = F(t, y, y'); false on a non-finite value or an inverted frame (recoverable for IDA).
+  bool Residual(double t, const Eigen::Ref<const Eigen::VectorXd>& y, const Eigen::Ref<const Eigen::VectorXd>& yp,
+                Eigen::Ref<Eigen::VectorXd> r);
+  // values (in pattern() order, overwritten) = dF/dy + cj dF/dy'; false as Residual.
+  bool Jacobian(double t, double cj, const Eigen::Ref<const Eigen::VectorXd>& y, std::span<double> values);
+
+ private:
+  const Assembly& assembly_;
+  int n_, m_;
+  CscPattern identity_;
+  CscPattern hessian_;  // coordinate pairs of nonlinear constraints (empty when all are linear)
+  BlockSystem system_;
+  // Scratch sized once.
+  Eigen::VectorXd q_, v_, lambda_, mu_, Q_, phi_, phi_t_;
+  std::vector<double> kvals_, gvals_, gq_vals_;
+  std::vector<double> hvals_;
+  std::vector<Index> hessian_slots_;  // qq slot of each hessian_ entry
+  std::vector<double> ones_;
+};
+
+}  // namespace ancf

@@ -1,0 +1,249 @@
+// IDA adapter (see ida_integrator.hpp).
+#include "engine/dynamics/ida_integrator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <ida/ida.h>
+#include <ida/ida_ls.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "engine/dynamics/ggl_residual.hpp"
+#include "engine/dynamics/initial_conditions.hpp"
+#include "engine/io/format.hpp"
+#include "engine/model/dofs.hpp"
+#include "engine/sundials/sundials.hpp"
+
+namespace ancf {
+namespace {
+
+struct IdaDeleter {
+  void operator()(void* mem) const { IDAFree(&mem); }
+};
+
+// What the IDA callbacks read and write.
+struct IdaProblem {
+  GglSystem ggl;
+  std::vector<double> values;  // Jacobian values in ggl.pattern() order
+  bool dense = false;
+  std::string last_error;
+
+  explicit IdaProblem(const Assembly& a) : ggl(a), values(static_cast<std::size_t>(ggl.pattern().nnz())) {}
+};
+
+int ResidualCallback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
+  auto* p = static_cast<IdaProblem*>(data);
+  return p->ggl.Residual(t, sundials::AsEigen(y), sundials::AsEigen(yp), sundials::AsEigen(r)) ? 0 : 1;
+}
+
+int JacobianCallback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector, N_Vector, SUNMatrix J, void* data, N_Vector,
+                     N_Vector, N_Vector) {
+  auto* p = static_cast<IdaProblem*>(data);
+  const bool ok = p->ggl.Jacobian(t, cj, sundials::AsEigen(y), p->values);
+  const CscPattern& pattern = p->ggl.pattern();
+  if (p->dense) {
+    // Dense: J was zeroed by IDA; copy the CSC entries.
+    for (Index c = 0; c < pattern.cols; ++c) {
+      for (Index k = pattern.colptr[c]; k < pattern.colptr[c + 1]; ++k) SM_ELEMENT_D(J, pattern.rowind[k], c) = p->values[k];
+    }
+  } else {
+    // Sparse: IDA zeroed the pattern arrays too; rewrite them, then the values.
+    sundials::WritePattern(pattern, J);
+    std::copy(p->values.begin(), p->values.end(), SUNSparseMatrix_Data(J));
+  }
+  return ok ? 0 : 1;
+}
+
+void ErrorHandler(int, const char* module, const char* function, char* msg, void* data) {
+  static_cast<IdaProblem*>(data)->last_error = std::string(module) + ":" + function + ": " + msg;
+}
+
+std::string FlagName(int flag) {
+  std::unique_ptr<char, decltype(&std::free)> name(IDAGetReturnFlagName(flag), &std::free);
+  return name ? std::string(name.get()) : std::to_string(flag);
+}
+
+void Check(int flag, const char* call) {
+  if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + FlagName(flag));
+}
+
+double ValueOr(double value, double fallback) { return std::isfinite(value) ? value : fallback; }
+
+}  // namespace
+
+void Validate(const IdaSettings& s) {
+  if (!(s.rtol > 0.0 && s.rtol < 1.0)) throw std::invalid_argument("rtol = " + FormatNumber(s.rtol) + ": must be in (0, 1)");
+  for (double atol : {s.atol_position, s.atol_slope, s.atol_velocity, s.atol_multiplier, s.atol}) {
+    if (!std::isnan(atol) && !(atol > 0.0 && std::isfinite(atol))) {
+      throw std::invalid_argument("atol = " + FormatNumber(atol) + ": must be > 0");
+    }
+  }
+  if (!(s.max_step >= 0.0 && std::isfinite(s.max_step))) {
+    throw std::invalid_argument("max_step = " + FormatNumber(s.max_step) + " s: must be >= 0 (0 = no limit)");
+  }
+  if (s.max_order < 1 || s.max_order > 5) throw std::invalid_argument("max_order = " + std::to_string(s.max_order) + ": must be in [1, 5]");
+  if (s.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(s.max_steps) + ": must be >= 1");
+  if (!(s.delta_cj >= 0.0 && s.delta_cj < 1.0)) throw std::invalid_argument("delta_cj = " + FormatNumber(s.delta_cj) + ": must be in [0, 1)");
+}
+
+Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, const IdaSettings& settings,
+                        const SampleCallback& on_sample) {
+  Validate(settings);
+  const Model& model = assembly.model();
+  const int n = assembly.num_q(), m = assembly.num_lambda();
+  Validate(dyn, n);
+  const auto start = std::chrono::steady_clock::now();
+
+  // Consistent initial values: y = [q, v, lambda, mu = 0], y' = [v, a, 0, 0].
+  const Eigen::VectorXd q0 = dyn.q0.size() ? dyn.q0 : model.reference();
+  const Eigen::VectorXd v0 = dyn.v0.size() ? dyn.v0 : Eigen::VectorXd::Zero(n);
+  const State s0 = ConsistentState(assembly, dyn.t0, q0, v0);
+
+  IdaProblem problem(assembly);
+  const int N = problem.ggl.size();
+  problem.dense = settings.linear_solver == IdaSettings::LinearSolver::kDense ||
+                  (settings.linear_solver == IdaSettings::LinearSolver::kAuto && N <= settings.dense_threshold);
+
+  sundials::Context ctx;
+  sundials::Vector y = sundials::MakeVector(N, ctx), yp = sundials::MakeVector(N, ctx);
+  sundials::Vector id = sundials::MakeVector(N, ctx), atol = sundials::MakeVector(N, ctx);
+  {
+    auto ye = sundials::AsEigen(y.get()), ype = sundials::AsEigen(yp.get());
+    ye.segment(0, n) = s0.q;
+    ye.segment(n, n) = s0.v;
+    ye.segment(2 * n, m) = s0.lambda;
+    ype.segment(0, n) = s0.v;
+    ype.segment(n, n) = s0.a;
+  }
+  // Reference scales and the absolute tolerances per variable class.
+  double L_ref = 0.0;
+  for (const Body& b : model.bodies()) L_ref = std::max(L_ref, b.spec.length);
+  double g_norm = 0.0;
+  for (const GravityLoad& g : model.gravity()) g_norm = std::max(g_norm, g.g.norm());
+  const double V_ref = g_norm > 0.0 ? std::sqrt(g_norm * L_ref) : L_ref;
+  const double F_ref = g_norm > 0.0 ? model.mass() * g_norm : 1.0;
+  const double rtol = settings.rtol;
+  const double a_pos = ValueOr(settings.atol, ValueOr(settings.atol_position, rtol * L_ref));
+  const double a_slope = ValueOr(settings.atol, ValueOr(settings.atol_slope, rtol));
+  const double a_vel = ValueOr(settings.atol, ValueOr(settings.atol_velocity, rtol * V_ref));
+  const double a_rate = ValueOr(settings.atol, ValueOr(settings.atol_velocity, rtol * V_ref) / L_ref);
+  const double a_lambda = ValueOr(settings.atol, ValueOr(settings.atol_multiplier, rtol * F_ref));
+  {
+    auto ide = sundials::AsEigen(id.get()), at = sundials::AsEigen(atol.get());
+    ide.head(2 * n).setOnes();
+    ide.tail(2 * m).setZero();
+    // Slope rates out of the error test unless asked for (see IdaSettings::slope_rate_error_test).
+    if (!settings.slope_rate_error_test) {
+      for (int i = 0; i < n; ++i) {
+        if ((i % kNodeDofs) >= kSlopeX) ide(n + i) = 0.0;
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      const bool position = (i % kNodeDofs) < kSlopeX;
+      at(i) = position ? a_pos : a_slope;
+      at(n + i) = position ? a_vel : a_rate;
+    }
+    at.segment(2 * n, m).setConstant(a_lambda);
+    at.segment(2 * n + m, m).setConstant(ValueOr(settings.atol, a_pos));
+  }
+
+  // IDA and its linear solver.
+  std::unique_ptr<void, IdaDeleter> ida(IDACreate(ctx));
+  if (!ida) throw std::runtime_error("IDACreate failed");
+  Check(IDASetErrHandlerFn(ida.get(), ErrorHandler, &problem), "IDASetErrHandlerFn");
+  Check(IDAInit(ida.get(), ResidualCallback, dyn.t0, y.get(), yp.get()), "IDAInit");
+  Check(IDASVtolerances(ida.get(), rtol, atol.get()), "IDASVtolerances");
+  Check(IDASetUserData(ida.get(), &problem), "IDASetUserData");
+  Check(IDASetId(ida.get(), id.get()), "IDASetId");
+  Check(IDASetSuppressAlg(ida.get(), SUNTRUE), "IDASetSuppressAlg");
+  Check(IDASetMaxOrd(ida.get(), settings.max_order), "IDASetMaxOrd");
+  Check(IDASetMaxNumSteps(ida.get(), settings.max_steps), "IDASetMaxNumSteps");
+  if (settings.max_step > 0.0) Check(IDASetMaxStep(ida.get(), settings.max_step), "IDASetMaxStep");
+  Check(IDASetStopTime(ida.get(), dyn.t_end), "IDASetStopTime");
+  Check(IDASetDeltaCjLSetup(ida.get(), settings.delta_cj), "IDASetDeltaCjLSetup");
+  sundials::Matrix J;
+  sundials::LinearSolver ls;
+  if (problem.dense) {
+    J.reset(SUNDenseMatrix(N, N, ctx));
+    if (!J) throw std::runtime_error("SUNDenseMatrix failed");
+    ls.reset(SUNLinSol_Dense(y.get(), J.get(), ctx));
+    if (!ls) throw std::runtime_error("SUNLinSol_Dense failed");
+  } else {
+    J = sundials::MakeSparseMatrix(problem.ggl.pattern(), ctx);
+    ls = sundials::MakeKlu(y.get(), J.get(), ctx);
+  }
+  Check(IDASetLinearSolver(ida.get(), ls.get(), J.get()), "IDASetLinearSolver");
+  Check(IDASetJacFn(ida.get(), JacobianCallback), "IDASetJacFn");
+
+  Trajectory traj;
+  auto emit = [&](double t) {
+    const auto ye = sundials::AsEigen(y.get());
+    traj.samples.push_back(MakeSample(assembly, t, ye.segment(0, n), ye.segment(n, n), ye.segment(2 * n, m)));
+    if (on_sample) on_sample(traj.samples.back());
+    traj.t_reached = t;
+  };
+  emit(dyn.t0);
+
+  // Output loop: IDA_NORMAL interpolates to each output time; with output_every_step the
+  // internal steps up to it are sampled too.
+  int flag = IDA_SUCCESS;
+  double t = dyn.t0;
+  for (double tout : OutputTimes(dyn)) {
+    while (t < tout) {
+      flag = IDASolve(ida.get(), tout, &t, y.get(), yp.get(), settings.output_every_step ? IDA_ONE_STEP : IDA_NORMAL);
+      if (flag < 0) break;
+      if (settings.output_every_step && t < tout) emit(t);
+    }
+    if (flag < 0) break;
+    if (settings.output_every_step && t > tout) {
+      Check(IDAGetDky(ida.get(), tout, 0, y.get()), "IDAGetDky");
+      t = tout;
+    }
+    emit(tout);
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > dyn.max_seconds) {
+      traj.report.status = SolveReport::Status::kFailed;
+      traj.report.flag = "MAX_SECONDS";
+      traj.report.message = "wall-time limit of " + FormatNumber(dyn.max_seconds) + " s reached at t = " + FormatNumber(tout) + " s";
+      break;
+    }
+  }
+
+  // Statistics.
+  long nst = 0, nre = 0, nje = 0, nni = 0, netf = 0, ncfn = 0;
+  IDAGetNumSteps(ida.get(), &nst);
+  IDAGetNumResEvals(ida.get(), &nre);
+  IDAGetNumJacEvals(ida.get(), &nje);
+  IDAGetNumNonlinSolvIters(ida.get(), &nni);
+  IDAGetNumErrTestFails(ida.get(), &netf);
+  IDAGetNumNonlinSolvConvFails(ida.get(), &ncfn);
+  IDAGetLastStep(ida.get(), &traj.stats.last_step);
+  IDAGetLastOrder(ida.get(), &traj.stats.last_order);
+  traj.stats.steps = nst;
+  traj.stats.residual_evaluations = nre;
+  traj.stats.jacobian_evaluations = nje;
+  traj.stats.newton_iterations = nni;
+  traj.stats.error_test_failures = netf;
+  traj.stats.convergence_failures = ncfn;
+  traj.report.iterations = nni;
+  if (flag < 0) {
+    double t_fail = t;
+    IDAGetCurrentTime(ida.get(), &t_fail);
+    traj.report.status = SolveReport::Status::kFailed;
+    traj.report.flag = FlagName(flag);
+    traj.report.message = "IDA failed at t = " + FormatNumber(t_fail) + " s (" + traj.report.flag + ")" +
+                          (problem.last_error.empty() ? "" : ": " + problem.last_error);
+  } else if (traj.report.flag != "MAX_SECONDS") {
+    traj.report.status = SolveReport::Status::kSuccess;
+    traj.report.flag = FlagName(flag);
+    traj.report.message = "reached t = " + FormatNumber(traj.t_reached) + " s in " + std::to_string(nst) + " steps";
+  }
+  return traj;
+}
+
+}  // namespace ancf

@@ -1,0 +1,54 @@
+// SUNDIALS IDA (variable-order, variable-step BDF) on the GGL index-2 residual (DESIGN §3.6,
+// notes/solvers.md §1-2): IDASetId (1 for q, v; 0 for lambda, mu), IDASetSuppressAlg, vector
+// absolute tolerances per variable class, consistent initial values computed by the engine,
+// dense LU for small systems and KLU with the analytic CSC Jacobian for large ones.
+#pragma once
+
+#include <limits>
+
+#include "engine/dynamics/trajectory.hpp"
+
+namespace ancf {
+
+struct IdaSettings {
+  double rtol = 1e-6;  // relative tolerance [-]
+  // Absolute tolerances; NaN = derived (notes/solvers.md §1.3): positions rtol L_ref [m], slopes
+  // rtol [-], velocities rtol V_ref [m/s] (V_ref = sqrt(|g| L_ref), or L_ref / 1 s without
+  // gravity; slope rates rtol V_ref / L_ref [1/s]), multipliers rtol F_ref [N] (F_ref = m |g|,
+  // or 1 N), mu as positions. The defaults are not tiny on purpose: lambda and mu enter IDA's
+  // Newton test even when suppressed from the error test.
+  double atol_position = std::numeric_limits<double>::quiet_NaN();
+  double atol_slope = std::numeric_limits<double>::quiet_NaN();
+  double atol_velocity = std::numeric_limits<double>::quiet_NaN();
+  double atol_multiplier = std::numeric_limits<double>::quiet_NaN();
+  // A single absolute tolerance for every variable when finite (overrides the four above).
+  double atol = std::numeric_limits<double>::quiet_NaN();
+  double max_step = 0.0;  // [s], 0 = no limit
+  int max_order = 2;      // BDF order limit, 1..5 (2 = A-stable; see README for the measurements)
+  long max_steps = 500000;  // internal steps in all before failure
+  // IDASetDeltaCjLSetup: Jacobian reuse while cj changes by less than this fraction; 0 refactors
+  // whenever cj changes (notes/solvers.md §1.3: far fewer convergence failures on GGL).
+  double delta_cj = 0.0;
+  enum class LinearSolver { kAuto, kDense, kKlu };
+  LinearSolver linear_solver = LinearSolver::kAuto;
+  int dense_threshold = 120;  // kAuto: dense LU up to this many unknowns (2 n + 2 m), KLU above
+  bool output_every_step = false;  // also sample at every internal step
+  // Keep the rates of the slope coordinates in IDA's local error test. Off by default (they get
+  // id = 0, like the algebraic variables; their accuracy follows from the slopes, which stay in
+  // the test, through q' = v): a beam released from rest vibrates, and resolving the slope rates
+  // of those vibrations to rtol costs 10x the steps. Measured on the steel pendulum (4 elements,
+  // 0.5 s, rtol 1e-6): 60869 steps with them, 5216 without, chord angle within 4e-4 rad of
+  // the rigid pendulum either way; README "Dynamics" has the full table.
+  bool slope_rate_error_test = false;
+};
+
+// Throws std::invalid_argument naming a setting out of range.
+void Validate(const IdaSettings& settings);
+
+// Integrate from consistent initial values to t_end with output at OutputTimes(dyn). An IDA
+// failure ends the run with report.status = kFailed, IDA's flag name, its message and the time
+// reached; the samples so far are kept.
+Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, const IdaSettings& settings,
+                        const SampleCallback& on_sample = {});
+
+}  // namespace ancf

@@ -1,0 +1,77 @@
+// What every dynamic analysis produces (DESIGN §1.2): the state {t, q, v, a, lambda}, output
+// samples with energies and constraint violations, integrator statistics and the report. Both
+// integrators (IDA and generalized-alpha) fill the same Trajectory.
+#pragma once
+
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/assembly/assembly.hpp"
+#include "engine/solve_report.hpp"
+
+namespace ancf {
+
+struct State {
+  double t = 0.0;          // [s]
+  Eigen::VectorXd q;       // coordinates [m, -]
+  Eigen::VectorXd v;       // velocities [m/s, 1/s]
+  Eigen::VectorXd a;       // accelerations [m/s^2, 1/s^2]
+  Eigen::VectorXd lambda;  // multipliers (constraint forces) [N, N m]
+};
+
+struct Sample {
+  double t = 0.0;
+  Eigen::VectorXd q, v, lambda;
+  double kinetic = 0.0;      // 1/2 v^T M v [J]
+  double potential = 0.0;    // gravity potential -Q_g(t)^T q [J]
+  double elastic = 0.0;      // strain energy U(q) [J]
+  double total = 0.0;        // kinetic + potential + elastic [J]
+  double phi_max = 0.0;      // max |Phi| [m or -]
+  double phi_dot_max = 0.0;  // max |Phi_q v + Phi_t| [m/s or 1/s]
+};
+
+struct IntegratorStats {
+  long steps = 0;
+  long residual_evaluations = 0;
+  long jacobian_evaluations = 0;
+  long newton_iterations = 0;
+  long error_test_failures = 0;
+  long convergence_failures = 0;
+  double last_step = 0.0;  // [s]
+  int last_order = 0;      // BDF order (IDA); 2 for generalized-alpha
+};
+
+struct Trajectory {
+  std::vector<Sample> samples;  // at t0 and each output time reached
+  IntegratorStats stats;
+  SolveReport report;
+  double t_reached = 0.0;  // last time with a valid state [s]
+};
+
+// Called with each sample as soon as it exists (progress, streaming output); may be empty.
+using SampleCallback = std::function<void(const Sample&)>;
+
+// Common settings of a dynamic analysis.
+struct DynamicSettings {
+  double t0 = 0.0;        // [s]
+  double t_end = 1.0;     // [s], > t0
+  double output_dt = 0.01;  // spacing of the output samples [s], > 0
+  Eigen::VectorXd q0;     // initial coordinates (empty: the model's reference)
+  Eigen::VectorXd v0;     // initial velocities (empty: at rest)
+  double max_seconds = std::numeric_limits<double>::infinity();  // wall-time bound [s]
+};
+
+// Throws std::invalid_argument naming a setting out of range.
+void Validate(const DynamicSettings& settings, int num_q);
+
+// Output times t0 + k output_dt up to t_end (t_end always included, last interval may be short).
+std::vector<double> OutputTimes(const DynamicSettings& settings);
+
+// Sample of (t, q, v, lambda) with energies and constraint violations.
+Sample MakeSample(const Assembly& assembly, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                  const Eigen::VectorXd& lambda);
+
+}  // namespace ancf

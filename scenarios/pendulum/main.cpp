@@ -1,0 +1,210 @@
+// pendulum: the paper's dynamic example, a tapered beam pinned at x = 0 (the a0 end) by a
+// spherical joint to ground, released from rest lying along +x under gravity; integrated by
+// IDA (GGL index 2) or the built-in generalized-alpha / Newmark / HHT stepper.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "constraints/spherical_to_ground.hpp"
+#include "engine/assembly/assembly.hpp"
+#include "engine/dynamics/generalized_alpha.hpp"
+#include "engine/dynamics/ida_integrator.hpp"
+#include "engine/model/kinematics.hpp"
+#include "engine/model/model.hpp"
+#include "scenarios/common/cli.hpp"
+
+namespace {
+
+using ancf::Vec3;
+
+std::vector<double> Values(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// Angle of the chord from the pin to the tip below the horizontal [rad] (gravity along -y).
+double ChordAngle(const Vec3& pin, const Vec3& tip) { return std::atan2(-(tip.y() - pin.y()), tip.x() - pin.x()); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Tapered pendulum under gravity: IDA or generalized-alpha", "pendulum"};
+  ancf::cli::Configure(app);
+
+  std::string integrator = "ida";
+  ancf::TaperedBeamSpec beam;
+  beam.name = "pendulum";
+  beam.elements = 4;
+  ancf::Vec3 gravity(0.0, -9.81, 0.0);
+  ancf::DynamicSettings dyn;
+  dyn.t_end = 2.0;
+  dyn.output_dt = 0.01;
+  ancf::IdaSettings ida;
+  ancf::GeneralizedAlphaSettings alpha;
+  double atol = std::nan("");
+  std::string linear_solver = "auto";
+  std::string csv_path, json_path;
+  bool quiet = false;
+
+  app.add_option("--integrator", integrator, "ida, generalized-alpha, newmark or hht (default ida)")
+      ->type_name("NAME");
+  ancf::cli::AddTaper(app, beam.taper);
+  app.add_option("--elements", beam.elements, "number of elements (default 4)")->type_name("N");
+  ancf::cli::AddNumber(app, "--length", beam.length, "m", "beam length");
+  ancf::cli::AddSection(app, beam.section);
+  ancf::cli::AddMaterial(app, beam.material, true);
+  ancf::cli::AddQuadrature(app, beam.quadrature);
+  ancf::cli::AddVector3(app, "--gravity", gravity, "m/s2", "gravitational acceleration");
+  ancf::cli::AddNumber(app, "--t-end", dyn.t_end, "s", "end time");
+  ancf::cli::AddNumber(app, "--output-dt", dyn.output_dt, "s", "output interval");
+  ancf::cli::AddNumber(app, "--dt", alpha.dt, "s", "step of the built-in stepper");
+  ancf::cli::AddNumber(app, "--rtol", ida.rtol, "", "IDA relative tolerance");
+  ancf::cli::AddNumber(app, "--atol", atol, "", "IDA absolute tolerance for every variable (default derived per class)");
+  app.add_option("--max-order", ida.max_order, "IDA maximum BDF order 1-5 (default 2)");
+  app.add_option("--linear-solver", linear_solver, "IDA linear solver: auto, dense or klu (default auto)")
+      ->type_name("NAME");
+  ancf::cli::AddNumber(app, "--rho-inf", alpha.rho_inf, "", "generalized-alpha spectral radius at infinity");
+  ancf::cli::AddNumber(app, "--alpha", alpha.alpha, "", "HHT alpha in [-1/3, 0]");
+  app.add_option("--max-iterations", alpha.max_iterations, "Newton iterations per step of the built-in stepper (default 10)");
+  ancf::cli::AddNumber(app, "--max-seconds", dyn.max_seconds, "s", "wall-time limit");
+  app.add_option("--csv", csv_path, "CSV time series (one row per output time)")->type_name("FILE");
+  app.add_option("--json", json_path, "JSON summary, - for stdout")->type_name("FILE|-");
+  app.add_flag("--quiet", quiet, "no progress on stderr");
+
+  return ancf::cli::Run(app, argc, argv, [&]() {
+    // Integrator choice.
+    const bool use_ida = integrator == "ida";
+    if (!use_ida && integrator != "generalized-alpha" && integrator != "newmark" && integrator != "hht") {
+      throw std::invalid_argument("--integrator = '" + integrator + "': must be one of ida, generalized-alpha, newmark, hht");
+    }
+    if (!use_ida) alpha.scheme = ancf::ParseAlphaScheme(integrator);
+    ida.atol = atol;
+    if (linear_solver == "auto") {
+      ida.linear_solver = ancf::IdaSettings::LinearSolver::kAuto;
+    } else if (linear_solver == "dense") {
+      ida.linear_solver = ancf::IdaSettings::LinearSolver::kDense;
+    } else if (linear_solver == "klu") {
+      ida.linear_solver = ancf::IdaSettings::LinearSolver::kKlu;
+    } else {
+      throw std::invalid_argument("--linear-solver = '" + linear_solver + "': must be one of auto, dense, klu");
+    }
+    if (use_ida) {
+      ancf::Validate(ida);
+    } else {
+      ancf::Validate(alpha);
+      if (alpha.dt > dyn.t_end) {
+        throw std::invalid_argument("--dt = " + ancf::FormatNumber(alpha.dt) + " s: must not exceed --t-end = " +
+                                    ancf::FormatNumber(dyn.t_end) + " s");
+      }
+    }
+
+    // Model: the beam along +x from the origin, pinned at its start.
+    ancf::Model model;
+    const int body = model.AddTaperedBeam(beam);
+    const int pin = model.bodies()[body].nodes.front(), tip = model.bodies()[body].nodes.back();
+    model.AddConstraint(std::make_unique<ancf::SphericalToGround>(pin, ancf::NodePosition(model.reference(), pin)));
+    model.AddGravity({gravity, {}});
+    const ancf::Assembly assembly(model);
+    ancf::Validate(dyn, model.num_dofs());
+
+    // Energy scale m |g| d with d the distance from the pin to the centre of mass.
+    const Vec3 pin_position = ancf::NodePosition(model.reference(), pin);
+    const double mgd =
+        model.mass() * gravity.norm() * (ancf::CenterOfMass(model, model.reference()) - pin_position).norm();
+
+    std::ofstream csv;
+    if (!csv_path.empty()) {
+      csv.open(csv_path);
+      if (!csv) throw std::invalid_argument("--csv " + csv_path + ": cannot open the file for writing");
+      csv << "t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n"
+          << std::setprecision(17);
+    }
+    const bool progress = !quiet && isatty(STDERR_FILENO);
+    const auto start = std::chrono::steady_clock::now();
+    double e0 = std::nan(""), drift = 0.0, phi_max = 0.0, phi_dot_max = 0.0;
+    // Each sample: CSV row (flushed), energy drift, constraint violations, progress.
+    auto on_sample = [&](const ancf::Sample& s) {
+      const Vec3 tip_position = ancf::NodePosition(s.q, tip);
+      if (std::isnan(e0)) e0 = s.total;
+      drift = std::max(drift, std::abs(s.total - e0));
+      phi_max = std::max(phi_max, s.phi_max);
+      phi_dot_max = std::max(phi_dot_max, s.phi_dot_max);
+      if (csv.is_open()) {
+        csv << s.t << "," << tip_position.x() << "," << tip_position.y() << "," << tip_position.z() << ","
+            << ChordAngle(ancf::NodePosition(s.q, pin), tip_position) << "," << s.kinetic << "," << s.potential << ","
+            << s.elastic << "," << s.total << "," << s.phi_max << "," << s.phi_dot_max << "\n"
+            << std::flush;
+      }
+      if (progress) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double fraction = (s.t - dyn.t0) / (dyn.t_end - dyn.t0);
+        std::fprintf(stderr, "\rpendulum: %5.1f %%  t = %.4f s  elapsed %.1f s  ETA %.1f s   ", 100.0 * fraction, s.t,
+                     elapsed, fraction > 0 ? elapsed * (1.0 / fraction - 1.0) : 0.0);
+      }
+    };
+    const ancf::Trajectory traj = use_ida ? ancf::IntegrateIda(assembly, dyn, ida, on_sample)
+                                          : ancf::IntegrateGeneralizedAlpha(assembly, dyn, alpha, on_sample);
+    if (progress) std::fprintf(stderr, "\r%70s\r", "");
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const ancf::Sample& last = traj.samples.back();
+    const Vec3 tip_final = ancf::NodePosition(last.q, tip);
+    const std::string name = use_ida ? "ida" : std::string(ancf::ToString(alpha.scheme));
+
+    nlohmann::json j;
+    j["scenario"] = "pendulum";
+    j["input"] = {{"integrator", name},
+                  {"taper", std::string(ancf::ToString(beam.taper))},
+                  {"elements", beam.elements},
+                  {"length", beam.length},
+                  {"a0", beam.section.a0}, {"a1", beam.section.a1}, {"b0", beam.section.b0}, {"b1", beam.section.b1},
+                  {"E", beam.material.E}, {"nu", beam.material.nu}, {"rho", beam.material.rho},
+                  {"damping", beam.material.damping},
+                  {"gravity", Values(gravity)},
+                  {"t_end", dyn.t_end},
+                  {"output_dt", dyn.output_dt}};
+    if (use_ida) {
+      j["input"]["rtol"] = ida.rtol;
+      j["input"]["atol"] = std::isfinite(atol) ? nlohmann::json(atol) : nlohmann::json();
+      j["input"]["max_order"] = ida.max_order;
+    } else {
+      j["input"]["dt"] = alpha.dt;
+      j["input"]["rho_inf"] = alpha.rho_inf;
+      j["input"]["alpha"] = alpha.alpha;
+    }
+    j["stats"] = {{"steps", traj.stats.steps},
+                  {"residual_evaluations", traj.stats.residual_evaluations},
+                  {"jacobian_evaluations", traj.stats.jacobian_evaluations},
+                  {"newton_iterations", traj.stats.newton_iterations},
+                  {"error_test_failures", traj.stats.error_test_failures},
+                  {"convergence_failures", traj.stats.convergence_failures},
+                  {"last_step", traj.stats.last_step},
+                  {"last_order", traj.stats.last_order},
+                  {"wall_seconds", wall}};
+    j["final"] = {{"t", last.t}, {"tip_position", Values(tip_final)}};
+    j["energy_drift_relative"] = mgd > 0.0 ? drift / mgd : 0.0;
+    j["max_constraint_violation"] = {{"position", phi_max}, {"velocity", phi_dot_max}};
+    j["status"] = traj.report.ok() ? "success" : "failed";
+    j["message"] = traj.report.message;
+    j["flag"] = traj.report.flag;
+    if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);
+    if (json_path != "-") {
+      std::cout << "pendulum: " << name << ", " << beam.elements << " elements, taper " << ancf::ToString(beam.taper)
+                << ", E = " << beam.material.E << " Pa\n"
+                << "  status: " << j["status"].get<std::string>() << " (" << traj.report.message << ")\n"
+                << "  steps " << traj.stats.steps << ", Newton iterations " << traj.stats.newton_iterations
+                << ", wall time " << std::setprecision(3) << wall << " s\n"
+                << "  energy drift " << std::setprecision(3) << j["energy_drift_relative"].get<double>()
+                << " of m g d = " << mgd << " J\n"
+                << "  max |Phi| " << phi_max << " m, max |Phi_q v| " << phi_dot_max << " m/s\n"
+                << "  tip at t = " << last.t << " s: (" << std::setprecision(6) << tip_final.x() << ", "
+                << tip_final.y() << ", " << tip_final.z() << ") m, chord angle "
+                << ChordAngle(ancf::NodePosition(last.q, pin), tip_final) << " rad\n";
+    }
+    return traj.report.ok() ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
+  });
+}

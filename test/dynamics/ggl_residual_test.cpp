@@ -1,0 +1,88 @@
+// The GGL residual: zero at consistent initial values, and its analytic Jacobian
+// dF/dy + cj dF/dy' against central finite differences.
+#include "engine/dynamics/ggl_residual.hpp"
+
+#include <memory>
+#include <random>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "constraints/all.hpp"
+#include "engine/dynamics/initial_conditions.hpp"
+
+namespace ancf {
+namespace {
+
+// Central-difference step (coordinates of order one) and relative tolerance on the entries of the
+// order of the largest one.
+constexpr double kFdStep = 1e-6;
+constexpr double kFdRelTolerance = 1e-6;
+
+Model DampedPendulumWithJoints() {
+  Model model;
+  TaperedBeamSpec beam;
+  beam.elements = 3;
+  beam.material.damping = 1e-3;
+  model.AddTaperedBeam(beam);
+  model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
+  model.AddConstraint(std::make_unique<PrescribedMotion>(3, 2, 0.0, 0.01, TimeFunction::Ramp(0.0, 1.0)));
+  model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
+  model.AddNodalMoment({3, Vec3(0.0, 0.0, 5.0), {}});
+  return model;
+}
+
+TEST(GglResidual, VanishesAtConsistentInitialValues) {
+  const Model model = DampedPendulumWithJoints();
+  const Assembly assembly(model);
+  GglSystem ggl(assembly);
+  const int n = ggl.num_q(), m = ggl.num_lambda();
+  Eigen::VectorXd v0 = Eigen::VectorXd::Zero(n);
+  v0(13) = 0.3;  // inconsistent guesses are projected
+  const State s = ConsistentState(assembly, 0.4, model.reference(), v0);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(ggl.size()), yp = y, r(ggl.size());
+  y << s.q, s.v, s.lambda, Eigen::VectorXd::Zero(m);
+  yp.head(2 * n) << s.v, s.a;
+  ASSERT_TRUE(ggl.Residual(0.4, y, yp, r));
+  // Force rows scale with the largest force entry (m g, moments); constraint rows are lengths.
+  EXPECT_LT(r.cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, s.lambda.cwiseAbs().maxCoeff())) << r.transpose();
+}
+
+TEST(GglResidual, JacobianMatchesFiniteDifferences) {
+  const Model model = DampedPendulumWithJoints();
+  const Assembly assembly(model);
+  GglSystem ggl(assembly);
+  const int N = ggl.size();
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  Eigen::VectorXd y(N), yp(N);
+  for (int i = 0; i < N; ++i) {
+    y(i) = u(rng);
+    yp(i) = 50 * u(rng);
+  }
+  y.head(ggl.num_q()) += model.reference();
+  const double t = 0.5, cj = 1234.5;
+  std::vector<double> values(static_cast<std::size_t>(ggl.pattern().nnz()));
+  ASSERT_TRUE(ggl.Jacobian(t, cj, y, values));
+  const Eigen::MatrixXd J(View(ggl.pattern(), values));
+  Eigen::MatrixXd J_fd(N, N);
+  Eigen::VectorXd rp(N), rm(N);
+  for (int j = 0; j < N; ++j) {
+    // dF/dy_j + cj dF/dy'_j.
+    Eigen::VectorXd y_p = y, y_m = y, yp_p = yp, yp_m = yp;
+    y_p(j) += kFdStep;
+    y_m(j) -= kFdStep;
+    ggl.Residual(t, y_p, yp, rp);
+    ggl.Residual(t, y_m, yp, rm);
+    J_fd.col(j) = (rp - rm) / (2 * kFdStep);
+    yp_p(j) += kFdStep;
+    yp_m(j) -= kFdStep;
+    ggl.Residual(t, y, yp_p, rp);
+    ggl.Residual(t, y, yp_m, rm);
+    J_fd.col(j) += cj * (rp - rm) / (2 * kFdStep);
+  }
+  EXPECT_LT((J_fd - J).cwiseAbs().maxCoeff(), kFdRelTolerance * J.cwiseAbs().maxCoeff());
+}
+
+}  // namespace
+}  // namespace ancf

@@ -1,0 +1,83 @@
+// The pendulum executable: JSON keys, CSV columns, both integrator families, a forced failure
+// (exit 3 with the CSV rows so far kept) and bad options (exit 2).
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "test/support/run_command.hpp"
+
+namespace ancf {
+namespace {
+
+TEST(PendulumExecutable, GeneralizedAlphaRunWritesJsonAndCsv) {
+  const std::string csv = (std::filesystem::temp_directory_path() / "ancfdae_pendulum_test.csv").string();
+  const test::CommandResult r =
+      test::RunExecutable("pendulum", "--integrator generalized-alpha --t-end 0.5 --json - --csv " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["scenario"], "pendulum");
+  EXPECT_EQ(j["status"], "success");
+  EXPECT_EQ(j["input"]["integrator"], "generalized-alpha");
+  EXPECT_EQ(j["stats"]["steps"], 500);
+  for (const char* key : {"input", "stats", "final", "energy_drift_relative", "max_constraint_violation"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_LT(j["energy_drift_relative"].get<double>(), 1e-3);
+  EXPECT_NEAR(j["final"]["t"].get<double>(), 0.5, 1e-12);
+  const std::string text = test::ReadFile(csv);
+  EXPECT_EQ(text.rfind("t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n", 0), 0u);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 52);  // header + t = 0, 0.01, ..., 0.5
+  // At t = 0.5 s the chord angle is close to the rigid pendulum's 1.500989 rad.
+  const std::string last = text.substr(text.rfind('\n', text.size() - 2) + 1);
+  const double angle = std::stod(last.substr(last.find(',', last.find(',', last.find(',', last.find(',') + 1) + 1) + 1) + 1));
+  EXPECT_NEAR(angle, 1.500989, 1e-3) << last;
+  std::filesystem::remove(csv);
+}
+
+TEST(PendulumExecutable, IdaRunOnAFlexibleBeamSucceeds) {
+  const test::CommandResult r = test::RunExecutable("pendulum", "--E 2.1e8 --elements 4 --t-end 0.2 --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["input"]["integrator"], "ida");
+  EXPECT_GT(j["stats"]["steps"].get<long>(), 0);
+  EXPECT_LT(j["max_constraint_violation"]["position"].get<double>(), 1e-8);
+}
+
+TEST(PendulumExecutable, NewtonFailureExitsThreeAndKeepsTheRows) {
+  const std::string csv = (std::filesystem::temp_directory_path() / "ancfdae_pendulum_fail.csv").string();
+  const test::CommandResult r = test::RunExecutable(
+      "pendulum", "--integrator generalized-alpha --dt 0.02 --max-iterations 6 --output-dt 0.02 --t-end 1 --csv " + csv);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.out.find("failed"), std::string::npos) << r.out;
+  const std::string text = test::ReadFile(csv);
+  EXPECT_GE(std::count(text.begin(), text.end(), '\n'), 2);  // header and at least t = 0
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  std::filesystem::remove(csv);
+}
+
+TEST(PendulumExecutable, BadOptionsExitTwoNamingTheOption) {
+  struct Case {
+    const char* args;
+    const char* fragment;
+  };
+  const Case cases[] = {
+      {"--integrator rk4", "'rk4'"},
+      {"--t-end 0", "t_end = 0 s"},
+      {"--integrator hht --dt 0", "dt"},
+      {"--integrator newmark --dt 5", "--dt = 5 s"},
+      {"--rtol 0", "rtol = 0"},
+      {"--rho-inf 1.5 --integrator generalized-alpha", "rho_inf"},
+      {"--linear-solver lapack", "--linear-solver"},
+      {"--elements 0", "elements = 0"},
+  };
+  for (const Case& c : cases) {
+    const test::CommandResult r = test::RunExecutable("pendulum", c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << c.args << " -> " << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace ancf
