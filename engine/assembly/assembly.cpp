@@ -148,11 +148,14 @@ bool Assembly::CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, E
 bool Assembly::CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                           Eigen::Ref<Eigen::VectorXd> Q) const {
   bool ok = CalcExternalForces(at, q, Q);
-  // Internal (elastic + damping) forces, subtracted.
+  // Internal (elastic + damping) forces, subtracted; an inverted element (det F <= 0 at a
+  // Gauss point) makes the evaluation fail so that a solver cuts its step.
   Vec24 f;
   for (std::size_t el = 0; el < model_.elements().size(); ++el) {
     const ModelElement& e = model_.elements()[el];
-    e.element.CalcForce(Gather(q, static_cast<int>(el)), Gather(v, static_cast<int>(el)), f);
+    const Vec24 qe = Gather(q, static_cast<int>(el));
+    if (!(e.element.MinDetF(qe) > 0.0)) ok = false;
+    e.element.CalcForce(qe, Gather(v, static_cast<int>(el)), f);
     Q.segment<12>(NodeDof(e.nodes[0], 0)) -= f.head<12>();
     Q.segment<12>(NodeDof(e.nodes[1], 0)) -= f.tail<12>();
   }

@@ -36,7 +36,8 @@ class Assembly {
   // Q_ext: gravity, nodal forces, follower moments, each scaled by its time function and by
   // at.scale. Returns false when a loaded node frame is inverted (det [r_x r_y r_z] <= 0).
   bool CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> Q) const;
-  // Q = Q_ext - f_int - f_damp. Returns false on a non-finite value or an inverted frame.
+  // Q = Q_ext - f_int - f_damp. Returns false on a non-finite value, an inverted element
+  // (det F <= 0 at a Gauss point) or an inverted loaded node frame.
   bool CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                   Eigen::Ref<Eigen::VectorXd> Q) const;
   // kvals += wK (-dQ/dq) + wC (-dQ/dv) + wM M (load stiffness included). false as CalcForces.

@@ -1,6 +1,7 @@
 // Precomputation and kernels of the tapered ANCF beam element (see beam_element.hpp).
 #include "engine/element/beam_element.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -12,9 +13,12 @@
 namespace ancf {
 namespace {
 
-// Mass and gravity are integrated with 5 x 2 x 2 points: for a straight reference the
-// integrands are polynomials of degree <= 8 in xi and <= 2 in eta and zeta, so this is exact.
-constexpr Quadrature kMassQuadrature{5, 2, 2};
+// Mass and gravity use the element's rule, at least 4 x 2 x 2 points, as the paper does: exact
+// on uniform sections (integrands of degree <= 6 in xi, <= 2 in eta and zeta); on a tapered
+// section the degree-8 terms of s_i s_j a(xi) b(xi) are integrated approximately. The paper's
+// Table 1 (one element, second bending mode) is reproduced only with this rule: an exact
+// 5-point mass shifts that frequency by 1 %.
+Quadrature MassQuadrature(const Quadrature& q) { return {std::max(q.nx, 4), std::max(q.ny, 2), std::max(q.nz, 2)}; }
 
 // Green-Lagrange strain E = (C - C0) / 2 and S = lambda tr(E) I + 2 mu E.
 Mat3 StVenantKirchhoff(const Mat3& E, double lambda, double mu) {
@@ -53,15 +57,16 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
   }
 
   // Mass block and gravity shape vector: int rho s s^T dV and int rho s dV.
-  const GaussRule1D mx = GaussLegendre(kMassQuadrature.nx);
-  const GaussRule1D my = GaussLegendre(kMassQuadrature.ny);
-  const GaussRule1D mz = GaussLegendre(kMassQuadrature.nz);
+  const Quadrature mq = MassQuadrature(quadrature_);
+  const GaussRule1D mx = GaussLegendre(mq.nx);
+  const GaussRule1D my = GaussLegendre(mq.ny);
+  const GaussRule1D mz = GaussLegendre(mq.nz);
   mass_block_.setZero();
   gravity_shape_.setZero();
   total_mass_ = 0.0;
-  for (int i = 0; i < kMassQuadrature.nx; ++i) {
-    for (int j = 0; j < kMassQuadrature.ny; ++j) {
-      for (int k = 0; k < kMassQuadrature.nz; ++k) {
+  for (int i = 0; i < mq.nx; ++i) {
+    for (int j = 0; j < mq.ny; ++j) {
+      for (int k = 0; k < mq.nz; ++k) {
         const double xi = 0.5 * (mx.points[i] + 1.0);
         const double eta = 0.5 * my.points[j];
         const double zeta = 0.5 * mz.points[k];

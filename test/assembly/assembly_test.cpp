@@ -91,6 +91,16 @@ TEST(Assembly, TangentMatchesFiniteDifferencesOfForces) {
             kRelRoundoff * Kd.cwiseAbs().maxCoeff());
 }
 
+TEST(Assembly, InvertedElementIsReportedNotEvaluatedSilently) {
+  const Model model = TwoBeamModel(0.0);
+  const Assembly assembly(model);
+  Eigen::VectorXd q = model.reference(), v = Eigen::VectorXd::Zero(assembly.num_q()), Q(assembly.num_q());
+  EXPECT_TRUE(assembly.CalcForces({}, q, v, Q));
+  // Node 1's r_y flipped: the elements on both sides turn inside out near it.
+  q.segment<3>(NodeDof(1, kSlopeY)) *= -1.0;
+  EXPECT_FALSE(assembly.CalcForces({}, q, v, Q));
+}
+
 TEST(Assembly, MassEnergiesAndGravityAreConsistent) {
   const Model model = TwoBeamModel(0.0);
   const Assembly assembly(model);
