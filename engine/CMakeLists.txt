@@ -20,6 +20,7 @@ add_library(ancfdae_engine
   dynamics/initial_conditions.cpp
   dynamics/ggl_residual.cpp
   dynamics/ida_integrator.cpp
+  modal/modal.cpp
   dynamics/generalized_alpha.cpp
 )
 add_library(ancfdae::engine ALIAS ancfdae_engine)

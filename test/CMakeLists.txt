@@ -17,6 +17,7 @@ add_executable(ancfdae_tests
   dynamics/ggl_residual_test.cpp
   dynamics/ida_test.cpp
   dynamics/integrator_crosscheck_test.cpp
+  modal/modal_test.cpp
 )
 target_include_directories(ancfdae_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ancfdae_tests PRIVATE ANCFDAE_TEST_BIN_DIR="$<TARGET_FILE_DIR:element>")

@@ -1,0 +1,53 @@
+// Modal analysis (DESIGN §3.9): linearize a model about a configuration q (the reference, or a
+// static equilibrium with its multipliers lambda for prestressed modes): K = tangent with load
+// stiffness and the constraint Hessian, M the mass; T a null-space basis of Phi_q; solve
+// T^T K T phi = omega^2 T^T M T phi (dense generalized self-adjoint eigenproblem). Modes are
+// normalized to unit modal mass and classified from the split of their modal kinetic energy
+// into axial, bending about the section's y and z axes, and torsion, in each body's frame.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/assembly/assembly.hpp"
+#include "engine/solve_report.hpp"
+
+namespace ancf {
+
+// Shares of the modal kinetic energy phi^T M phi [-].
+struct EnergySplit {
+  double axial = 0.0;      // motion along the beam axis
+  double bending_y = 0.0;  // bending about the section's y axis (deflection along z)
+  double bending_z = 0.0;  // bending about the section's z axis (deflection along y)
+  double torsion = 0.0;    // rotation of the section about the axis
+};
+
+struct Mode {
+  int index = 0;              // 1-based, ascending frequency
+  double omega_rad_s = 0.0;   // [rad/s]
+  double frequency_hz = 0.0;  // [Hz]
+  Eigen::VectorXd shape;      // full coordinates, phi^T M phi = 1
+  EnergySplit energy_split;
+  std::string kind;  // axial, bending-y, bending-z, torsion, rigid, mixed
+};
+
+struct ModalSettings {
+  int modes = 12;  // lowest modes reported, >= 1
+  // A mode is rigid when omega^2 <= rigid_threshold times the largest eigenvalue of the reduced
+  // problem (relative, dimensionless; default 1e-12, about 1e4 eps: round-off zeros).
+  double rigid_threshold = 1e-12;
+};
+
+struct ModalResult {
+  SolveReport report;
+  std::vector<Mode> modes;
+};
+
+// Throws std::invalid_argument on bad settings or a lambda of the wrong size; failures of the
+// eigen solver are reported in report.
+ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, const Eigen::VectorXd& lambda,
+                         const ModalSettings& settings = {});
+
+}  // namespace ancf
