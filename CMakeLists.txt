@@ -18,6 +18,7 @@ find_package(SUNDIALS 6.4 REQUIRED CONFIG
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+find_package(spectra 1.0 REQUIRED CONFIG)
 
 # Warning flags shared by every target of the project.
 add_library(ancfdae_warnings INTERFACE)

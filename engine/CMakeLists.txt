@@ -31,4 +31,5 @@ target_compile_definitions(ancfdae_engine PUBLIC ANCFDAE_VERSION_STRING="${PROJE
 target_link_libraries(ancfdae_engine
   PUBLIC Eigen3::Eigen SUNDIALS::ida SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
          SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolklu SUNDIALS::KLU
+         Spectra::Spectra
   PRIVATE ancfdae_warnings)

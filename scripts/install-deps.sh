@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   g++ cmake ninja-build
   libsundials-dev libsuitesparse-dev libeigen3-dev
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev libspectra-dev
   libgtest-dev libbenchmark-dev
 )
 

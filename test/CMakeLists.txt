@@ -13,6 +13,7 @@ add_executable(ancfdae_tests
   theory/beam_theory_test.cpp
   scenarios/clamped_beam_cli_test.cpp
   scenarios/pendulum_cli_test.cpp
+  scenarios/modal_cli_test.cpp
   dynamics/generalized_alpha_test.cpp
   dynamics/ggl_residual_test.cpp
   dynamics/ida_test.cpp
@@ -23,6 +24,6 @@ target_include_directories(ancfdae_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ancfdae_tests PRIVATE ANCFDAE_TEST_BIN_DIR="$<TARGET_FILE_DIR:element>")
 target_link_libraries(ancfdae_tests PRIVATE ancfdae::engine GTest::gtest_main nlohmann_json::nlohmann_json
   ancfdae_warnings)
-add_dependencies(ancfdae_tests element clamped_beam pendulum)
+add_dependencies(ancfdae_tests element clamped_beam pendulum modal)
 add_subdirectory(constraints)
 gtest_discover_tests(ancfdae_tests DISCOVERY_TIMEOUT 60)

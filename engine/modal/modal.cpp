@@ -2,13 +2,19 @@
 #include "engine/modal/modal.hpp"
 
 #include <algorithm>
+#include <span>
+#include <utility>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Spectra/SymGEigsShiftSolver.h>
 
+#include "engine/io/format.hpp"
+#include "engine/linalg/klu_solver.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -21,7 +27,7 @@ constexpr double kDominantShare = 0.5;
 // e3 = z) of each node: axial r.e1, r_x.e1; bending about z r.e2, r_x.e2, r_y.e1; bending
 // about y r.e3, r_x.e3, r_z.e1; torsion r_y.e3, r_z.e2. Each part is phi restricted to those
 // components, mapped back to global coordinates.
-EnergySplit Split(const Model& model, const Eigen::MatrixXd& M, const Eigen::VectorXd& phi) {
+EnergySplit Split(const Model& model, const Eigen::Map<const SparseMatrix>& M, const Eigen::VectorXd& phi) {
   const int n = model.num_dofs();
   Eigen::VectorXd parts[4];
   for (auto& p : parts) p = Eigen::VectorXd::Zero(n);
@@ -57,7 +63,81 @@ std::string Kind(const EnergySplit& s) {
   return "mixed";
 }
 
+// Spectra operator y = (K - sigma M)^-1 x restricted to Phi_q y = 0: the KKT solve
+// [K - sigma M, G^T; G, 0][y; z] = [x; 0] with KLU, factored once per shift.
+class ConstrainedShiftInvert {
+ public:
+  using Scalar = double;
+  ConstrainedShiftInvert(const Assembly& assembly, std::span<const double> k, std::span<const double> g)
+      : n_(assembly.num_q()),
+        m_(assembly.num_lambda()),
+        kkt_(n_ + m_, {{&assembly.qq_pattern(), 0, 0, false},
+                       {&assembly.g_pattern(), n_, 0, false},
+                       {&assembly.g_pattern(), 0, n_, true}}),
+        klu_(kkt_.pattern()),
+        k_(k),
+        g_(g),
+        mass_(assembly.mass_values()),
+        values_(static_cast<std::size_t>(kkt_.pattern().nnz())),
+        rhs_(n_ + m_) {}
+  Eigen::Index rows() const { return n_; }
+  Eigen::Index cols() const { return n_; }
+  void set_shift(double sigma) {
+    std::fill(values_.begin(), values_.end(), 0.0);
+    kkt_.Scatter(0, 1.0, k_, values_);
+    kkt_.Scatter(0, -sigma, mass_, values_);
+    kkt_.Scatter(1, 1.0, g_, values_);
+    kkt_.Scatter(2, 1.0, g_, values_);
+    if (!klu_.Factor(values_)) {
+      throw std::runtime_error("K - sigma M is singular on the constraint null space at sigma = " + FormatNumber(sigma));
+    }
+  }
+  void perform_op(const double* x, double* y) const {
+    rhs_.head(n_) = Eigen::Map<const Eigen::VectorXd>(x, n_);
+    rhs_.tail(m_).setZero();
+    klu_.Solve(rhs_);
+    Eigen::Map<Eigen::VectorXd>(y, n_) = rhs_.head(n_);
+  }
+
+ private:
+  int n_, m_;
+  BlockSystem kkt_;
+  KluSolver klu_;
+  std::span<const double> k_, g_, mass_;
+  std::vector<double> values_;
+  mutable Eigen::VectorXd rhs_;
+};
+
+// Spectra's B operator: y = M x.
+class MassProduct {
+ public:
+  using Scalar = double;
+  explicit MassProduct(const Assembly& assembly) : M_(View(assembly.qq_pattern(), assembly.mass_values())) {}
+  Eigen::Index rows() const { return M_.rows(); }
+  Eigen::Index cols() const { return M_.cols(); }
+  void perform_op(const double* x, double* y) const {
+    Eigen::Map<Eigen::VectorXd>(y, M_.rows()) = M_ * Eigen::Map<const Eigen::VectorXd>(x, M_.cols());
+  }
+
+ private:
+  Eigen::Map<const SparseMatrix> M_;
+};
+
 }  // namespace
+
+ModeFamilies GroupModes(const ModalResult& result, double pair_tolerance) {
+  ModeFamilies f;
+  for (const Mode& m : result.modes) {
+    if (m.kind == "bending-y" || m.kind == "bending-z") {
+      if (f.bending.empty() || m.frequency_hz > f.bending.back() * (1.0 + pair_tolerance)) f.bending.push_back(m.frequency_hz);
+    } else if (m.kind == "torsion") {
+      f.torsion.push_back(m.frequency_hz);
+    } else if (m.kind == "axial") {
+      f.axial.push_back(m.frequency_hz);
+    }
+  }
+  return f;
+}
 
 ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, const Eigen::VectorXd& lambda,
                          const ModalSettings& settings) {
@@ -73,37 +153,85 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
   std::vector<double> k(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0);
   assembly.AddTangent(at, q, Eigen::VectorXd::Zero(n), 1.0, 0.0, 0.0, k);
   assembly.AddConstraintHessian(at, q, lambda, 1.0, k);
-  Eigen::MatrixXd K(View(assembly.qq_pattern(), k));
-  const Eigen::MatrixXd M(View(assembly.qq_pattern(), assembly.mass_values()));
-  K = 0.5 * (K + K.transpose());
-  // Null-space basis of Phi_q (linearized constraints).
-  Eigen::MatrixXd T = Eigen::MatrixXd::Identity(n, n);
-  if (m > 0) {
-    std::vector<double> g(static_cast<std::size_t>(assembly.g_pattern().nnz()));
-    assembly.CalcConstraintJacobian(at, q, g);
-    const Eigen::MatrixXd G(View(assembly.g_pattern(), g));
-    T = Eigen::FullPivLU<Eigen::MatrixXd>(G).kernel();
+  // Symmetric part (follower loads make K unsymmetric; the modal problem uses (K + K^T)/2).
+  const CscPattern& p = assembly.qq_pattern();
+  std::vector<double> k_sym(k.size());
+  for (Index c = 0; c < p.cols; ++c) {
+    for (Index e = p.colptr[c]; e < p.colptr[c + 1]; ++e) k_sym[e] = 0.5 * (k[e] + k[p.Find(c, p.rowind[e])]);
   }
-  const Eigen::MatrixXd Kr = T.transpose() * K * T;
-  Eigen::MatrixXd Mr = T.transpose() * M * T;
-  Mr = 0.5 * (Mr + Mr.transpose());
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kr, Mr);
+  k = std::move(k_sym);
+  const Eigen::Map<const SparseMatrix> M = View(p, assembly.mass_values());
+  std::vector<double> g(static_cast<std::size_t>(assembly.g_pattern().nnz()));
+  assembly.CalcConstraintJacobian(at, q, g);
+  const bool dense = settings.solver == ModalSettings::Solver::kDense ||
+                     (settings.solver == ModalSettings::Solver::kAuto && n <= settings.dense_max_dofs);
   ModalResult result;
-  if (eig.info() != Eigen::Success) {
-    result.report.message = "generalized eigenproblem failed (mass matrix not positive definite on the constraint null space)";
-    result.report.flag = "EIGEN_FAIL";
-    return result;
+  Eigen::VectorXd eigenvalues;  // omega^2, ascending
+  Eigen::MatrixXd vectors;      // full coordinates
+  double largest = 0.0;         // scale of the reduced spectrum for the rigid test
+  long null_dimension = n;
+  if (dense) {
+    // Null-space basis of Phi_q (linearized constraints), then the reduced dense problem.
+    const Eigen::MatrixXd K(View(p, k));
+    Eigen::MatrixXd T = Eigen::MatrixXd::Identity(n, n);
+    if (m > 0) T = Eigen::FullPivLU<Eigen::MatrixXd>(Eigen::MatrixXd(View(assembly.g_pattern(), g))).kernel();
+    null_dimension = T.cols();
+    const Eigen::MatrixXd Kr = T.transpose() * K * T;
+    Eigen::MatrixXd Mr = T.transpose() * M * T;
+    Mr = 0.5 * (Mr + Mr.transpose());
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kr, Mr);
+    if (eig.info() != Eigen::Success) {
+      result.report.message = "generalized eigenproblem failed (mass matrix not positive definite on the constraint null space)";
+      result.report.flag = "EIGEN_FAIL";
+      return result;
+    }
+    largest = eig.eigenvalues().cwiseAbs().maxCoeff();
+    const int count = std::min<int>(settings.modes, static_cast<int>(eig.eigenvalues().size()));
+    eigenvalues = eig.eigenvalues().head(count);
+    vectors = T * eig.eigenvectors().leftCols(count);
+  } else {
+    // Shift-invert Lanczos on the constrained pencil; the start vector is mapped into the null
+    // space by one operator application. It is pseudo-random (fixed seed: deterministic):
+    // a symmetric start vector would never see the second mode of a pair of equal frequencies
+    // (square sections), which single-vector Lanczos needs round-off or asymmetry to find.
+    ConstrainedShiftInvert op(assembly, k, g);
+    MassProduct bop(assembly);
+    const int nev = std::min(settings.modes, n - m - 1);
+    const int ncv = std::min(n - m, std::max(3 * nev + 1, 30));
+    Spectra::SymGEigsShiftSolver<ConstrainedShiftInvert, MassProduct, Spectra::GEigsMode::ShiftInvert> solver(
+        op, bop, nev, ncv, settings.shift);
+    std::mt19937 rng(12345);
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    Eigen::VectorXd start(n), mapped(n);
+    for (int i = 0; i < n; ++i) start(i) = uniform(rng);
+    const Eigen::VectorXd m_start = M * start;
+    op.perform_op(m_start.data(), mapped.data());
+    solver.init(mapped.data());
+    solver.compute(Spectra::SortRule::LargestMagn, settings.max_iterations, settings.tolerance,
+                   Spectra::SortRule::SmallestAlge);
+    if (solver.info() != Spectra::CompInfo::Successful) {
+      result.report.message = "shift-invert Lanczos did not converge in " + std::to_string(settings.max_iterations) +
+                              " iterations (" + std::to_string(nev) + " modes requested)";
+      result.report.flag = "SPECTRA_NOT_CONVERGING";
+      return result;
+    }
+    eigenvalues = solver.eigenvalues();
+    vectors = solver.eigenvectors();
+    // The rigid test needs the spectrum's scale: the largest diagonal ratio K_ii / M_ii bounds it.
+    for (Index c = 0; c < p.cols; ++c) {
+      const Index d = p.Find(c, c);
+      largest = std::max(largest, k[d] / assembly.mass_values()[d]);
+    }
+    null_dimension = n - m;
   }
-  const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();
-  const int count = std::min<int>(settings.modes, static_cast<int>(eig.eigenvalues().size()));
-  for (int i = 0; i < count; ++i) {
+  for (int i = 0; i < eigenvalues.size(); ++i) {
     Mode mode;
     mode.index = i + 1;
-    const double w2 = eig.eigenvalues()(i);
+    const double w2 = eigenvalues(i);
     const bool rigid = std::abs(w2) <= settings.rigid_threshold * largest;
     mode.omega_rad_s = rigid ? 0.0 : std::sqrt(std::max(w2, 0.0));
     mode.frequency_hz = mode.omega_rad_s / (2.0 * std::numbers::pi);
-    mode.shape = T * eig.eigenvectors().col(i);
+    mode.shape = vectors.col(i);
     mode.shape /= std::sqrt(mode.shape.dot(M * mode.shape));
     mode.energy_split = Split(assembly.model(), M, mode.shape);
     mode.kind = rigid ? "rigid" : Kind(mode.energy_split);
@@ -111,8 +239,8 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
   }
   result.report.status = SolveReport::Status::kSuccess;
   result.report.flag = "EIGEN_OK";
-  result.report.message = std::to_string(count) + " modes of " + std::to_string(eig.eigenvalues().size()) +
-                          " (dense, null space of dimension " + std::to_string(T.cols()) + ")";
+  result.report.message = std::to_string(eigenvalues.size()) + " modes (" + (dense ? "dense" : "sparse shift-invert") +
+                          ", constraint null space of dimension " + std::to_string(null_dimension) + ")";
   return result;
 }
 

@@ -1,7 +1,10 @@
 // Modal analysis (DESIGN §3.9): linearize a model about a configuration q (the reference, or a
 // static equilibrium with its multipliers lambda for prestressed modes): K = tangent with load
 // stiffness and the constraint Hessian, M the mass; T a null-space basis of Phi_q; solve
-// T^T K T phi = omega^2 T^T M T phi (dense generalized self-adjoint eigenproblem). Modes are
+// T^T K T phi = omega^2 T^T M T phi: dense (Eigen's generalized self-adjoint solver) for small
+// models, or shift-invert Lanczos (Spectra) for large ones, where the shifted constrained
+// operator is the KKT solve [K - sigma M, G^T; G, 0][x; y] = [M b; 0] (KLU) and no null-space
+// basis is formed. Modes are
 // normalized to unit modal mass and classified from the split of their modal kinetic energy
 // into axial, bending about the section's y and z axes, and torsion, in each body's frame.
 #pragma once
@@ -35,6 +38,15 @@ struct Mode {
 
 struct ModalSettings {
   int modes = 12;  // lowest modes reported, >= 1
+  enum class Solver { kAuto, kDense, kSparse };
+  Solver solver = Solver::kAuto;
+  int dense_max_dofs = 1000;  // kAuto: dense up to this many coordinates, sparse above
+  // Shift of the sparse solver [rad^2/s^2]: the modes nearest to it are found; slightly
+  // negative so that K - sigma M is regular even with rigid modes.
+  double shift = -1.0;
+  // Spectra convergence tolerance (relative, on the Ritz values) and iteration limit.
+  double tolerance = 1e-12;
+  int max_iterations = 1000;
   // A mode is rigid when omega^2 <= rigid_threshold times the largest eigenvalue of the reduced
   // problem (relative, dimensionless; default 1e-12, about 1e4 eps: round-off zeros).
   double rigid_threshold = 1e-12;
@@ -44,6 +56,16 @@ struct ModalResult {
   SolveReport report;
   std::vector<Mode> modes;
 };
+
+// Frequencies [Hz] grouped by family, ascending: bending (a pair of equal frequencies, as on a
+// square section, counts once: within pair_tolerance relative), torsion, axial; rigid and mixed
+// modes are left out. Used to compare mode by mode with tables such as the paper's Table 1.
+struct ModeFamilies {
+  std::vector<double> bending;
+  std::vector<double> torsion;
+  std::vector<double> axial;
+};
+ModeFamilies GroupModes(const ModalResult& result, double pair_tolerance = 1e-6);
 
 // Throws std::invalid_argument on bad settings or a lambda of the wrong size; failures of the
 // eigen solver are reported in report.

@@ -1,0 +1,231 @@
+// modal: natural frequencies of a tapered beam under a choice of supports, for one or more
+// meshes, and the reproduction of the paper's Table 1 (simply supported tapered beam) after one
+// common scale factor.
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "constraints/all.hpp"
+#include "engine/assembly/assembly.hpp"
+#include "engine/modal/modal.hpp"
+#include "engine/model/model.hpp"
+#include "scenarios/common/cli.hpp"
+
+namespace {
+
+// The paper's Table 1 (unit unstated) per model and mesh; rows in table order.
+struct PaperColumn {
+  const char* model;  // "I" or "II"
+  int elements;
+  std::vector<double> values;
+};
+const char* const kRowNames[] = {"1st bending", "2nd bending", "torsion", "3rd bending", "4th bending", "longitudinal"};
+const PaperColumn kPaper[] = {
+    {"I", 1, {0.7425, 32.412, 6.6619, 8.2118}},
+    {"II", 1, {0.5556, 32.411, 4.3672, 8.2119}},
+    {"I", 10, {0.4796, 2.1654, 2.7872, 4.9098, 8.8814, 8.1149}},
+    {"II", 10, {0.4773, 2.1559, 2.7631, 4.8877, 8.8414, 8.1150}},
+};
+
+struct Run {
+  int elements;
+  ancf::ModalResult result;
+};
+
+// Supports by name (DESIGN §4 for simply): the beam runs along +x from node 0 to the tip.
+void AddSupports(ancf::Model& model, const std::string& supports) {
+  const int root = 0, tip = model.num_nodes() - 1;
+  if (supports == "simply") {
+    model.AddConstraint(std::make_unique<ancf::SphericalToGround>(root, model.reference().segment<3>(0)));
+    model.AddConstraint(std::make_unique<ancf::TorsionLock>(root, model.node_reference(root)));
+    model.AddConstraint(std::make_unique<ancf::Roller>(tip, std::array<bool, 3>{false, true, true},
+                                                       model.reference().segment<3>(12 * tip)));
+  } else if (supports == "clamped-free") {
+    model.AddConstraint(std::make_unique<ancf::Clamp>(root, model.node_reference(root)));
+  } else if (supports == "clamped-clamped") {
+    model.AddConstraint(std::make_unique<ancf::Clamp>(root, model.node_reference(root)));
+    model.AddConstraint(std::make_unique<ancf::Clamp>(tip, model.node_reference(tip)));
+  } else if (supports != "free-free") {
+    throw std::invalid_argument("--supports = '" + supports +
+                                "': must be one of simply, clamped-free, clamped-clamped, free-free");
+  }
+}
+
+std::vector<double> OursForColumn(const ancf::ModalResult& r, std::size_t rows) {
+  const ancf::ModeFamilies f = ancf::GroupModes(r);
+  std::vector<double> out;
+  auto at = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : std::nan(""); };
+  out.push_back(at(f.bending, 0));
+  out.push_back(at(f.bending, 1));
+  out.push_back(at(f.torsion, 0));
+  if (rows == 6) {
+    out.push_back(at(f.bending, 2));
+    out.push_back(at(f.bending, 3));
+  }
+  out.push_back(at(f.axial, 0));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Natural frequencies of a tapered beam; the paper's Table 1", "modal"};
+  ancf::cli::Configure(app);
+  ancf::TaperedBeamSpec beam;
+  beam.name = "beam";
+  std::vector<int> elements{1, 10};
+  std::string supports = "simply", solver = "auto", json_path, csv_path;
+  ancf::ModalSettings settings;
+  bool compare_paper = false;
+
+  ancf::cli::AddTaper(app, beam.taper);
+  app.add_option("--elements", elements, "numbers of elements, one run each (default 1,10)")
+      ->delimiter(',')
+      ->type_name("N[,N...]");
+  ancf::cli::AddNumber(app, "--length", beam.length, "m", "beam length");
+  ancf::cli::AddSection(app, beam.section);
+  ancf::cli::AddMaterial(app, beam.material, false);
+  ancf::cli::AddQuadrature(app, beam.quadrature);
+  app.add_option("--supports", supports, "simply, clamped-free, clamped-clamped or free-free (default simply)")
+      ->type_name("NAME");
+  app.add_option("--modes", settings.modes, "number of lowest modes (default 12)")->type_name("K");
+  app.add_option("--solver", solver, "eigen solver: auto, dense or sparse (default auto)")->type_name("NAME");
+  app.add_flag("--compare-paper", compare_paper, "compare with the paper's Table 1 (default when the geometry is the paper's)");
+  app.add_option("--json", json_path, "JSON results file, - for stdout")->type_name("FILE|-");
+  app.add_option("--csv", csv_path, "CSV file, one row per mode")->type_name("FILE");
+
+  return ancf::cli::Run(app, argc, argv, [&]() {
+    if (settings.modes < 1) throw std::invalid_argument("--modes = " + std::to_string(settings.modes) + ": must be >= 1");
+    if (solver == "auto") {
+      settings.solver = ancf::ModalSettings::Solver::kAuto;
+    } else if (solver == "dense") {
+      settings.solver = ancf::ModalSettings::Solver::kDense;
+    } else if (solver == "sparse") {
+      settings.solver = ancf::ModalSettings::Solver::kSparse;
+    } else {
+      throw std::invalid_argument("--solver = '" + solver + "': must be one of auto, dense, sparse");
+    }
+    if (elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
+    // The paper's geometry and material: compare by default.
+    const ancf::Section& s = beam.section;
+    const bool paper_geometry = beam.length == 1.0 && s.a0 == 0.01 && s.b0 == 0.01 && s.a1 == 0.03 && s.b1 == 0.03 &&
+                                beam.material.E == 2.1e11 && beam.material.nu == 0.3 && beam.material.rho == 7850.0 &&
+                                supports == "simply";
+    compare_paper = compare_paper || paper_geometry;
+
+    std::vector<Run> runs;
+    for (int n : elements) {
+      ancf::Model model;
+      ancf::TaperedBeamSpec spec = beam;
+      spec.elements = n;
+      model.AddTaperedBeam(spec);
+      AddSupports(model, supports);
+      const ancf::Assembly assembly(model);
+      runs.push_back({n, ancf::ComputeModes(assembly, model.reference(),
+                                             Eigen::VectorXd::Zero(assembly.num_lambda()), settings)});
+    }
+
+    // Paper comparison: ANCF I columns for taper I, ANCF II for II and II-consistent; one
+    // scale factor over all compared entries (least squares on the logarithms).
+    const std::string model_column = beam.taper == ancf::Taper::kI ? "I" : "II";
+    struct Row {
+      std::string mode;
+      int elements;
+      double ours, paper;
+    };
+    std::vector<Row> rows;
+    double scale = std::nan("");
+    if (compare_paper) {
+      for (const Run& run : runs) {
+        for (const PaperColumn& col : kPaper) {
+          if (col.model != model_column || col.elements != run.elements || !run.result.report.ok()) continue;
+          const std::vector<double> ours = OursForColumn(run.result, col.values.size());
+          for (std::size_t i = 0; i < col.values.size(); ++i) {
+            const int name = col.values.size() == 6 ? static_cast<int>(i) : (i == 3 ? 5 : static_cast<int>(i));
+            rows.push_back({kRowNames[name], run.elements, ours[i], col.values[i]});
+          }
+        }
+      }
+      double log_sum = 0.0;
+      int count = 0;
+      for (const Row& r : rows) {
+        if (std::isfinite(r.ours)) {
+          log_sum += std::log(r.paper / r.ours);
+          ++count;
+        }
+      }
+      if (count > 0) scale = std::exp(log_sum / count);
+    }
+
+    // Output: table per run, the comparison, JSON, CSV.
+    nlohmann::json j;
+    j["scenario"] = "modal";
+    j["input"] = {{"taper", std::string(ancf::ToString(beam.taper))}, {"elements", elements},
+                  {"length", beam.length}, {"a0", s.a0}, {"a1", s.a1}, {"b0", s.b0}, {"b1", s.b1},
+                  {"E", beam.material.E}, {"nu", beam.material.nu}, {"rho", beam.material.rho},
+                  {"supports", supports}, {"modes", settings.modes}, {"solver", solver}};
+    j["runs"] = nlohmann::json::array();
+    const bool human = json_path != "-";
+    bool all_ok = true;
+    for (const Run& run : runs) {
+      nlohmann::json modes = nlohmann::json::array();
+      if (human) {
+        std::cout << "modal: " << run.elements << " elements, taper " << ancf::ToString(beam.taper) << ", supports "
+                  << supports << " (" << run.result.report.message << ")\n"
+                  << "  index  kind          f [Hz]\n";
+      }
+      all_ok = all_ok && run.result.report.ok();
+      for (const ancf::Mode& m : run.result.modes) {
+        modes.push_back({{"index", m.index}, {"kind", m.kind}, {"frequency_hz", m.frequency_hz},
+                         {"omega_rad_s", m.omega_rad_s},
+                         {"energy_split", {{"axial", m.energy_split.axial}, {"bending_y", m.energy_split.bending_y},
+                                           {"bending_z", m.energy_split.bending_z}, {"torsion", m.energy_split.torsion}}}});
+        if (human) {
+          std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << m.kind << std::right
+                    << std::setw(12) << std::setprecision(6) << m.frequency_hz << "\n";
+        }
+      }
+      j["runs"].push_back({{"elements", run.elements}, {"taper", std::string(ancf::ToString(beam.taper))},
+                           {"status", run.result.report.ok() ? "success" : "failed"}, {"modes", modes}});
+    }
+    if (compare_paper) {
+      nlohmann::json jrows = nlohmann::json::array();
+      if (human) {
+        std::cout << "paper Table 1, ANCF " << model_column << " columns, one scale factor s = " << std::setprecision(7)
+                  << scale << " (paper ~ s * f[Hz]):\n"
+                  << "  mode           elements   ours [Hz]   s * ours     paper   rel. diff\n";
+      }
+      for (const Row& r : rows) {
+        const double diff = scale * r.ours / r.paper - 1.0;
+        jrows.push_back({{"mode", r.mode}, {"elements", r.elements}, {"frequency_hz", r.ours},
+                         {"scaled", scale * r.ours}, {"paper", r.paper}, {"relative_difference", diff}});
+        if (human) {
+          std::cout << "  " << std::left << std::setw(15) << r.mode << std::right << std::setw(8) << r.elements
+                    << std::setw(12) << std::setprecision(6) << r.ours << std::setw(11) << scale * r.ours
+                    << std::setw(10) << r.paper << std::setw(12) << std::setprecision(2) << diff << "\n";
+        }
+      }
+      j["paper_comparison"] = {{"scale", scale}, {"rows", jrows}};
+    }
+    if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);
+    if (!csv_path.empty()) {
+      std::ofstream csv(csv_path);
+      if (!csv) throw std::invalid_argument("--csv " + csv_path + ": cannot open the file for writing");
+      csv << "elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion\n"
+          << std::setprecision(17);
+      for (const Run& run : runs) {
+        for (const ancf::Mode& m : run.result.modes) {
+          csv << run.elements << "," << ancf::ToString(beam.taper) << "," << m.index << "," << m.kind << ","
+              << m.frequency_hz << "," << m.omega_rad_s << "," << m.energy_split.axial << "," << m.energy_split.bending_y
+              << "," << m.energy_split.bending_z << "," << m.energy_split.torsion << "\n";
+        }
+      }
+    }
+    return all_ok ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
+  });
+}
