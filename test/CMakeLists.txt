@@ -10,6 +10,7 @@ add_executable(ancfdae_tests
   assembly/pattern_test.cpp
   model/model_test.cpp
   statics/statics_test.cpp
+  statics/enhanced_validation_test.cpp
   theory/beam_theory_test.cpp
   scenarios/clamped_beam_cli_test.cpp
   scenarios/pendulum_cli_test.cpp

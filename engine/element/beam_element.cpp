@@ -25,11 +25,43 @@ Mat3 StVenantKirchhoff(const Mat3& E, double lambda, double mu) {
   return lambda * E.trace() * Mat3::Identity() + 2.0 * mu * E;
 }
 
+// Voigt order [E11, E22, E33, 2 E23, 2 E13, 2 E12] (engineering shears) and its inverse for a
+// stress [S11, S22, S33, S23, S13, S12].
+Vec6 ToVoigt(const Mat3& E) {
+  Vec6 v;
+  v << E(0, 0), E(1, 1), E(2, 2), 2.0 * E(1, 2), 2.0 * E(0, 2), 2.0 * E(0, 1);
+  return v;
+}
+Mat3 StressFromVoigt(const Vec6& s) {
+  Mat3 S;
+  S << s(0), s(5), s(4), s(5), s(1), s(3), s(4), s(3), s(2);
+  return S;
+}
+
+// Voigt pairs (A, B) of the six rows.
+constexpr int kVoigtA[6] = {0, 1, 2, 1, 0, 0};
+constexpr int kVoigtB[6] = {0, 1, 2, 2, 2, 1};
+
+// B = dE_v/de (6 x 24) for the deformation gradient F and the gradients D (row k = D_k):
+// dE_AA/de_ki = F_iA D_kA, d(2 E_AB)/de_ki = F_iA D_kB + F_iB D_kA.
+Eigen::Matrix<double, 6, 24> StrainDerivative(const Mat3& F, const Mat83& D) {
+  Eigen::Matrix<double, 6, 24> B;
+  for (int r = 0; r < 6; ++r) {
+    const int a = kVoigtA[r], b = kVoigtB[r];
+    for (int k = 0; k < kShapeFunctions; ++k) {
+      const Vec3 col = (a == b) ? Vec3(F.col(a) * D(k, a)) : Vec3(F.col(a) * D(k, b) + F.col(b) * D(k, a));
+      B.block<1, 3>(r, 3 * k) = col.transpose();
+    }
+  }
+  return B;
+}
+
 }  // namespace
 
 BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material& material,
-                         Taper taper, const Quadrature& quadrature)
-    : e0_(e0), section_(section), material_(material), taper_(taper), quadrature_(quadrature) {
+                         Taper taper, const Quadrature& quadrature, Formulation formulation)
+    : e0_(e0), section_(section), material_(material), taper_(taper), quadrature_(quadrature),
+      formulation_(formulation) {
   Validate(section_);
   Validate(material_);
   Validate(quadrature_);
@@ -53,6 +85,19 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
         const PointGeometry geo = Geometry(xi, eta, zeta);
         points_.push_back({geo.D, geo.C0, 0.125 * gx.weights[i] * gy.weights[j] * gz.weights[k] * geo.det_j0});
       }
+    }
+  }
+
+  // Enhanced formulation: D0 on the full rule, Dv on the beam axis (weight = section area x l).
+  if (formulation_ == Formulation::kEnhanced) {
+    const double E = material_.E, lambda = material_.lambda(), mu = material_.mu();
+    const double k = 10.0 * (1.0 + material_.nu) / (12.0 + 11.0 * material_.nu);
+    d_full_.diagonal() << E, E, E, mu, k * mu, k * mu;
+    d_axis_.topLeftCorner<3, 3>().setConstant(lambda);
+    d_axis_.topLeftCorner<3, 3>().diagonal().array() += 2.0 * mu - E;
+    for (int i = 0; i < quadrature_.nx; ++i) {
+      const PointGeometry geo = Geometry(0.5 * (gx.points[i] + 1.0), 0.0, 0.0);
+      axis_points_.push_back({geo.D, geo.C0, 0.5 * gx.weights[i] * geo.det_j0});
     }
   }
 
@@ -117,6 +162,10 @@ void BeamElement::CalcGravityForce(const Vec3& g, Vec24& Q) const {
 }
 
 double BeamElement::StrainEnergy(const Vec24& e) const {
+  if (formulation_ == Formulation::kEnhanced) {
+    return EvaluateVoigt(points_, d_full_, e, nullptr, 0.0, 0.0, nullptr, nullptr) +
+           EvaluateVoigt(axis_points_, d_axis_, e, nullptr, 0.0, 0.0, nullptr, nullptr);
+  }
   const double lambda = material_.lambda(), mu = material_.mu();
   double U = 0.0;
   for (const GaussPoint& gp : points_) {
@@ -158,6 +207,11 @@ double BeamElement::MinDetF(const Vec24& e) const {
 
 void BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f,
                            Mat24* H) const {
+  if (formulation_ == Formulation::kEnhanced) {
+    EvaluateVoigt(points_, d_full_, e, v, wK, wC, f, H);
+    EvaluateVoigt(axis_points_, d_axis_, e, v, wK, wC, f, H);
+    return;
+  }
   const double lambda = material_.lambda(), mu = material_.mu();
   const double alpha = v ? material_.damping : 0.0;
   const Eigen::Map<const Mat38> nodal = AsNodalVectors(e);
@@ -211,12 +265,52 @@ void BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC,
   if (f) *f += Eigen::Map<const Vec24>(force.data());
 }
 
+double BeamElement::EvaluateVoigt(const std::vector<GaussPoint>& points, const Mat6& Dv, const Vec24& e,
+                                  const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const {
+  const double alpha = v ? material_.damping : 0.0;
+  const Eigen::Map<const Mat38> nodal = AsNodalVectors(e);
+  Mat38 force = Mat38::Zero();
+  double U = 0.0;
+  for (const GaussPoint& gp : points) {
+    // Strain in Voigt form, stress S_v = D E_v (+ alpha D dE_v/dt).
+    const Mat3 F = nodal * gp.D;
+    const Vec6 Ev = ToVoigt(0.5 * (F.transpose() * F - gp.C0));
+    Vec6 Sv = Dv * Ev;
+    U += 0.5 * gp.w * Ev.dot(Sv);
+    Mat3 Fdot = Mat3::Zero();
+    if (alpha > 0.0) {
+      Fdot.noalias() = Eigen::Map<const Mat38>(v->data()) * gp.D;
+      const Mat3 FtFdot = F.transpose() * Fdot;
+      Sv += alpha * (Dv * ToVoigt(0.5 * (FtFdot + FtFdot.transpose())));
+    }
+    const Mat3 S = StressFromVoigt(Sv);
+    // Force f = int F S D^T dV (= int B^T S_v dV).
+    if (f) force.noalias() += gp.w * (F * S) * gp.D.transpose();
+    if (!H) continue;
+    // Tangent: geometric (D S D^T) (x) I, material (wK + wC alpha) B^T D B, damping wK alpha B^T D B(Fdot).
+    const Eigen::Matrix<double, 6, 24> B = StrainDerivative(F, gp.D);
+    const Eigen::Matrix<double, 6, 24> DB = Dv * B;
+    H->noalias() += (gp.w * (wK + wC * alpha)) * B.transpose() * DB;
+    if (alpha > 0.0 && wK != 0.0) {
+      H->noalias() += (gp.w * wK * alpha) * DB.transpose() * StrainDerivative(Fdot, gp.D);
+    }
+    const Mat8 DSD = gp.D * S * gp.D.transpose();
+    for (int l = 0; l < kShapeFunctions; ++l) {
+      for (int k = 0; k < kShapeFunctions; ++k) H->block<3, 3>(3 * k, 3 * l).diagonal().array() += gp.w * wK * DSD(k, l);
+    }
+  }
+  if (f) *f += Eigen::Map<const Vec24>(force.data());
+  return U;
+}
+
 StrainStress BeamElement::CalcStrainStress(const Vec24& e, double xi, double eta, double zeta) const {
   const PointGeometry geo = Geometry(xi, eta, zeta);
   const Mat3 F = AsNodalVectors(e) * geo.D;
   StrainStress out;
   out.strain = 0.5 * (F.transpose() * F - geo.C0);
-  out.stress = StVenantKirchhoff(out.strain, material_.lambda(), material_.mu());
+  out.stress = formulation_ == Formulation::kEnhanced
+                   ? StressFromVoigt((d_full_ + d_axis_) * ToVoigt(out.strain))
+                   : StVenantKirchhoff(out.strain, material_.lambda(), material_.mu());
   return out;
 }
 

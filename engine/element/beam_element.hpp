@@ -6,6 +6,9 @@
 //   f = dU/de = int F S D^T dV, tangent K = df/de = int (D S D^T) (x) I3 dV + material part
 //   w [lambda g_ik g_jl + mu ((F F^T)_ij (D D^T)_kl + g_il g_jk)] with g = F D^T (DESIGN §3.3).
 //   Kelvin-Voigt damping adds S_d = alpha C : dE/dt to S.
+// The enhanced formulation (Formulation::kEnhanced) replaces the isotropic law by the Voigt
+// split D0 (full rule) + Dv (beam axis) of material.hpp, evaluated by the same kernel through
+// the strain-derivative matrix B (6 x 24): f = int B^T S_v dV, material tangent int B^T D B dV.
 // Mass M = (int rho s s^T dV) (x) I3 and gravity (int rho s dV) (x) g (DESIGN §3.4).
 #pragma once
 
@@ -30,12 +33,13 @@ class BeamElement {
   // Throws std::invalid_argument on an invalid section, material, quadrature or a degenerate
   // reference (zero length, det J0 <= 0 at a Gauss point).
   BeamElement(const Vec24& e0, const Section& section, const Material& material, Taper taper,
-              const Quadrature& quadrature = {});
+              const Quadrature& quadrature = {}, Formulation formulation = Formulation::kContinuum);
 
   const Vec24& reference() const { return e0_; }
   const Section& section() const { return section_; }
   const Material& material() const { return material_; }
   Taper taper() const { return taper_; }
+  Formulation formulation() const { return formulation_; }
   const Quadrature& quadrature() const { return quadrature_; }
   double length() const { return length_; }          // [m]
   double mass() const { return total_mass_; }  // [kg]
@@ -60,7 +64,8 @@ class BeamElement {
   // Smallest det F over the Gauss points; <= 0 means the element has inverted.
   double MinDetF(const Vec24& e) const;
 
-  // Strain and stress at the parametric point (xi in [0,1], eta, zeta in [-1/2, 1/2]).
+  // Strain and stress at the parametric point (xi in [0,1], eta, zeta in [-1/2, 1/2]); for the
+  // enhanced formulation the stress is D0 E plus the Poisson part Dv evaluated at that point.
   StrainStress CalcStrainStress(const Vec24& e, double xi, double eta, double zeta) const;
 
  private:
@@ -77,17 +82,25 @@ class BeamElement {
   PointGeometry Geometry(double xi, double eta, double zeta) const;
   // f += force, H += wK dF/de + wC dF/dv, for the non-null outputs; v == nullptr: no damping.
   void Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const;
+  // The same for a Voigt law D (6 x 6, engineering shears) over the given points; returns the
+  // strain energy of those points.
+  double EvaluateVoigt(const std::vector<GaussPoint>& points, const Mat6& D, const Vec24& e, const Vec24* v, double wK,
+                       double wC, Vec24* f, Mat24* H) const;
 
   Vec24 e0_;
   Section section_;
   Material material_;
   Taper taper_;
   Quadrature quadrature_;
+  Formulation formulation_;
   double length_ = 0.0;
   double total_mass_ = 0.0;
   Mat8 mass_block_;
   Vec8 gravity_shape_;
   std::vector<GaussPoint> points_;
+  std::vector<GaussPoint> axis_points_;  // enhanced: eta = zeta = 0 at each axial point
+  Mat6 d_full_ = Mat6::Zero();           // enhanced: D0
+  Mat6 d_axis_ = Mat6::Zero();           // enhanced: Dv (normal block only)
 };
 
 }  // namespace ancf

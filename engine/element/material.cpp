@@ -19,6 +19,16 @@ void Require(bool ok, const char* name, double value, const char* unit, const ch
 
 }  // namespace
 
+std::string_view ToString(Formulation formulation) {
+  return formulation == Formulation::kEnhanced ? "enhanced" : "continuum";
+}
+
+Formulation ParseFormulation(std::string_view name) {
+  if (name == "continuum") return Formulation::kContinuum;
+  if (name == "enhanced") return Formulation::kEnhanced;
+  throw std::invalid_argument("formulation = '" + std::string(name) + "': must be one of continuum, enhanced");
+}
+
 void Validate(const Section& s) {
   Require(s.a0 > 0.0, "a0", s.a0, "m", "> 0 (section side along y at the start)");
   Require(s.a1 > 0.0, "a1", s.a1, "m", "> 0 (section side along y at the end)");

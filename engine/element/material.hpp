@@ -3,7 +3,22 @@
 // its value and its unit (DESIGN §1.5).
 #pragma once
 
+#include <string_view>
+
 namespace ancf {
+
+// How the material law is integrated (issue #6; Nachbagauer, Gruber & Gerstmayr, J. Comput.
+// Nonlinear Dyn. 8 (2013)): kContinuum integrates the isotropic St. Venant-Kirchhoff law with
+// the element's full rule (the paper's element, which locks); kEnhanced splits the Voigt
+// stiffness into D0 = diag(E, E, E, G, k G, k G) on the full rule (k = 10(1+nu)/(12+11nu) on the
+// two shears involving the beam axis) and the Poisson coupling Dv = C_iso(normal) - E I
+// integrated on the beam axis only (eta = zeta = 0, weighted by the section area).
+enum class Formulation { kContinuum, kEnhanced };
+
+// "continuum", "enhanced".
+std::string_view ToString(Formulation formulation);
+// Inverse of ToString; throws std::invalid_argument naming the value and the choices.
+Formulation ParseFormulation(std::string_view name);
 
 // Rectangular cross section whose sides vary linearly between the element's two nodes:
 // a along the section's y axis, b along z; a0, b0 at node A (xi = 0), a1, b1 at node B.

@@ -84,7 +84,7 @@ int Model::AddTaperedBeam(const TaperedBeamSpec& spec) {
     e0.head<12>() = node_reference(first + i);
     e0.tail<12>() = node_reference(first + i + 1);
     body.elements.push_back(static_cast<int>(elements_.size()));
-    elements_.push_back(ModelElement{BeamElement(e0, local, spec.material, spec.taper, spec.quadrature),
+    elements_.push_back(ModelElement{BeamElement(e0, local, spec.material, spec.taper, spec.quadrature, spec.formulation),
                                      static_cast<int>(bodies_.size()), {first + i, first + i + 1}});
   }
   bodies_.push_back(std::move(body));

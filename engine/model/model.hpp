@@ -34,6 +34,7 @@ struct TaperedBeamSpec {
   Material material;
   Taper taper = Taper::kII;
   Quadrature quadrature;
+  Formulation formulation = Formulation::kContinuum;
 };
 
 struct Body {

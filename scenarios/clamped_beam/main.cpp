@@ -123,6 +123,7 @@ nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<
   nlohmann::json j;
   j["scenario"] = "clamped_beam";
   j["input"] = {{"taper", std::string(ancf::ToString(o.beam.taper))},
+                {"formulation", std::string(ancf::ToString(o.beam.formulation))},
                 {"elements", o.elements},
                 {"length", o.beam.length},
                 {"a0", o.beam.section.a0}, {"a1", o.beam.section.a1},
@@ -180,6 +181,7 @@ int main(int argc, char** argv) {
   o.beam.name = "beam";
   o.beam.material.nu = 0.0;
   ancf::cli::AddTaper(app, o.beam.taper);
+  ancf::cli::AddFormulation(app, o.beam.formulation);
   app.add_option("--elements", o.elements, "numbers of elements, one run each (default 1,2,4,8,16,32)")
       ->delimiter(',')
       ->type_name("N[,N...]");

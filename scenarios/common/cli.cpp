@@ -83,6 +83,15 @@ CLI::Option* AddTaper(CLI::App& app, Taper& taper) {
       "taper model: I, II (as published) or II-consistent (default " + std::string(ToString(taper)) + ")");
 }
 
+CLI::Option* AddFormulation(CLI::App& app, Formulation& formulation) {
+  return app
+      .add_option_function<std::string>(
+          "--formulation", [&formulation](const std::string& name) { formulation = ParseFormulation(name); },
+          "material integration: continuum (the paper's) or enhanced (locking remedy) (default " +
+              std::string(ToString(formulation)) + ")")
+      ->type_name("continuum|enhanced");
+}
+
 void AddSection(CLI::App& app, Section& section) {
   AddNumber(app, "--a0", section.a0, "m", "section side along y at x = 0");
   AddNumber(app, "--a1", section.a1, "m", "section side along y at x = L");

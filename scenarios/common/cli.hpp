@@ -36,6 +36,8 @@ CLI::Option* AddVector3(CLI::App& app, const std::string& name, Vec3& value, con
                         const std::string& text);
 // --taper I|II|II-consistent.
 CLI::Option* AddTaper(CLI::App& app, Taper& taper);
+// --formulation continuum|enhanced.
+CLI::Option* AddFormulation(CLI::App& app, Formulation& formulation);
 // --a0 --a1 --b0 --b1 [m].
 void AddSection(CLI::App& app, Section& section);
 // --E [Pa], --nu [-], --rho [kg/m3], and --damping [s] when with_damping.

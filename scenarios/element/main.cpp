@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
   std::string json_path = "-";
 
   ancf::cli::AddTaper(app, taper);
+  ancf::Formulation formulation = ancf::Formulation::kContinuum;
+  ancf::cli::AddFormulation(app, formulation);
   ancf::cli::AddNumber(app, "--length", length, "m", "element length");
   ancf::cli::AddSection(app, section);
   ancf::cli::AddMaterial(app, material, true);
@@ -76,7 +78,7 @@ int main(int argc, char** argv) {
       e0(12 * node + 7) = 1.0;
       e0(12 * node + 11) = 1.0;
     }
-    const ancf::BeamElement element(e0, section, material, taper, quadrature);
+    const ancf::BeamElement element(e0, section, material, taper, quadrature, formulation);
 
     // Current coordinates: the reference plus the requested perturbations.
     Vec24 e = e0;
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
 
     nlohmann::json out;
     out["input"] = {{"taper", std::string(ancf::ToString(taper))},
+                    {"formulation", std::string(ancf::ToString(formulation))},
                     {"length", length},
                     {"a0", section.a0}, {"a1", section.a1}, {"b0", section.b0}, {"b1", section.b1},
                     {"E", material.E}, {"nu", material.nu}, {"rho", material.rho},

@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
   bool compare_paper = false;
 
   ancf::cli::AddTaper(app, beam.taper);
+  ancf::cli::AddFormulation(app, beam.formulation);
   app.add_option("--elements", elements, "numbers of elements, one run each (default 1,10)")
       ->delimiter(',')
       ->type_name("N[,N...]");
@@ -115,7 +116,7 @@ int main(int argc, char** argv) {
     const ancf::Section& s = beam.section;
     const bool paper_geometry = beam.length == 1.0 && s.a0 == 0.01 && s.b0 == 0.01 && s.a1 == 0.03 && s.b1 == 0.03 &&
                                 beam.material.E == 2.1e11 && beam.material.nu == 0.3 && beam.material.rho == 7850.0 &&
-                                supports == "simply";
+                                supports == "simply" && beam.formulation == ancf::Formulation::kContinuum;
     compare_paper = compare_paper || paper_geometry;
 
     std::vector<Run> runs;
@@ -165,7 +166,8 @@ int main(int argc, char** argv) {
     // Output: table per run, the comparison, JSON, CSV.
     nlohmann::json j;
     j["scenario"] = "modal";
-    j["input"] = {{"taper", std::string(ancf::ToString(beam.taper))}, {"elements", elements},
+    j["input"] = {{"taper", std::string(ancf::ToString(beam.taper))},
+                  {"formulation", std::string(ancf::ToString(beam.formulation))}, {"elements", elements},
                   {"length", beam.length}, {"a0", s.a0}, {"a1", s.a1}, {"b0", s.b0}, {"b1", s.b1},
                   {"E", beam.material.E}, {"nu", beam.material.nu}, {"rho", beam.material.rho},
                   {"supports", supports}, {"modes", settings.modes}, {"solver", solver}};

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   app.add_option("--integrator", integrator, "ida, generalized-alpha, newmark or hht (default ida)")
       ->type_name("NAME");
   ancf::cli::AddTaper(app, beam.taper);
+  ancf::cli::AddFormulation(app, beam.formulation);
   app.add_option("--elements", beam.elements, "number of elements (default 4)")->type_name("N");
   ancf::cli::AddNumber(app, "--length", beam.length, "m", "beam length");
   ancf::cli::AddSection(app, beam.section);
@@ -159,6 +160,7 @@ int main(int argc, char** argv) {
     j["scenario"] = "pendulum";
     j["input"] = {{"integrator", name},
                   {"taper", std::string(ancf::ToString(beam.taper))},
+                  {"formulation", std::string(ancf::ToString(beam.formulation))},
                   {"elements", beam.elements},
                   {"length", beam.length},
                   {"a0", beam.section.a0}, {"a1", beam.section.a1}, {"b0", beam.section.b0}, {"b1", beam.section.b1},

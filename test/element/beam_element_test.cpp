@@ -109,9 +109,10 @@ TEST(BeamElementMass, GravityIsShapeIntegralTimesG) {
 TEST(BeamElementForce, VanishesInTheReferenceAndUnderRigidMotion) {
   std::mt19937 rng(5);
   const Section s = test::PaperSection();
+  for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
   for (Taper taper : test::kAllTapers) {
     const Vec24 e0 = test::StraightReference(1.0);
-    const BeamElement el(e0, s, kSteel, taper);
+    const BeamElement el(e0, s, kSteel, taper, Quadrature{}, formulation);
     // Bound scaled by E V / l: the force scale of a unit strain.
     const double bound = 1e-12 * kSteel.E * el.mass() / kSteel.rho / el.length();
     Vec24 f;
@@ -137,9 +138,10 @@ TEST(BeamElementForce, VanishesInTheReferenceAndUnderRigidMotion) {
 
 TEST(BeamElementDerivatives, ForceIsGradientOfEnergyAndStiffnessIsJacobianOfForce) {
   std::mt19937 rng(9);
+  for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
   for (Taper taper : test::kAllTapers) {
     const Vec24 e0 = test::StraightReference(0.8, Vec3(0.1, 0.2, 0.3), test::RandomRotation(rng));
-    const BeamElement el(e0, test::PaperSection(), kSteel, taper, Quadrature{4, 3, 2});
+    const BeamElement el(e0, test::PaperSection(), kSteel, taper, Quadrature{4, 3, 2}, formulation);
     const Vec24 e = test::Perturbed(e0, 0.05, rng);
     Vec24 f;
     Mat24 K;
@@ -167,9 +169,10 @@ TEST(BeamElementDerivatives, DampingForceAndMatricesMatchFiniteDifferences) {
   std::mt19937 rng(21);
   Material damped = kSteel;
   damped.damping = 2e-3;
+  for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
   for (Taper taper : test::kAllTapers) {
     const Vec24 e0 = test::StraightReference(1.0);
-    const BeamElement el(e0, test::PaperSection(), damped, taper);
+    const BeamElement el(e0, test::PaperSection(), damped, taper, Quadrature{}, formulation);
     const Vec24 e = test::Perturbed(e0, 0.03, rng);
     const Vec24 v = test::Perturbed(Vec24::Zero(), 0.5, rng);
     // d(f + f_d)/de and d(f_d)/dv from the kernel.
@@ -222,8 +225,9 @@ TEST(BeamElementDerivatives, DampingForceVanishesForRigidVelocity) {
 TEST(BeamElementStiffness, FreeElementHasExactlySixZeroEigenvalues) {
   const Section sections[] = {Section{0.02, 0.02, 0.02, 0.02}, test::PaperSection(), Section{0.05, 0.02, 0.01, 0.04}};
   for (const Section& s : sections) {
+    for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
     for (Taper taper : test::kAllTapers) {
-      const BeamElement el(test::StraightReference(1.0), s, kSteel, taper);
+      const BeamElement el(test::StraightReference(1.0), s, kSteel, taper, Quadrature{}, formulation);
       Mat24 K;
       el.CalcStiffness(el.reference(), K);
       Eigen::SelfAdjointEigenSolver<Mat24> eig(K);
@@ -318,6 +322,26 @@ TEST(BeamElementStretch, TaperedExactVariantsIntegrateTheTaperedVolume) {
     const double U = 0.5 * V * (kSteel.lambda() + 2 * kSteel.mu()) * E11 * E11;
     EXPECT_NEAR(el.StrainEnergy(Stretched(el.reference(), eps)), U, 1e-10 * U) << ToString(taper);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Enhanced formulation
+
+TEST(BeamElementEnhanced, UniaxialStretchCarriesOnlyTheAxialPoissonCouplingOnTheAxis) {
+  // Uniform stretch F = diag(1 + eps, 1, 1): D0 gives S11 = E E11 everywhere, Dv adds
+  // (lambda + 2 mu - E) E11 on the axis, so U = V/2 [E + (lambda + 2 mu - E)] E11^2 = the
+  // isotropic (lambda + 2 mu) value: the split is exact for a uniform strain.
+  const double L = 1.5, a = 0.02, b = 0.03, eps = 0.01, E11 = eps + 0.5 * eps * eps;
+  for (Taper taper : test::kAllTapers) {
+    const BeamElement cont(test::StraightReference(L), Section{a, a, b, b}, kSteel, taper);
+    const BeamElement enh(test::StraightReference(L), Section{a, a, b, b}, kSteel, taper, Quadrature{},
+                          Formulation::kEnhanced);
+    const Vec24 e = Stretched(enh.reference(), eps);
+    EXPECT_NEAR(enh.StrainEnergy(e), cont.StrainEnergy(e), 1e-9 * cont.StrainEnergy(e)) << ToString(taper);
+    EXPECT_NEAR(enh.StrainEnergy(e), 0.5 * a * b * L * (kSteel.lambda() + 2 * kSteel.mu()) * E11 * E11, 1e-9 * enh.StrainEnergy(e));
+  }
+  EXPECT_EQ(ParseFormulation("enhanced"), Formulation::kEnhanced);
+  EXPECT_THROW(ParseFormulation("reduced"), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------------------------------------
