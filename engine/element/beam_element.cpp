@@ -38,6 +38,10 @@ Mat3 StressFromVoigt(const Vec6& s) {
   return S;
 }
 
+// Axis pairs (i <= j) of the batched continuum tangent.
+constexpr int kPairI[6] = {0, 0, 0, 1, 1, 2};
+constexpr int kPairJ[6] = {0, 1, 2, 1, 2, 2};
+
 // Voigt pairs (A, B) of the six rows.
 constexpr int kVoigtA[6] = {0, 1, 2, 1, 0, 0};
 constexpr int kVoigtB[6] = {0, 1, 2, 2, 2, 1};
@@ -86,6 +90,15 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
         points_.push_back({geo.D, geo.C0, 0.125 * gx.weights[i] * gy.weights[j] * gz.weights[k] * geo.det_j0});
       }
     }
+  }
+
+  // The isotropic law in Voigt form, for the damped continuum.
+  {
+    const double lambda = material_.lambda(), mu = material_.mu();
+    d_iso_.setZero();
+    d_iso_.topLeftCorner<3, 3>().setConstant(lambda);
+    d_iso_.topLeftCorner<3, 3>().diagonal().array() += 2.0 * mu;
+    d_iso_.bottomRightCorner<3, 3>().diagonal().setConstant(mu);
   }
 
   // Enhanced formulation: D0 on the full rule, Dv on the beam axis (weight = section area x l).
@@ -212,57 +225,64 @@ void BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC,
     EvaluateVoigt(axis_points_, d_axis_, e, v, wK, wC, f, H);
     return;
   }
+  // Continuum with Kelvin-Voigt damping: the general Voigt path with the isotropic law.
+  if (v && material_.damping > 0.0) {
+    EvaluateVoigt(points_, d_iso_, e, v, wK, wC, f, H);
+    return;
+  }
+  // Elastic continuum: per Gauss point F = X D_g (fixed-size 3 x 8 by 8 x 3), the force
+  // f = sum_g w F S D_g^T.
   const double lambda = material_.lambda(), mu = material_.mu();
-  const double alpha = v ? material_.damping : 0.0;
+  const int ng = static_cast<int>(points_.size());
   const Eigen::Map<const Mat38> nodal = AsNodalVectors(e);
   Mat38 force = Mat38::Zero();
-  for (const GaussPoint& gp : points_) {
-    // Deformation gradient, strain and stress at the Gauss point.
-    const Mat3 F = nodal * gp.D;
-    const Mat3 E = 0.5 * (F.transpose() * F - gp.C0);
-    Mat3 S = StVenantKirchhoff(E, lambda, mu);
-    Mat3 Fdot = Mat3::Zero();
-    // Kelvin-Voigt: S_d = alpha (lambda tr(Edot) I + 2 mu Edot), Edot = sym(F^T Fdot).
-    if (alpha > 0.0) {
-      Fdot.noalias() = Eigen::Map<const Mat38>(v->data()) * gp.D;
-      const Mat3 FtFdot = F.transpose() * Fdot;
-      const Mat3 Edot = 0.5 * (FtFdot + FtFdot.transpose());
-      S += alpha * StVenantKirchhoff(Edot, lambda, mu);
+  // Tangent accumulators in axis-major form (DESIGN §3.3 / issue #8): for axes (i, j) the 8 x 8
+  // block over shape functions (k, l) is
+  //   lambda B_ij + mu B_ij^T + sum_g w mu (F F^T)_ij D_g D_g^T + delta_ij sum_g w D_g S D_g^T,
+  // with B_ij = sum_g w g_i^T g_j and g = F D_g^T (3 x 8), g_i its row i.
+  PointsBy8 G[3], Gw[3];
+  Mat8 A[6], Gs;
+  if (H) {
+    for (int i = 0; i < 3; ++i) {
+      G[i].resize(ng, 8);
+      Gw[i].resize(ng, 8);
     }
-    // Force: f = int F S D^T dV.
-    if (f) force.noalias() += gp.w * (F * S) * gp.D.transpose();
+    for (Mat8& a : A) a.setZero();
+    Gs.setZero();
+  }
+  for (int g = 0; g < ng; ++g) {
+    const GaussPoint& gp = points_[static_cast<std::size_t>(g)];
+    const Mat3 F = nodal * gp.D;
+    const Mat3 S = StVenantKirchhoff(0.5 * (F.transpose() * F - gp.C0), lambda, mu);
+    if (f) force.noalias() += ((gp.w * F) * S) * gp.D.transpose();
     if (!H) continue;
-    // Tangent blocks (k, l), each 3 x 3 over (i, j):
-    //   wK (D S D^T)_kl I                                      geometric part
-    //   (wK + wC alpha) [lambda g_k g_l^T + mu g_l g_k^T + mu (DD^T)_kl F F^T]   material part
-    //   wK alpha [lambda g_k gd_l^T + mu g_l gd_k^T + mu (DD^T)_kl F Fdot^T]     d(S_d)/de part
-    const Mat38 g = F * gp.D.transpose();
-    const Mat8 DD = gp.D * gp.D.transpose();
-    const Mat8 DSD = gp.D * S * gp.D.transpose();
+    const Mat83& Dg = gp.D;
+    const Mat38 gm = F * Dg.transpose();
+    for (int i = 0; i < 3; ++i) {
+      G[i].row(g) = gm.row(i);
+      Gw[i].row(g) = gp.w * gm.row(i);
+    }
+    const Mat8 DD = Dg * Dg.transpose();
     const Mat3 FFt = F * F.transpose();
-    const double wm = gp.w * (wK + wC * alpha);
-    const double wg = gp.w * wK;
+    for (int p = 0; p < 6; ++p) A[p].noalias() += (gp.w * mu * FFt(kPairI[p], kPairJ[p])) * DD;
+    Gs.noalias() += Dg * (gp.w * S) * Dg.transpose();
+  }
+  if (f) *f += Eigen::Map<const Vec24>(force.data());
+  if (!H) return;
+  // Scatter the six axis pairs into the node-major 24 x 24 tangent (symmetric).
+  for (int p = 0; p < 6; ++p) {
+    const int i = kPairI[p], j = kPairJ[p];
+    const Mat8 B = G[i].transpose() * Gw[j];
+    Mat8 K = lambda * B + mu * B.transpose() + A[p];
+    if (i == j) K += Gs;
+    K *= wK;
     for (int l = 0; l < kShapeFunctions; ++l) {
       for (int k = 0; k < kShapeFunctions; ++k) {
-        Mat3 block = wm * (lambda * g.col(k) * g.col(l).transpose() + mu * g.col(l) * g.col(k).transpose() +
-                           (mu * DD(k, l)) * FFt);
-        block.diagonal().array() += wg * DSD(k, l);
-        H->block<3, 3>(3 * k, 3 * l) += block;
-      }
-    }
-    if (alpha > 0.0 && wK != 0.0) {
-      const Mat38 gd = Fdot * gp.D.transpose();
-      const Mat3 FFdt = F * Fdot.transpose();
-      const double wd = gp.w * wK * alpha;
-      for (int l = 0; l < kShapeFunctions; ++l) {
-        for (int k = 0; k < kShapeFunctions; ++k) {
-          H->block<3, 3>(3 * k, 3 * l) += wd * (lambda * g.col(k) * gd.col(l).transpose() +
-                                                 mu * g.col(l) * gd.col(k).transpose() + (mu * DD(k, l)) * FFdt);
-        }
+        (*H)(3 * k + i, 3 * l + j) += K(k, l);
+        if (i != j) (*H)(3 * l + j, 3 * k + i) += K(k, l);
       }
     }
   }
-  if (f) *f += Eigen::Map<const Vec24>(force.data());
 }
 
 double BeamElement::EvaluateVoigt(const std::vector<GaussPoint>& points, const Mat6& Dv, const Vec24& e,

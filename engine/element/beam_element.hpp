@@ -27,6 +27,11 @@ struct StrainStress {
   Mat3 stress;  // S [Pa]
 };
 
+// Per-Gauss-point work arrays of the batched kernel: dynamic size with a fixed maximum, so they
+// live on the stack (no heap allocation in a kernel call).
+inline constexpr int kMaxElementGaussPoints = kMaxGaussPoints * kMaxGaussPoints * kMaxGaussPoints;
+using PointsBy8 = Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::ColMajor, kMaxElementGaussPoints, 8>;
+
 class BeamElement {
  public:
   // e0: reference coordinates (straight or not); the reference state is stress-free.
@@ -98,6 +103,7 @@ class BeamElement {
   Mat8 mass_block_;
   Vec8 gravity_shape_;
   std::vector<GaussPoint> points_;
+  Mat6 d_iso_;                                      // isotropic law, Voigt form
   std::vector<GaussPoint> axis_points_;  // enhanced: eta = zeta = 0 at each axial point
   Mat6 d_full_ = Mat6::Zero();           // enhanced: D0
   Mat6 d_axis_ = Mat6::Zero();           // enhanced: Dv (normal block only)

@@ -176,9 +176,17 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     Eigen::MatrixXd T = Eigen::MatrixXd::Identity(n, n);
     if (m > 0) T = Eigen::FullPivLU<Eigen::MatrixXd>(Eigen::MatrixXd(View(assembly.g_pattern(), g))).kernel();
     null_dimension = T.cols();
-    const Eigen::MatrixXd Kr = T.transpose() * K * T;
+    // Reduced pencil, symmetrically scaled by diag(M_r)^-1/2: position and slope coordinates
+    // differ in mass by the squared section size, and the scaling keeps the Cholesky reduction
+    // accurate for the lowest modes.
+    Eigen::MatrixXd Kr = T.transpose() * K * T;
     Eigen::MatrixXd Mr = T.transpose() * M * T;
+    const Eigen::VectorXd scale = Mr.diagonal().cwiseAbs().cwiseSqrt().cwiseInverse();
+    Kr = scale.asDiagonal() * Kr * scale.asDiagonal();
+    Mr = scale.asDiagonal() * Mr * scale.asDiagonal();
+    Kr = 0.5 * (Kr + Kr.transpose());
     Mr = 0.5 * (Mr + Mr.transpose());
+    T = T * scale.asDiagonal();
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kr, Mr);
     if (eig.info() != Eigen::Success) {
       result.report.message = "generalized eigenproblem failed (mass matrix not positive definite on the constraint null space)";
