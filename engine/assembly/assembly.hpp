@@ -22,6 +22,7 @@ class Assembly {
  public:
   // Validates the model (Model::Validate); the model must outlive the assembly.
   explicit Assembly(const Model& model);
+  explicit Assembly(Model&&) = delete;
 
   const Model& model() const { return model_; }
   int num_q() const { return n_; }

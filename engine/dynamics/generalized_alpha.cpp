@@ -226,7 +226,7 @@ StepResult TryStep(const Assembly& assembly, const Coefficients& c, const Genera
     ws.kkt.Scatter(0, 1.0, ws.kvals, ws.kkt_values);
     ws.kkt.Scatter(1, 1.0, ws.gvals, ws.kkt_values);
     ws.kkt.Scatter(2, 1.0, ws.gvals, ws.kkt_values);
-    if (!ws.klu.Factor(ws.kkt_values)) {
+    if (!ws.klu.Refactor(ws.kkt_values)) {
       result.failure = StepFailure::kSingular;
       return result;
     }
@@ -418,6 +418,14 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   Trajectory trajectory;
   trajectory.stats.last_order = 2;
   trajectory.t_reached = dyn.t0;
+  // The first sample, before anything can fail.
+  const std::vector<double> output_times = OutputTimes(dyn);
+  trajectory.samples.reserve(output_times.size() + 1);
+  const auto emit = [&](double t) {
+    trajectory.samples.push_back(MakeSample(assembly, t, ws.q_n, ws.v_n, ws.lambda_n));
+    if (on_sample) on_sample(trajectory.samples.back());
+  };
+  emit(dyn.t0);
   {
     const Instant at0{dyn.t0, 1.0};
     std::vector<double> g0(static_cast<std::size_t>(assembly.g_pattern().nnz()));
@@ -431,14 +439,6 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
     if (m > 0) ws.history_n.noalias() += View(assembly.g_pattern(), g0).transpose() * ws.lambda_n;
   }
 
-  // The first sample.
-  const std::vector<double> output_times = OutputTimes(dyn);
-  trajectory.samples.reserve(output_times.size() + 1);
-  const auto emit = [&](double t) {
-    trajectory.samples.push_back(MakeSample(assembly, t, ws.q_n, ws.v_n, ws.lambda_n));
-    if (on_sample) on_sample(trajectory.samples.back());
-  };
-  emit(dyn.t0);
 
   // Time loop: steps of dt, shortened to land on every output time.
   double t = dyn.t0;

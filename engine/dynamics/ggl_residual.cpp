@@ -73,16 +73,19 @@ bool GglSystem::Residual(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
   const bool ok = assembly_.CalcForces(at, q_, v_, Q_);
   assembly_.CalcConstraintJacobian(at, q_, gvals_);
   const auto G = View(assembly_.g_pattern(), gvals_);
-  // F_q = q' - v + G^T mu, F_v = M v' - Q + G^T lambda.
-  r.segment(0, n_) = yp.segment(0, n_) - v_ + G.transpose() * mu_;
-  r.segment(n_, n_) = View(assembly_.qq_pattern(), assembly_.mass_values()) * yp.segment(n_, n_) - Q_ +
-                      G.transpose() * lambda_;
+  // F_q = q' - v + G^T mu, F_v = M v' - Q + G^T lambda (sparse products written in place).
+  r.segment(0, n_) = yp.segment(0, n_) - v_;
+  r.segment(0, n_).noalias() += G.transpose() * mu_;
+  r.segment(n_, n_).noalias() = View(assembly_.qq_pattern(), assembly_.mass_values()) * yp.segment(n_, n_);
+  r.segment(n_, n_) -= Q_;
+  r.segment(n_, n_).noalias() += G.transpose() * lambda_;
   if (m_ > 0) {
     // F_lam = Phi, F_mu = G v + Phi_t.
     assembly_.CalcPhi(at, q_, phi_);
     assembly_.CalcPhiT(at, q_, phi_t_);
     r.segment(2 * n_, m_) = phi_;
-    r.segment(2 * n_ + m_, m_) = G * v_ + phi_t_;
+    r.segment(2 * n_ + m_, m_).noalias() = G * v_;
+    r.segment(2 * n_ + m_, m_) += phi_t_;
   }
   return ok && r.allFinite();
 }

@@ -24,6 +24,7 @@ namespace ancf {
 class GglSystem {
  public:
   explicit GglSystem(const Assembly& assembly);
+  explicit GglSystem(Assembly&&) = delete;
 
   int size() const { return 2 * n_ + 2 * m_; }
   int num_q() const { return n_; }

@@ -37,13 +37,18 @@ struct IdaProblem {
   explicit IdaProblem(const Assembly& a) : ggl(a), values(static_cast<std::size_t>(ggl.pattern().nnz())) {}
 };
 
+// The callbacks never throw (DESIGN §1.5): anything unexpected is fatal (-1) for IDA.
 int ResidualCallback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
-  auto* p = static_cast<IdaProblem*>(data);
-  return p->ggl.Residual(t, sundials::AsEigen(y), sundials::AsEigen(yp), sundials::AsEigen(r)) ? 0 : 1;
+  try {
+    auto* p = static_cast<IdaProblem*>(data);
+    return p->ggl.Residual(t, sundials::AsEigen(y), sundials::AsEigen(yp), sundials::AsEigen(r)) ? 0 : 1;
+  } catch (...) {
+    return -1;
+  }
 }
 
 int JacobianCallback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector, N_Vector, SUNMatrix J, void* data, N_Vector,
-                     N_Vector, N_Vector) {
+                     N_Vector, N_Vector) try {
   auto* p = static_cast<IdaProblem*>(data);
   const bool ok = p->ggl.Jacobian(t, cj, sundials::AsEigen(y), p->values);
   const CscPattern& pattern = p->ggl.pattern();
@@ -58,10 +63,16 @@ int JacobianCallback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector, N_Vect
     std::copy(p->values.begin(), p->values.end(), SUNSparseMatrix_Data(J));
   }
   return ok ? 0 : 1;
+} catch (...) {
+  return -1;
 }
 
-void ErrorHandler(int, const char* module, const char* function, char* msg, void* data) {
-  static_cast<IdaProblem*>(data)->last_error = std::string(module) + ":" + function + ": " + msg;
+void ErrorHandler(int, const char* module, const char* function, char* msg, void* data) noexcept {
+  try {
+    static_cast<IdaProblem*>(data)->last_error =
+        std::string(module ? module : "") + ":" + (function ? function : "") + ": " + (msg ? msg : "");
+  } catch (...) {
+  }
 }
 
 std::string FlagName(int flag) {
@@ -71,6 +82,14 @@ std::string FlagName(int flag) {
 
 void Check(int flag, const char* call) {
   if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + FlagName(flag));
+}
+
+// The linear-solver interface functions return IDALS_* codes.
+void CheckLs(int flag, const char* call) {
+  if (flag < 0) {
+    std::unique_ptr<char, decltype(&std::free)> name(IDAGetLinReturnFlagName(flag), &std::free);
+    throw std::runtime_error(std::string(call) + " failed: " + (name ? name.get() : std::to_string(flag)));
+  }
 }
 
 double ValueOr(double value, double fallback) { return std::isfinite(value) ? value : fallback; }
@@ -178,52 +197,67 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
     J = sundials::MakeSparseMatrix(problem.ggl.pattern(), ctx);
     ls = sundials::MakeKlu(y.get(), J.get(), ctx);
   }
-  Check(IDASetLinearSolver(ida.get(), ls.get(), J.get()), "IDASetLinearSolver");
-  Check(IDASetJacFn(ida.get(), JacobianCallback), "IDASetJacFn");
+  CheckLs(IDASetLinearSolver(ida.get(), ls.get(), J.get()), "IDASetLinearSolver");
+  CheckLs(IDASetJacFn(ida.get(), JacobianCallback), "IDASetJacFn");
 
   Trajectory traj;
-  auto emit = [&](double t) {
-    const auto ye = sundials::AsEigen(y.get());
+  sundials::Vector y_interp = sundials::MakeVector(N, ctx);
+  auto emit = [&](double t, N_Vector state) {
+    const auto ye = sundials::AsEigen(state);
     traj.samples.push_back(MakeSample(assembly, t, ye.segment(0, n), ye.segment(n, n), ye.segment(2 * n, m)));
     if (on_sample) on_sample(traj.samples.back());
     traj.t_reached = t;
   };
-  emit(dyn.t0);
+  emit(dyn.t0, y.get());
 
-  // Output loop: IDA_NORMAL interpolates to each output time; with output_every_step the
-  // internal steps up to it are sampled too.
+  // Output loop. IDA_NORMAL interpolates to each output time. With output_every_step IDA takes
+  // one internal step per call; the output times it passed are interpolated (IDAGetDky into a
+  // separate vector), then the step itself is sampled.
+  const std::vector<double> outputs = OutputTimes(dyn);
+  std::size_t next = 0;
   int flag = IDA_SUCCESS;
+  bool step_limit = false;
   double t = dyn.t0;
-  for (double tout : OutputTimes(dyn)) {
-    while (t < tout) {
-      flag = IDASolve(ida.get(), tout, &t, y.get(), yp.get(), settings.output_every_step ? IDA_ONE_STEP : IDA_NORMAL);
+  while (next < outputs.size()) {
+    if (!settings.output_every_step) {
+      flag = IDASolve(ida.get(), outputs[next], &t, y.get(), yp.get(), IDA_NORMAL);
       if (flag < 0) break;
-      if (settings.output_every_step && t < tout) emit(t);
+      emit(outputs[next++], y.get());
+    } else {
+      flag = IDASolve(ida.get(), dyn.t_end, &t, y.get(), yp.get(), IDA_ONE_STEP);
+      if (flag < 0) break;
+      while (next < outputs.size() && outputs[next] <= t) {
+        Check(IDAGetDky(ida.get(), outputs[next], 0, y_interp.get()), "IDAGetDky");
+        emit(outputs[next++], y_interp.get());
+      }
+      if (t > traj.t_reached) emit(t, y.get());
+      long steps = 0;
+      Check(IDAGetNumSteps(ida.get(), &steps), "IDAGetNumSteps");
+      if (steps >= settings.max_steps && next < outputs.size()) {
+        step_limit = true;
+        break;
+      }
     }
-    if (flag < 0) break;
-    if (settings.output_every_step && t > tout) {
-      Check(IDAGetDky(ida.get(), tout, 0, y.get()), "IDAGetDky");
-      t = tout;
-    }
-    emit(tout);
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > dyn.max_seconds) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > dyn.max_seconds &&
+        next < outputs.size()) {
       traj.report.status = SolveReport::Status::kFailed;
       traj.report.flag = "MAX_SECONDS";
-      traj.report.message = "wall-time limit of " + FormatNumber(dyn.max_seconds) + " s reached at t = " + FormatNumber(tout) + " s";
+      traj.report.message = "wall-time limit of " + FormatNumber(dyn.max_seconds) + " s reached at t = " +
+                            FormatNumber(traj.t_reached) + " s";
       break;
     }
   }
 
   // Statistics.
   long nst = 0, nre = 0, nje = 0, nni = 0, netf = 0, ncfn = 0;
-  IDAGetNumSteps(ida.get(), &nst);
-  IDAGetNumResEvals(ida.get(), &nre);
-  IDAGetNumJacEvals(ida.get(), &nje);
-  IDAGetNumNonlinSolvIters(ida.get(), &nni);
-  IDAGetNumErrTestFails(ida.get(), &netf);
-  IDAGetNumNonlinSolvConvFails(ida.get(), &ncfn);
-  IDAGetLastStep(ida.get(), &traj.stats.last_step);
-  IDAGetLastOrder(ida.get(), &traj.stats.last_order);
+  Check(IDAGetNumSteps(ida.get(), &nst), "IDAGetNumSteps");
+  Check(IDAGetNumResEvals(ida.get(), &nre), "IDAGetNumResEvals");
+  CheckLs(IDAGetNumJacEvals(ida.get(), &nje), "IDAGetNumJacEvals");
+  Check(IDAGetNumNonlinSolvIters(ida.get(), &nni), "IDAGetNumNonlinSolvIters");
+  Check(IDAGetNumErrTestFails(ida.get(), &netf), "IDAGetNumErrTestFails");
+  Check(IDAGetNumNonlinSolvConvFails(ida.get(), &ncfn), "IDAGetNumNonlinSolvConvFails");
+  Check(IDAGetLastStep(ida.get(), &traj.stats.last_step), "IDAGetLastStep");
+  Check(IDAGetLastOrder(ida.get(), &traj.stats.last_order), "IDAGetLastOrder");
   traj.stats.steps = nst;
   traj.stats.residual_evaluations = nre;
   traj.stats.jacobian_evaluations = nje;
@@ -231,14 +265,19 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   traj.stats.error_test_failures = netf;
   traj.stats.convergence_failures = ncfn;
   traj.report.iterations = nni;
-  if (flag < 0) {
+  if (step_limit) {
+    traj.report.status = SolveReport::Status::kFailed;
+    traj.report.flag = "IDA_TOO_MUCH_WORK";
+    traj.report.message = "IDA failed at t = " + FormatNumber(t) + " s (IDA_TOO_MUCH_WORK): " +
+                          std::to_string(settings.max_steps) + " steps taken before reaching t_end";
+  } else if (flag < 0) {
     double t_fail = t;
     IDAGetCurrentTime(ida.get(), &t_fail);
     traj.report.status = SolveReport::Status::kFailed;
     traj.report.flag = FlagName(flag);
     traj.report.message = "IDA failed at t = " + FormatNumber(t_fail) + " s (" + traj.report.flag + ")" +
                           (problem.last_error.empty() ? "" : ": " + problem.last_error);
-  } else if (traj.report.flag != "MAX_SECONDS") {
+  } else if (traj.report.flag != "MAX_SECONDS" && !step_limit) {
     traj.report.status = SolveReport::Status::kSuccess;
     traj.report.flag = FlagName(flag);
     traj.report.message = "reached t = " + FormatNumber(traj.t_reached) + " s in " + std::to_string(nst) + " steps";

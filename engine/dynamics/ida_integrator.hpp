@@ -25,7 +25,7 @@ struct IdaSettings {
   double atol = std::numeric_limits<double>::quiet_NaN();
   double max_step = 0.0;  // [s], 0 = no limit
   int max_order = 2;      // BDF order limit, 1..5 (2 = A-stable; see README for the measurements)
-  long max_steps = 500000;  // internal steps in all before failure
+  long max_steps = 500000;  // internal steps per output interval (in all with output_every_step)
   // IDASetDeltaCjLSetup: Jacobian reuse while cj changes by less than this fraction; 0 refactors
   // whenever cj changes (notes/solvers.md §1.3: far fewer convergence failures on GGL).
   double delta_cj = 0.0;

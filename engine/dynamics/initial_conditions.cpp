@@ -71,7 +71,7 @@ State ConsistentState(const Assembly& assembly, double t0, const Eigen::VectorXd
     Eigen::VectorXd phi(m);
     assembly.CalcPhi(at, s.q, phi);
     int iteration = 0;
-    while (phi.cwiseAbs().maxCoeff() > settings.tolerance) {
+    while (!(phi.cwiseAbs().maxCoeff() <= settings.tolerance)) {  // also leaves no NaN through
       if (++iteration > settings.max_iterations || !phi.allFinite()) {
         throw std::invalid_argument("initial conditions: the positions cannot satisfy the constraints (max |Phi| = " +
                                     FormatNumber(phi.cwiseAbs().maxCoeff()) + " after " +

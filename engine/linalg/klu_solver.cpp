@@ -1,6 +1,8 @@
 // KLU wrapper (see klu_solver.hpp).
 #include "engine/linalg/klu_solver.hpp"
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <klu.h>
@@ -12,7 +14,7 @@ struct KluSolver::Impl {
   klu_l_common common;
   klu_l_symbolic* symbolic = nullptr;
   klu_l_numeric* numeric = nullptr;
-  std::vector<double> values;  // copy of the last factored values (KLU reads them in place)
+  bool factored = false;  // the numeric object holds a complete factorization
 
   explicit Impl(const CscPattern& p) : pattern(p) {
     klu_l_defaults(&common);
@@ -24,6 +26,8 @@ struct KluSolver::Impl {
     if (numeric) klu_l_free_numeric(&numeric, &common);
     if (symbolic) klu_l_free_symbolic(&symbolic, &common);
   }
+  Index* colptr() const { return const_cast<Index*>(pattern.colptr.data()); }
+  Index* rowind() const { return const_cast<Index*>(pattern.rowind.data()); }
 };
 
 KluSolver::KluSolver(const CscPattern& pattern) : impl_(new Impl(pattern)) {}
@@ -32,32 +36,40 @@ KluSolver::~KluSolver() { delete impl_; }
 
 bool KluSolver::Factor(std::span<const double> values) {
   Impl& s = *impl_;
+  if (static_cast<Index>(values.size()) != s.pattern.nnz()) return false;
   if (s.numeric) klu_l_free_numeric(&s.numeric, &s.common);
-  s.values.assign(values.begin(), values.end());
-  s.numeric = klu_l_factor(const_cast<Index*>(s.pattern.colptr.data()), const_cast<Index*>(s.pattern.rowind.data()),
-                           s.values.data(), s.symbolic, &s.common);
-  return s.numeric != nullptr && s.common.status == KLU_OK;
+  // KLU reads the values during the call only.
+  s.numeric = klu_l_factor(s.colptr(), s.rowind(), const_cast<double*>(values.data()), s.symbolic, &s.common);
+  s.factored = s.numeric != nullptr && s.common.status == KLU_OK;
+  return s.factored;
 }
 
 bool KluSolver::Refactor(std::span<const double> values) {
   Impl& s = *impl_;
-  if (!s.numeric) return Factor(values);
-  s.values.assign(values.begin(), values.end());
-  return klu_l_refactor(const_cast<Index*>(s.pattern.colptr.data()), const_cast<Index*>(s.pattern.rowind.data()),
-                        s.values.data(), s.symbolic, s.numeric, &s.common) == 1 &&
-         s.common.status == KLU_OK;
+  if (!s.factored) return Factor(values);
+  if (static_cast<Index>(values.size()) != s.pattern.nnz()) return false;
+  // Same pivots as the last Factor; a failure or a poor pivot (rcond below eps^(2/3), the test
+  // SUNDIALS' KLU interface uses) falls back to a fresh factorization with pivoting.
+  const bool ok = klu_l_refactor(s.colptr(), s.rowind(), const_cast<double*>(values.data()), s.symbolic, s.numeric,
+                                 &s.common) == 1 &&
+                  s.common.status == KLU_OK && klu_l_rcond(s.symbolic, s.numeric, &s.common) == 1 &&
+                  s.common.rcond >= std::cbrt(std::numeric_limits<double>::epsilon() *
+                                              std::numeric_limits<double>::epsilon());
+  if (ok) return true;
+  s.factored = false;
+  return Factor(values);
 }
 
 double KluSolver::rcond() const {
   Impl& s = *impl_;
-  if (!s.numeric) return 0.0;
+  if (!s.factored) return 0.0;
   klu_l_rcond(s.symbolic, s.numeric, &s.common);
   return s.common.rcond;
 }
 
 bool KluSolver::Solve(Eigen::Ref<Eigen::VectorXd> rhs) const {
   Impl& s = *impl_;
-  if (!s.numeric) return false;
+  if (!s.factored || rhs.size() != s.pattern.rows) return false;
   return klu_l_solve(s.symbolic, s.numeric, rhs.size(), 1, rhs.data(), &s.common) == 1;
 }
 

@@ -1,8 +1,10 @@
 // Sparse LU with SuiteSparse KLU (64-bit API, klu_l_*) on a fixed CSC pattern: the symbolic
 // analysis is done once per pattern, each Factor() is numerical only (a fresh factorization with
-// pivoting; Refactor() reuses the pivot order when the values changed moderately).
+// partial pivoting); Refactor() reuses the last pivot order and falls back to Factor() when that
+// fails or its pivots degrade (rcond < eps^(2/3)).
 #pragma once
 
+#include <cmath>
 #include <span>
 
 #include <Eigen/Core>
@@ -15,6 +17,7 @@ class KluSolver {
  public:
   // Analyses the pattern (kept by reference: it must outlive the solver).
   explicit KluSolver(const CscPattern& pattern);
+  explicit KluSolver(CscPattern&&) = delete;
   ~KluSolver();
   KluSolver(const KluSolver&) = delete;
   KluSolver& operator=(const KluSolver&) = delete;
@@ -23,9 +26,10 @@ class KluSolver {
   bool Factor(std::span<const double> values);
   // Numerical factorization reusing the last pivot order (after a successful Factor).
   bool Refactor(std::span<const double> values);
-  // Reciprocal condition estimate of the last factorization (klu_rcond: cheap, pessimistic).
+  // klu_rcond of the last factorization: min |U_ii| / max |U_ii| (a cheap pivot-quality
+  // measure, not a condition estimate); 0 without a factorization.
   double rcond() const;
-  // rhs <- A^-1 rhs with the last factorization; false if none.
+  // rhs <- A^-1 rhs with the last factorization; false if none or the size is wrong.
   bool Solve(Eigen::Ref<Eigen::VectorXd> rhs) const;
 
  private:

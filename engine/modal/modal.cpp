@@ -5,6 +5,7 @@
 #include <span>
 #include <utility>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -95,7 +96,7 @@ class ConstrainedShiftInvert {
   void perform_op(const double* x, double* y) const {
     rhs_.head(n_) = Eigen::Map<const Eigen::VectorXd>(x, n_);
     rhs_.tail(m_).setZero();
-    klu_.Solve(rhs_);
+    if (!klu_.Solve(rhs_)) rhs_.setConstant(std::numeric_limits<double>::quiet_NaN());
     Eigen::Map<Eigen::VectorXd>(y, n_) = rhs_.head(n_);
   }
 
@@ -202,6 +203,8 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     // space by one operator application. It is pseudo-random (fixed seed: deterministic):
     // a symmetric start vector would never see the second mode of a pair of equal frequencies
     // (square sections), which single-vector Lanczos needs round-off or asymmetry to find.
+    // A singular K - sigma M (Spectra factors in its constructor) is a reported failure.
+    try {
     ConstrainedShiftInvert op(assembly, k, g);
     MassProduct bop(assembly);
     const int nev = std::min(settings.modes, n - m - 1);
@@ -231,13 +234,18 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
       largest = std::max(largest, k[d] / assembly.mass_values()[d]);
     }
     null_dimension = n - m;
+    } catch (const std::runtime_error& e) {
+      result.report.message = std::string("shift-invert Lanczos: ") + e.what();
+      result.report.flag = "SPECTRA_SHIFT_SINGULAR";
+      return result;
+    }
   }
   for (int i = 0; i < eigenvalues.size(); ++i) {
     Mode mode;
     mode.index = i + 1;
     const double w2 = eigenvalues(i);
     const bool rigid = std::abs(w2) <= settings.rigid_threshold * largest;
-    mode.omega_rad_s = rigid ? 0.0 : std::sqrt(std::max(w2, 0.0));
+    mode.omega_rad_s = std::sqrt(std::max(w2, 0.0));  // rigid modes keep their round-off value
     mode.frequency_hz = mode.omega_rad_s / (2.0 * std::numbers::pi);
     mode.shape = vectors.col(i);
     mode.shape /= std::sqrt(mode.shape.dot(M * mode.shape));

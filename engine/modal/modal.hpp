@@ -29,7 +29,7 @@ struct EnergySplit {
 
 struct Mode {
   int index = 0;              // 1-based, ascending frequency
-  double omega_rad_s = 0.0;   // [rad/s]
+  double omega_rad_s = 0.0;   // [rad/s] (rigid modes: the computed round-off value)
   double frequency_hz = 0.0;  // [Hz]
   Eigen::VectorXd shape;      // full coordinates, phi^T M phi = 1
   EnergySplit energy_split;

@@ -27,10 +27,10 @@ constexpr double kMinReferenceForce = 1e-4;
 // KINSOL's scaled step tolerance: a Newton step below it (positions relative to L_ref, slopes
 // absolute, multipliers relative to F_ref) ends the iteration with KIN_STEP_LT_STPTOL.
 constexpr double kScaledStepTolerance = 1e-12;
-// Such a stalled iteration is accepted as converged when the scaled residual is below this
-// bound: the increments are at round-off level while the residual sits on the round-off floor
-// of the large internal forces of the stiff slope rows.
-constexpr double kStallResidual = 1e-6;
+// Such a stalled iteration is accepted as converged when the scaled residual is within this
+// factor of the tolerance: the increments are at round-off level while the residual sits on the
+// round-off floor of the large internal forces of the stiff slope rows.
+constexpr double kStallFactor = 1e3;
 
 struct KinsolDeleter {
   void operator()(void* mem) const { KINFree(&mem); }
@@ -72,7 +72,7 @@ struct StaticProblem {
     assembly.CalcConstraintJacobian(at, q, gvals);
     r.head(n) = -Q;
     if (m > 0) {
-      r.head(n) += View(assembly.g_pattern(), gvals).transpose() * lambda;
+      r.head(n).noalias() += View(assembly.g_pattern(), gvals).transpose() * lambda;
       assembly.CalcPhi(at, q, phi);
       r.tail(m) = phi;
     }
@@ -80,13 +80,18 @@ struct StaticProblem {
   }
 };
 
+// The callbacks never throw (DESIGN §1.5): anything unexpected is fatal (-1) for KINSOL.
 int ResidualCallback(N_Vector u, N_Vector fval, void* data) {
-  auto* p = static_cast<StaticProblem*>(data);
-  p->Unpack(u);
-  return p->Residual(sundials::AsEigen(fval)) ? 0 : 1;
+  try {
+    auto* p = static_cast<StaticProblem*>(data);
+    p->Unpack(u);
+    return p->Residual(sundials::AsEigen(fval)) ? 0 : 1;
+  } catch (...) {
+    return -1;
+  }
 }
 
-int JacobianCallback(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector) {
+int JacobianCallback(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector) try {
   auto* p = static_cast<StaticProblem*>(data);
   p->Unpack(u);
   std::fill(p->kvals.begin(), p->kvals.end(), 0.0);
@@ -100,10 +105,16 @@ int JacobianCallback(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_
   p->system.Scatter(1, 1.0, p->gvals, values);
   p->system.Scatter(2, 1.0, p->gvals, values);
   return ok ? 0 : 1;
+} catch (...) {
+  return -1;
 }
 
-void ErrorHandler(int, const char* module, const char* function, char* msg, void* data) {
-  static_cast<StaticProblem*>(data)->last_error = std::string(module) + ":" + function + ": " + msg;
+void ErrorHandler(int, const char* module, const char* function, char* msg, void* data) noexcept {
+  try {
+    static_cast<StaticProblem*>(data)->last_error =
+        std::string(module ? module : "") + ":" + (function ? function : "") + ": " + (msg ? msg : "");
+  } catch (...) {
+  }
 }
 
 void Check(int flag, const char* call) {
@@ -186,18 +197,19 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
   std::string last_flag = "KIN_SUCCESS";
   // Load steps: s -> min(s + ds, 1); a failed step restores the last state and halves ds.
   while (s < 1.0) {
-    const double target = std::min(1.0, s + ds);
+    // The last increment lands exactly on 1 (no sliver step from accumulated round-off).
+    const double target = (1.0 - (s + ds) <= 1e-12) ? 1.0 : s + ds;
     problem.at.scale = target;
     problem.last_error.clear();
     const int flag = KINSol(kin.get(), u.get(), settings.line_search ? KIN_LINESEARCH : KIN_NONE, u_scale.get(),
                             f_scale.get());
     long iters = 0;
     double fnorm = 0.0;
-    KINGetNumNonlinSolvIters(kin.get(), &iters);
-    KINGetFuncNorm(kin.get(), &fnorm);
+    Check(KINGetNumNonlinSolvIters(kin.get(), &iters), "KINGetNumNonlinSolvIters");
+    Check(KINGetFuncNorm(kin.get(), &fnorm), "KINGetFuncNorm");
     result.report.iterations += iters;
     const bool converged = flag == KIN_SUCCESS || flag == KIN_INITIAL_GUESS_OK ||
-                           (flag == KIN_STEP_LT_STPTOL && fnorm <= kStallResidual);
+                           (flag == KIN_STEP_LT_STPTOL && fnorm <= kStallFactor * settings.tolerance);
     last_flag = sundials::KinsolFlagName(flag);
     if (converged) {
       problem.Unpack(u.get());

@@ -22,7 +22,9 @@ struct StaticSettings {
   int max_iterations = 50;             // Newton iterations per load step, >= 1
   // Relative tolerance on the scaled residual max-norm: |R_q|_inf <= tolerance * F_ref (F_ref
   // the largest external load component, at least 1e-4 of the largest element E A) and
-  // |Phi|_inf <= tolerance (m); KINSOL's fnormtol. Default 1e-10.
+  // |Phi|_inf <= tolerance (m); KINSOL's fnormtol. Default 1e-10. A Newton iteration whose
+  // scaled step falls below 1e-12 (round-off) is accepted when the scaled residual is below
+  // 1e3 tolerance.
   double tolerance = 1e-10;
   double time = 0.0;                   // time at which the load functions are evaluated [s]
   // KINSOL's backtracking line search on the scaled residual norm. Off by default: the slope

@@ -49,6 +49,10 @@ int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   } catch (const std::invalid_argument& e) {
     std::cerr << app.get_name() << ": error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const std::exception& e) {
+    // Anything else is a failure of the solver machinery (SUNDIALS setup, KLU, memory).
+    std::cerr << app.get_name() << ": solver failure: " << e.what() << "\n";
+    return kExitSolverFailure;
   }
 }
 

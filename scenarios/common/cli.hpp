@@ -25,7 +25,8 @@ inline constexpr int kExitSolverFailure = 3;
 void Configure(CLI::App& app);
 
 // Parse argv and run body. Help and version exit 0; a parse error or a std::invalid_argument
-// from body prints one line "<app>: error: <message>" on stderr and returns kExitBadInput.
+// from body prints one line "<app>: error: <message>" on stderr and returns kExitBadInput; any
+// other std::exception prints "<app>: solver failure: <message>" and returns kExitSolverFailure.
 int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
 // "--name [unit] text (default value)" for a double.

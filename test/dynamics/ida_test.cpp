@@ -2,6 +2,7 @@
 // constraint drift, dense and KLU linear solvers, and clean failure reports.
 #include "engine/dynamics/ida_integrator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -110,6 +111,28 @@ TEST(IdaLinearSolvers, DenseAndKluGiveTheSameTrajectory) {
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     const Vec3 ra = NodePosition(a.samples[i].q, tip), rb = NodePosition(b.samples[i].q, tip);
     EXPECT_LT((ra - rb).norm(), 1e-9 * ra.norm()) << "t = " << a.samples[i].t;
+  }
+}
+
+TEST(IdaOutput, EveryStepSamplesIncludeEachOutputTimeInOrder) {
+  const Model model = Pendulum(2.1e8, 4);
+  const Assembly assembly(model);
+  DynamicSettings dyn;
+  dyn.t_end = 0.05;
+  dyn.output_dt = 0.01;
+  IdaSettings every;
+  every.output_every_step = true;
+  const Trajectory a = IntegrateIda(assembly, dyn, every), b = IntegrateIda(assembly, dyn, IdaSettings{});
+  ASSERT_TRUE(a.report.ok() && b.report.ok()) << a.report.message;
+  EXPECT_GT(a.samples.size(), b.samples.size());
+  for (std::size_t i = 1; i < a.samples.size(); ++i) EXPECT_LT(a.samples[i - 1].t, a.samples[i].t) << i;
+  // Each output time is in both, with the same state to the integration tolerance (1e-6 m on a
+  // 1 m beam: both runs take the same steps, only the interpolation differs).
+  const int tip = model.num_nodes() - 1;
+  for (const Sample& s : b.samples) {
+    const auto it = std::find_if(a.samples.begin(), a.samples.end(), [&](const Sample& x) { return x.t == s.t; });
+    ASSERT_NE(it, a.samples.end()) << "t = " << s.t;
+    EXPECT_LT((NodePosition(it->q, tip) - NodePosition(s.q, tip)).norm(), 1e-6) << s.t;
   }
 }
 

@@ -190,6 +190,18 @@ TEST(StaticsJoints, PrescribedTipMotionAndNodeSphericalJoint) {
   EXPECT_NEAR(P / (target * 3.0 * EI), 1.0, kUniformTolerance);
 }
 
+TEST(StaticsLoadSteps, TakesExactlyTheRequestedSteps) {
+  // Load factors k/K without a sliver step from accumulated round-off.
+  for (int steps : {3, 7, 10}) {
+    StaticSettings settings;
+    settings.load_steps = steps;
+    const Tip tip = SolveCantilever(Beam(4, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 10.0), settings);
+    ASSERT_TRUE(tip.result.report.ok()) << tip.result.report.message;
+    EXPECT_EQ(tip.result.steps.size(), static_cast<std::size_t>(steps));
+    EXPECT_EQ(tip.result.steps.back().load_factor, 1.0);
+  }
+}
+
 TEST(StaticsFailure, OneLoadStepWithATinyIterationLimitFailsCleanly) {
   StaticSettings settings;
   settings.load_steps = 1;
