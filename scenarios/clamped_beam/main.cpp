@@ -1,6 +1,8 @@
 // clamped_beam: a tapered beam clamped at x = 0 (all coordinates of node 0 fixed) and loaded at
 // x = L by a follower moment, a dead force and/or gravity, solved by KINSOL statics for each
 // requested number of elements; compares the tip with beam theory (the paper's Fig. 1).
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -209,14 +211,14 @@ int main(int argc, char** argv) {
     if (o.elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
     ancf::Validate(o.statics);
     const Reference ref = ComputeReference(o);
+    // Progress on stderr only when it is a terminal.
+    const bool progress = isatty(STDERR_FILENO) != 0;
     std::vector<Run> runs;
     for (int n : o.elements) {
       runs.push_back(Solve(o, n, ref));
-      if (o.json_path != "-") {
-        std::cerr << "\rclamped_beam: " << runs.size() << "/" << o.elements.size() << " runs" << std::flush;
-      }
+      if (progress) std::cerr << "\rclamped_beam: " << runs.size() << "/" << o.elements.size() << " runs" << std::flush;
     }
-    if (o.json_path != "-") std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
+    if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
     if (o.json_path != "-") PrintTable(o, ref, runs);
     if (!o.json_path.empty()) ancf::cli::WriteJson(ToJson(o, ref, runs), o.json_path);
     if (!o.csv_path.empty()) WriteCsv(o.csv_path, runs);
