@@ -25,9 +25,26 @@ add_library(ancfdae_warnings INTERFACE)
 target_compile_options(ancfdae_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${ANCFDAE_WERROR}>:-Werror>)
 
+include(GNUInstallDirs)
 add_subdirectory(engine)
 add_subdirectory(constraints)
 add_subdirectory(scenarios)
+
+# Installable package: `cmake --install` puts the library, the headers (under
+# include/ancfdae, keeping the engine/ and constraints/ folders) and ancfdaeConfig.cmake in
+# place, so that find_package(ancfdae CONFIG) and target_link_libraries(app ancfdae::engine) work.
+include(CMakePackageConfigHelpers)
+install(TARGETS ancfdae_engine ancfdae_warnings EXPORT ancfdaeTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY engine constraints DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ancfdae
+  FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT ancfdaeTargets NAMESPACE ancfdae:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ancfdae)
+configure_package_config_file(cmake/ancfdaeConfig.cmake.in ${PROJECT_BINARY_DIR}/ancfdaeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ancfdae)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ancfdaeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ancfdaeConfig.cmake ${PROJECT_BINARY_DIR}/ancfdaeConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ancfdae)
 
 if(ANCFDAE_BUILD_TESTS)
   enable_testing()
