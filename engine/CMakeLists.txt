@@ -21,6 +21,7 @@ add_library(ancfdae_engine
   dynamics/ggl_residual.cpp
   dynamics/ida_integrator.cpp
   modal/modal.cpp
+  io/vtk_writer.cpp
   dynamics/generalized_alpha.cpp
 )
 add_library(ancfdae::engine ALIAS ancfdae_engine)

@@ -9,6 +9,7 @@ packages=(
   libsundials-dev libsuitesparse-dev libeigen3-dev
   libcli11-dev nlohmann-json3-dev libspectra-dev
   libgtest-dev libbenchmark-dev
+  python3-vtk9 python3-matplotlib
 )
 
 missing=()

@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -27,8 +28,12 @@ using ancf::Vec3;
 
 std::vector<double> Values(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-// Angle of the chord from the pin to the tip below the horizontal [rad] (gravity along -y).
-double ChordAngle(const Vec3& pin, const Vec3& tip) { return std::atan2(-(tip.y() - pin.y()), tip.x() - pin.x()); }
+// Angle of the chord from the pin to the tip below the horizontal [rad] (gravity along -y),
+// continuous over the swing: in (-pi/2, 3 pi/2], so passing the far horizontal does not wrap.
+double ChordAngle(const Vec3& pin, const Vec3& tip) {
+  const double a = std::atan2(-(tip.y() - pin.y()), tip.x() - pin.x());
+  return a < -0.5 * std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
+}
 
 }  // namespace
 

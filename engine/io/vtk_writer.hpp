@@ -1,0 +1,49 @@
+// ParaView output (VTK XML): each beam as its deformed volume, hexahedra between slices of each
+// element; a slice at xi carries the four section corners r(xi, +-1/2, +-1/2) = S e (DESIGN §3.1).
+// Point data: displacement [m] (and velocity [m/s] when given); cell data: von Mises stress of
+// the second Piola-Kirchhoff stress at the cell centre on the axis [Pa]. A time series is one
+// .vtu per output time plus a .pvd collection, rewritten after every frame so that an
+// interrupted run leaves valid files. Modal results: one .vtu per mode with the mode shape as
+// the displacement field and the frequency as field data.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/model/model.hpp"
+
+namespace ancf {
+
+struct ModalResult;
+
+// Hexahedra along each element (>= 1).
+inline constexpr int kVtkSlicesPerElement = 4;
+
+class VtkSeries {
+ public:
+  // Creates dir if needed; files are dir/<name>_<k>.vtu and dir/<name>.pvd. Throws
+  // std::invalid_argument naming the folder when it cannot be created or written.
+  VtkSeries(const Model& model, const std::filesystem::path& dir, const std::string& name);
+
+  // Writes the frame at time t [s] for coordinates q and (when non-empty) velocities v.
+  void Write(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+  int frames() const { return static_cast<int>(times_.size()); }
+
+ private:
+  void WritePvd() const;
+
+  const Model& model_;
+  std::filesystem::path dir_;
+  std::string name_;
+  std::vector<double> times_;
+};
+
+// Writes dir/<name>_mode<k>.vtu for each mode: the reference geometry with the unit-modal-mass
+// shape as displacement, and FieldData frequency_hz. Throws as VtkSeries.
+void WriteModeShapes(const Model& model, const ModalResult& modes, const std::filesystem::path& dir,
+                     const std::string& name);
+
+}  // namespace ancf

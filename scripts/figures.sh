@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Regenerate the README figures under docs/figures/ from fresh scenario runs (needs
+# python3-matplotlib, used through Debian's /usr/bin/python3; scripts/install-deps.sh installs it).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+"$root/scripts/build.sh" >/dev/null
+bin="$root/build/scenarios"
+tmp=$(mktemp -d)
+for taper in I II II-consistent; do
+  "$bin/clamped_beam" --taper "$taper" --json "$tmp/clamped_$taper.json" >/dev/null
+done
+"$bin/pendulum" --integrator ida --quiet --csv "$tmp/ida.csv" >/dev/null
+"$bin/pendulum" --integrator generalized-alpha --quiet --csv "$tmp/generalized-alpha.csv" >/dev/null
+"$bin/pendulum" --integrator hht --alpha -0.2 --quiet --csv "$tmp/hht.csv" >/dev/null
+"$bin/modal" --taper I --json "$tmp/modal_I.json" >/dev/null
+"$bin/modal" --taper II --json "$tmp/modal_II.json" >/dev/null
+/usr/bin/python3 "$root/tools/plot.py" clamped_beam "$root/docs/figures/clamped_beam.png" "$tmp"/clamped_*.json
+/usr/bin/python3 "$root/tools/plot.py" pendulum "$root/docs/figures/pendulum.png" "$tmp"/ida.csv "$tmp"/generalized-alpha.csv "$tmp"/hht.csv
+/usr/bin/python3 "$root/tools/plot.py" modal "$root/docs/figures/modal.png" "$tmp"/modal_I.json "$tmp"/modal_II.json
+rm -rf "$tmp"
+echo "figures: docs/figures/clamped_beam.png pendulum.png modal.png"
