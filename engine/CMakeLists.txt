@@ -5,6 +5,7 @@ add_library(ancfdae_engine
   element/shape_functions.cpp
   element/beam_element.cpp
   io/format.cpp
+  io/model_file.cpp
   model/time_function.cpp
   model/loads.cpp
   model/model.cpp
@@ -35,3 +36,5 @@ target_link_libraries(ancfdae_engine
          SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolklu SUNDIALS::KLU
          Spectra::Spectra
   PRIVATE ancfdae_warnings)
+# Model files (engine/io/model_file) are read and written with nlohmann-json.
+target_link_libraries(ancfdae_engine PUBLIC nlohmann_json::nlohmann_json)

@@ -20,11 +20,15 @@ add_executable(ancfdae_tests
   dynamics/ida_test.cpp
   dynamics/integrator_crosscheck_test.cpp
   modal/modal_test.cpp
+  io/model_file_test.cpp
+  scenarios/ancfdae_cli_test.cpp
 )
 target_include_directories(ancfdae_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ancfdae_tests PRIVATE ANCFDAE_TEST_BIN_DIR="$<TARGET_FILE_DIR:element>")
+# Model-file tests read examples/ from the source tree.
+target_compile_definitions(ancfdae_tests PRIVATE ANCFDAE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ancfdae_tests PRIVATE ancfdae::engine GTest::gtest_main nlohmann_json::nlohmann_json
   ancfdae_warnings)
-add_dependencies(ancfdae_tests element clamped_beam pendulum modal)
+add_dependencies(ancfdae_tests element clamped_beam pendulum modal ancfdae)
 add_subdirectory(constraints)
 gtest_discover_tests(ancfdae_tests DISCOVERY_TIMEOUT 60)

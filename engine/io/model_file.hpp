@@ -132,8 +132,8 @@ ModelFile ReadModelFileText(const std::string& text);
 // Read the file at path (a std::invalid_argument when it cannot be read).
 ModelFile LoadModelFile(const std::string& path);
 
-// Write a description as JSON; ReadModelFile(WriteModelFile(f)) gives f back.
-nlohmann::json WriteModelFile(const ModelFile& file);
+// Write a description as JSON (keys in the documented order); reading it gives f back.
+nlohmann::ordered_json WriteModelFile(const ModelFile& file);
 // Write it to path (pretty-printed); throws std::invalid_argument when it cannot be written.
 void SaveModelFile(const ModelFile& file, const std::string& path);
 

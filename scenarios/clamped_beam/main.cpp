@@ -15,6 +15,7 @@
 
 #include "constraints/clamp.hpp"
 #include "engine/assembly/assembly.hpp"
+#include "engine/io/model_file.hpp"
 #include "engine/model/kinematics.hpp"
 #include "engine/model/model.hpp"
 #include "engine/statics/statics.hpp"
@@ -34,7 +35,7 @@ struct Options {
   Vec3 moment = Vec3::Zero(), force = Vec3::Zero(), gravity = Vec3::Zero();
   bool has_moment = false, has_force = false, has_gravity = false;
   ancf::StaticSettings statics;
-  std::string json_path, csv_path;
+  std::string json_path, csv_path, dump_path;
 };
 
 struct Reference {
@@ -99,6 +100,33 @@ Run Solve(const Options& o, int elements, const Reference& ref) {
     run.relative_error = (run.tip_displacement - ref.tip_displacement).norm() / ref.tip_displacement.norm();
   }
   return run;
+}
+
+// The model of the first run as a model file: the clamp, the tip loads, the static settings, and
+// probes of the tip (position, displacement, rotation) and of the clamp's reaction.
+ancf::ModelFile DumpModel(const Options& o) {
+  ancf::ModelFile f;
+  f.title = "clamped_beam: tapered cantilever, " + std::to_string(o.elements.front()) + " elements";
+  ancf::TaperedBeamSpec spec = o.beam;
+  spec.elements = o.elements.front();
+  f.materials.push_back({"material", spec.material});
+  f.bodies.push_back({spec, "material"});
+  ancf::JointEntry clamp;
+  clamp.kind = "clamp";
+  clamp.name = "root";
+  clamp.node = ancf::NodeRef::Start(spec.name);
+  f.joints.push_back(clamp);
+  const ancf::NodeRef tip = ancf::NodeRef::End(spec.name);
+  if (o.has_moment) f.loads.push_back({ancf::LoadEntry::Type::kMoment, tip, o.moment, {}});
+  if (o.has_force) f.loads.push_back({ancf::LoadEntry::Type::kForce, tip, o.force, {}});
+  if (o.has_gravity) f.loads.push_back({ancf::LoadEntry::Type::kGravity, ancf::NodeRef::Ground(), o.gravity, {}});
+  f.analysis.type = ancf::AnalysisEntry::Type::kStatic;
+  f.analysis.statics = o.statics;
+  f.outputs.probes = {{ancf::ProbeEntry::Type::kPosition, "tip", tip, ""},
+                      {ancf::ProbeEntry::Type::kDisplacement, "tip_displacement", tip, ""},
+                      {ancf::ProbeEntry::Type::kRotation, "tip_rotation", tip, ""},
+                      {ancf::ProbeEntry::Type::kReaction, "root_reaction", ancf::NodeRef::Ground(), "root"}};
+  return f;
 }
 
 void PrintTable(const Options& o, const Reference& ref, const std::vector<Run>& runs) {
@@ -198,6 +226,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-iterations", o.statics.max_iterations, "Newton iterations per load step (default 50)");
   app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", o.csv_path, "CSV results file, one row per run")->type_name("FILE");
+  app.add_option("--dump-model", o.dump_path, "also write the model of the first --elements count as a model file")
+      ->type_name("FILE");
   moment->description("[N m] follower moment at the tip as x,y,z (default 0,0,1000 when no load is given)");
 
   return ancf::cli::Run(app, argc, argv, [&]() {
@@ -210,6 +240,7 @@ int main(int argc, char** argv) {
     }
     if (o.elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
     ancf::Validate(o.statics);
+    if (!o.dump_path.empty()) ancf::SaveModelFile(DumpModel(o), o.dump_path);
     const Reference ref = ComputeReference(o);
     // Progress on stderr only when it is a terminal.
     const bool progress = isatty(STDERR_FILENO) != 0;

@@ -12,6 +12,7 @@
 
 #include "constraints/all.hpp"
 #include "engine/assembly/assembly.hpp"
+#include "engine/io/model_file.hpp"
 #include "engine/modal/modal.hpp"
 #include "engine/model/model.hpp"
 #include "scenarios/common/cli.hpp"
@@ -71,6 +72,41 @@ std::vector<double> OursForColumn(const ancf::ModalResult& r, std::size_t rows) 
   return out;
 }
 
+// The model of the first run as a model file: the supports of AddSupports and the modal settings.
+ancf::ModelFile DumpModel(const ancf::TaperedBeamSpec& beam, int elements, const std::string& supports,
+                          const ancf::ModalSettings& settings) {
+  ancf::ModelFile f;
+  f.title = "modal: tapered beam, " + std::to_string(elements) + " elements, supports " + supports;
+  ancf::TaperedBeamSpec spec = beam;
+  spec.elements = elements;
+  f.materials.push_back({"material", spec.material});
+  f.bodies.push_back({spec, "material"});
+  auto add = [&f](const std::string& kind, const ancf::NodeRef& node) {
+    ancf::JointEntry e;
+    e.kind = kind;
+    e.node = node;
+    f.joints.push_back(e);
+    return &f.joints.back();
+  };
+  const ancf::NodeRef root = ancf::NodeRef::Start(spec.name), tip = ancf::NodeRef::End(spec.name);
+  if (supports == "simply") {
+    add("spherical", root);
+    add("torsion-lock", root);
+    add("roller", tip)->fixed = {false, true, true};
+  } else if (supports == "clamped-free") {
+    add("clamp", root);
+  } else if (supports == "clamped-clamped") {
+    add("clamp", root);
+    add("clamp", tip);
+  } else if (supports != "free-free") {
+    throw std::invalid_argument("--supports = '" + supports +
+                                "': must be one of simply, clamped-free, clamped-clamped, free-free");
+  }
+  f.analysis.type = ancf::AnalysisEntry::Type::kModal;
+  f.analysis.modal = settings;
+  return f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,7 +115,7 @@ int main(int argc, char** argv) {
   ancf::TaperedBeamSpec beam;
   beam.name = "beam";
   std::vector<int> elements{1, 10};
-  std::string supports = "simply", solver = "auto", json_path, csv_path;
+  std::string supports = "simply", solver = "auto", json_path, csv_path, dump_path;
   ancf::ModalSettings settings;
   bool compare_paper = false;
 
@@ -99,6 +135,8 @@ int main(int argc, char** argv) {
   app.add_flag("--compare-paper", compare_paper, "compare with the paper's Table 1 (default when the geometry is the paper's)");
   app.add_option("--json", json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", csv_path, "CSV file, one row per mode")->type_name("FILE");
+  app.add_option("--dump-model", dump_path, "also write the model of the first --elements count as a model file")
+      ->type_name("FILE");
 
   return ancf::cli::Run(app, argc, argv, [&]() {
     if (settings.modes < 1) throw std::invalid_argument("--modes = " + std::to_string(settings.modes) + ": must be >= 1");
@@ -112,6 +150,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--solver = '" + solver + "': must be one of auto, dense, sparse");
     }
     if (elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
+    if (!dump_path.empty()) ancf::SaveModelFile(DumpModel(beam, elements.front(), supports, settings), dump_path);
     // The paper's geometry and material: compare by default.
     const ancf::Section& s = beam.section;
     const bool paper_geometry = beam.length == 1.0 && s.a0 == 0.01 && s.b0 == 0.01 && s.a1 == 0.03 && s.b1 == 0.03 &&

@@ -18,6 +18,7 @@
 #include "engine/assembly/assembly.hpp"
 #include "engine/dynamics/generalized_alpha.hpp"
 #include "engine/dynamics/ida_integrator.hpp"
+#include "engine/io/model_file.hpp"
 #include "engine/model/kinematics.hpp"
 #include "engine/model/model.hpp"
 #include "scenarios/common/cli.hpp"
@@ -33,6 +34,34 @@ std::vector<double> Values(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 double ChordAngle(const Vec3& pin, const Vec3& tip) {
   const double a = std::atan2(-(tip.y() - pin.y()), tip.x() - pin.x());
   return a < -0.5 * std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
+}
+
+// The pendulum as a model file: the pin, gravity, the integrator settings, and probes of the tip
+// (position, velocity), the energies and the pin's reaction.
+ancf::ModelFile DumpModel(const ancf::TaperedBeamSpec& beam, const Vec3& gravity, const std::string& integrator,
+                          const ancf::DynamicSettings& dyn, const ancf::IdaSettings& ida,
+                          const ancf::GeneralizedAlphaSettings& alpha) {
+  ancf::ModelFile f;
+  f.title = "pendulum: tapered beam pinned at x = 0, released horizontal under gravity";
+  f.materials.push_back({"material", beam.material});
+  f.bodies.push_back({beam, "material"});
+  ancf::JointEntry pin;
+  pin.kind = "spherical";
+  pin.name = "pin";
+  pin.node = ancf::NodeRef::Start(beam.name);
+  f.joints.push_back(pin);
+  f.loads.push_back({ancf::LoadEntry::Type::kGravity, ancf::NodeRef::Ground(), gravity, {}});
+  f.analysis.type = ancf::AnalysisEntry::Type::kDynamic;
+  f.analysis.integrator = integrator;
+  f.analysis.dynamic = dyn;
+  f.analysis.ida = ida;
+  f.analysis.alpha = alpha;
+  const ancf::NodeRef tip = ancf::NodeRef::End(beam.name);
+  f.outputs.probes = {{ancf::ProbeEntry::Type::kPosition, "tip", tip, ""},
+                      {ancf::ProbeEntry::Type::kVelocity, "tip_velocity", tip, ""},
+                      {ancf::ProbeEntry::Type::kEnergy, "energy", ancf::NodeRef::Ground(), ""},
+                      {ancf::ProbeEntry::Type::kReaction, "pin_reaction", ancf::NodeRef::Ground(), "pin"}};
+  return f;
 }
 
 }  // namespace
@@ -53,7 +82,7 @@ int main(int argc, char** argv) {
   ancf::GeneralizedAlphaSettings alpha;
   double atol = std::nan("");
   std::string linear_solver = "auto";
-  std::string csv_path, json_path;
+  std::string csv_path, json_path, dump_path;
   bool quiet = false;
 
   app.add_option("--integrator", integrator, "ida, generalized-alpha, newmark or hht (default ida)")
@@ -81,6 +110,7 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv_path, "CSV time series (one row per output time)")->type_name("FILE");
   app.add_option("--json", json_path, "JSON summary, - for stdout")->type_name("FILE|-");
   app.add_flag("--quiet", quiet, "no progress on stderr");
+  app.add_option("--dump-model", dump_path, "also write the model and its settings as a model file")->type_name("FILE");
 
   return ancf::cli::Run(app, argc, argv, [&]() {
     // Integrator choice.
@@ -108,6 +138,8 @@ int main(int argc, char** argv) {
                                     ancf::FormatNumber(dyn.t_end) + " s");
       }
     }
+
+    if (!dump_path.empty()) ancf::SaveModelFile(DumpModel(beam, gravity, integrator, dyn, ida, alpha), dump_path);
 
     // Model: the beam along +x from the origin, pinned at its start.
     ancf::Model model;
