@@ -15,6 +15,7 @@ add_executable(ancfdae_tests
   scenarios/clamped_beam_cli_test.cpp
   scenarios/pendulum_cli_test.cpp
   scenarios/modal_cli_test.cpp
+  scenarios/vtk_output_test.cpp
   dynamics/generalized_alpha_test.cpp
   dynamics/ggl_residual_test.cpp
   dynamics/ida_test.cpp

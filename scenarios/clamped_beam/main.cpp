@@ -16,6 +16,7 @@
 #include "constraints/clamp.hpp"
 #include "engine/assembly/assembly.hpp"
 #include "engine/io/model_file.hpp"
+#include "engine/io/vtk_writer.hpp"
 #include "engine/model/kinematics.hpp"
 #include "engine/model/model.hpp"
 #include "engine/statics/statics.hpp"
@@ -35,7 +36,7 @@ struct Options {
   Vec3 moment = Vec3::Zero(), force = Vec3::Zero(), gravity = Vec3::Zero();
   bool has_moment = false, has_force = false, has_gravity = false;
   ancf::StaticSettings statics;
-  std::string json_path, csv_path, dump_path;
+  std::string json_path, csv_path, dump_path, vtk_dir;
 };
 
 struct Reference {
@@ -95,6 +96,12 @@ Run Solve(const Options& o, int elements, const Reference& ref) {
   run.tip_rotation = ancf::NodeRotation(result.q, model.reference(), tip);
   run.newton_iterations = result.report.iterations;
   run.load_steps = static_cast<int>(result.steps.size());
+  // ParaView: frame 0 the reference (load factor 0), frame 1 the solution (load factor reached).
+  if (!o.vtk_dir.empty()) {
+    ancf::VtkSeries vtk(model, o.vtk_dir, "clamped_beam_" + std::to_string(elements));
+    vtk.Write(0.0, model.reference(), Eigen::VectorXd());
+    vtk.Write(result.load_factor, result.q, Eigen::VectorXd());
+  }
   run.report = result.report;
   if (ref.model != "none" && ref.tip_displacement.norm() > 0.0) {
     run.relative_error = (run.tip_displacement - ref.tip_displacement).norm() / ref.tip_displacement.norm();
@@ -226,6 +233,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-iterations", o.statics.max_iterations, "Newton iterations per load step (default 50)");
   app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", o.csv_path, "CSV results file, one row per run")->type_name("FILE");
+  app.add_option("--vtk", o.vtk_dir, "ParaView output folder: the reference and the solution of each run, "
+                 "clamped_beam_<N>.pvd (N elements)")->type_name("DIR");
   app.add_option("--dump-model", o.dump_path, "also write the model of the first --elements count as a model file")
       ->type_name("FILE");
   moment->description("[N m] follower moment at the tip as x,y,z (default 0,0,1000 when no load is given)");

@@ -13,6 +13,7 @@
 #include "constraints/all.hpp"
 #include "engine/assembly/assembly.hpp"
 #include "engine/io/model_file.hpp"
+#include "engine/io/vtk_writer.hpp"
 #include "engine/modal/modal.hpp"
 #include "engine/model/model.hpp"
 #include "scenarios/common/cli.hpp"
@@ -115,7 +116,7 @@ int main(int argc, char** argv) {
   ancf::TaperedBeamSpec beam;
   beam.name = "beam";
   std::vector<int> elements{1, 10};
-  std::string supports = "simply", solver = "auto", json_path, csv_path, dump_path;
+  std::string supports = "simply", solver = "auto", json_path, csv_path, dump_path, vtk_dir;
   ancf::ModalSettings settings;
   bool compare_paper = false;
 
@@ -135,6 +136,8 @@ int main(int argc, char** argv) {
   app.add_flag("--compare-paper", compare_paper, "compare with the paper's Table 1 (default when the geometry is the paper's)");
   app.add_option("--json", json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", csv_path, "CSV file, one row per mode")->type_name("FILE");
+  app.add_option("--vtk", vtk_dir, "ParaView output folder: modal_<N>_mode<k>.vtu per mode (N elements)")
+      ->type_name("DIR");
   app.add_option("--dump-model", dump_path, "also write the model of the first --elements count as a model file")
       ->type_name("FILE");
 
@@ -168,6 +171,7 @@ int main(int argc, char** argv) {
       const ancf::Assembly assembly(model);
       runs.push_back({n, ancf::ComputeModes(assembly, model.reference(),
                                              Eigen::VectorXd::Zero(assembly.num_lambda()), settings)});
+      if (!vtk_dir.empty()) ancf::WriteModeShapes(model, runs.back().result, vtk_dir, "modal_" + std::to_string(n));
     }
 
     // Paper comparison: ANCF I columns for taper I, ANCF II for II and II-consistent; one

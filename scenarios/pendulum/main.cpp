@@ -19,6 +19,7 @@
 #include "engine/dynamics/generalized_alpha.hpp"
 #include "engine/dynamics/ida_integrator.hpp"
 #include "engine/io/model_file.hpp"
+#include "engine/io/vtk_writer.hpp"
 #include "engine/model/kinematics.hpp"
 #include "engine/model/model.hpp"
 #include "scenarios/common/cli.hpp"
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
   ancf::GeneralizedAlphaSettings alpha;
   double atol = std::nan("");
   std::string linear_solver = "auto";
-  std::string csv_path, json_path, dump_path;
+  std::string csv_path, json_path, dump_path, vtk_dir;
   bool quiet = false;
 
   app.add_option("--integrator", integrator, "ida, generalized-alpha, newmark or hht (default ida)")
@@ -110,6 +111,8 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv_path, "CSV time series (one row per output time)")->type_name("FILE");
   app.add_option("--json", json_path, "JSON summary, - for stdout")->type_name("FILE|-");
   app.add_flag("--quiet", quiet, "no progress on stderr");
+  app.add_option("--vtk", vtk_dir, "ParaView output folder: pendulum_<k>.vtu per output time and pendulum.pvd")
+      ->type_name("DIR");
   app.add_option("--dump-model", dump_path, "also write the model and its settings as a model file")->type_name("FILE");
 
   return ancf::cli::Run(app, argc, argv, [&]() {
@@ -166,7 +169,10 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     double e0 = std::nan(""), drift = 0.0, phi_max = 0.0, phi_dot_max = 0.0;
     // Each sample: CSV row (flushed), energy drift, constraint violations, progress.
+    std::unique_ptr<ancf::VtkSeries> vtk;
+    if (!vtk_dir.empty()) vtk = std::make_unique<ancf::VtkSeries>(model, vtk_dir, "pendulum");
     auto on_sample = [&](const ancf::Sample& s) {
+      if (vtk) vtk->Write(s.t, s.q, s.v);
       const Vec3 tip_position = ancf::NodePosition(s.q, tip);
       if (std::isnan(e0)) e0 = s.total;
       drift = std::max(drift, std::abs(s.total - e0));

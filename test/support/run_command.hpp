@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace ancf::test {
 
@@ -30,7 +31,9 @@ inline std::string ReadFile(const std::filesystem::path& path) {
 // Runs "<kBinDir>/<exe> <args>" through the shell; args must be shell-quoted by the caller.
 inline CommandResult RunExecutable(const std::string& exe, const std::string& args) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
-  const std::string tag = std::to_string(reinterpret_cast<std::uintptr_t>(&args)) + "_" + exe;
+  // Unique per process and call: CTest runs tests of one binary in parallel processes.
+  static int calls = 0;
+  const std::string tag = std::to_string(getpid()) + "_" + std::to_string(++calls) + "_" + exe;
   const std::filesystem::path out = dir / ("ancfdae_test_" + tag + ".out");
   const std::filesystem::path err = dir / ("ancfdae_test_" + tag + ".err");
   const std::string cmd = kBinDir + "/" + exe + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
