@@ -597,10 +597,11 @@ ProbeEntry ReadProbe(const json& j, const std::string& path) {
 }
 
 OutputEntry ReadOutputs(const json& j, const std::string& path) {
-  const ObjectReader r(j, path, {"summary", "csv", "probes"});
+  const ObjectReader r(j, path, {"summary", "csv", "vtk", "probes"});
   OutputEntry o;
   o.summary = r.String("summary", o.summary);
   o.csv = r.String("csv", o.csv);
+  o.vtk = r.String("vtk", o.vtk);
   if (o.summary.empty()) Fail(r.Path("summary"), "empty, expected a file name");
   if (o.csv.empty()) Fail(r.Path("csv"), "empty, expected a file name");
   const json& probes = r.Array("probes", false, "an array of probes");
@@ -941,6 +942,7 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
   }
   j["analysis"] = ja;
   ojson jo = {{"summary", f.outputs.summary}, {"csv", f.outputs.csv}, {"probes", ojson::array()}};
+  if (!f.outputs.vtk.empty()) jo["vtk"] = f.outputs.vtk;
   for (const ProbeEntry& p : f.outputs.probes) {
     ojson jp = {{"type", ToString(p.type)}};
     if (!p.name.empty()) jp["name"] = p.name;

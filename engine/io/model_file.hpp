@@ -107,6 +107,7 @@ struct ProbeEntry {
 struct OutputEntry {
   std::string summary = "summary.json";  // JSON summary, relative to the output folder
   std::string csv = "probes.csv";        // CSV of the probes (written when there are probes)
+  std::string vtk;                       // ParaView folder relative to the output folder ("" = none)
   std::vector<ProbeEntry> probes;
 };
 

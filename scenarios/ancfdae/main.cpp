@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "engine/assembly/assembly.hpp"
 #include "engine/io/model_file.hpp"
+#include "engine/io/vtk_writer.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/model/kinematics.hpp"
 #include "scenarios/common/cli.hpp"
@@ -204,6 +206,12 @@ int RunModel(const std::string& path, const std::string& out_dir) {
     const ancf::StaticResult r = ancf::SolveStatics(assembly, a.statics);
     const Snapshot s{r.load_factor, &r.q, nullptr, &r.lambda, {a.statics.time, r.load_factor}, 0.0};
     out.Write(s);
+    // ParaView: the reference (load factor 0) and the solution.
+    if (!file.outputs.vtk.empty()) {
+      ancf::VtkSeries vtk(model, dir / file.outputs.vtk, "static");
+      vtk.Write(0.0, model.reference(), Eigen::VectorXd());
+      vtk.Write(r.load_factor, r.q, Eigen::VectorXd());
+    }
     ok = r.report.ok();
     j["report"] = ReportJson(r.report);
     j["load_factor"] = r.load_factor;
@@ -220,8 +228,11 @@ int RunModel(const std::string& path, const std::string& out_dir) {
     ancf::DynamicSettings dyn = a.dynamic;
     ancf::Validate(dyn, model.num_dofs());
     ProbeOutput out(probes, dir / file.outputs.csv, "t");
+    std::unique_ptr<ancf::VtkSeries> vtk;
+    if (!file.outputs.vtk.empty()) vtk = std::make_unique<ancf::VtkSeries>(model, dir / file.outputs.vtk, "dynamic");
     auto on_sample = [&](const ancf::Sample& sample) {
       out.Write({sample.t, &sample.q, &sample.v, &sample.lambda, {sample.t, 1.0}, sample.kinetic});
+      if (vtk) vtk->Write(sample.t, sample.q, sample.v);
     };
     const ancf::Trajectory traj = a.integrator == "ida" ? ancf::IntegrateIda(assembly, dyn, a.ida, on_sample)
                                                         : ancf::IntegrateGeneralizedAlpha(assembly, dyn, a.alpha, on_sample);
@@ -264,6 +275,7 @@ int RunModel(const std::string& path, const std::string& out_dir) {
     if (ok) {
       const ancf::ModalResult r = ancf::ComputeModes(assembly, q, lambda, a.modal);
       ok = r.report.ok();
+      if (!file.outputs.vtk.empty()) ancf::WriteModeShapes(model, r, dir / file.outputs.vtk, "modal");
       j["report"] = ReportJson(r.report);
       j["modes"] = json::array();
       std::cout << "ancfdae: modal (" << r.report.message << ")\n  index  kind          f [Hz]\n";

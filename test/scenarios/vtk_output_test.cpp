@@ -61,5 +61,17 @@ TEST(VtkOutput, ModeShapesAndStaticRunsReadBackWithVtk) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(VtkOutput, ModelFileRunWritesTheSeries) {
+  // examples/double_pendulum.json: two 4-element beams, outputs.vtk = "vtk".
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ancfdae_vtk_runner_test";
+  std::filesystem::remove_all(dir);
+  const test::CommandResult r = test::RunExecutable(
+      "ancfdae", "run " + std::string(ANCFDAE_SOURCE_DIR) + "/examples/double_pendulum.json --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "vtk" / "dynamic.pvd"));
+  EXPECT_EQ(CheckVtk((dir / "vtk" / "dynamic_0.vtu").string() + " 160 32 0 0 0 1e-15"), 0);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace ancf
