@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
   o.beam.material.nu = 0.0;
   ancf::cli::AddTaper(app, o.beam.taper);
   ancf::cli::AddFormulation(app, o.beam.formulation);
-  app.add_option("--elements", o.elements, "numbers of elements, one run each (default 1,2,4,8,16,32)")
+  app.add_option("--elements", o.elements, "[-] numbers of elements, one run each (default 1,2,4,8,16,32)")
       ->delimiter(',')
       ->type_name("N[,N...]");
   ancf::cli::AddNumber(app, "--length", o.beam.length, "m", "beam length");
@@ -229,8 +229,8 @@ int main(int argc, char** argv) {
   CLI::Option* moment = ancf::cli::AddVector3(app, "--moment", o.moment, "N m", "follower moment at the tip");
   CLI::Option* force = ancf::cli::AddVector3(app, "--force", o.force, "N", "dead force at the tip");
   CLI::Option* gravity = ancf::cli::AddVector3(app, "--gravity", o.gravity, "m/s2", "gravitational acceleration");
-  app.add_option("--load-steps", o.statics.load_steps, "load increments (default 10)");
-  app.add_option("--max-iterations", o.statics.max_iterations, "Newton iterations per load step (default 50)");
+  app.add_option("--load-steps", o.statics.load_steps, "[-] load increments (default 10)");
+  app.add_option("--max-iterations", o.statics.max_iterations, "[-] Newton iterations per load step (default 50)");
   app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", o.csv_path, "CSV results file, one row per run")->type_name("FILE");
   app.add_option("--vtk", o.vtk_dir, "ParaView output folder: the reference and the solution of each run, "

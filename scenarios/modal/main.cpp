@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
 
   ancf::cli::AddTaper(app, beam.taper);
   ancf::cli::AddFormulation(app, beam.formulation);
-  app.add_option("--elements", elements, "numbers of elements, one run each (default 1,10)")
+  app.add_option("--elements", elements, "[-] numbers of elements, one run each (default 1,10)")
       ->delimiter(',')
       ->type_name("N[,N...]");
   ancf::cli::AddNumber(app, "--length", beam.length, "m", "beam length");
@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
   ancf::cli::AddQuadrature(app, beam.quadrature);
   app.add_option("--supports", supports, "simply, clamped-free, clamped-clamped or free-free (default simply)")
       ->type_name("NAME");
-  app.add_option("--modes", settings.modes, "number of lowest modes (default 12)")->type_name("K");
+  app.add_option("--modes", settings.modes, "[-] number of lowest modes (default 12)")->type_name("K");
   app.add_option("--solver", solver, "eigen solver: auto, dense or sparse (default auto)")->type_name("NAME");
   app.add_flag("--compare-paper", compare_paper, "compare with the paper's Table 1 (default when the geometry is the paper's)");
   app.add_option("--json", json_path, "JSON results file, - for stdout")->type_name("FILE|-");

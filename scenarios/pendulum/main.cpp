@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
       ->type_name("NAME");
   ancf::cli::AddTaper(app, beam.taper);
   ancf::cli::AddFormulation(app, beam.formulation);
-  app.add_option("--elements", beam.elements, "number of elements (default 4)")->type_name("N");
+  app.add_option("--elements", beam.elements, "[-] number of elements (default 4)")->type_name("N");
   ancf::cli::AddNumber(app, "--length", beam.length, "m", "beam length");
   ancf::cli::AddSection(app, beam.section);
   ancf::cli::AddMaterial(app, beam.material, true);
@@ -101,12 +101,12 @@ int main(int argc, char** argv) {
   ancf::cli::AddNumber(app, "--dt", alpha.dt, "s", "step of the built-in stepper");
   ancf::cli::AddNumber(app, "--rtol", ida.rtol, "", "IDA relative tolerance");
   ancf::cli::AddNumber(app, "--atol", atol, "", "IDA absolute tolerance for every variable (default derived per class)");
-  app.add_option("--max-order", ida.max_order, "IDA maximum BDF order 1-5 (default 2)");
+  app.add_option("--max-order", ida.max_order, "[-] IDA maximum BDF order 1-5 (default 2)");
   app.add_option("--linear-solver", linear_solver, "IDA linear solver: auto, dense or klu (default auto)")
       ->type_name("NAME");
   ancf::cli::AddNumber(app, "--rho-inf", alpha.rho_inf, "", "generalized-alpha spectral radius at infinity");
   ancf::cli::AddNumber(app, "--alpha", alpha.alpha, "", "HHT alpha in [-1/3, 0]");
-  app.add_option("--max-iterations", alpha.max_iterations, "Newton iterations per step of the built-in stepper (default 10)");
+  app.add_option("--max-iterations", alpha.max_iterations, "[-] Newton iterations per step of the built-in stepper (default 10)");
   ancf::cli::AddNumber(app, "--max-seconds", dyn.max_seconds, "s", "wall-time limit");
   app.add_option("--csv", csv_path, "CSV time series (one row per output time)")->type_name("FILE");
   app.add_option("--json", json_path, "JSON summary, - for stdout")->type_name("FILE|-");
