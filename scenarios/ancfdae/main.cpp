@@ -179,7 +179,7 @@ void PrintProbes(const json& probes) {
   }
 }
 
-int RunModel(const std::string& path, const std::string& out_dir) {
+int RunModel(const std::string& path, const std::string& out_dir, const ancf::cli::Verbosity& verbosity) {
   const ancf::ModelFile file = Load(path);
   const ancf::BuiltModel built = Build(file, path);
   const ancf::Model& model = built.model;
@@ -233,9 +233,15 @@ int RunModel(const std::string& path, const std::string& out_dir) {
     auto on_sample = [&](const ancf::Sample& sample) {
       out.Write({sample.t, &sample.q, &sample.v, &sample.lambda, {sample.t, 1.0}, sample.kinetic});
       if (vtk) vtk->Write(sample.t, sample.q, sample.v);
+      if (verbosity.progress()) {
+        std::cerr << "\rancfdae: " << std::fixed << std::setprecision(1)
+                  << 100.0 * (sample.t - dyn.t0) / (dyn.t_end - dyn.t0) << " %  t = " << std::setprecision(4)
+                  << sample.t << " s   " << std::defaultfloat << std::flush;
+      }
     };
     const ancf::Trajectory traj = a.integrator == "ida" ? ancf::IntegrateIda(assembly, dyn, a.ida, on_sample)
                                                         : ancf::IntegrateGeneralizedAlpha(assembly, dyn, a.alpha, on_sample);
+    if (verbosity.progress()) std::cerr << "\r" << std::string(50, ' ') << "\r" << std::flush;
     ok = traj.report.ok();
     j["report"] = ReportJson(traj.report);
     j["t_reached"] = traj.t_reached;
@@ -293,6 +299,12 @@ int RunModel(const std::string& path, const std::string& out_dir) {
     }
   }
   j["status"] = ok ? "success" : "failed";
+  // --verbose: the solver's report and statistics.
+  if (verbosity.verbose) {
+    std::cerr << "ancfdae: report " << j["report"].dump();
+    if (j.contains("stats")) std::cerr << ", stats " << j["stats"].dump();
+    std::cerr << "\n";
+  }
   PrintProbes(j["probes"]);
   WriteSummary(j, dir / file.outputs.summary);
   return ok ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
@@ -317,9 +329,11 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "run the model's analysis; write its JSON summary and CSV probes into --out");
   run->add_option("MODEL", run_path, "model file")->required()->type_name("MODEL.json");
   run->add_option("--out", out_dir, "output folder, created when missing (default .)")->type_name("DIR");
+  ancf::cli::Verbosity verbosity;
+  ancf::cli::AddVerbosity(*run, verbosity);
   CLI::App* validate = app.add_subcommand("validate", "read, check and build the model without running it");
   validate->add_option("MODEL", validate_path, "model file")->required()->type_name("MODEL.json");
   return ancf::cli::Run(app, argc, argv, [&]() {
-    return validate->parsed() ? ValidateModel(validate_path) : RunModel(run_path, out_dir);
+    return validate->parsed() ? ValidateModel(validate_path) : RunModel(run_path, out_dir, verbosity);
   });
 }

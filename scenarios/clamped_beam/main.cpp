@@ -1,7 +1,6 @@
 // clamped_beam: a tapered beam clamped at x = 0 (all coordinates of node 0 fixed) and loaded at
 // x = L by a follower moment, a dead force and/or gravity, solved by KINSOL statics for each
 // requested number of elements; compares the tip with beam theory (the paper's Fig. 1).
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -32,6 +31,7 @@ constexpr double kLargeRotation = 0.01;
 
 struct Options {
   ancf::TaperedBeamSpec beam;
+  ancf::cli::Verbosity verbosity;
   std::vector<int> elements{1, 2, 4, 8, 16, 32};
   Vec3 moment = Vec3::Zero(), force = Vec3::Zero(), gravity = Vec3::Zero();
   bool has_moment = false, has_force = false, has_gravity = false;
@@ -87,6 +87,13 @@ Run Solve(const Options& o, int elements, const Reference& ref) {
   if (o.has_gravity) model.AddGravity({o.gravity, {}});
   const ancf::Assembly assembly(model);
   const ancf::StaticResult result = ancf::SolveStatics(assembly, o.statics);
+  if (o.verbosity.verbose) {
+    std::cerr << "clamped_beam: " << elements << " elements: " << result.report.message << "\n";
+    for (const ancf::LoadStep& step : result.steps) {
+      std::cerr << "  load factor " << step.load_factor << ": " << step.iterations << " Newton iterations, residual "
+                << step.residual_norm << "\n";
+    }
+  }
   Run run;
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.elements = elements;
@@ -233,6 +240,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-iterations", o.statics.max_iterations, "[-] Newton iterations per load step (default 50)");
   app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", o.csv_path, "CSV results file, one row per run")->type_name("FILE");
+  ancf::cli::AddVerbosity(app, o.verbosity);
   app.add_option("--vtk", o.vtk_dir, "ParaView output folder: the reference and the solution of each run, "
                  "clamped_beam_<N>.pvd (N elements)")->type_name("DIR");
   app.add_option("--dump-model", o.dump_path, "also write the model of the first --elements count as a model file")
@@ -252,7 +260,7 @@ int main(int argc, char** argv) {
     if (!o.dump_path.empty()) ancf::SaveModelFile(DumpModel(o), o.dump_path);
     const Reference ref = ComputeReference(o);
     // Progress on stderr only when it is a terminal.
-    const bool progress = isatty(STDERR_FILENO) != 0;
+    const bool progress = o.verbosity.progress();
     std::vector<Run> runs;
     for (int n : o.elements) {
       runs.push_back(Solve(o, n, ref));

@@ -1,6 +1,8 @@
 // Shared command-line handling (see cli.hpp).
 #include "scenarios/common/cli.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -126,6 +128,13 @@ CLI::Option* AddQuadrature(CLI::App& app, Quadrature& quadrature) {
       "Gauss points along x,y,z (default " + shown + ")");
   option->delimiter(',')->expected(1, 3)->type_name("NX,NY,NZ");
   return option;
+}
+
+bool Verbosity::progress() const { return !quiet && isatty(STDERR_FILENO) != 0; }
+
+void AddVerbosity(CLI::App& app, Verbosity& verbosity) {
+  app.add_flag("--quiet", verbosity.quiet, "no progress on stderr");
+  app.add_flag("--verbose", verbosity.verbose, "solver iterations and statistics on stderr");
 }
 
 void WriteJson(const nlohmann::json& json, const std::string& path) {

@@ -46,6 +46,15 @@ void AddMaterial(CLI::App& app, Material& material, bool with_damping);
 // --quadrature nx,ny,nz.
 CLI::Option* AddQuadrature(CLI::App& app, Quadrature& quadrature);
 
+// --quiet (no progress) and --verbose (solver iterations and statistics on stderr).
+struct Verbosity {
+  bool quiet = false;
+  bool verbose = false;
+  // Progress lines go to stderr only when it is a terminal and not --quiet.
+  bool progress() const;
+};
+void AddVerbosity(CLI::App& app, Verbosity& verbosity);
+
 // Write json to path ("-" = stdout), via a temporary file renamed into place.
 void WriteJson(const nlohmann::json& json, const std::string& path);
 

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "engine/element/beam_element.hpp"
+#include "engine/io/vtk_writer.hpp"
+#include "engine/model/model.hpp"
 #include "scenarios/common/cli.hpp"
 
 namespace {
@@ -52,6 +54,8 @@ int main(int argc, char** argv) {
   ancf::Vec3 gravity(0.0, -9.81, 0.0);
   std::vector<std::string> perturb;
   std::string json_path = "-";
+  std::string vtk_dir;
+  ancf::cli::Verbosity verbosity;
 
   ancf::cli::AddTaper(app, taper);
   ancf::Formulation formulation = ancf::Formulation::kContinuum;
@@ -63,6 +67,9 @@ int main(int argc, char** argv) {
   ancf::cli::AddVector3(app, "--gravity", gravity, "m/s2", "gravitational acceleration");
   app.add_option("--perturb", perturb, "[m or -] INDEX=DELTA: add DELTA to reference coordinate INDEX (0-23); repeatable");
   app.add_option("--json", json_path, "output file, - for stdout (default -)")->type_name("FILE|-");
+  app.add_option("--vtk", vtk_dir, "ParaView output folder: element_0.vtu (reference), element_1.vtu (perturbed)")
+      ->type_name("DIR");
+  ancf::cli::AddVerbosity(app, verbosity);
   app.get_option("--perturb")->type_name("INDEX=DELTA");
   app.get_option("--taper")->type_name("I|II|II-consistent");
 
@@ -95,6 +102,27 @@ int main(int argc, char** argv) {
     element.CalcGravityForce(gravity, Qg);
     element.CalcInternalForce(e, f);
     element.CalcStiffness(e, K);
+
+    // ParaView: the element as a one-element model (same reference), then the perturbed state.
+    if (!vtk_dir.empty()) {
+      ancf::Model model;
+      ancf::TaperedBeamSpec spec;
+      spec.name = "element";
+      spec.length = length;
+      spec.section = section;
+      spec.material = material;
+      spec.taper = taper;
+      spec.quadrature = quadrature;
+      spec.formulation = formulation;
+      model.AddTaperedBeam(spec);
+      ancf::VtkSeries vtk(model, vtk_dir, "element");
+      vtk.Write(0.0, model.reference(), Eigen::VectorXd());
+      vtk.Write(1.0, Eigen::VectorXd(e), Eigen::VectorXd());
+    }
+    if (verbosity.verbose) {
+      std::cerr << "element: " << element.quadrature().nx * element.quadrature().ny * element.quadrature().nz
+                << " Gauss points, length " << element.length() << " m, mass " << element.mass() << " kg\n";
+    }
 
     nlohmann::json out;
     out["input"] = {{"taper", std::string(ancf::ToString(taper))},

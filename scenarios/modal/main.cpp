@@ -136,6 +136,8 @@ int main(int argc, char** argv) {
   app.add_flag("--compare-paper", compare_paper, "compare with the paper's Table 1 (default when the geometry is the paper's)");
   app.add_option("--json", json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", csv_path, "CSV file, one row per mode")->type_name("FILE");
+  ancf::cli::Verbosity verbosity;
+  ancf::cli::AddVerbosity(app, verbosity);
   app.add_option("--vtk", vtk_dir, "ParaView output folder: modal_<N>_mode<k>.vtu per mode (N elements)")
       ->type_name("DIR");
   app.add_option("--dump-model", dump_path, "also write the model of the first --elements count as a model file")
@@ -171,6 +173,7 @@ int main(int argc, char** argv) {
       const ancf::Assembly assembly(model);
       runs.push_back({n, ancf::ComputeModes(assembly, model.reference(),
                                              Eigen::VectorXd::Zero(assembly.num_lambda()), settings)});
+      if (verbosity.verbose) std::cerr << "modal: " << n << " elements: " << runs.back().result.report.message << "\n";
       if (!vtk_dir.empty()) ancf::WriteModeShapes(model, runs.back().result, vtk_dir, "modal_" + std::to_string(n));
     }
 

@@ -1,7 +1,6 @@
 // pendulum: the paper's dynamic example, a tapered beam pinned at x = 0 (the a0 end) by a
 // spherical joint to ground, released from rest lying along +x under gravity; integrated by
 // IDA (GGL index 2) or the built-in generalized-alpha / Newmark / HHT stepper.
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -84,7 +83,7 @@ int main(int argc, char** argv) {
   double atol = std::nan("");
   std::string linear_solver = "auto";
   std::string csv_path, json_path, dump_path, vtk_dir;
-  bool quiet = false;
+  ancf::cli::Verbosity verbosity;
 
   app.add_option("--integrator", integrator, "ida, generalized-alpha, newmark or hht (default ida)")
       ->type_name("NAME");
@@ -110,7 +109,7 @@ int main(int argc, char** argv) {
   ancf::cli::AddNumber(app, "--max-seconds", dyn.max_seconds, "s", "wall-time limit");
   app.add_option("--csv", csv_path, "CSV time series (one row per output time)")->type_name("FILE");
   app.add_option("--json", json_path, "JSON summary, - for stdout")->type_name("FILE|-");
-  app.add_flag("--quiet", quiet, "no progress on stderr");
+  ancf::cli::AddVerbosity(app, verbosity);
   app.add_option("--vtk", vtk_dir, "ParaView output folder: pendulum_<k>.vtu per output time and pendulum.pvd")
       ->type_name("DIR");
   app.add_option("--dump-model", dump_path, "also write the model and its settings as a model file")->type_name("FILE");
@@ -165,7 +164,7 @@ int main(int argc, char** argv) {
       csv << "t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n"
           << std::setprecision(17);
     }
-    const bool progress = !quiet && isatty(STDERR_FILENO);
+    const bool progress = verbosity.progress();
     const auto start = std::chrono::steady_clock::now();
     double e0 = std::nan(""), drift = 0.0, phi_max = 0.0, phi_dot_max = 0.0;
     // Each sample: CSV row (flushed), energy drift, constraint violations, progress.
@@ -195,6 +194,15 @@ int main(int argc, char** argv) {
                                           : ancf::IntegrateGeneralizedAlpha(assembly, dyn, alpha, on_sample);
     if (progress) std::fprintf(stderr, "\r%70s\r", "");
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (verbosity.verbose) {
+      const ancf::IntegratorStats& st = traj.stats;
+      std::fprintf(stderr,
+                   "pendulum: %ld steps, %ld residual evaluations, %ld Jacobian evaluations, %ld Newton iterations, "
+                   "%ld error-test failures, %ld convergence failures, last step %g s, last order %d; %s\n",
+                   st.steps, st.residual_evaluations, st.jacobian_evaluations, st.newton_iterations,
+                   st.error_test_failures, st.convergence_failures, st.last_step, st.last_order,
+                   traj.report.message.c_str());
+    }
     const ancf::Sample& last = traj.samples.back();
     const Vec3 tip_final = ancf::NodePosition(last.q, tip);
     const std::string name = use_ida ? "ida" : std::string(ancf::ToString(alpha.scheme));
