@@ -12,6 +12,10 @@ endif()
 option(ANCFDAE_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(ANCFDAE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ANCFDAE_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(ANCFDAE_NATIVE "Compile for this machine's CPU (-march=native), as Chrono does by default; not portable" OFF)
+if(ANCFDAE_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 find_package(SUNDIALS 6.4 REQUIRED CONFIG
   COMPONENTS ida kinsol nvecserial sunmatrixdense sunmatrixsparse sunlinsoldense sunlinsolklu)
