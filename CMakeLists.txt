@@ -16,6 +16,11 @@ option(ANCFDAE_NATIVE "Compile for this machine's CPU (-march=native), as Chrono
 if(ANCFDAE_NATIVE)
   add_compile_options(-march=native)
 endif()
+option(ANCFDAE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tests run under them in CI)" OFF)
+if(ANCFDAE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(SUNDIALS 6.4 REQUIRED CONFIG
   COMPONENTS ida kinsol nvecserial sunmatrixdense sunmatrixsparse sunlinsoldense sunlinsolklu)
