@@ -19,6 +19,7 @@
 #include "constraints/spherical_to_ground.hpp"
 #include "engine/io/format.hpp"
 #include "engine/model/kinematics.hpp"
+#include "test/support/pendulum_fixture.hpp"
 
 namespace ancf {
 namespace {
@@ -28,24 +29,10 @@ constexpr double kSteelE = 2.1e11;
 constexpr double kStiffE = 2.1e13;
 constexpr double kFlexibleE = 2.1e8;
 
-// Rigid physical pendulum (reference/README.md): the angle at t = 0.5 s [rad], the time of the
-// vertical [s] and the energy scale m g d of the swing [J].
-constexpr double kRigidAngleAtHalfSecond = 1.500989;
-constexpr double kRigidVerticalTime = 0.5136813155;
-constexpr double kMgd = 3.401666667 * 9.81 * 0.6538461538;
-
-// The paper's beam (TaperedBeamSpec defaults: L = 1 m, 10 mm -> 30 mm square, nu = 0.3,
-// rho = 7850 kg/m^3, taper II) along +x from the origin, pinned at node 0, gravity -9.81 m/s^2 y.
-Model Pendulum(double E, int elements) {
-  Model model;
-  TaperedBeamSpec spec;
-  spec.elements = elements;
-  spec.material.E = E;
-  model.AddTaperedBeam(spec);
-  model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
-  model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
-  return model;
-}
+using test::kMgd;
+using test::kRigidAngleAtHalfSecond;
+using test::kRigidVerticalTime;
+using test::Pendulum;
 
 DynamicSettings Span(double t_end, double output_dt) {
   DynamicSettings dyn;

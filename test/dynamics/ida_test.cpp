@@ -11,25 +11,15 @@
 
 #include "constraints/spherical_to_ground.hpp"
 #include "engine/model/kinematics.hpp"
+#include "test/support/pendulum_fixture.hpp"
 
 namespace ancf {
 namespace {
 
-// Rigid physical pendulum (shared/reference/README.md): phi(0.5 s), time to the vertical, m g d.
-constexpr double kPhiAtHalfSecond = 1.500989;
-constexpr double kTimeToVertical = 0.5136813155;
-constexpr double kMgd = 3.401666667 * 9.81 * 0.6538461538;
-
-Model Pendulum(double E, int elements) {
-  Model model;
-  TaperedBeamSpec beam;
-  beam.elements = elements;
-  beam.material.E = E;
-  model.AddTaperedBeam(beam);
-  model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
-  model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
-  return model;
-}
+constexpr double kPhiAtHalfSecond = test::kRigidAngleAtHalfSecond;
+constexpr double kTimeToVertical = test::kRigidVerticalTime;
+using test::kMgd;
+using test::Pendulum;
 
 double ChordAngle(const Sample& s, int tip) {
   const Vec3 r = NodePosition(s.q, tip);
