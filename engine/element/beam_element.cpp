@@ -38,7 +38,7 @@ Mat3 StressFromVoigt(const Vec6& s) {
   return S;
 }
 
-// Axis pairs (i <= j) of the batched continuum tangent.
+// Axis pairs (i <= j) of the axis-major continuum tangent.
 constexpr int kPairI[6] = {0, 0, 0, 1, 1, 2};
 constexpr int kPairJ[6] = {0, 1, 2, 1, 2, 2};
 

@@ -27,7 +27,7 @@ struct StrainStress {
   Mat3 stress;  // S [Pa]
 };
 
-// Per-Gauss-point work arrays of the batched kernel: dynamic size with a fixed maximum, so they
+// Per-Gauss-point work arrays of the continuum tangent (rows of g = F D^T at every point): dynamic size with a fixed maximum, so they
 // live on the stack (no heap allocation in a kernel call).
 inline constexpr int kMaxElementGaussPoints = kMaxGaussPoints * kMaxGaussPoints * kMaxGaussPoints;
 using PointsBy8 = Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::ColMajor, kMaxElementGaussPoints, 8>;

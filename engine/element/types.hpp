@@ -23,6 +23,5 @@ using Mat24 = Eigen::Matrix<double, 24, 24>;
 
 // The element coordinates viewed as 3x8: column k is the nodal vector of shape function k.
 inline Eigen::Map<const Mat38> AsNodalVectors(const Vec24& e) { return Eigen::Map<const Mat38>(e.data()); }
-inline Eigen::Map<Mat38> AsNodalVectors(Vec24& e) { return Eigen::Map<Mat38>(e.data()); }
 
 }  // namespace ancf

@@ -30,7 +30,6 @@ class VtkSeries {
 
   // Writes the frame at time t [s] for coordinates q and (when non-empty) velocities v.
   void Write(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
-  int frames() const { return static_cast<int>(times_.size()); }
 
  private:
   void WritePvd() const;

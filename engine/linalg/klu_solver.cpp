@@ -60,13 +60,6 @@ bool KluSolver::Refactor(std::span<const double> values) {
   return Factor(values);
 }
 
-double KluSolver::rcond() const {
-  Impl& s = *impl_;
-  if (!s.factored) return 0.0;
-  klu_l_rcond(s.symbolic, s.numeric, &s.common);
-  return s.common.rcond;
-}
-
 bool KluSolver::Solve(Eigen::Ref<Eigen::VectorXd> rhs) const {
   Impl& s = *impl_;
   if (!s.factored || rhs.size() != s.pattern.rows) return false;

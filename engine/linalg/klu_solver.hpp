@@ -26,9 +26,6 @@ class KluSolver {
   bool Factor(std::span<const double> values);
   // Numerical factorization reusing the last pivot order (after a successful Factor).
   bool Refactor(std::span<const double> values);
-  // klu_rcond of the last factorization: min |U_ii| / max |U_ii| (a cheap pivot-quality
-  // measure, not a condition estimate); 0 without a factorization.
-  double rcond() const;
   // rhs <- A^-1 rhs with the last factorization; false if none or the size is wrong.
   bool Solve(Eigen::Ref<Eigen::VectorXd> rhs) const;
 
