@@ -154,8 +154,7 @@ bool Assembly::CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eig
   for (std::size_t el = 0; el < model_.elements().size(); ++el) {
     const ModelElement& e = model_.elements()[el];
     const Vec24 qe = Gather(q, static_cast<int>(el));
-    if (!(e.element.MinDetF(qe) > 0.0)) ok = false;
-    e.element.CalcForce(qe, Gather(v, static_cast<int>(el)), f);
+    if (!(e.element.CalcForce(qe, Gather(v, static_cast<int>(el)), f) > 0.0)) ok = false;
     Q.segment<12>(NodeDof(e.nodes[0], 0)) -= f.head<12>();
     Q.segment<12>(NodeDof(e.nodes[1], 0)) -= f.tail<12>();
   }

@@ -38,10 +38,6 @@ Mat3 StressFromVoigt(const Vec6& s) {
   return S;
 }
 
-// Axis pairs (i <= j) of the axis-major continuum tangent.
-constexpr int kPairI[6] = {0, 0, 0, 1, 1, 2};
-constexpr int kPairJ[6] = {0, 1, 2, 1, 2, 2};
-
 // Voigt pairs (A, B) of the six rows.
 constexpr int kVoigtA[6] = {0, 1, 2, 1, 0, 0};
 constexpr int kVoigtB[6] = {0, 1, 2, 2, 2, 1};
@@ -79,7 +75,6 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
   const GaussRule1D gx = GaussLegendre(quadrature_.nx);
   const GaussRule1D gy = GaussLegendre(quadrature_.ny);
   const GaussRule1D gz = GaussLegendre(quadrature_.nz);
-  points_.reserve(static_cast<std::size_t>(quadrature_.nx * quadrature_.ny * quadrature_.nz));
   for (int i = 0; i < quadrature_.nx; ++i) {
     for (int j = 0; j < quadrature_.ny; ++j) {
       for (int k = 0; k < quadrature_.nz; ++k) {
@@ -87,7 +82,7 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
         const double eta = 0.5 * gy.points[j];
         const double zeta = 0.5 * gz.points[k];
         const PointGeometry geo = Geometry(xi, eta, zeta);
-        points_.push_back({geo.D, geo.C0, 0.125 * gx.weights[i] * gy.weights[j] * gz.weights[k] * geo.det_j0});
+        AddPoint(blocks_, geo, 0.125 * gx.weights[i] * gy.weights[j] * gz.weights[k] * geo.det_j0);
       }
     }
   }
@@ -110,7 +105,7 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
     d_axis_.topLeftCorner<3, 3>().diagonal().array() += 2.0 * mu - E;
     for (int i = 0; i < quadrature_.nx; ++i) {
       const PointGeometry geo = Geometry(0.5 * (gx.points[i] + 1.0), 0.0, 0.0);
-      axis_points_.push_back({geo.D, geo.C0, 0.5 * gx.weights[i] * geo.det_j0});
+      AddPoint(axis_blocks_, geo, 0.5 * gx.weights[i] * geo.det_j0);
     }
   }
 
@@ -161,6 +156,20 @@ BeamElement::PointGeometry BeamElement::Geometry(double xi, double eta, double z
   return geo;
 }
 
+void BeamElement::AddPoint(std::vector<PointBlock>& blocks, const PointGeometry& geo, double w) {
+  if (blocks.empty() || blocks.back().count == kBlockPoints) {
+    PointBlock& b = blocks.emplace_back();
+    b.d.setZero();
+    b.w.setZero();
+    b.c0.setZero();
+  }
+  PointBlock& b = blocks.back();
+  const int g = b.count++;
+  for (int a = 0; a < 3; ++a) b.d.row(a * kBlockPoints + g) = geo.D.col(a).transpose();
+  b.w(g) = w;
+  b.c0.row(g) << geo.C0(0, 0), geo.C0(1, 1), geo.C0(2, 2), geo.C0(1, 2), geo.C0(0, 2), geo.C0(0, 1);
+}
+
 void BeamElement::CalcMass(Mat24& M) const {
   M.setZero();
   for (int k = 0; k < kShapeFunctions; ++k) {
@@ -174,19 +183,43 @@ void BeamElement::CalcGravityForce(const Vec3& g, Vec24& Q) const {
   for (int k = 0; k < kShapeFunctions; ++k) Q.segment<3>(3 * k) = gravity_shape_(k) * g;
 }
 
+namespace {
+
+// Calls fn(D_g, C0_g, w_g) for every real Gauss point of the blocks.
+template <class Blocks, class Fn>
+void ForEachPoint(const Blocks& blocks, Fn&& fn) {
+  for (const auto& b : blocks) {
+    for (int g = 0; g < b.count; ++g) {
+      Mat83 D;
+      for (int a = 0; a < 3; ++a) D.col(a) = b.d.row(a * kBlockPoints + g).transpose();
+      Mat3 C0;
+      C0 << b.c0(g, 0), b.c0(g, 5), b.c0(g, 4), b.c0(g, 5), b.c0(g, 1), b.c0(g, 3), b.c0(g, 4), b.c0(g, 3), b.c0(g, 2);
+      fn(D, C0, b.w(g));
+    }
+  }
+}
+
+// Index of the symmetric pair (a, b) in the order [11, 22, 33, 23, 13, 12] of PointBlock::c0.
+constexpr int kSym[3][3] = {{0, 5, 4}, {5, 1, 3}, {4, 3, 2}};
+
+// Packed index of the shape-function pair k <= l (36 pairs).
+constexpr int PairIndex(int k, int l) { return k <= l ? k * 8 - k * (k - 1) / 2 + (l - k) : PairIndex(l, k); }
+
+}  // namespace
+
 double BeamElement::StrainEnergy(const Vec24& e) const {
+  double U = 0.0;
   if (formulation_ == Formulation::kEnhanced) {
-    return EvaluateVoigt(points_, d_full_, e, nullptr, 0.0, 0.0, nullptr, nullptr) +
-           EvaluateVoigt(axis_points_, d_axis_, e, nullptr, 0.0, 0.0, nullptr, nullptr);
+    EvaluateVoigt(blocks_, d_full_, e, nullptr, 0.0, 0.0, nullptr, nullptr, &U);
+    EvaluateVoigt(axis_blocks_, d_axis_, e, nullptr, 0.0, 0.0, nullptr, nullptr, &U);
+    return U;
   }
   const double lambda = material_.lambda(), mu = material_.mu();
-  double U = 0.0;
-  for (const GaussPoint& gp : points_) {
-    const Mat3 F = AsNodalVectors(e) * gp.D;
-    const Mat3 E = 0.5 * (F.transpose() * F - gp.C0);
-    const Mat3 S = StVenantKirchhoff(E, lambda, mu);
-    U += 0.5 * gp.w * (S.cwiseProduct(E)).sum();
-  }
+  ForEachPoint(blocks_, [&](const Mat83& D, const Mat3& C0, double w) {
+    const Mat3 F = AsNodalVectors(e) * D;
+    const Mat3 E = 0.5 * (F.transpose() * F - C0);
+    U += 0.5 * w * (StVenantKirchhoff(E, lambda, mu).cwiseProduct(E)).sum();
+  });
   return U;
 }
 
@@ -200,9 +233,9 @@ void BeamElement::CalcStiffness(const Vec24& e, Mat24& K) const {
   Evaluate(e, nullptr, 1.0, 0.0, nullptr, &K);
 }
 
-void BeamElement::CalcForce(const Vec24& e, const Vec24& v, Vec24& f) const {
+double BeamElement::CalcForce(const Vec24& e, const Vec24& v, Vec24& f) const {
   f.setZero();
-  Evaluate(e, material_.damping > 0.0 ? &v : nullptr, 0.0, 0.0, &f, nullptr);
+  return Evaluate(e, material_.damping > 0.0 ? &v : nullptr, 0.0, 0.0, &f, nullptr);
 }
 
 void BeamElement::AddTangent(const Vec24& e, const Vec24& v, double wK, double wC, Mat24& H) const {
@@ -211,116 +244,180 @@ void BeamElement::AddTangent(const Vec24& e, const Vec24& v, double wK, double w
 
 double BeamElement::MinDetF(const Vec24& e) const {
   double min_det = std::numeric_limits<double>::infinity();
-  for (const GaussPoint& gp : points_) {
-    const Mat3 F = AsNodalVectors(e) * gp.D;
-    min_det = std::min(min_det, F.determinant());
+  ForEachPoint(blocks_, [&](const Mat83& D, const Mat3&, double) {
+    min_det = std::min(min_det, (AsNodalVectors(e) * D).determinant());
+  });
+  return min_det;
+}
+
+double BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const {
+  if (formulation_ == Formulation::kEnhanced) {
+    return std::min(EvaluateVoigt(blocks_, d_full_, e, v, wK, wC, f, H, nullptr),
+                    EvaluateVoigt(axis_blocks_, d_axis_, e, v, wK, wC, f, H, nullptr));
+  }
+  // Continuum with Kelvin-Voigt damping: the general Voigt path with the isotropic law.
+  if (v && material_.damping > 0.0) return EvaluateVoigt(blocks_, d_iso_, e, v, wK, wC, f, H, nullptr);
+  return EvaluateContinuum(e, f, H, wK);
+}
+
+double BeamElement::EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double wK) const {
+  // Per block of P points, in structure-of-arrays form (column i, segment a of a 3P x 3 matrix
+  // holds F_ia at the P points): F = D X^T with one fixed-size product, the metric, strain and
+  // w S by array operations, and the force f^T = D^T (F w S) with one more product.
+  // Tangent (DESIGN §3.3), for coordinates (k, i), (l, j) (node-major 3k + i):
+  //   K = lambda Gamma_(ki,lj) + mu Gamma_(kj,li) + sum_g w mu (F F^T)_ij (D D^T)_kl
+  //       + delta_ij sum_g w (D S D^T)_kl,
+  // with g = F D^T (3 x 8) and Gamma = sum_g w vec(g) vec(g)^T (24 x 24): three products per
+  // block (Gamma, the packed (D D^T) x (F F^T) term, the geometric 8 x 8) and no strain-derivative
+  // matrices.
+  constexpr int P = kBlockPoints;
+  using Block3 = Eigen::Matrix<double, 3 * P, 3>;
+  const double lambda = material_.lambda(), mu = material_.mu();
+  const Eigen::Matrix<double, 8, 3> xt = AsNodalVectors(e).transpose();
+  Eigen::Matrix<double, 8, 3> ft = Eigen::Matrix<double, 8, 3>::Zero();  // force: ft(k, i) = f(3k + i)
+  Mat24 gram;
+  Eigen::Matrix<double, 36, 6> dd_ff;  // (k <= l, i <= j): sum_g w mu (F F^T)_ij (D D^T)_kl
+  Mat8 geometric;                      // sum_g w D S D^T
+  if (H) {
+    gram.setZero();
+    dd_ff.setZero();
+    geometric.setZero();
+  }
+  double min_det = std::numeric_limits<double>::infinity();
+  for (const PointBlock& b : blocks_) {
+    BlockArray F[3][3];  // F[i][a] = F_ia at the points
+    {
+      Block3 Fm;
+      Fm.noalias() = b.d.lazyProduct(xt);
+      for (int i = 0; i < 3; ++i) {
+        for (int a = 0; a < 3; ++a) F[i][a] = Fm.col(i).segment<P>(a * P).array();
+      }
+    }
+    const auto Dc = [&b](int a, int k) { return b.d.col(k).segment<P>(a * P).array(); };
+    BlockArray sw[6];  // w S in the order of kSym
+    {
+      BlockArray E[6];
+      for (int a = 0; a < 3; ++a) {
+        for (int c = a; c < 3; ++c) {
+          const int p = kSym[a][c];
+          E[p] = 0.5 * (F[0][a] * F[0][c] + F[1][a] * F[1][c] + F[2][a] * F[2][c] - b.c0.col(p));
+        }
+      }
+      const BlockArray ltr = lambda * (E[0] + E[1] + E[2]);
+      for (int p = 0; p < 3; ++p) sw[p] = b.w * (2.0 * mu * E[p] + ltr);
+      for (int p = 3; p < 6; ++p) sw[p] = b.w * (2.0 * mu * E[p]);
+    }
+    {
+      const BlockArray det = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
+                             F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
+                             F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
+      min_det = std::min(min_det, det.head(b.count).minCoeff());
+    }
+    if (f) {
+      Block3 Pw;  // first Piola stress times w: Pw(a P + g, i) = w (F S)_ia
+      for (int i = 0; i < 3; ++i) {
+        for (int a = 0; a < 3; ++a) {
+          Pw.col(i).segment<P>(a * P) =
+              (F[i][0] * sw[kSym[0][a]] + F[i][1] * sw[kSym[1][a]] + F[i][2] * sw[kSym[2][a]]).matrix();
+        }
+      }
+      ft.noalias() += b.d.transpose().lazyProduct(Pw);
+    }
+    if (!H) continue;
+    Eigen::Matrix<double, P, 24> G;  // column 3k + i: sqrt(w) g_ik at the points
+    const BlockArray sqrt_w = b.w.sqrt();
+    for (int k = 0; k < kShapeFunctions; ++k) {
+      for (int i = 0; i < 3; ++i) {
+        G.col(3 * k + i) = (sqrt_w * (F[i][0] * Dc(0, k) + F[i][1] * Dc(1, k) + F[i][2] * Dc(2, k))).matrix();
+      }
+    }
+    gram.selfadjointView<Eigen::Lower>().rankUpdate(G.transpose());
+    Eigen::Matrix<double, P, 6> ff;  // w mu (F F^T)_ij
+    for (int i = 0; i < 3; ++i) {
+      for (int j = i; j < 3; ++j) {
+        ff.col(kSym[i][j]) = (mu * b.w * (F[i][0] * F[j][0] + F[i][1] * F[j][1] + F[i][2] * F[j][2])).matrix();
+      }
+    }
+    Eigen::Matrix<double, P, 36> dd;  // (D D^T)_kl, k <= l
+    for (int k = 0; k < kShapeFunctions; ++k) {
+      for (int l = k; l < kShapeFunctions; ++l) {
+        dd.col(PairIndex(k, l)) = (Dc(0, k) * Dc(0, l) + Dc(1, k) * Dc(1, l) + Dc(2, k) * Dc(2, l)).matrix();
+      }
+    }
+    dd_ff.noalias() += dd.transpose() * ff;
+    Eigen::Matrix<double, 3 * P, 8> sd;  // segment c of column k: sum_a w S_ca D_ak
+    for (int k = 0; k < kShapeFunctions; ++k) {
+      for (int c = 0; c < 3; ++c) {
+        sd.col(k).segment<P>(c * P) =
+            (sw[kSym[c][0]] * Dc(0, k) + sw[kSym[c][1]] * Dc(1, k) + sw[kSym[c][2]] * Dc(2, k)).matrix();
+      }
+    }
+    geometric.noalias() += b.d.transpose() * sd;
+  }
+  if (f) {
+    for (int k = 0; k < kShapeFunctions; ++k) f->segment<3>(3 * k) += ft.row(k).transpose();
+  }
+  if (H) {
+    // Blocks (k, l) with k >= l from the lower triangle of Gamma; the tangent is symmetric.
+    for (int l = 0; l < kShapeFunctions; ++l) {
+      for (int k = l; k < kShapeFunctions; ++k) {
+        const int kl = PairIndex(k, l);
+        // Diagonal blocks of Gamma hold only their lower triangle.
+        const Mat3 g = k == l ? Mat3(gram.block<3, 3>(3 * k, 3 * l).selfadjointView<Eigen::Lower>())
+                              : Mat3(gram.block<3, 3>(3 * k, 3 * l));
+        Mat3 K = lambda * g + mu * g.transpose();
+        K.diagonal() += dd_ff.row(kl).head<3>().transpose() + Vec3::Constant(geometric(k, l));
+        K(1, 2) += dd_ff(kl, 3);
+        K(2, 1) += dd_ff(kl, 3);
+        K(0, 2) += dd_ff(kl, 4);
+        K(2, 0) += dd_ff(kl, 4);
+        K(0, 1) += dd_ff(kl, 5);
+        K(1, 0) += dd_ff(kl, 5);
+        H->block<3, 3>(3 * k, 3 * l) += wK * K;
+        if (k != l) H->block<3, 3>(3 * l, 3 * k) += wK * K.transpose();
+      }
+    }
   }
   return min_det;
 }
 
-void BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f,
-                           Mat24* H) const {
-  if (formulation_ == Formulation::kEnhanced) {
-    EvaluateVoigt(points_, d_full_, e, v, wK, wC, f, H);
-    EvaluateVoigt(axis_points_, d_axis_, e, v, wK, wC, f, H);
-    return;
-  }
-  // Continuum with Kelvin-Voigt damping: the general Voigt path with the isotropic law.
-  if (v && material_.damping > 0.0) {
-    EvaluateVoigt(points_, d_iso_, e, v, wK, wC, f, H);
-    return;
-  }
-  // Elastic continuum: per Gauss point F = X D_g (fixed-size 3 x 8 by 8 x 3), the force
-  // f = sum_g w F S D_g^T.
-  const double lambda = material_.lambda(), mu = material_.mu();
-  const int ng = static_cast<int>(points_.size());
-  const Eigen::Map<const Mat38> nodal = AsNodalVectors(e);
-  Mat38 force = Mat38::Zero();
-  // Tangent accumulators in axis-major form (DESIGN §3.3 / issue #8): for axes (i, j) the 8 x 8
-  // block over shape functions (k, l) is
-  //   lambda B_ij + mu B_ij^T + sum_g w mu (F F^T)_ij D_g D_g^T + delta_ij sum_g w D_g S D_g^T,
-  // with B_ij = sum_g w g_i^T g_j and g = F D_g^T (3 x 8), g_i its row i.
-  PointsBy8 G[3], Gw[3];
-  Mat8 A[6], Gs;
-  if (H) {
-    for (int i = 0; i < 3; ++i) {
-      G[i].resize(ng, 8);
-      Gw[i].resize(ng, 8);
-    }
-    for (Mat8& a : A) a.setZero();
-    Gs.setZero();
-  }
-  for (int g = 0; g < ng; ++g) {
-    const GaussPoint& gp = points_[static_cast<std::size_t>(g)];
-    const Mat3 F = nodal * gp.D;
-    const Mat3 S = StVenantKirchhoff(0.5 * (F.transpose() * F - gp.C0), lambda, mu);
-    if (f) force.noalias() += ((gp.w * F) * S) * gp.D.transpose();
-    if (!H) continue;
-    const Mat83& Dg = gp.D;
-    const Mat38 gm = F * Dg.transpose();
-    for (int i = 0; i < 3; ++i) {
-      G[i].row(g) = gm.row(i);
-      Gw[i].row(g) = gp.w * gm.row(i);
-    }
-    const Mat8 DD = Dg * Dg.transpose();
-    const Mat3 FFt = F * F.transpose();
-    for (int p = 0; p < 6; ++p) A[p].noalias() += (gp.w * mu * FFt(kPairI[p], kPairJ[p])) * DD;
-    Gs.noalias() += Dg * (gp.w * S) * Dg.transpose();
-  }
-  if (f) *f += Eigen::Map<const Vec24>(force.data());
-  if (!H) return;
-  // Scatter the six axis pairs into the node-major 24 x 24 tangent (symmetric).
-  for (int p = 0; p < 6; ++p) {
-    const int i = kPairI[p], j = kPairJ[p];
-    const Mat8 B = G[i].transpose() * Gw[j];
-    Mat8 K = lambda * B + mu * B.transpose() + A[p];
-    if (i == j) K += Gs;
-    K *= wK;
-    for (int l = 0; l < kShapeFunctions; ++l) {
-      for (int k = 0; k < kShapeFunctions; ++k) {
-        (*H)(3 * k + i, 3 * l + j) += K(k, l);
-        if (i != j) (*H)(3 * l + j, 3 * k + i) += K(k, l);
-      }
-    }
-  }
-}
-
-double BeamElement::EvaluateVoigt(const std::vector<GaussPoint>& points, const Mat6& Dv, const Vec24& e,
-                                  const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const {
+double BeamElement::EvaluateVoigt(const std::vector<PointBlock>& blocks, const Mat6& Dv, const Vec24& e,
+                                  const Vec24* v, double wK, double wC, Vec24* f, Mat24* H, double* U) const {
   const double alpha = v ? material_.damping : 0.0;
   const Eigen::Map<const Mat38> nodal = AsNodalVectors(e);
   Mat38 force = Mat38::Zero();
-  double U = 0.0;
-  for (const GaussPoint& gp : points) {
+  double min_det = std::numeric_limits<double>::infinity();
+  ForEachPoint(blocks, [&](const Mat83& D, const Mat3& C0, double w) {
     // Strain in Voigt form, stress S_v = D E_v (+ alpha D dE_v/dt).
-    const Mat3 F = nodal * gp.D;
-    const Vec6 Ev = ToVoigt(0.5 * (F.transpose() * F - gp.C0));
+    const Mat3 F = nodal * D;
+    min_det = std::min(min_det, F.determinant());
+    const Vec6 Ev = ToVoigt(0.5 * (F.transpose() * F - C0));
     Vec6 Sv = Dv * Ev;
-    U += 0.5 * gp.w * Ev.dot(Sv);
+    if (U) *U += 0.5 * w * Ev.dot(Sv);
     Mat3 Fdot = Mat3::Zero();
     if (alpha > 0.0) {
-      Fdot.noalias() = Eigen::Map<const Mat38>(v->data()) * gp.D;
+      Fdot.noalias() = Eigen::Map<const Mat38>(v->data()) * D;
       const Mat3 FtFdot = F.transpose() * Fdot;
       Sv += alpha * (Dv * ToVoigt(0.5 * (FtFdot + FtFdot.transpose())));
     }
     const Mat3 S = StressFromVoigt(Sv);
     // Force f = int F S D^T dV (= int B^T S_v dV).
-    if (f) force.noalias() += gp.w * (F * S) * gp.D.transpose();
-    if (!H) continue;
+    if (f) force.noalias() += w * (F * S) * D.transpose();
+    if (!H) return;
     // Tangent: geometric (D S D^T) (x) I, material (wK + wC alpha) B^T D B, damping wK alpha B^T D B(Fdot).
-    const Eigen::Matrix<double, 6, 24> B = StrainDerivative(F, gp.D);
+    const Eigen::Matrix<double, 6, 24> B = StrainDerivative(F, D);
     const Eigen::Matrix<double, 6, 24> DB = Dv * B;
-    H->noalias() += (gp.w * (wK + wC * alpha)) * B.transpose() * DB;
+    H->noalias() += (w * (wK + wC * alpha)) * B.transpose() * DB;
     if (alpha > 0.0 && wK != 0.0) {
-      H->noalias() += (gp.w * wK * alpha) * DB.transpose() * StrainDerivative(Fdot, gp.D);
+      H->noalias() += (w * wK * alpha) * DB.transpose() * StrainDerivative(Fdot, D);
     }
-    const Mat8 DSD = gp.D * S * gp.D.transpose();
+    const Mat8 DSD = D * S * D.transpose();
     for (int l = 0; l < kShapeFunctions; ++l) {
-      for (int k = 0; k < kShapeFunctions; ++k) H->block<3, 3>(3 * k, 3 * l).diagonal().array() += gp.w * wK * DSD(k, l);
+      for (int k = 0; k < kShapeFunctions; ++k) H->block<3, 3>(3 * k, 3 * l).diagonal().array() += w * wK * DSD(k, l);
     }
-  }
+  });
   if (f) *f += Eigen::Map<const Vec24>(force.data());
-  return U;
+  return min_det;
 }
 
 StrainStress BeamElement::CalcStrainStress(const Vec24& e, double xi, double eta, double zeta) const {

@@ -6,6 +6,9 @@
 //   f = dU/de = int F S D^T dV, tangent K = df/de = int (D S D^T) (x) I3 dV + material part
 //   w [lambda g_ik g_jl + mu ((F F^T)_ij (D D^T)_kl + g_il g_jk)] with g = F D^T (DESIGN §3.3).
 //   Kelvin-Voigt damping adds S_d = alpha C : dE/dt to S.
+// The elastic continuum kernel works on blocks of Gauss points in structure-of-arrays form (F
+// at a block with one fixed-size product, stress by array operations, the force with one more
+// product, the tangent from three products per block); see EvaluateContinuum.
 // The enhanced formulation (Formulation::kEnhanced) replaces the isotropic law by the Voigt
 // split D0 (full rule) + Dv (beam axis) of material.hpp, evaluated by the same kernel through
 // the strain-derivative matrix B (6 x 24): f = int B^T S_v dV, material tangent int B^T D B dV.
@@ -27,10 +30,11 @@ struct StrainStress {
   Mat3 stress;  // S [Pa]
 };
 
-// Per-Gauss-point work arrays of the continuum tangent (rows of g = F D^T at every point): dynamic size with a fixed maximum, so they
-// live on the stack (no heap allocation in a kernel call).
-inline constexpr int kMaxElementGaussPoints = kMaxGaussPoints * kMaxGaussPoints * kMaxGaussPoints;
-using PointsBy8 = Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::ColMajor, kMaxElementGaussPoints, 8>;
+// Gauss points are stored in blocks of kBlockPoints in structure-of-arrays form, so that the
+// kernel evaluates F, S and the force at a whole block with a few fixed-size products and
+// array operations (issue #8); the last block is padded with zero-weight points.
+inline constexpr int kBlockPoints = 16;
+using BlockArray = Eigen::Array<double, kBlockPoints, 1>;
 
 class BeamElement {
  public:
@@ -62,8 +66,9 @@ class BeamElement {
   void CalcInternalForce(const Vec24& e, Vec24& f) const;
   // Elastic tangent K = df/de [N/m].
   void CalcStiffness(const Vec24& e, Mat24& K) const;
-  // Internal force with Kelvin-Voigt damping at velocities v: f(e) + f_d(e, v) [N].
-  void CalcForce(const Vec24& e, const Vec24& v, Vec24& f) const;
+  // Internal force with Kelvin-Voigt damping at velocities v: f(e) + f_d(e, v) [N]. Returns
+  // the smallest det F over the Gauss points (as MinDetF), computed on the way.
+  double CalcForce(const Vec24& e, const Vec24& v, Vec24& f) const;
   // H += wK * d(f + f_d)/de + wC * d(f_d)/dv (DESIGN §1.3 with Q = -f - f_d).
   void AddTangent(const Vec24& e, const Vec24& v, double wK, double wC, Mat24& H) const;
   // Smallest det F over the Gauss points; <= 0 means the element has inverted.
@@ -74,10 +79,15 @@ class BeamElement {
   StrainStress CalcStrainStress(const Vec24& e, double xi, double eta, double zeta) const;
 
  private:
-  struct GaussPoint {
-    Mat83 D;   // shape-function gradients D_k (row k) with respect to the reference
-    Mat3 C0;   // reference metric F0^T F0
-    double w;  // weight x det J0 [m^3]
+  // kBlockPoints Gauss points: d(a * kBlockPoints + g, k) = dN_k/dX_a at point g (the
+  // gradients D_g of DESIGN §3.3 with respect to the reference, or the published model-II
+  // derivatives), w = weight x det J0 [m^3] (0 for padding), c0 = the reference metric
+  // F0^T F0 as [C11, C22, C33, C23, C13, C12].
+  struct PointBlock {
+    Eigen::Matrix<double, 3 * kBlockPoints, 8> d;
+    BlockArray w;
+    Eigen::Array<double, kBlockPoints, 6> c0;
+    int count = 0;  // real points in this block
   };
   struct PointGeometry {
     Mat83 D;
@@ -85,12 +95,16 @@ class BeamElement {
     double det_j0;
   };
   PointGeometry Geometry(double xi, double eta, double zeta) const;
+  static void AddPoint(std::vector<PointBlock>& blocks, const PointGeometry& geo, double w);
   // f += force, H += wK dF/de + wC dF/dv, for the non-null outputs; v == nullptr: no damping.
-  void Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const;
-  // The same for a Voigt law D (6 x 6, engineering shears) over the given points; returns the
-  // strain energy of those points.
-  double EvaluateVoigt(const std::vector<GaussPoint>& points, const Mat6& D, const Vec24& e, const Vec24* v, double wK,
-                       double wC, Vec24* f, Mat24* H) const;
+  // Returns the smallest det F over the Gauss points.
+  double Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const;
+  // The elastic continuum (St. Venant-Kirchhoff) on whole blocks.
+  double EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double wK) const;
+  // The same for a Voigt law D (6 x 6, engineering shears) over the given points; adds the strain
+  // energy of those points to *U when U is not null. Returns the smallest det F.
+  double EvaluateVoigt(const std::vector<PointBlock>& blocks, const Mat6& D, const Vec24& e, const Vec24* v,
+                       double wK, double wC, Vec24* f, Mat24* H, double* U) const;
 
   Vec24 e0_;
   Section section_;
@@ -102,9 +116,9 @@ class BeamElement {
   double total_mass_ = 0.0;
   Mat8 mass_block_;
   Vec8 gravity_shape_;
-  std::vector<GaussPoint> points_;
-  Mat6 d_iso_;                                      // isotropic law, Voigt form
-  std::vector<GaussPoint> axis_points_;  // enhanced: eta = zeta = 0 at each axial point
+  std::vector<PointBlock> blocks_;       // the stiffness rule
+  Mat6 d_iso_;                           // isotropic law, Voigt form
+  std::vector<PointBlock> axis_blocks_;  // enhanced: eta = zeta = 0 at each axial point
   Mat6 d_full_ = Mat6::Zero();           // enhanced: D0
   Mat6 d_axis_ = Mat6::Zero();           // enhanced: Dv (normal block only)
 };

@@ -190,8 +190,18 @@ TEST(ModalSolvers, DenseAndSparseAgreeOnA64ElementBeam) {
   ASSERT_TRUE(dense.report.ok()) << dense.report.message;
   ASSERT_TRUE(sparse.report.ok()) << sparse.report.message;
   ASSERT_EQ(sparse.modes.size(), 10u);
+  // The dense solver's eigenvalues carry an absolute error of order eps lambda_max (lambda_max ~
+  // 3e12 rad^2/s^2 from the slope modes of 64 short elements), i.e. a relative frequency error
+  // eps lambda_max / (2 lambda_i): 1.7e-8 for the first pair (measured: the pair splits by 2.1e-8
+  // in the dense result), below 2e-9 from the second pair on. Shift-invert Lanczos resolves the
+  // low modes to round-off: the square section's pairs stay degenerate to 1e-13.
+  constexpr double kDenseLowestPair = 5e-8, kDenseHigher = 1e-8, kSparsePair = 1e-13;
   for (int i = 0; i < 10; ++i) {
-    EXPECT_NEAR(sparse.modes[i].frequency_hz / dense.modes[i].frequency_hz, 1.0, 1e-8) << i;
+    EXPECT_NEAR(sparse.modes[i].frequency_hz / dense.modes[i].frequency_hz, 1.0, i < 2 ? kDenseLowestPair : kDenseHigher)
+        << i;
+  }
+  for (int i = 0; i < 10; i += 2) {
+    EXPECT_NEAR(sparse.modes[i + 1].frequency_hz / sparse.modes[i].frequency_hz, 1.0, kSparsePair) << i;
   }
   // Free-free: the sparse solver finds the rigid modes too.
   const ModalResult free = Modes(UniformBeam(64, "free-free"), 8, ModalSettings::Solver::kSparse);
