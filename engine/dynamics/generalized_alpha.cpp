@@ -42,6 +42,10 @@ constexpr long kMaxSteps = 100000000;
 // Consecutive successful steps after which a halved nominal step is doubled again (Chrono's
 // HHT stepper uses 5, notes/solvers.md §3.3).
 constexpr int kStepsBeforeDoubling = 5;
+// Contraction rate of a kept Newton matrix above which it is formed again [-] (IDA refreshes
+// its Jacobian at a rate of 0.25 to 0.9 depending on the version; 0.3 measured cheapest on
+// the pendulum of issue #8).
+constexpr double kRefreshRate = 0.3;
 // Relative landing tolerance [-] (fixed 1e-6): when the time left to the next output time is
 // <= (1 + kLandingFraction) times the nominal step, the step is exactly that time left (so no
 // sliver step of round-off size is ever taken).
@@ -101,6 +105,11 @@ struct Workspace {
   std::vector<double> kvals, gvals, kkt_values;
   BlockSystem kkt;
   KluSolver klu;
+  // The factorized iteration matrix: valid, for which step size [s], and the last measured
+  // contraction rate of the iteration with it [-].
+  bool matrix_valid = false;
+  double matrix_h = 0.0;
+  double rate = 0.0;
 
   explicit Workspace(const Assembly& assembly)
       : n(assembly.num_q()),
@@ -125,6 +134,7 @@ enum class StepFailure { kNone, kForces, kNonFinite, kSingular, kNoConvergence }
 struct StepResult {
   StepFailure failure = StepFailure::kNone;
   int iterations = 0;
+  bool kept_matrix = false;  // some iteration solved with a matrix formed at an earlier one
   double increment_norm = std::numeric_limits<double>::quiet_NaN();  // WRMS of the last increment [-]
   double residual_norm = std::numeric_limits<double>::quiet_NaN();   // max |r| of the last residual, unscaled
 };
@@ -178,8 +188,10 @@ double WrmsNorm(const Eigen::Ref<const Eigen::VectorXd>& dx, const Eigen::Vector
 // One step from the accepted state (t_n, ws.*_n) to t_new = t_n + h [s]; on success the iterate
 // vectors hold the new state (with a and history updated); on failure their values are
 // meaningless and the accepted state is untouched.
+// full_newton: a fresh matrix at every iteration whatever settings.newton says (the retry of a
+// step that failed with a kept matrix).
 StepResult TryStep(const Assembly& assembly, const Coefficients& c, const GeneralizedAlphaSettings& settings,
-                   double t_new, double h, Workspace& ws, IntegratorStats& stats) {
+                   double t_new, double h, Workspace& ws, IntegratorStats& stats, bool full_newton = false) {
   const Instant at{t_new, 1.0};
   const int n = ws.n, m = ws.m;
   // Scaling s = beta h^2 [s^2] and the derivatives of v and qdd with respect to q.
@@ -199,7 +211,10 @@ StepResult TryStep(const Assembly& assembly, const Coefficients& c, const Genera
   ws.v = ws.v_n + h * (1.0 - c.gamma) * ws.a_n + h * c.gamma * ws.a;
   ws.q = ws.q_n + h * ws.v_n + h * h * (0.5 - c.beta) * ws.a_n + h * h * c.beta * ws.a;
 
-  // Full Newton: residual, fresh matrix and factorization, increment, WRMS test.
+  // Newton: residual, matrix and factorization (fresh, or kept as settings.newton says),
+  // increment, WRMS test.
+  const bool modified = settings.newton != NewtonUpdate::kFull && !full_newton;
+  double previous_norm = 0.0;
   for (int k = 1; k <= settings.max_iterations; ++k) {
     result.iterations = k;
     ++stats.newton_iterations;
@@ -213,22 +228,32 @@ StepResult TryStep(const Assembly& assembly, const Coefficients& c, const Genera
       result.failure = StepFailure::kNonFinite;
       return result;
     }
-    // Scaled coordinate block s S_t (the constraint Hessian included).
-    std::fill(ws.kvals.begin(), ws.kvals.end(), 0.0);
-    ++stats.jacobian_evaluations;
-    if (!assembly.AddTangent(at, ws.q, ws.v, wK, wC, wM, ws.kvals)) {
-      result.failure = StepFailure::kForces;
-      return result;
-    }
-    if (m > 0) assembly.AddConstraintHessian(at, ws.q, ws.lambda, s, ws.kvals);
-    // KKT matrix [s S_t, G^T; G, 0] and its numerical factorization.
-    std::fill(ws.kkt_values.begin(), ws.kkt_values.end(), 0.0);
-    ws.kkt.Scatter(0, 1.0, ws.kvals, ws.kkt_values);
-    ws.kkt.Scatter(1, 1.0, ws.gvals, ws.kkt_values);
-    ws.kkt.Scatter(2, 1.0, ws.gvals, ws.kkt_values);
-    if (!ws.klu.Refactor(ws.kkt_values)) {
-      result.failure = StepFailure::kSingular;
-      return result;
+    const bool form = !modified || !ws.matrix_valid || ws.matrix_h != h ||
+                      (settings.newton == NewtonUpdate::kPerStep && k == 1);
+    if (form) {
+      // Scaled coordinate block s S_t (the constraint Hessian included).
+      std::fill(ws.kvals.begin(), ws.kvals.end(), 0.0);
+      ++stats.jacobian_evaluations;
+      ws.matrix_valid = false;
+      if (!assembly.AddTangent(at, ws.q, ws.v, wK, wC, wM, ws.kvals)) {
+        result.failure = StepFailure::kForces;
+        return result;
+      }
+      if (m > 0) assembly.AddConstraintHessian(at, ws.q, ws.lambda, s, ws.kvals);
+      // KKT matrix [s S_t, G^T; G, 0] and its numerical factorization.
+      std::fill(ws.kkt_values.begin(), ws.kkt_values.end(), 0.0);
+      ws.kkt.Scatter(0, 1.0, ws.kvals, ws.kkt_values);
+      ws.kkt.Scatter(1, 1.0, ws.gvals, ws.kkt_values);
+      ws.kkt.Scatter(2, 1.0, ws.gvals, ws.kkt_values);
+      if (!ws.klu.Refactor(ws.kkt_values)) {
+        result.failure = StepFailure::kSingular;
+        return result;
+      }
+      ws.matrix_valid = true;
+      ws.matrix_h = h;
+      ws.rate = 0.0;
+    } else {
+      result.kept_matrix = true;
     }
     // Increment: solve [s S_t, G^T; G, 0] [dq; dlambda~] = -[s r_q; r_lambda].
     ws.rhs.head(n) = -s * ws.r.head(n);
@@ -254,7 +279,21 @@ StepResult TryStep(const Assembly& assembly, const Coefficients& c, const Genera
       result.failure = StepFailure::kNonFinite;
       return result;
     }
-    if (result.increment_norm <= 1.0) break;
+    // A kept matrix converges linearly with rate rho: the error left after an increment d is
+    // about rho / (1 - rho) |d|, which is what must be <= 1 (as in IDA's Newton test). A rate
+    // above kRefreshRate asks for a fresh matrix at the next iteration.
+    double test = result.increment_norm;
+    if (modified) {
+      if (k > 1 && previous_norm > 0.0) ws.rate = result.increment_norm / previous_norm;
+      if (ws.rate >= 1.0) {
+        test = std::numeric_limits<double>::infinity();
+      } else if (ws.rate > 0.0) {
+        test *= std::max(1.0, ws.rate / (1.0 - ws.rate));
+      }
+      if (ws.rate > kRefreshRate) ws.matrix_valid = false;
+      previous_norm = result.increment_norm;
+    }
+    if (test <= 1.0) break;
     if (k == settings.max_iterations) {
       result.failure = StepFailure::kNoConvergence;
       return result;
@@ -350,6 +389,28 @@ std::string_view ToString(AlphaScheme scheme) {
       return "generalized-alpha";
   }
   return "unknown";
+}
+
+std::string_view ToString(NewtonUpdate update) {
+  switch (update) {
+    case NewtonUpdate::kFull:
+      return "full";
+    case NewtonUpdate::kPerStep:
+      return "per-step";
+    case NewtonUpdate::kReuse:
+      return "reuse";
+  }
+  return "unknown";
+}
+
+NewtonUpdate ParseNewtonUpdate(std::string_view name) {
+  for (NewtonUpdate update : {NewtonUpdate::kFull, NewtonUpdate::kPerStep, NewtonUpdate::kReuse}) {
+    if (name == ToString(update)) return update;
+  }
+  std::string message("Newton matrix update \"");
+  message += name;
+  message += "\": unknown (choices: full, per-step, reuse)";
+  throw std::invalid_argument(message);
 }
 
 AlphaScheme ParseAlphaScheme(std::string_view name) {
@@ -476,7 +537,14 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
       double t_new = 0.0;
       for (;;) {
         t_new = h == left ? t_out : t + h;
-        const StepResult step = TryStep(assembly, c, settings, t_new, h, ws, stats);
+        StepResult step = TryStep(assembly, c, settings, t_new, h, ws, stats);
+        if (step.failure != StepFailure::kNone && step.kept_matrix) {
+          // The kept matrix failed: once more with Newton's method (counted as a convergence
+          // failure, as IDA counts its failures with an old Jacobian).
+          ++stats.convergence_failures;
+          ws.matrix_valid = false;
+          step = TryStep(assembly, c, settings, t_new, h, ws, stats, true);
+        }
         if (step.failure == StepFailure::kNone) {
           last_residual = step.residual_norm;
           break;

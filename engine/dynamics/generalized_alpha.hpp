@@ -17,6 +17,17 @@ namespace ancf {
 
 enum class AlphaScheme { kNewmark, kHht, kGeneralizedAlpha };
 
+// When the Newton iteration matrix is formed and factorized:
+//   full      every iteration (Newton's method)
+//   per-step  at the first iteration of each step, kept for its other iterations (modified
+//             Newton, as Chrono's HHT stepper with one Jacobian per step)
+//   reuse     kept across steps while the iteration contracts fast enough; refreshed when the
+//             step size changes, the contraction rate exceeds 0.3, or a step fails with the old
+//             matrix (the step is then retried once with a fresh one)
+enum class NewtonUpdate { kFull, kPerStep, kReuse };
+std::string_view ToString(NewtonUpdate update);
+NewtonUpdate ParseNewtonUpdate(std::string_view name);
+
 // "newmark", "hht", "generalized-alpha".
 std::string_view ToString(AlphaScheme scheme);
 // Inverse of ToString; throws std::invalid_argument naming the value and the choices.
@@ -35,6 +46,7 @@ struct GeneralizedAlphaSettings {
   // (atol_lambda = rtol * F_ref [N], F_ref = total weight m |g| or 1 N).
   double rtol = 1e-6;
   int max_iterations = 10;  // Newton iterations per step
+  NewtonUpdate newton = NewtonUpdate::kPerStep;
   // Optional automatic halving of a step whose Newton iteration fails (off by default: the
   // failure is then reported with its time and residual).
   bool halve_on_failure = false;

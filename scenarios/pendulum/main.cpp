@@ -106,6 +106,11 @@ int main(int argc, char** argv) {
   ancf::cli::AddNumber(app, "--rho-inf", alpha.rho_inf, "", "generalized-alpha spectral radius at infinity");
   ancf::cli::AddNumber(app, "--alpha", alpha.alpha, "", "HHT alpha in [-1/3, 0]");
   app.add_option("--max-iterations", alpha.max_iterations, "[-] Newton iterations per step of the built-in stepper (default 10)");
+  std::string newton(ancf::ToString(alpha.newton));
+  app.add_option("--newton", newton,
+                 "built-in stepper's Newton matrix: full (every iteration), per-step (first iteration of each step) "
+                 "or reuse (across steps while it converges fast) (default " + newton + ")")
+      ->type_name("NAME");
   ancf::cli::AddNumber(app, "--max-seconds", dyn.max_seconds, "s", "wall-time limit");
   app.add_option("--csv", csv_path, "CSV time series (one row per output time)")->type_name("FILE");
   app.add_option("--json", json_path, "JSON summary, - for stdout")->type_name("FILE|-");
@@ -121,6 +126,11 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--integrator = '" + integrator + "': must be one of ida, generalized-alpha, newmark, hht");
     }
     if (!use_ida) alpha.scheme = ancf::ParseAlphaScheme(integrator);
+    try {
+      alpha.newton = ancf::ParseNewtonUpdate(newton);
+    } catch (const std::invalid_argument&) {
+      throw std::invalid_argument("--newton = '" + newton + "': must be one of full, per-step, reuse");
+    }
     ida.atol = atol;
     if (linear_solver == "auto") {
       ida.linear_solver = ancf::IdaSettings::LinearSolver::kAuto;

@@ -251,8 +251,9 @@ TEST(GeneralizedAlphaOutput, StepsLandOnOutputTimesAndStatisticsAddUp) {
   // dt = 3 ms does not divide the 10 ms output spacing: each interval takes 3 + 3 + 3 + 1 ms.
   const DynamicSettings dyn = Span(0.05, 1e-2);
   std::vector<double> streamed;
-  const Trajectory tr = Swing(kSteelE, 4, dyn, Scheme(AlphaScheme::kGeneralizedAlpha, 3e-3),
-                              [&](const Sample& s) { streamed.push_back(s.t); });
+  GeneralizedAlphaSettings settings = Scheme(AlphaScheme::kGeneralizedAlpha, 3e-3);
+  settings.newton = NewtonUpdate::kFull;
+  const Trajectory tr = Swing(kSteelE, 4, dyn, settings, [&](const Sample& s) { streamed.push_back(s.t); });
   ASSERT_TRUE(tr.report.ok()) << tr.report.message;
   std::vector<double> expected{dyn.t0};
   for (double t : OutputTimes(dyn)) expected.push_back(t);
@@ -274,6 +275,65 @@ TEST(GeneralizedAlphaOutput, StepsLandOnOutputTimesAndStatisticsAddUp) {
   EXPECT_EQ(tr.report.iterations, tr.stats.newton_iterations);
 }
 
+TEST(GeneralizedAlphaNewton, KeptMatricesGiveTheSameMotionWithFewerFactorizations) {
+  // The steel pendulum over 0.3 s at dt = 1 ms with each Newton matrix update. All three stop
+  // at a WRMS increment test of rtol = 1e-6, so their states agree to about rtol L_ref = 1e-6 m
+  // per step; the bound 1e-5 m on the tip allows that error to accumulate over the run.
+  constexpr double kSameMotion = 1e-5;  // [m]
+  const DynamicSettings dyn = Span(0.3, 0.05);
+  Trajectory runs[3];
+  const NewtonUpdate updates[3] = {NewtonUpdate::kFull, NewtonUpdate::kPerStep, NewtonUpdate::kReuse};
+  for (int i = 0; i < 3; ++i) {
+    GeneralizedAlphaSettings settings = Scheme(AlphaScheme::kHht, 1e-3);
+    settings.newton = updates[i];
+    runs[i] = Swing(kSteelE, 4, dyn, settings);
+    ASSERT_TRUE(runs[i].report.ok()) << ToString(updates[i]) << ": " << runs[i].report.message;
+    EXPECT_EQ(runs[i].stats.steps, 300) << ToString(updates[i]);
+  }
+  const int tip = 4;
+  for (int i = 1; i < 3; ++i) {
+    EXPECT_LT((NodePosition(runs[i].samples.back().q, tip) - NodePosition(runs[0].samples.back().q, tip)).norm(),
+              kSameMotion)
+        << ToString(updates[i]);
+  }
+  // full: one matrix per iteration; per-step: one per step (more only on slow contraction);
+  // reuse: fewer than one per step.
+  EXPECT_EQ(runs[0].stats.jacobian_evaluations, runs[0].stats.newton_iterations);
+  EXPECT_GE(runs[1].stats.jacobian_evaluations, runs[1].stats.steps);
+  EXPECT_LT(runs[1].stats.jacobian_evaluations, runs[1].stats.newton_iterations);
+  EXPECT_LT(runs[2].stats.jacobian_evaluations, runs[2].stats.steps);
+}
+
+TEST(GeneralizedAlphaNewton, KeptMatrixThatFailsIsRefreshedAndTheStepRetried) {
+  // Full Newton needs 2 iterations per 1 ms step of the swinging steel pendulum (3 at the first);
+  // with at most 3 iterations a kept (older) matrix often cannot finish a step (measured: 246 of
+  // 300 steps). reuse then retries that step with Newton's method (counted as a convergence
+  // failure) instead of failing the run.
+  GeneralizedAlphaSettings settings = Scheme(AlphaScheme::kHht, 1e-3);
+  settings.max_iterations = 3;
+  settings.newton = NewtonUpdate::kFull;
+  const Trajectory full = Swing(kSteelE, 4, Span(0.3, 0.05), settings);
+  ASSERT_TRUE(full.report.ok()) << full.report.message;
+  EXPECT_EQ(full.stats.convergence_failures, 0);
+  settings.newton = NewtonUpdate::kReuse;
+  const Trajectory reuse = Swing(kSteelE, 4, Span(0.3, 0.05), settings);
+  ASSERT_TRUE(reuse.report.ok()) << reuse.report.message;
+  EXPECT_GT(reuse.stats.convergence_failures, 0);
+  EXPECT_LT((NodePosition(reuse.samples.back().q, 4) - NodePosition(full.samples.back().q, 4)).norm(), 1e-5);
+}
+
+TEST(GeneralizedAlphaNewton, UpdateNamesRoundTrip) {
+  for (NewtonUpdate u : {NewtonUpdate::kFull, NewtonUpdate::kPerStep, NewtonUpdate::kReuse}) {
+    EXPECT_EQ(ParseNewtonUpdate(ToString(u)), u);
+  }
+  try {
+    ParseNewtonUpdate("sometimes");
+    FAIL() << "accepted an unknown name";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_TRUE(Contains(e.what(), "\"sometimes\": unknown (choices: full, per-step, reuse)")) << e.what();
+  }
+}
+
 // ---- Failures ----
 
 TEST(GeneralizedAlphaFailure, HopelessFirstStepEndsFailedWithTheReason) {
@@ -292,7 +352,9 @@ TEST(GeneralizedAlphaFailure, HopelessFirstStepEndsFailedWithTheReason) {
   ASSERT_EQ(tr.samples.size(), 1u);
   EXPECT_EQ(streamed, 1);
   EXPECT_TRUE(AllFinite(tr.samples.front()));
-  EXPECT_EQ(tr.stats.convergence_failures, 1);
+  // Two attempts: the default per-step matrix update, then its retry with Newton's method.
+  EXPECT_EQ(settings.newton, NewtonUpdate::kPerStep);
+  EXPECT_EQ(tr.stats.convergence_failures, 2);
 }
 
 TEST(GeneralizedAlphaFailure, LateFailureKeepsTheSamplesSoFar) {
@@ -300,6 +362,7 @@ TEST(GeneralizedAlphaFailure, LateFailureKeepsTheSamplesSoFar) {
   // (measured: at t = 0.24 s); every step is an output step, so the samples reach t_reached.
   GeneralizedAlphaSettings settings = Scheme(AlphaScheme::kGeneralizedAlpha, 0.02);
   settings.max_iterations = 6;
+  settings.newton = NewtonUpdate::kFull;
   std::vector<double> streamed;
   const Trajectory tr =
       Swing(kSteelE, 4, Span(1.0, 0.02), settings, [&](const Sample& s) { streamed.push_back(s.t); });
