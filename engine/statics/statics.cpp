@@ -2,6 +2,7 @@
 #include "engine/statics/statics.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -117,6 +118,28 @@ void ErrorHandler(int, const char* module, const char* function, char* msg, void
   }
 }
 
+// What a failed KINSol means here, in words.
+std::string Describe(int flag) {
+  switch (flag) {
+    case KIN_MAXITER_REACHED:
+      return "Newton did not converge within max_iterations";
+    case KIN_FIRST_SYSFUNC_ERR:
+    case KIN_REPTD_SYSFUNC_ERR:
+      return "the forces could not be evaluated (non-finite value or inverted element, det F <= 0)";
+    case KIN_LSETUP_FAIL:
+    case KIN_LSOLVE_FAIL:
+    case KIN_LINSOLV_NO_RECOVERY:
+      return "the tangent is singular (an unsupported rigid motion or a degenerate element)";
+    case KIN_LINESEARCH_NONCONV:
+    case KIN_LINESEARCH_BCFAIL:
+      return "the line search could not reduce the residual";
+    case KIN_MXNEWT_5X_EXCEEDED:
+      return "five Newton steps in a row exceeded the maximum step length";
+    default:
+      return "KINSOL could not continue";
+  }
+}
+
 void Check(int flag, const char* call) {
   if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + sundials::KinsolFlagName(flag));
 }
@@ -135,10 +158,15 @@ void Validate(const StaticSettings& s) {
     throw std::invalid_argument("tolerance = " + FormatNumber(s.tolerance) + ": must be in (0, 1)");
   }
   if (!std::isfinite(s.time)) throw std::invalid_argument("time = " + FormatNumber(s.time) + " s: must be finite");
+  if (s.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(s.max_steps) + ": must be >= 1");
+  if (!(s.max_seconds > 0.0)) {
+    throw std::invalid_argument("max_seconds = " + FormatNumber(s.max_seconds) + " s: must be > 0");
+  }
 }
 
 StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settings, const Eigen::VectorXd* q_start) {
   Validate(settings);
+  const auto clock_start = std::chrono::steady_clock::now();
   const Model& model = assembly.model();
   const int n = assembly.num_q(), m = assembly.num_lambda();
   StaticProblem problem(assembly, settings.time);
@@ -196,7 +224,22 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
   Eigen::VectorXd residual(n + m);
   std::string last_flag = "KIN_SUCCESS";
   // Load steps: s -> min(s + ds, 1); a failed step restores the last state and halves ds.
+  long attempts = 0;
   while (s < 1.0) {
+    // Bounds: load-step attempts and wall time.
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+    if (attempts >= settings.max_steps || elapsed > settings.max_seconds) {
+      const bool steps = attempts >= settings.max_steps;
+      result.report.status = SolveReport::Status::kFailed;
+      result.report.flag = steps ? "MAX_STEPS" : "MAX_SECONDS";
+      result.report.message = "statics stopped at load factor " + FormatNumber(s) + ": " +
+                              (steps ? "step limit max_steps = " + std::to_string(settings.max_steps) +
+                                           " load-step attempts reached"
+                                     : "wall-time limit max_seconds = " + FormatNumber(settings.max_seconds) +
+                                           " s reached after " + std::to_string(attempts) + " load-step attempts");
+      break;
+    }
+    ++attempts;
     // The last increment lands exactly on 1 (no sliver step from accumulated round-off).
     const double target = (1.0 - (s + ds) <= 1e-12) ? 1.0 : s + ds;
     problem.at.scale = target;
@@ -227,8 +270,8 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
       result.report.status = SolveReport::Status::kFailed;
       result.report.flag = last_flag;
       result.report.message = "statics did not converge beyond load factor " + FormatNumber(s) + ": the step to " +
-                              FormatNumber(target) + " failed (" + last_flag +
-                              (problem.last_error.empty() ? "" : ": " + problem.last_error) +
+                              FormatNumber(target) + " failed (" + last_flag + ": " + Describe(flag) +
+                              (problem.last_error.empty() ? "" : "; " + problem.last_error) +
                               ") and bisection reached the minimum increment " +
                               FormatNumber(settings.min_step_fraction);
       break;

@@ -4,9 +4,12 @@
 // solved by KINSOL (Newton, exact Jacobian every iteration, KLU) with the
 // tangent [K + K_load + (Phi_q^T lambda)_q, Phi_q^T; Phi_q, 0]. The load factor s runs from 0 to
 // 1 in load steps (external loads and prescribed motions scale with s); a failed step is bisected
-// down to a minimum fraction, then the solve reports failure with what it reached.
+// down to a minimum fraction, then the solve reports failure with what it reached: the load
+// factor, KINSOL's flag (KIN_MAXITER_REACHED, KIN_REPTD_SYSFUNC_ERR for non-finite forces or an
+// inverted element, KIN_LSETUP_FAIL for a singular tangent, ...) and the reason in words.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -20,6 +23,12 @@ struct StaticSettings {
   int load_steps = 10;                 // equal load increments to s = 1, >= 1
   double min_step_fraction = 1.0 / 1024.0;  // smallest increment of s after bisection, in (0, 1]
   int max_iterations = 50;             // Newton iterations per load step, >= 1
+  // Bounds of the whole solve: load-step attempts (KINSOL solves, the failed and bisected ones
+  // included) [-], >= 1, default 10000; wall time [s], > 0, default none (checked before each
+  // attempt). Reaching either ends the solve as a failure (flags MAX_STEPS, MAX_SECONDS) at the
+  // last converged load factor.
+  long max_steps = 10000;
+  double max_seconds = std::numeric_limits<double>::infinity();
   // Relative tolerance on the scaled residual max-norm: |R_q|_inf <= tolerance * F_ref (F_ref
   // the largest external load component, at least 1e-4 of the largest element E A) and
   // |Phi|_inf <= tolerance (m); KINSOL's fnormtol. Default 1e-10. A Newton iteration whose

@@ -216,6 +216,53 @@ TEST(StaticsFailure, OneLoadStepWithATinyIterationLimitFailsCleanly) {
   EXPECT_TRUE(tip.result.q.allFinite());
 }
 
+TEST(StaticsFailure, StepBoundStopsAtTheLastConvergedLoadFactor) {
+  StaticSettings settings;
+  settings.load_steps = 10;
+  settings.max_steps = 4;
+  const Tip tip = SolveCantilever(Beam(4, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 10.0), settings);
+  EXPECT_FALSE(tip.result.report.ok());
+  EXPECT_EQ(tip.result.report.flag, "MAX_STEPS");
+  EXPECT_NE(tip.result.report.message.find("max_steps = 4"), std::string::npos) << tip.result.report.message;
+  // Four accepted steps of 0.1 (a small moment needs no bisection), to round-off of the sum.
+  constexpr double kLoadFactorRoundOff = 1e-12;
+  EXPECT_NEAR(tip.result.load_factor, 0.4, kLoadFactorRoundOff);
+  EXPECT_EQ(tip.result.steps.size(), 4u);
+  EXPECT_TRUE(tip.result.q.allFinite());
+}
+
+TEST(StaticsFailure, WallTimeBoundStopsBeforeTheNextLoadStep) {
+  StaticSettings settings;
+  settings.max_seconds = 1e-9;
+  const Tip tip = SolveCantilever(Beam(4, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 10.0), settings);
+  EXPECT_FALSE(tip.result.report.ok());
+  EXPECT_EQ(tip.result.report.flag, "MAX_SECONDS");
+  EXPECT_NE(tip.result.report.message.find("max_seconds = 1e-09 s"), std::string::npos) << tip.result.report.message;
+  EXPECT_EQ(tip.result.load_factor, 0.0);
+}
+
+TEST(StaticsFailure, InvertedElementIsNamedWithKinsolsFlag) {
+  // 1e9 N m at the tip of the 10 mm -> 30 mm beam folds an element onto itself (det F <= 0)
+  // in the first increment already.
+  const Tip tip = SolveCantilever(Beam(2, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 1e9));
+  EXPECT_FALSE(tip.result.report.ok());
+  EXPECT_EQ(tip.result.report.flag, "KIN_REPTD_SYSFUNC_ERR");
+  EXPECT_NE(tip.result.report.message.find("inverted element"), std::string::npos) << tip.result.report.message;
+  EXPECT_TRUE(tip.result.q.allFinite());
+}
+
+TEST(StaticsSettingsValidation, RejectsBadBounds) {
+  StaticSettings s;
+  s.max_steps = 0;
+  EXPECT_THROW(Validate(s), std::invalid_argument);
+  s = {};
+  s.max_seconds = 0.0;
+  EXPECT_THROW(Validate(s), std::invalid_argument);
+  s = {};
+  s.max_seconds = std::nan("");
+  EXPECT_THROW(Validate(s), std::invalid_argument);
+}
+
 TEST(StaticsFailure, RedundantConstraintsAreReportedBeforeSolving) {
   Model model;
   model.AddTaperedBeam(Beam(2, kPaper));
