@@ -37,8 +37,6 @@
 namespace ancf {
 namespace {
 
-// Step-count bound of one run (the header's "step count above 1e8").
-constexpr long kMaxSteps = 100000000;
 // Consecutive successful steps after which a halved nominal step is doubled again (Chrono's
 // HHT stepper uses 5, notes/solvers.md §3.3).
 constexpr int kStepsBeforeDoubling = 5;
@@ -458,13 +456,13 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
         Fail(trajectory, t,
              "wall-time limit max_seconds = " + FormatNumber(dyn.max_seconds) + " s reached at t = " +
                  FormatNumber(t) + " s after " + std::to_string(stats.steps) + " steps",
-             "TIME_LIMIT");
+             "MAX_SECONDS");
         return trajectory;
       }
-      if (stats.steps >= kMaxSteps) {
+      if (stats.steps >= dyn.max_steps) {
         Fail(trajectory, t,
-             "step limit of " + std::to_string(kMaxSteps) + " steps reached at t = " + FormatNumber(t) + " s",
-             "TOO_MANY_STEPS");
+             "step limit max_steps = " + std::to_string(dyn.max_steps) + " reached at t = " + FormatNumber(t) + " s",
+             "MAX_STEPS");
         return trajectory;
       }
       // Step size: the nominal h_run, or exactly the time left when it is within the landing

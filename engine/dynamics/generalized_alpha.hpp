@@ -46,9 +46,10 @@ void Validate(const GeneralizedAlphaSettings& settings);
 
 // Integrate from consistent initial values (ConsistentState) to t_end with output at
 // OutputTimes(dyn) (a step lands on every output time: the step is shortened to hit it). A step
-// whose Newton iteration fails, a non-finite value, an inverted element or a step count above
-// 1e8 ends the run with report.status = kFailed, the time reached and the reason; the samples
-// computed so far are kept.
+// whose Newton iteration fails (flag NEWTON_FAIL), a non-finite value (NON_FINITE), an inverted
+// element (FORCE_FAIL), a singular iteration matrix (SINGULAR), dyn.max_steps steps (MAX_STEPS)
+// or dyn.max_seconds of wall time (MAX_SECONDS) ends the run with report.status = kFailed, the
+// time reached and the reason; the samples computed so far are kept.
 Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSettings& dyn,
                                      const GeneralizedAlphaSettings& settings, const SampleCallback& on_sample = {});
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -33,6 +34,10 @@ struct IdaProblem {
   std::vector<double> values;  // Jacobian values in ggl.pattern() order
   bool dense = false;
   std::string last_error;
+  // Wall-time bound: the residual callback ends the run (returns -1) once it has passed.
+  std::chrono::steady_clock::time_point start;
+  double max_seconds = std::numeric_limits<double>::infinity();  // [s]
+  bool out_of_time = false;
 
   explicit IdaProblem(const Assembly& a) : ggl(a), values(static_cast<std::size_t>(ggl.pattern().nnz())) {}
 };
@@ -41,6 +46,10 @@ struct IdaProblem {
 int ResidualCallback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   try {
     auto* p = static_cast<IdaProblem*>(data);
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - p->start).count() > p->max_seconds) {
+      p->out_of_time = true;
+      return -1;
+    }
     return p->ggl.Residual(t, sundials::AsEigen(y), sundials::AsEigen(yp), sundials::AsEigen(r)) ? 0 : 1;
   } catch (...) {
     return -1;
@@ -80,6 +89,28 @@ std::string FlagName(int flag) {
   return name ? std::string(name.get()) : std::to_string(flag);
 }
 
+// The reason of a failed IDASolve in words (what our callbacks and settings make it mean).
+std::string Describe(int flag) {
+  switch (flag) {
+    case IDA_ERR_FAIL:
+      return "the local error test failed repeatedly (or with the minimum step)";
+    case IDA_CONV_FAIL:
+      return "the Newton iteration failed to converge repeatedly (or with the minimum step)";
+    case IDA_TOO_MUCH_ACC:
+      return "the requested accuracy is below what the arithmetic can deliver";
+    case IDA_LSETUP_FAIL:
+    case IDA_LSOLVE_FAIL:
+      return "the linear solver failed (singular iteration matrix: redundant constraints or a degenerate element)";
+    case IDA_REP_RES_ERR:
+    case IDA_FIRST_RES_FAIL:
+      return "the forces could not be evaluated (non-finite value or inverted element, det F <= 0)";
+    case IDA_RES_FAIL:
+      return "the residual failed unrecoverably";
+    default:
+      return "IDA could not continue";
+  }
+}
+
 void Check(int flag, const char* call) {
   if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + FlagName(flag));
 }
@@ -106,8 +137,14 @@ void Validate(const IdaSettings& s) {
   if (!(s.max_step >= 0.0 && std::isfinite(s.max_step))) {
     throw std::invalid_argument("max_step = " + FormatNumber(s.max_step) + " s: must be >= 0 (0 = no limit)");
   }
+  if (!(s.min_step >= 0.0 && std::isfinite(s.min_step)) || (s.max_step > 0.0 && s.min_step > s.max_step)) {
+    throw std::invalid_argument("min_step = " + FormatNumber(s.min_step) +
+                                " s: must be >= 0 (0 = none) and not above max_step");
+  }
   if (s.max_order < 1 || s.max_order > 5) throw std::invalid_argument("max_order = " + std::to_string(s.max_order) + ": must be in [1, 5]");
-  if (s.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(s.max_steps) + ": must be >= 1");
+  if (s.max_iterations < 1) {
+    throw std::invalid_argument("max_iterations = " + std::to_string(s.max_iterations) + ": must be >= 1");
+  }
   if (!(s.delta_cj >= 0.0 && s.delta_cj < 1.0)) throw std::invalid_argument("delta_cj = " + FormatNumber(s.delta_cj) + ": must be in [0, 1)");
 }
 
@@ -125,6 +162,8 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   const State s0 = ConsistentState(assembly, dyn.t0, q0, v0);
 
   IdaProblem problem(assembly);
+  problem.start = start;
+  problem.max_seconds = dyn.max_seconds;
   const int N = problem.ggl.size();
   problem.dense = settings.linear_solver == IdaSettings::LinearSolver::kDense ||
                   (settings.linear_solver == IdaSettings::LinearSolver::kAuto && N <= settings.dense_threshold);
@@ -182,8 +221,9 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   Check(IDASetId(ida.get(), id.get()), "IDASetId");
   Check(IDASetSuppressAlg(ida.get(), SUNTRUE), "IDASetSuppressAlg");
   Check(IDASetMaxOrd(ida.get(), settings.max_order), "IDASetMaxOrd");
-  Check(IDASetMaxNumSteps(ida.get(), settings.max_steps), "IDASetMaxNumSteps");
+  Check(IDASetMaxNonlinIters(ida.get(), settings.max_iterations), "IDASetMaxNonlinIters");
   if (settings.max_step > 0.0) Check(IDASetMaxStep(ida.get(), settings.max_step), "IDASetMaxStep");
+  if (settings.min_step > 0.0) Check(IDASetMinStep(ida.get(), settings.min_step), "IDASetMinStep");
   Check(IDASetStopTime(ida.get(), dyn.t_end), "IDASetStopTime");
   Check(IDASetDeltaCjLSetup(ida.get(), settings.delta_cj), "IDASetDeltaCjLSetup");
   sundials::Matrix J;
@@ -212,13 +252,15 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
 
   // Output loop. IDA_NORMAL interpolates to each output time. With output_every_step IDA takes
   // one internal step per call; the output times it passed are interpolated (IDAGetDky into a
-  // separate vector), then the step itself is sampled.
+  // separate vector), then the step itself is sampled. Before each call IDA's step limit is set
+  // to what is left of dyn.max_steps, so the bound holds over the whole run.
   const std::vector<double> outputs = OutputTimes(dyn);
   std::size_t next = 0;
   int flag = IDA_SUCCESS;
-  bool step_limit = false;
   double t = dyn.t0;
+  long steps = 0;
   while (next < outputs.size()) {
+    Check(IDASetMaxNumSteps(ida.get(), dyn.max_steps - steps), "IDASetMaxNumSteps");
     if (!settings.output_every_step) {
       flag = IDASolve(ida.get(), outputs[next], &t, y.get(), yp.get(), IDA_NORMAL);
       if (flag < 0) break;
@@ -231,19 +273,17 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
         emit(outputs[next++], y_interp.get());
       }
       if (t > traj.t_reached) emit(t, y.get());
-      long steps = 0;
-      Check(IDAGetNumSteps(ida.get(), &steps), "IDAGetNumSteps");
-      if (steps >= settings.max_steps && next < outputs.size()) {
-        step_limit = true;
-        break;
-      }
     }
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > dyn.max_seconds &&
-        next < outputs.size()) {
-      traj.report.status = SolveReport::Status::kFailed;
-      traj.report.flag = "MAX_SECONDS";
-      traj.report.message = "wall-time limit of " + FormatNumber(dyn.max_seconds) + " s reached at t = " +
-                            FormatNumber(traj.t_reached) + " s";
+    Check(IDAGetNumSteps(ida.get(), &steps), "IDAGetNumSteps");
+    if (next == outputs.size()) break;
+    // Both bounds between calls too: the budget may be used up exactly, the clock may have run
+    // out after the last residual.
+    if (steps >= dyn.max_steps) {
+      flag = IDA_TOO_MUCH_WORK;
+      break;
+    }
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > dyn.max_seconds) {
+      problem.out_of_time = true;
       break;
     }
   }
@@ -265,19 +305,25 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   traj.stats.error_test_failures = netf;
   traj.stats.convergence_failures = ncfn;
   traj.report.iterations = nni;
-  if (step_limit) {
+  double t_fail = t;
+  IDAGetCurrentTime(ida.get(), &t_fail);
+  const std::string where = " at t = " + FormatNumber(t_fail) + " s (last output t = " + FormatNumber(traj.t_reached) + " s)";
+  if (problem.out_of_time) {
     traj.report.status = SolveReport::Status::kFailed;
-    traj.report.flag = "IDA_TOO_MUCH_WORK";
-    traj.report.message = "IDA failed at t = " + FormatNumber(t) + " s (IDA_TOO_MUCH_WORK): " +
-                          std::to_string(settings.max_steps) + " steps taken before reaching t_end";
-  } else if (flag < 0) {
-    double t_fail = t;
-    IDAGetCurrentTime(ida.get(), &t_fail);
+    traj.report.flag = "MAX_SECONDS";
+    traj.report.message = "IDA failed" + where + ": wall-time limit max_seconds = " + FormatNumber(dyn.max_seconds) +
+                          " s reached after " + std::to_string(nst) + " steps";
+  } else if (flag == IDA_TOO_MUCH_WORK) {
     traj.report.status = SolveReport::Status::kFailed;
     traj.report.flag = FlagName(flag);
-    traj.report.message = "IDA failed at t = " + FormatNumber(t_fail) + " s (" + traj.report.flag + ")" +
-                          (problem.last_error.empty() ? "" : ": " + problem.last_error);
-  } else if (traj.report.flag != "MAX_SECONDS" && !step_limit) {
+    traj.report.message = "IDA failed" + where + " (" + traj.report.flag + "): step limit max_steps = " +
+                          std::to_string(dyn.max_steps) + " reached before t_end";
+  } else if (flag < 0) {
+    traj.report.status = SolveReport::Status::kFailed;
+    traj.report.flag = FlagName(flag);
+    traj.report.message = "IDA failed" + where + " (" + traj.report.flag + "): " + Describe(flag) +
+                          (problem.last_error.empty() ? "" : "; " + problem.last_error);
+  } else {
     traj.report.status = SolveReport::Status::kSuccess;
     traj.report.flag = FlagName(flag);
     traj.report.message = "reached t = " + FormatNumber(traj.t_reached) + " s in " + std::to_string(nst) + " steps";

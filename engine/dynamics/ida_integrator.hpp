@@ -24,8 +24,13 @@ struct IdaSettings {
   // A single absolute tolerance for every variable when finite (overrides the four above).
   double atol = std::numeric_limits<double>::quiet_NaN();
   double max_step = 0.0;  // [s], 0 = no limit
+  // Smallest step IDA may take [s], 0 = none (IDASetMinStep): a run whose error test or Newton
+  // iteration would need a smaller step fails (IDA_ERR_FAIL, IDA_CONV_FAIL) instead of crawling.
+  double min_step = 0.0;
   int max_order = 2;      // BDF order limit, 1..5 (2 = A-stable; see README for the measurements)
-  long max_steps = 500000;  // internal steps per output interval (in all with output_every_step)
+  // Newton iterations per step (IDASetMaxNonlinIters) [-], >= 1; default 4, IDA's own. The
+  // steps of the whole run are bounded by DynamicSettings::max_steps.
+  int max_iterations = 4;
   // IDASetDeltaCjLSetup: Jacobian reuse while cj changes by less than this fraction; 0 refactors
   // whenever cj changes (notes/solvers.md §1.3: far fewer convergence failures on GGL).
   double delta_cj = 0.0;
@@ -46,8 +51,10 @@ struct IdaSettings {
 void Validate(const IdaSettings& settings);
 
 // Integrate from consistent initial values to t_end with output at OutputTimes(dyn). An IDA
-// failure ends the run with report.status = kFailed, IDA's flag name, its message and the time
-// reached; the samples so far are kept.
+// failure (IDA_ERR_FAIL, IDA_CONV_FAIL, IDA_REP_RES_ERR for non-finite forces or an inverted
+// element, IDA_LSETUP_FAIL for a singular iteration matrix, ...), dyn.max_steps steps
+// (IDA_TOO_MUCH_WORK) or dyn.max_seconds (MAX_SECONDS) ends the run with report.status =
+// kFailed, the flag name, the reason in words and the time reached; the samples so far are kept.
 Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, const IdaSettings& settings,
                         const SampleCallback& on_sample = {});
 

@@ -27,6 +27,7 @@ void Validate(const DynamicSettings& s, int num_q) {
                                 std::to_string(num_q) + " finite ones");
   }
   if (!(s.max_seconds > 0.0)) throw std::invalid_argument("max_seconds = " + FormatNumber(s.max_seconds) + " s: must be > 0");
+  if (s.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(s.max_steps) + ": must be >= 1");
 }
 
 std::vector<double> OutputTimes(const DynamicSettings& s) {

@@ -61,7 +61,12 @@ struct DynamicSettings {
   double output_dt = 0.01;  // spacing of the output samples [s], > 0
   Eigen::VectorXd q0;     // initial coordinates (empty: the model's reference)
   Eigen::VectorXd v0;     // initial velocities (empty: at rest)
-  double max_seconds = std::numeric_limits<double>::infinity();  // wall-time bound [s]
+  // Bounds of the run, both enforced by both integrators: the wall time [s] (checked between
+  // steps, default none) and the number of time steps over the whole run [-] (default 1e7).
+  // Reaching either ends the run as a failure (flags MAX_SECONDS; MAX_STEPS, IDA_TOO_MUCH_WORK
+  // for IDA) with the samples so far kept.
+  double max_seconds = std::numeric_limits<double>::infinity();
+  long max_steps = 10000000;
 };
 
 // Throws std::invalid_argument naming a setting out of range.

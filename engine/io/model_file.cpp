@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -442,14 +443,19 @@ LoadEntry ReadLoad(const json& j, const std::string& path) {
   return l;
 }
 
-const std::vector<std::string_view> kStaticKeys = {"load_steps", "min_step_fraction", "max_iterations",
-                                                   "tolerance",  "time",              "line_search"};
+const std::vector<std::string_view> kStaticKeys = {"load_steps", "min_step_fraction", "max_iterations", "max_steps",
+                                                   "max_seconds", "tolerance",        "time",           "line_search"};
 
 StaticSettings ReadStaticSettings(const ObjectReader& r) {
   StaticSettings s;
   s.load_steps = r.Integer("load_steps", s.load_steps);
   s.min_step_fraction = r.Number("min_step_fraction", "-", s.min_step_fraction);
   s.max_iterations = r.Integer("max_iterations", s.max_iterations);
+  s.max_steps = r.Long("max_steps", s.max_steps);
+  if (r.Has("max_seconds")) {
+    s.max_seconds = r.Number("max_seconds", "s");
+    Require(s.max_seconds > 0.0, r.Path("max_seconds"), s.max_seconds, "s", "> 0");
+  }
   s.tolerance = r.Number("tolerance", "-", s.tolerance);
   s.time = r.Number("time", "s", s.time);
   s.line_search = r.Boolean("line_search", s.line_search);
@@ -461,6 +467,8 @@ void WriteStaticSettings(const StaticSettings& s, ojson& j) {
   j["load_steps"] = s.load_steps;
   j["min_step_fraction"] = s.min_step_fraction;
   j["max_iterations"] = s.max_iterations;
+  j["max_steps"] = s.max_steps;
+  if (std::isfinite(s.max_seconds)) j["max_seconds"] = s.max_seconds;
   j["tolerance"] = s.tolerance;
   j["time"] = s.time;
   j["line_search"] = s.line_search;
@@ -481,14 +489,14 @@ AnalysisEntry ReadAnalysis(const json& j, const std::string& path) {
     // The integrator decides which settings are allowed.
     a.integrator = PeekChoice(j, path, "integrator", kIntegrators);
     const bool ida = a.integrator == "ida";
-    std::vector<std::string_view> keys = {"type", "integrator", "t0", "t_end", "output_dt", "max_seconds", "rtol"};
+    std::vector<std::string_view> keys = {"type",        "integrator", "t0",   "t_end", "output_dt",
+                                          "max_seconds", "max_steps",  "rtol", "max_iterations"};
     if (ida) {
       keys.insert(keys.end(), {"atol", "atol_position", "atol_slope", "atol_velocity", "atol_multiplier", "max_step",
-                               "max_order", "max_steps", "delta_cj", "linear_solver", "dense_threshold",
-                               "output_every_step", "slope_rate_error_test"});
+                               "min_step", "max_order", "delta_cj", "linear_solver", "dense_threshold", "output_every_step",
+                               "slope_rate_error_test"});
     } else {
-      keys.insert(keys.end(), {"dt", "rho_inf", "alpha", "beta", "gamma", "max_iterations", "halve_on_failure",
-                               "max_halvings"});
+      keys.insert(keys.end(), {"dt", "rho_inf", "alpha", "beta", "gamma", "halve_on_failure", "max_halvings"});
     }
     const ObjectReader r(j, path, keys);
     DynamicSettings& d = a.dynamic;
@@ -503,6 +511,7 @@ AnalysisEntry ReadAnalysis(const json& j, const std::string& path) {
       d.max_seconds = r.Number("max_seconds", "s");
       Require(d.max_seconds > 0.0, r.Path("max_seconds"), d.max_seconds, "s", "> 0");
     }
+    d.max_steps = r.Long("max_steps", d.max_steps);
     Prefixed(path, [&]() { Validate(d, 0); });
     if (ida) {
       IdaSettings& s = a.ida;
@@ -514,8 +523,9 @@ AnalysisEntry ReadAnalysis(const json& j, const std::string& path) {
       s.atol_velocity = r.Number("atol_velocity", "m/s", nan);
       s.atol_multiplier = r.Number("atol_multiplier", "N", nan);
       s.max_step = r.Number("max_step", "s", s.max_step);
+      s.min_step = r.Number("min_step", "s", s.min_step);
       s.max_order = r.Integer("max_order", s.max_order);
-      s.max_steps = r.Long("max_steps", s.max_steps);
+      s.max_iterations = r.Integer("max_iterations", s.max_iterations);
       s.delta_cj = r.Number("delta_cj", "-", s.delta_cj);
       const std::string solver = r.Choice("linear_solver", {"auto", "dense", "klu"}, std::string("auto"));
       s.linear_solver = solver == "dense" ? IdaSettings::LinearSolver::kDense
@@ -731,7 +741,8 @@ ModelFile ReadModelFileText(const std::string& text) {
   json j;
   try {
     j = json::parse(text, check);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // Syntax errors, and numbers out of the double range ("1e400": out_of_range.406).
     std::string message = "invalid JSON: ";
     message += e.what();
     throw std::invalid_argument(message);
@@ -889,6 +900,7 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
     ja = {{"type", "dynamic"}, {"integrator", a.integrator}, {"t0", a.dynamic.t0}, {"t_end", a.dynamic.t_end},
           {"output_dt", a.dynamic.output_dt}};
     if (std::isfinite(a.dynamic.max_seconds)) ja["max_seconds"] = a.dynamic.max_seconds;
+    ja["max_steps"] = a.dynamic.max_steps;
     if (a.integrator == "ida") {
       const IdaSettings& s = a.ida;
       ja["rtol"] = s.rtol;
@@ -901,8 +913,9 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
         if (std::isfinite(value)) ja[key] = value;
       }
       ja["max_step"] = s.max_step;
+      ja["min_step"] = s.min_step;
       ja["max_order"] = s.max_order;
-      ja["max_steps"] = s.max_steps;
+      ja["max_iterations"] = s.max_iterations;
       ja["delta_cj"] = s.delta_cj;
       ja["linear_solver"] = s.linear_solver == IdaSettings::LinearSolver::kDense ? "dense"
                             : s.linear_solver == IdaSettings::LinearSolver::kKlu ? "klu"
@@ -958,11 +971,18 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
 }
 
 void SaveModelFile(const ModelFile& file, const std::string& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::invalid_argument(path + ": cannot open the file for writing");
-  out << WriteModelFile(file).dump(2) << "\n";
-  out.flush();
-  if (!out) throw std::invalid_argument(path + ": write failed");
+  // Next to the target, then renamed into place: an interrupted write never leaves a truncated file.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::invalid_argument(path + ": cannot open the file for writing");
+    out << WriteModelFile(file).dump(2) << "\n";
+    out.flush();
+    if (!out) throw std::invalid_argument(path + ": write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::invalid_argument(path + ": cannot rename the temporary file: " + ec.message());
 }
 
 int ResolveNode(const Model& model, const NodeRef& ref, const std::string& path) {

@@ -93,9 +93,17 @@ void WriteVtu(const Model& model, const std::filesystem::path& path, const Eigen
   out << "        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
   for (std::size_t c = 0; c < cells; ++c) out << "          12\n";
   out << "        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  std::ofstream file(path);
-  file << out.str();
-  if (!file) throw std::invalid_argument("--vtk: cannot write " + path.string());
+  // Written to a temporary and renamed: an interrupted run never leaves a truncated frame.
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream file(tmp);
+    file << out.str();
+    file.flush();
+    if (!file) throw std::invalid_argument("--vtk: cannot write " + path.string());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::invalid_argument("--vtk: cannot rename " + tmp.string() + ": " + ec.message());
 }
 
 void EnsureFolder(const std::filesystem::path& dir) {
@@ -132,9 +140,12 @@ void VtkSeries::WritePvd() const {
       out << "    <DataSet timestep=\"" << FormatNumber(times_[k]) << "\" file=\"" << name_ << "_" << k << ".vtu\"/>\n";
     }
     out << "  </Collection>\n</VTKFile>\n";
+    out.flush();
     if (!out) throw std::invalid_argument("--vtk: cannot write " + path.string());
   }
-  std::filesystem::rename(tmp, path);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::invalid_argument("--vtk: cannot rename " + tmp.string() + ": " + ec.message());
 }
 
 void WriteModeShapes(const Model& model, const ModalResult& modes, const std::filesystem::path& dir,

@@ -336,7 +336,7 @@ TEST(GeneralizedAlphaFailure, WallTimeLimitEndsTheRun) {
   dyn.max_seconds = 1e-9;
   const Trajectory tr = Swing(kSteelE, 4, dyn, Scheme(AlphaScheme::kGeneralizedAlpha, 1e-3));
   EXPECT_FALSE(tr.report.ok());
-  EXPECT_EQ(tr.report.flag, "TIME_LIMIT");
+  EXPECT_EQ(tr.report.flag, "MAX_SECONDS");
   EXPECT_TRUE(Contains(tr.report.message, "max_seconds = 1e-09 s")) << tr.report.message;
   EXPECT_LT(tr.t_reached, 1.0);
   EXPECT_GE(tr.samples.size(), 1u);

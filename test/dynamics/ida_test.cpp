@@ -134,7 +134,7 @@ TEST(IdaFailure, ImpossibleToleranceEndsFailedAndKeepsTheSamples) {
   dyn.output_dt = 1e-4;
   IdaSettings ida;
   ida.rtol = 1e-14;
-  ida.max_steps = 200;
+  dyn.max_steps = 200;
   int streamed = 0;
   const Trajectory traj = IntegrateIda(assembly, dyn, ida, [&](const Sample&) { ++streamed; });
   EXPECT_FALSE(traj.report.ok());
@@ -143,6 +143,57 @@ TEST(IdaFailure, ImpossibleToleranceEndsFailedAndKeepsTheSamples) {
   EXPECT_GE(traj.samples.size(), 1u);
   EXPECT_EQ(streamed, static_cast<int>(traj.samples.size()));
   EXPECT_LT(traj.t_reached, 1.0);
+  for (const Sample& s : traj.samples) EXPECT_TRUE(s.q.allFinite());
+}
+
+TEST(IdaFailure, StepBoundHoldsOverTheWholeRunNotPerInterval) {
+  // 100 output intervals; a per-interval bound of 40 steps would never trigger here.
+  const Model model = Pendulum(2.1e11, 2);
+  const Assembly assembly(model);
+  DynamicSettings dyn;
+  dyn.t_end = 1.0;
+  dyn.output_dt = 0.01;
+  dyn.max_steps = 40;
+  const Trajectory traj = IntegrateIda(assembly, dyn, IdaSettings{});
+  EXPECT_FALSE(traj.report.ok());
+  EXPECT_EQ(traj.report.flag, "IDA_TOO_MUCH_WORK");
+  EXPECT_EQ(traj.stats.steps, 40);
+  EXPECT_NE(traj.report.message.find("max_steps = 40"), std::string::npos) << traj.report.message;
+  EXPECT_LT(traj.t_reached, 1.0);
+  EXPECT_EQ(traj.samples.back().t, traj.t_reached);
+}
+
+TEST(IdaFailure, WallTimeBoundHoldsInsideAnOutputInterval) {
+  // One output interval at an impossible tolerance: IDA would crawl through it for minutes.
+  const Model model = Pendulum(2.1e11, 2);
+  const Assembly assembly(model);
+  DynamicSettings dyn;
+  dyn.t_end = 1.0;
+  dyn.output_dt = 1.0;
+  dyn.max_seconds = 0.2;
+  IdaSettings ida;
+  ida.rtol = 1e-14;
+  const Trajectory traj = IntegrateIda(assembly, dyn, ida);
+  EXPECT_FALSE(traj.report.ok());
+  EXPECT_EQ(traj.report.flag, "MAX_SECONDS");
+  EXPECT_NE(traj.report.message.find("max_seconds = 0.2 s"), std::string::npos) << traj.report.message;
+  EXPECT_EQ(traj.samples.size(), 1u);  // t0 only
+  EXPECT_EQ(traj.t_reached, 0.0);
+}
+
+TEST(IdaFailure, MinimumStepTurnsCrawlingIntoAFailure) {
+  const Model model = Pendulum(2.1e11, 2);
+  const Assembly assembly(model);
+  DynamicSettings dyn;
+  dyn.t_end = 1.0;
+  dyn.output_dt = 0.01;
+  IdaSettings ida;
+  ida.rtol = 1e-14;
+  ida.min_step = 1e-4;
+  const Trajectory traj = IntegrateIda(assembly, dyn, ida);
+  EXPECT_FALSE(traj.report.ok());
+  EXPECT_TRUE(traj.report.flag == "IDA_ERR_FAIL" || traj.report.flag == "IDA_CONV_FAIL") << traj.report.flag;
+  EXPECT_NE(traj.report.message.find("IDA failed at t = "), std::string::npos) << traj.report.message;
   for (const Sample& s : traj.samples) EXPECT_TRUE(s.q.allFinite());
 }
 
@@ -156,8 +207,21 @@ TEST(IdaSettingsValidation, RejectsOutOfRangeValues) {
   s = {};
   s.atol = -1.0;
   EXPECT_THROW(Validate(s), std::invalid_argument);
+  s = {};
+  s.max_iterations = 0;
+  EXPECT_THROW(Validate(s), std::invalid_argument);
+  s = {};
+  s.min_step = -1.0;
+  EXPECT_THROW(Validate(s), std::invalid_argument);
+  s = {};
+  s.max_step = 1e-3;
+  s.min_step = 1e-2;
+  EXPECT_THROW(Validate(s), std::invalid_argument);
   DynamicSettings dyn;
   dyn.t_end = 0.0;
+  EXPECT_THROW(Validate(dyn, 12), std::invalid_argument);
+  dyn = {};
+  dyn.max_steps = 0;
   EXPECT_THROW(Validate(dyn, 12), std::invalid_argument);
 }
 
