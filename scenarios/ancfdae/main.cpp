@@ -2,10 +2,12 @@
 // builds the model, runs its analysis (statics by KINSOL, dynamics by IDA or the generalized-alpha
 // family, modes about the reference or a static equilibrium) and writes the JSON summary and the
 // CSV probes; `ancfdae validate MODEL.json` only reads, checks and builds the model.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "engine/assembly/assembly.hpp"
+#include "engine/assembly/constraint_rank.hpp"
 #include "engine/io/model_file.hpp"
 #include "engine/io/vtk_writer.hpp"
 #include "engine/model/dofs.hpp"
@@ -49,6 +52,47 @@ ancf::BuiltModel Build(const ancf::ModelFile& file, const std::string& path) {
     throw std::invalid_argument(message);
   }
 }
+
+// Redundant or conflicting constraints at the configuration where the analysis starts (the
+// reference at t0, or at the static load time), prefixed by the path: bad input for both
+// `validate` and `run`, found before any solver starts.
+void CheckConstraints(const ancf::ModelFile& file, const ancf::Assembly& assembly, const std::string& path) {
+  const ancf::AnalysisEntry& a = file.analysis;
+  const ancf::Instant at = a.type == ancf::AnalysisEntry::Type::kDynamic ? ancf::Instant{a.dynamic.t0, 1.0}
+                                                                        : ancf::Instant{a.statics.time, 0.0};
+  try {
+    ancf::CheckConstraintRank(assembly, at, assembly.model().reference());
+  } catch (const std::invalid_argument& e) {
+    std::string message = path;
+    message += ": ";
+    message += e.what();
+    throw std::invalid_argument(message);
+  }
+}
+
+// Bounds given on the command line, overriding the model file's (unset: keep the file's).
+struct Bounds {
+  long max_steps = 0;
+  double max_seconds = std::numeric_limits<double>::quiet_NaN();
+  int max_iterations = 0;
+
+  // Into the analysis: statics (static, and the prestress of modal) or the integrator.
+  void Apply(ancf::AnalysisEntry& a) const {
+    if (max_steps > 0) {
+      a.statics.max_steps = max_steps;
+      a.dynamic.max_steps = max_steps;
+    }
+    if (!std::isnan(max_seconds)) {
+      a.statics.max_seconds = max_seconds;
+      a.dynamic.max_seconds = max_seconds;
+    }
+    if (max_iterations > 0) {
+      a.statics.max_iterations = max_iterations;
+      a.ida.max_iterations = max_iterations;
+      a.alpha.max_iterations = max_iterations;
+    }
+  }
+};
 
 // The configuration the probes read: coordinates, velocities, multipliers and the instant.
 struct Snapshot {
@@ -159,13 +203,6 @@ class ProbeOutput {
   std::vector<std::vector<double>> last_;
 };
 
-void WriteSummary(const json& j, const std::filesystem::path& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::invalid_argument(path.string() + ": cannot open the file for writing");
-  out << j.dump(2) << "\n";
-  if (!out) throw std::invalid_argument(path.string() + ": write failed");
-}
-
 json ReportJson(const ancf::SolveReport& r) {
   return {{"status", r.ok() ? "success" : "failed"}, {"message", r.message}, {"flag", r.flag},
           {"iterations", r.iterations}};
@@ -179,15 +216,21 @@ void PrintProbes(const json& probes) {
   }
 }
 
-int RunModel(const std::string& path, const std::string& out_dir, const ancf::cli::Verbosity& verbosity) {
-  const ancf::ModelFile file = Load(path);
+int RunModel(const std::string& path, const std::string& out_dir, const Bounds& bounds,
+             const ancf::cli::Verbosity& verbosity) {
+  ancf::ModelFile file = Load(path);
+  bounds.Apply(file.analysis);
   const ancf::BuiltModel built = Build(file, path);
   const ancf::Model& model = built.model;
   const ancf::Assembly assembly(model);
+  CheckConstraints(file, assembly, path);
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw std::invalid_argument("--out " + out_dir + ": cannot create the folder: " + ec.message());
   const std::filesystem::path dir(out_dir);
+  // The summary's path before any work: a bad one is bad input, not a lost run.
+  const std::string summary_path = (dir / file.outputs.summary).string();
+  ancf::cli::CheckWritable(summary_path, "outputs.summary");
   const Probes probes(file, built, assembly);
   const ancf::AnalysisEntry& a = file.analysis;
 
@@ -299,6 +342,8 @@ int RunModel(const std::string& path, const std::string& out_dir, const ancf::cl
     }
   }
   j["status"] = ok ? "success" : "failed";
+  j["reason"] = ok ? json() : j["report"]["message"];
+  j["flag"] = j["report"]["flag"];
   // --verbose: the solver's report and statistics.
   if (verbosity.verbose) {
     std::cerr << "ancfdae: report " << j["report"].dump();
@@ -306,7 +351,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const ancf::cl
     std::cerr << "\n";
   }
   PrintProbes(j["probes"]);
-  WriteSummary(j, dir / file.outputs.summary);
+  ancf::cli::WriteJson(j, summary_path, "outputs.summary");
   return ok ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
 }
 
@@ -314,6 +359,7 @@ int ValidateModel(const std::string& path) {
   const ancf::ModelFile file = Load(path);
   const ancf::BuiltModel built = Build(file, path);
   const ancf::Assembly assembly(built.model);
+  CheckConstraints(file, assembly, path);
   std::cout << path << ": valid (" << built.model.bodies().size() << " bodies, " << built.model.num_nodes()
             << " nodes, " << built.model.constraints().size() << " constraints)\n";
   return ancf::cli::kExitSuccess;
@@ -331,9 +377,18 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "output folder, created when missing (default .)")->type_name("DIR");
   ancf::cli::Verbosity verbosity;
   ancf::cli::AddVerbosity(*run, verbosity);
+  Bounds bounds;
+  ancf::cli::AddMaxSteps(*run, bounds.max_steps, "steps: time steps (dynamic) or load-step attempts (static, prestress)")
+      ->description("[-] at most this many time steps (dynamic) or load-step attempts (static, prestress); "
+                    "overrides the file's max_steps (default the file's)");
+  ancf::cli::AddMaxSeconds(*run, bounds.max_seconds)
+      ->description("[s] wall-time limit of the analysis; overrides the file's max_seconds (default the file's)");
+  ancf::cli::AddMaxIterations(*run, bounds.max_iterations, "")
+      ->description("[-] Newton iterations per step or load step; overrides the file's max_iterations (default "
+                    "the file's)");
   CLI::App* validate = app.add_subcommand("validate", "read, check and build the model without running it");
   validate->add_option("MODEL", validate_path, "model file")->required()->type_name("MODEL.json");
   return ancf::cli::Run(app, argc, argv, [&]() {
-    return validate->parsed() ? ValidateModel(validate_path) : RunModel(run_path, out_dir, verbosity);
+    return validate->parsed() ? ValidateModel(validate_path) : RunModel(run_path, out_dir, bounds, verbosity);
   });
 }

@@ -51,6 +51,7 @@ struct Run {
   long newton_iterations = 0;
   int load_steps = 0;
   double seconds = 0.0, relative_error = std::nan("");
+  double load_factor = 0.0;  // last converged load factor (1 on success)
   ancf::SolveReport report;
 };
 
@@ -74,7 +75,7 @@ Reference ComputeReference(const Options& o) {
   return ref;
 }
 
-Run Solve(const Options& o, int elements, const Reference& ref) {
+Run Solve(const Options& o, int elements, const Reference& ref, const ancf::StaticSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   ancf::Model model;
   ancf::TaperedBeamSpec spec = o.beam;
@@ -86,7 +87,7 @@ Run Solve(const Options& o, int elements, const Reference& ref) {
   if (o.has_force) model.AddNodalForce({tip, o.force, {}});
   if (o.has_gravity) model.AddGravity({o.gravity, {}});
   const ancf::Assembly assembly(model);
-  const ancf::StaticResult result = ancf::SolveStatics(assembly, o.statics);
+  const ancf::StaticResult result = ancf::SolveStatics(assembly, settings);
   if (o.verbosity.verbose) {
     std::cerr << "clamped_beam: " << elements << " elements: " << result.report.message << "\n";
     for (const ancf::LoadStep& step : result.steps) {
@@ -103,6 +104,7 @@ Run Solve(const Options& o, int elements, const Reference& ref) {
   run.tip_rotation = ancf::NodeRotation(result.q, model.reference(), tip);
   run.newton_iterations = result.report.iterations;
   run.load_steps = static_cast<int>(result.steps.size());
+  run.load_factor = result.load_factor;
   // ParaView: frame 0 the reference (load factor 0), frame 1 the solution (load factor reached).
   if (!o.vtk_dir.empty()) {
     ancf::VtkSeries vtk(model, o.vtk_dir, "clamped_beam_" + std::to_string(elements));
@@ -110,7 +112,14 @@ Run Solve(const Options& o, int elements, const Reference& ref) {
     vtk.Write(result.load_factor, result.q, Eigen::VectorXd());
   }
   run.report = result.report;
-  if (ref.model != "none" && ref.tip_displacement.norm() > 0.0) {
+  // The wall-time bound is shared by all runs: name the user's, not what was left of it.
+  if (run.report.flag == "MAX_SECONDS") {
+    run.report.message = "statics stopped at load factor " + ancf::FormatNumber(result.load_factor) +
+                         ": wall-time limit max_seconds = " + ancf::FormatNumber(o.statics.max_seconds) +
+                         " s of all runs reached";
+  }
+  // The error against the reference only for a converged run (a failed one stopped short).
+  if (run.report.ok() && ref.model != "none" && ref.tip_displacement.norm() > 0.0) {
     run.relative_error = (run.tip_displacement - ref.tip_displacement).norm() / ref.tip_displacement.norm();
   }
   return run;
@@ -157,13 +166,18 @@ void PrintTable(const Options& o, const Reference& ref, const std::vector<Run>& 
     std::cout << std::setw(8) << r.elements << std::setw(7) << r.dofs << std::setw(14) << std::setprecision(6)
               << r.tip_displacement.x() << std::setw(14) << r.tip_displacement.y() << std::setw(14)
               << r.tip_displacement.z() << std::setw(12) << r.tip_rotation.norm() << std::setw(12)
-              << std::setprecision(3) << r.relative_error << std::setw(8) << r.newton_iterations << std::setw(10)
+              << std::setprecision(3)
+              << (std::isfinite(r.relative_error) ? ancf::FormatNumber(r.relative_error) : std::string("-"))
+              << std::setw(8) << r.newton_iterations << std::setw(10)
               << std::setprecision(3) << r.seconds << "  " << (r.report.ok() ? "converged" : "failed: " + r.report.message)
               << "\n";
   }
 }
 
-nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<Run>& runs) {
+// The summary; status "running" while runs are still to come (the file is rewritten after each
+// run), then "success" or "failed" with the reason and flag of the first failure.
+nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<Run>& runs, const std::string& status,
+                      const ancf::SolveReport& failure) {
   nlohmann::json j;
   j["scenario"] = "clamped_beam";
   j["input"] = {{"taper", std::string(ancf::ToString(o.beam.taper))},
@@ -178,6 +192,9 @@ nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<
                 {"gravity", Values(o.has_gravity ? o.gravity : Vec3::Zero())},
                 {"load_steps", o.statics.load_steps},
                 {"max_iterations", o.statics.max_iterations},
+                {"max_steps", o.statics.max_steps},
+                {"max_seconds", std::isfinite(o.statics.max_seconds) ? nlohmann::json(o.statics.max_seconds)
+                                                                      : nlohmann::json()},
                 {"quadrature", {o.beam.quadrature.nx, o.beam.quadrature.ny, o.beam.quadrature.nz}}};
   j["reference"] = {{"model", ref.model},
                     {"tip_displacement", Values(ref.tip_displacement)},
@@ -191,30 +208,47 @@ nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<
                           {"tip_rotation", Values(r.tip_rotation)},
                           {"newton_iterations", r.newton_iterations},
                           {"load_steps", r.load_steps},
+                          {"load_factor", r.load_factor},
                           {"seconds", r.seconds},
-                          {"status", r.report.ok() ? "converged" : "failed"}};
+                          {"status", r.report.ok() ? "converged" : "failed"},
+                          {"flag", r.report.flag}};
     run["relative_error"] = std::isfinite(r.relative_error) ? nlohmann::json(r.relative_error) : nlohmann::json();
     if (!r.report.ok()) run["message"] = r.report.message;
     j["runs"].push_back(run);
   }
+  j["runs_requested"] = o.elements.size();
+  j["status"] = status;
+  j["reason"] = status == "failed" ? nlohmann::json(failure.message) : nlohmann::json();
+  j["flag"] = status == "failed" ? nlohmann::json(failure.flag) : nlohmann::json();
   return j;
 }
 
-void WriteCsv(const std::string& path, const std::vector<Run>& runs) {
-  std::ofstream out(path);
-  if (!out) throw std::invalid_argument("--csv " + path + ": cannot open the file for writing");
-  out << "elements,dofs,tip_x,tip_y,tip_z,ux,uy,uz,rx,ry,rz,relative_error,newton_iterations,load_steps,seconds,status\n";
-  out << std::setprecision(17);
-  for (const Run& r : runs) {
-    out << r.elements << "," << r.dofs << "," << r.tip_position.x() << "," << r.tip_position.y() << ","
-        << r.tip_position.z() << "," << r.tip_displacement.x() << "," << r.tip_displacement.y() << ","
-        << r.tip_displacement.z() << "," << r.tip_rotation.x() << "," << r.tip_rotation.y() << ","
-        << r.tip_rotation.z() << "," << (std::isfinite(r.relative_error) ? ancf::FormatNumber(r.relative_error) : "")
-        << "," << r.newton_iterations << "," << r.load_steps << "," << r.seconds << ","
-        << (r.report.ok() ? "converged" : "failed") << "\n";
-    out.flush();
+// CSV, one row per run, each flushed as soon as its run is done.
+class CsvOutput {
+ public:
+  explicit CsvOutput(const std::string& path) {
+    if (path.empty()) return;
+    out_.open(path);
+    if (!out_) throw std::invalid_argument("--csv " + path + ": cannot open the file for writing");
+    out_ << "elements,dofs,tip_x,tip_y,tip_z,ux,uy,uz,rx,ry,rz,relative_error,newton_iterations,load_steps,seconds,"
+            "status\n"
+         << std::setprecision(17) << std::flush;
   }
-}
+
+  void Write(const Run& r) {
+    if (!out_.is_open()) return;
+    out_ << r.elements << "," << r.dofs << "," << r.tip_position.x() << "," << r.tip_position.y() << ","
+         << r.tip_position.z() << "," << r.tip_displacement.x() << "," << r.tip_displacement.y() << ","
+         << r.tip_displacement.z() << "," << r.tip_rotation.x() << "," << r.tip_rotation.y() << ","
+         << r.tip_rotation.z() << "," << (std::isfinite(r.relative_error) ? ancf::FormatNumber(r.relative_error) : "")
+         << "," << r.newton_iterations << "," << r.load_steps << "," << r.seconds << ","
+         << (r.report.ok() ? "converged" : "failed") << "\n"
+         << std::flush;
+  }
+
+ private:
+  std::ofstream out_;
+};
 
 }  // namespace
 
@@ -237,7 +271,10 @@ int main(int argc, char** argv) {
   CLI::Option* force = ancf::cli::AddVector3(app, "--force", o.force, "N", "dead force at the tip");
   CLI::Option* gravity = ancf::cli::AddVector3(app, "--gravity", o.gravity, "m/s2", "gravitational acceleration");
   app.add_option("--load-steps", o.statics.load_steps, "[-] load increments (default 10)");
-  app.add_option("--max-iterations", o.statics.max_iterations, "[-] Newton iterations per load step (default 50)");
+  ancf::cli::AddMaxIterations(app, o.statics.max_iterations, "per load step");
+  ancf::cli::AddMaxSteps(app, o.statics.max_steps, "load-step attempts per run, bisections included");
+  ancf::cli::AddMaxSeconds(app, o.statics.max_seconds)
+      ->description("[s] wall-time limit of all runs together (default none)");
   app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", o.csv_path, "CSV results file, one row per run")->type_name("FILE");
   ancf::cli::AddVerbosity(app, o.verbosity);
@@ -257,22 +294,50 @@ int main(int argc, char** argv) {
     }
     if (o.elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
     ancf::Validate(o.statics);
+    // Output paths before any work: a bad one is bad input, not a lost run.
+    ancf::cli::CheckWritable(o.json_path, "--json");
+    ancf::cli::CheckWritable(o.dump_path, "--dump-model");
+    CsvOutput csv(o.csv_path);
     if (!o.dump_path.empty()) ancf::SaveModelFile(DumpModel(o), o.dump_path);
     const Reference ref = ComputeReference(o);
-    // Progress on stderr only when it is a terminal.
+    // Runs; the CSV row and the JSON file after each, so that an interrupted invocation keeps
+    // the runs done. The wall-time limit is shared: each run gets what is left of it.
     const bool progress = o.verbosity.progress();
+    const auto start = std::chrono::steady_clock::now();
     std::vector<Run> runs;
+    ancf::SolveReport failure;
     for (int n : o.elements) {
-      runs.push_back(Solve(o, n, ref));
+      ancf::StaticSettings settings = o.statics;
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (std::isfinite(o.statics.max_seconds) && elapsed >= o.statics.max_seconds) {
+        if (failure.flag.empty()) {
+          failure.flag = "MAX_SECONDS";
+          failure.message = "wall-time limit max_seconds = " + ancf::FormatNumber(o.statics.max_seconds) +
+                            " s reached after " + std::to_string(runs.size()) + " of " +
+                            std::to_string(o.elements.size()) + " runs";
+        }
+        break;
+      }
+      settings.max_seconds = o.statics.max_seconds - elapsed;
+      runs.push_back(Solve(o, n, ref, settings));
+      if (!runs.back().report.ok() && failure.flag.empty()) {
+        failure = runs.back().report;
+        failure.message = std::to_string(n) + " elements: " + failure.message;
+      }
+      csv.Write(runs.back());
+      if (!o.json_path.empty() && o.json_path != "-" && runs.size() < o.elements.size()) {
+        ancf::cli::WriteJson(ToJson(o, ref, runs, "running", failure), o.json_path);
+      }
       if (progress) std::cerr << "\rclamped_beam: " << runs.size() << "/" << o.elements.size() << " runs" << std::flush;
     }
     if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
-    if (o.json_path != "-") PrintTable(o, ref, runs);
-    if (!o.json_path.empty()) ancf::cli::WriteJson(ToJson(o, ref, runs), o.json_path);
-    if (!o.csv_path.empty()) WriteCsv(o.csv_path, runs);
-    for (const Run& r : runs) {
-      if (!r.report.ok()) return ancf::cli::kExitSolverFailure;
+    const bool ok = failure.flag.empty();
+    if (o.json_path != "-") {
+      PrintTable(o, ref, runs);
+      if (!ok) std::cout << "failed: " << failure.message << " (" << failure.flag << ")\n";
     }
+    if (!o.json_path.empty()) ancf::cli::WriteJson(ToJson(o, ref, runs, ok ? "success" : "failed", failure), o.json_path);
+    if (!ok) return ancf::cli::kExitSolverFailure;
     return ancf::cli::kExitSuccess;
   });
 }

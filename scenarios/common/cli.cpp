@@ -130,6 +130,57 @@ CLI::Option* AddQuadrature(CLI::App& app, Quadrature& quadrature) {
   return option;
 }
 
+CLI::Option* AddMaxSteps(CLI::App& app, long& value, const std::string& text) {
+  return app
+      .add_option_function<long>(
+          "--max-steps",
+          [&value](long n) {
+            if (n < 1) throw std::invalid_argument("--max-steps = " + std::to_string(n) + ": must be >= 1");
+            value = n;
+          },
+          "[-] at most this many " + text + " (default " + std::to_string(value) + ")")
+      ->type_name("N");
+}
+
+CLI::Option* AddMaxSeconds(CLI::App& app, double& value) {
+  const std::string shown = std::isfinite(value) ? FormatNumber(value) : std::string("none");
+  return app
+      .add_option_function<double>(
+          "--max-seconds",
+          [&value](double s) {
+            if (!(s > 0.0)) throw std::invalid_argument("--max-seconds = " + FormatNumber(s) + " s: must be > 0");
+            value = s;
+          },
+          "[s] wall-time limit of the run (default " + shown + ")")
+      ->check(kFinite)
+      ->type_name("FLOAT");
+}
+
+CLI::Option* AddMaxIterations(CLI::App& app, int& value, const std::string& text) {
+  return app
+      .add_option_function<int>(
+          "--max-iterations",
+          [&value](int n) {
+            if (n < 1) throw std::invalid_argument("--max-iterations = " + std::to_string(n) + ": must be >= 1");
+            value = n;
+          },
+          "[-] Newton iterations " + text + " (default " + std::to_string(value) + ")")
+      ->type_name("N");
+}
+
+void CheckWritable(const std::string& path, const std::string& option) {
+  if (path.empty() || path == "-") return;
+  // Probe with the temporary name WriteJson uses, unless the file itself already exists.
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(path, ec);
+  const std::string probe = existed ? path : path + ".tmp";
+  {
+    std::ofstream out(probe, std::ios::binary | std::ios::app);
+    if (!out) throw std::invalid_argument(option + " " + path + ": cannot open the file for writing");
+  }
+  if (!existed) std::filesystem::remove(probe, ec);
+}
+
 bool Verbosity::progress() const { return !quiet && isatty(STDERR_FILENO) != 0; }
 
 void AddVerbosity(CLI::App& app, Verbosity& verbosity) {
@@ -137,7 +188,7 @@ void AddVerbosity(CLI::App& app, Verbosity& verbosity) {
   app.add_flag("--verbose", verbosity.verbose, "solver iterations and statistics on stderr");
 }
 
-void WriteJson(const nlohmann::json& json, const std::string& path) {
+void WriteJson(const nlohmann::json& json, const std::string& path, const std::string& option) {
   const std::string text = json.dump(2) + "\n";
   if (path == "-") {
     std::cout << text << std::flush;
@@ -147,14 +198,14 @@ void WriteJson(const nlohmann::json& json, const std::string& path) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::invalid_argument("--json " + path + ": cannot open the file for writing");
+    if (!out) throw std::invalid_argument(option + " " + path + ": cannot open the file for writing");
     out << text;
     out.flush();
-    if (!out) throw std::invalid_argument("--json " + path + ": write failed");
+    if (!out) throw std::invalid_argument(option + " " + path + ": write failed");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::invalid_argument("--json " + path + ": cannot rename the temporary file: " + ec.message());
+  if (ec) throw std::invalid_argument(option + " " + path + ": cannot rename the temporary file: " + ec.message());
 }
 
 }  // namespace ancf::cli

@@ -55,7 +55,20 @@ struct Verbosity {
 };
 void AddVerbosity(CLI::App& app, Verbosity& verbosity);
 
-// Write json to path ("-" = stdout), via a temporary file renamed into place.
-void WriteJson(const nlohmann::json& json, const std::string& path);
+// The bounds of every solver run, one vocabulary for all executables (README "Reliability"):
+// --max-steps N (>= 1), --max-seconds s (> 0, default none), --max-iterations N (>= 1). text says
+// what is counted; the defaults shown are those of value. A bound reached ends the run as a
+// solver failure (exit 3) with its results so far.
+CLI::Option* AddMaxSteps(CLI::App& app, long& value, const std::string& text);
+CLI::Option* AddMaxSeconds(CLI::App& app, double& value);
+CLI::Option* AddMaxIterations(CLI::App& app, int& value, const std::string& text);
+
+// Throws std::invalid_argument "<option> <path>: cannot open the file for writing" unless path
+// can be created or overwritten ("-" and "" pass): checked before solving, so that bad output
+// paths are bad input (exit 2) and never cost a run. Leaves no file behind.
+void CheckWritable(const std::string& path, const std::string& option);
+
+// Write json to path ("-" = stdout), via a temporary file renamed into place; errors name option.
+void WriteJson(const nlohmann::json& json, const std::string& path, const std::string& option = "--json");
 
 }  // namespace ancf::cli

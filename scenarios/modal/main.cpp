@@ -1,11 +1,14 @@
 // modal: natural frequencies of a tapered beam under a choice of supports, for one or more
 // meshes, and the reproduction of the paper's Table 1 (simply supported tapered beam) after one
 // common scale factor.
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -133,6 +136,12 @@ int main(int argc, char** argv) {
       ->type_name("NAME");
   app.add_option("--modes", settings.modes, "[-] number of lowest modes (default 12)")->type_name("K");
   app.add_option("--solver", solver, "eigen solver: auto, dense or sparse (default auto)")->type_name("NAME");
+  ancf::cli::AddMaxIterations(app, settings.max_iterations, "")
+      ->description("[-] iterations (restarts) of the sparse shift-invert Lanczos solver (default " +
+                    std::to_string(settings.max_iterations) + ")");
+  double max_seconds = std::numeric_limits<double>::infinity();
+  ancf::cli::AddMaxSeconds(app, max_seconds)
+      ->description("[s] wall-time limit of all runs together, checked before each run (default none)");
   app.add_flag("--compare-paper", compare_paper, "compare with the paper's Table 1 (default when the geometry is the paper's)");
   app.add_option("--json", json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", csv_path, "CSV file, one row per mode")->type_name("FILE");
@@ -155,6 +164,10 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--solver = '" + solver + "': must be one of auto, dense, sparse");
     }
     if (elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
+    // Output paths before any work: a bad one is bad input, not a lost run.
+    ancf::cli::CheckWritable(json_path, "--json");
+    ancf::cli::CheckWritable(csv_path, "--csv");
+    ancf::cli::CheckWritable(dump_path, "--dump-model");
     if (!dump_path.empty()) ancf::SaveModelFile(DumpModel(beam, elements.front(), supports, settings), dump_path);
     // The paper's geometry and material: compare by default.
     const ancf::Section& s = beam.section;
@@ -164,7 +177,17 @@ int main(int argc, char** argv) {
     compare_paper = compare_paper || paper_geometry;
 
     std::vector<Run> runs;
+    ancf::SolveReport failure;
+    const auto start = std::chrono::steady_clock::now();
     for (int n : elements) {
+      // Wall-time limit before each run (an eigen solve in progress is not interrupted).
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (elapsed > max_seconds) {
+        failure.flag = "MAX_SECONDS";
+        failure.message = "wall-time limit max_seconds = " + ancf::FormatNumber(max_seconds) + " s reached after " +
+                          std::to_string(runs.size()) + " of " + std::to_string(elements.size()) + " runs";
+        break;
+      }
       ancf::Model model;
       ancf::TaperedBeamSpec spec = beam;
       spec.elements = n;
@@ -173,6 +196,10 @@ int main(int argc, char** argv) {
       const ancf::Assembly assembly(model);
       runs.push_back({n, ancf::ComputeModes(assembly, model.reference(),
                                              Eigen::VectorXd::Zero(assembly.num_lambda()), settings)});
+      if (!runs.back().result.report.ok() && failure.flag.empty()) {
+        failure = runs.back().result.report;
+        failure.message = std::to_string(n) + " elements: " + failure.message;
+      }
       if (verbosity.verbose) std::cerr << "modal: " << n << " elements: " << runs.back().result.report.message << "\n";
       if (!vtk_dir.empty()) ancf::WriteModeShapes(model, runs.back().result, vtk_dir, "modal_" + std::to_string(n));
     }
@@ -216,10 +243,12 @@ int main(int argc, char** argv) {
                   {"formulation", std::string(ancf::ToString(beam.formulation))}, {"elements", elements},
                   {"length", beam.length}, {"a0", s.a0}, {"a1", s.a1}, {"b0", s.b0}, {"b1", s.b1},
                   {"E", beam.material.E}, {"nu", beam.material.nu}, {"rho", beam.material.rho},
-                  {"supports", supports}, {"modes", settings.modes}, {"solver", solver}};
+                  {"supports", supports}, {"modes", settings.modes}, {"solver", solver},
+                  {"max_iterations", settings.max_iterations},
+                  {"max_seconds", std::isfinite(max_seconds) ? nlohmann::json(max_seconds) : nlohmann::json()}};
     j["runs"] = nlohmann::json::array();
     const bool human = json_path != "-";
-    bool all_ok = true;
+    bool all_ok = failure.flag.empty();
     for (const Run& run : runs) {
       nlohmann::json modes = nlohmann::json::array();
       if (human) {
@@ -238,28 +267,46 @@ int main(int argc, char** argv) {
                     << std::setw(12) << std::setprecision(6) << m.frequency_hz << "\n";
         }
       }
-      j["runs"].push_back({{"elements", run.elements}, {"taper", std::string(ancf::ToString(beam.taper))},
-                           {"status", run.result.report.ok() ? "success" : "failed"}, {"modes", modes}});
+      nlohmann::json jrun = {{"elements", run.elements}, {"taper", std::string(ancf::ToString(beam.taper))},
+                             {"status", run.result.report.ok() ? "success" : "failed"},
+                             {"flag", run.result.report.flag}, {"modes", modes}};
+      if (!run.result.report.ok()) jrun["message"] = run.result.report.message;
+      j["runs"].push_back(jrun);
     }
     if (compare_paper) {
+      // Values that could not be computed (no run with a paper column, a family missing from the
+      // modes found) print as "-" and are null in the JSON: never "nan".
+      const auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
       nlohmann::json jrows = nlohmann::json::array();
-      if (human) {
+      if (human && !std::isfinite(scale)) {
+        std::cout << "paper Table 1, ANCF " << model_column
+                  << " columns: no comparable modes (the paper has 1 and 10 elements)\n";
+      } else if (human) {
         std::cout << "paper Table 1, ANCF " << model_column << " columns, one scale factor s = " << std::setprecision(7)
                   << scale << " (paper ~ s * f[Hz]):\n"
                   << "  mode           elements   ours [Hz]   s * ours     paper   rel. diff\n";
       }
       for (const Row& r : rows) {
         const double diff = scale * r.ours / r.paper - 1.0;
-        jrows.push_back({{"mode", r.mode}, {"elements", r.elements}, {"frequency_hz", r.ours},
-                         {"scaled", scale * r.ours}, {"paper", r.paper}, {"relative_difference", diff}});
+        jrows.push_back({{"mode", r.mode}, {"elements", r.elements}, {"frequency_hz", value(r.ours)},
+                         {"scaled", value(scale * r.ours)}, {"paper", r.paper}, {"relative_difference", value(diff)}});
         if (human) {
+          std::ostringstream ours, scaled, rel;
+          ours << std::setprecision(6) << r.ours;
+          scaled << std::setprecision(6) << scale * r.ours;
+          rel << std::setprecision(2) << diff;
           std::cout << "  " << std::left << std::setw(15) << r.mode << std::right << std::setw(8) << r.elements
-                    << std::setw(12) << std::setprecision(6) << r.ours << std::setw(11) << scale * r.ours
-                    << std::setw(10) << r.paper << std::setw(12) << std::setprecision(2) << diff << "\n";
+                    << std::setw(12) << (std::isfinite(r.ours) ? ours.str() : "-") << std::setw(11)
+                    << (std::isfinite(scale * r.ours) ? scaled.str() : "-") << std::setw(10) << r.paper
+                    << std::setw(12) << (std::isfinite(diff) ? rel.str() : "-") << "\n";
         }
       }
-      j["paper_comparison"] = {{"scale", scale}, {"rows", jrows}};
+      j["paper_comparison"] = {{"scale", value(scale)}, {"rows", jrows}};
     }
+    j["status"] = all_ok ? "success" : "failed";
+    j["reason"] = all_ok ? nlohmann::json() : nlohmann::json(failure.message);
+    j["flag"] = all_ok ? nlohmann::json() : nlohmann::json(failure.flag);
+    if (human && !all_ok) std::cout << "failed: " << failure.message << " (" << failure.flag << ")\n";
     if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);
     if (!csv_path.empty()) {
       std::ofstream csv(csv_path);

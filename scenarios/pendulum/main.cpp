@@ -100,13 +100,19 @@ int main(int argc, char** argv) {
   ancf::cli::AddNumber(app, "--dt", alpha.dt, "s", "step of the built-in stepper");
   ancf::cli::AddNumber(app, "--rtol", ida.rtol, "", "IDA relative tolerance");
   ancf::cli::AddNumber(app, "--atol", atol, "", "IDA absolute tolerance for every variable (default derived per class)");
+  ancf::cli::AddNumber(app, "--min-step", ida.min_step, "s",
+                       "IDA's smallest step: below it the run fails instead of crawling (0 = none)");
   app.add_option("--max-order", ida.max_order, "[-] IDA maximum BDF order 1-5 (default 2)");
   app.add_option("--linear-solver", linear_solver, "IDA linear solver: auto, dense or klu (default auto)")
       ->type_name("NAME");
   ancf::cli::AddNumber(app, "--rho-inf", alpha.rho_inf, "", "generalized-alpha spectral radius at infinity");
   ancf::cli::AddNumber(app, "--alpha", alpha.alpha, "", "HHT alpha in [-1/3, 0]");
-  app.add_option("--max-iterations", alpha.max_iterations, "[-] Newton iterations per step of the built-in stepper (default 10)");
-  ancf::cli::AddNumber(app, "--max-seconds", dyn.max_seconds, "s", "wall-time limit");
+  int max_iterations = 0;  // 0: the integrator's default
+  ancf::cli::AddMaxIterations(app, max_iterations, "per step")
+      ->description("[-] Newton iterations per step (default " + std::to_string(alpha.max_iterations) +
+                    " for the built-in stepper, " + std::to_string(ida.max_iterations) + " for IDA)");
+  ancf::cli::AddMaxSteps(app, dyn.max_steps, "time steps over the run");
+  ancf::cli::AddMaxSeconds(app, dyn.max_seconds);
   app.add_option("--csv", csv_path, "CSV time series (one row per output time)")->type_name("FILE");
   app.add_option("--json", json_path, "JSON summary, - for stdout")->type_name("FILE|-");
   ancf::cli::AddVerbosity(app, verbosity);
@@ -121,6 +127,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--integrator = '" + integrator + "': must be one of ida, generalized-alpha, newmark, hht");
     }
     if (!use_ida) alpha.scheme = ancf::ParseAlphaScheme(integrator);
+    if (max_iterations > 0) (use_ida ? ida.max_iterations : alpha.max_iterations) = max_iterations;
     ida.atol = atol;
     if (linear_solver == "auto") {
       ida.linear_solver = ancf::IdaSettings::LinearSolver::kAuto;
@@ -141,6 +148,9 @@ int main(int argc, char** argv) {
       }
     }
 
+    // Output paths before any work: a bad one is bad input, not a lost run.
+    ancf::cli::CheckWritable(json_path, "--json");
+    ancf::cli::CheckWritable(dump_path, "--dump-model");
     if (!dump_path.empty()) ancf::SaveModelFile(DumpModel(beam, gravity, integrator, dyn, ida, alpha), dump_path);
 
     // Model: the beam along +x from the origin, pinned at its start.
@@ -219,15 +229,20 @@ int main(int argc, char** argv) {
                   {"damping", beam.material.damping},
                   {"gravity", Values(gravity)},
                   {"t_end", dyn.t_end},
-                  {"output_dt", dyn.output_dt}};
+                  {"output_dt", dyn.output_dt},
+                  {"max_steps", dyn.max_steps},
+                  {"max_seconds", std::isfinite(dyn.max_seconds) ? nlohmann::json(dyn.max_seconds) : nlohmann::json()}};
     if (use_ida) {
       j["input"]["rtol"] = ida.rtol;
       j["input"]["atol"] = std::isfinite(atol) ? nlohmann::json(atol) : nlohmann::json();
       j["input"]["max_order"] = ida.max_order;
+      j["input"]["max_iterations"] = ida.max_iterations;
+      j["input"]["min_step"] = ida.min_step;
     } else {
       j["input"]["dt"] = alpha.dt;
       j["input"]["rho_inf"] = alpha.rho_inf;
       j["input"]["alpha"] = alpha.alpha;
+      j["input"]["max_iterations"] = alpha.max_iterations;
     }
     j["stats"] = {{"steps", traj.stats.steps},
                   {"residual_evaluations", traj.stats.residual_evaluations},
@@ -241,7 +256,9 @@ int main(int argc, char** argv) {
     j["final"] = {{"t", last.t}, {"tip_position", Values(tip_final)}};
     j["energy_drift_relative"] = mgd > 0.0 ? drift / mgd : 0.0;
     j["max_constraint_violation"] = {{"position", phi_max}, {"velocity", phi_dot_max}};
+    j["t_reached"] = traj.t_reached;
     j["status"] = traj.report.ok() ? "success" : "failed";
+    j["reason"] = traj.report.ok() ? nlohmann::json() : nlohmann::json(traj.report.message);
     j["message"] = traj.report.message;
     j["flag"] = traj.report.flag;
     if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);

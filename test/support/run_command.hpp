@@ -29,14 +29,18 @@ inline std::string ReadFile(const std::filesystem::path& path) {
 }
 
 // Runs "<kBinDir>/<exe> <args>" through the shell; args must be shell-quoted by the caller.
-inline CommandResult RunExecutable(const std::string& exe, const std::string& args) {
+// With timeout_seconds > 0 the command is killed after that long (coreutils timeout) and the
+// exit code is then 124: a test of "never hangs" asserts the expected code instead.
+inline CommandResult RunExecutable(const std::string& exe, const std::string& args, int timeout_seconds = 0) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
   // Unique per process and call: CTest runs tests of one binary in parallel processes.
   static int calls = 0;
   const std::string tag = std::to_string(getpid()) + "_" + std::to_string(++calls) + "_" + exe;
   const std::filesystem::path out = dir / ("ancfdae_test_" + tag + ".out");
   const std::filesystem::path err = dir / ("ancfdae_test_" + tag + ".err");
-  const std::string cmd = kBinDir + "/" + exe + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const std::string limit = timeout_seconds > 0 ? "timeout -k 5 " + std::to_string(timeout_seconds) + " " : "";
+  const std::string cmd =
+      limit + kBinDir + "/" + exe + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
   const int status = std::system(cmd.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
