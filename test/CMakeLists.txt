@@ -24,6 +24,8 @@ add_executable(ancfdae_tests
   modal/modal_test.cpp
   io/model_file_test.cpp
   scenarios/ancfdae_cli_test.cpp
+  scenarios/failure_paths_test.cpp
+  scenarios/bad_input_catalogue_test.cpp
 )
 target_include_directories(ancfdae_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ancfdae_tests PRIVATE ANCFDAE_TEST_BIN_DIR="$<TARGET_FILE_DIR:element>")

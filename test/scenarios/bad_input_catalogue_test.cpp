@@ -1,0 +1,301 @@
+// The bad-input catalogue (issue #9): one table of bad inputs across the executables and model
+// files, each with the expected exit code and a fragment of the expected message. Every row
+// must end within its time limit (no hang), exit with its code (2 bad input, 3 solver failure;
+// never a crash), print one line on stderr, and print no NaN or infinity on stdout.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <regex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "test/support/run_command.hpp"
+
+namespace ancf {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Every row must finish well within this [s]; bad input is rejected before any solver starts,
+// and the few solver-failure rows fail within a fraction of a second.
+constexpr int kRowTimeLimit = 60;
+
+// A small valid model file: a clamped 4-element tapered beam under a tip moment, statics.
+const char* const kModel = R"({
+  "materials": [{"name": "steel", "E": 2.1e11, "nu": 0, "rho": 7850}],
+  "bodies": [{"name": "beam", "material": "steel", "length": 1, "elements": 4,
+              "section": {"a0": 0.01, "a1": 0.03, "b0": 0.01, "b1": 0.03}}],
+  "joints": [{"type": "clamp", "name": "root", "node": "beam:start"}],
+  "loads": [{"type": "moment", "node": "beam:end", "moment": [0, 0, 1000]}],
+  "analysis": {"type": "static"},
+  "outputs": {"probes": [{"type": "position", "name": "tip", "node": "beam:end"}]}
+})";
+
+// The analysis of kModel as a dynamic one (generalized-alpha, 0.1 s) and as IDA.
+const char* const kStatic = R"("analysis": {"type": "static"})";
+const char* const kAlpha = R"("analysis": {"type": "dynamic", "integrator": "hht", "t_end": 0.1, "output_dt": 0.01)";
+const char* const kIda = R"("analysis": {"type": "dynamic", "integrator": "ida", "t_end": 0.1, "output_dt": 0.01)";
+
+// kModel with the first occurrence of from replaced by to (from must occur).
+std::string Edit(const std::string& from, const std::string& to, std::string text = kModel) {
+  const std::size_t at = text.find(from);
+  if (at == std::string::npos) throw std::logic_error("catalogue: '" + from + "' is not in the model");
+  return text.replace(at, from.size(), to);
+}
+
+// kModel with its analysis replaced (analysis is the text after "analysis": ... up to, without, the closing brace).
+std::string Analysis(const std::string& analysis) { return Edit(kStatic, analysis + "}"); }
+
+// kModel with a second joint.
+std::string WithJoint(const std::string& joint) {
+  return Edit(R"("node": "beam:start"}])", R"("node": "beam:start"}, )" + joint + "]");
+}
+
+struct Row {
+  std::string name;      // the test's name
+  std::string exe;       // clamped_beam, pendulum, modal, element or ancfdae
+  std::string args;      // {MODEL} is replaced by the model file's path, {OUT} by a scratch folder
+  std::string model;     // model-file text, written to {MODEL} when not empty
+  int exit_code;         // 2 bad input, 3 solver failure
+  std::string fragment;  // part of the stderr line (exit 2) or of stdout (exit 3)
+};
+
+std::vector<Row> Catalogue() {
+  const std::string validate = "validate {MODEL}", run = "run {MODEL} --out {OUT}";
+  return {
+      // ---- Numbers: non-numeric, NaN, infinite, negative and zero lengths and sides ----
+      {"LengthNonNumeric", "clamped_beam", "--length abc", "", 2, "--length = abc"},
+      {"LengthNan", "clamped_beam", "--length nan", "", 2, "--length: nan is not a finite number"},
+      {"LengthInfinite", "clamped_beam", "--length inf", "", 2, "--length: inf is not a finite number"},
+      {"LengthOverflow", "pendulum", "--length 1e400", "", 2, "--length: 1e400 is not a finite number"},
+      {"LengthNegative", "clamped_beam", "--elements 2 --length -1", "", 2, "length = -1 m: must be > 0"},
+      {"LengthZero", "pendulum", "--length 0", "", 2, "length = 0 m: must be > 0"},
+      {"SideZero", "clamped_beam", "--elements 2 --a0 0", "", 2, "a0 = 0 m: must be > 0"},
+      {"SideNegative", "modal", "--b1 -0.01", "", 2, "b1 = -0.01 m: must be > 0"},
+      {"SideNan", "element", "--a1 nan", "", 2, "--a1: nan is not a finite number"},
+      {"YoungsModulusZero", "clamped_beam", "--elements 2 --E 0", "", 2, "E = 0 Pa: must be > 0"},
+      {"DensityNegative", "pendulum", "--rho -1", "", 2, "rho = -1 kg/m3: must be > 0"},
+      {"DampingNegative", "pendulum", "--damping -1", "", 2, "damping = -1 s: must be >= 0"},
+      // ---- Poisson's ratio ----
+      {"PoissonHalf", "clamped_beam", "--elements 2 --nu 0.5", "", 2, "nu = 0.5: must be in [0, 0.5)"},
+      {"PoissonAboveHalf", "modal", "--nu 0.7", "", 2, "nu = 0.7: must be in [0, 0.5)"},
+      // ---- Element counts and quadrature ----
+      {"ElementsZero", "clamped_beam", "--elements 0", "", 2, "elements = 0: must be in [1, 100000]"},
+      {"ElementsNegative", "modal", "--elements -3", "", 2, "elements = -3: must be in [1, 100000]"},
+      {"ElementsHuge", "pendulum", "--elements 100000000", "", 2, "elements = 100000000: must be in [1, 100000]"},
+      {"ElementsNotAnInteger", "pendulum", "--elements 2.5", "", 2, "--elements = 2.5"},
+      {"ElementsMalformedList", "clamped_beam", "--elements 2,x", "", 2, "--elements = 2,x"},
+      {"QuadratureZero", "clamped_beam", "--elements 2 --quadrature 0,2,2", "", 2, "quadrature nx = 0 points"},
+      {"QuadratureTwoCounts", "modal", "--quadrature 2,2", "", 2, "expected 3 comma-separated counts"},
+      // ---- Names ----
+      {"TaperUnknown", "clamped_beam", "--taper III", "", 2, "taper = 'III': must be one of I, II, II-consistent"},
+      {"FormulationUnknown", "pendulum", "--formulation mixed", "", 2, "formulation = 'mixed'"},
+      {"IntegratorUnknown", "pendulum", "--integrator rk4", "", 2, "--integrator = 'rk4'"},
+      {"SupportsUnknown", "modal", "--supports pinned", "", 2, "--supports = 'pinned'"},
+      {"EigenSolverUnknown", "modal", "--solver arpack", "", 2, "--solver = 'arpack'"},
+      {"LinearSolverUnknown", "pendulum", "--linear-solver lapack", "", 2, "--linear-solver = 'lapack'"},
+      {"UnknownOption", "clamped_beam", "--bogus 1", "", 2, "--bogus"},
+      // ---- Vectors ----
+      {"VectorTwoComponents", "clamped_beam", "--moment 1,2", "", 2, "--moment: expected 3 comma-separated numbers"},
+      {"VectorFourComponents", "clamped_beam", "--force 1,2,3,4", "", 2, "--force"},
+      {"VectorNonNumeric", "pendulum", "--gravity a,b,c", "", 2, "--gravity = a,b,c"},
+      {"VectorNan", "clamped_beam", "--force 0,nan,0", "", 2, "--force: nan is not a finite number"},
+      {"VectorInfinite", "pendulum", "--gravity=0,-inf,0", "", 2, "--gravity: -inf is not a finite number"},
+      {"VectorEmptyComponent", "element", "--gravity 1,,2", "", 2, "--gravity: expected 3 comma-separated numbers"},
+      // ---- Times, steps and tolerances ----
+      {"EndTimeZero", "pendulum", "--t-end 0", "", 2, "t_end = 0 s: must be finite and > t0 = 0 s"},
+      {"EndTimeNegative", "pendulum", "--t-end -1", "", 2, "t_end = -1 s"},
+      {"StepZero", "pendulum", "--integrator hht --dt 0", "", 2, "time step dt = 0 s: must be finite and > 0"},
+      {"StepNegative", "pendulum", "--integrator newmark --dt -0.001", "", 2, "time step dt = -0.001 s"},
+      {"StepAboveEndTime", "pendulum", "--integrator newmark --t-end 1 --dt 5", "", 2,
+       "--dt = 5 s: must not exceed --t-end = 1 s"},
+      {"OutputStepZero", "pendulum", "--output-dt 0", "", 2, "output_dt = 0 s: must be > 0"},
+      {"RelativeToleranceZero", "pendulum", "--rtol 0", "", 2, "rtol = 0: must be in (0, 1)"},
+      {"RelativeToleranceNegative", "pendulum", "--rtol -1e-6", "", 2, "rtol = -1e-06: must be in (0, 1)"},
+      {"AbsoluteToleranceZero", "pendulum", "--atol 0", "", 2, "atol = 0: must be > 0"},
+      {"MaxOrderSix", "pendulum", "--max-order 6", "", 2, "max_order = 6: must be in [1, 5]"},
+      {"SpectralRadiusAboveOne", "pendulum", "--integrator generalized-alpha --rho-inf 1.5", "", 2, "rho_inf = 1.5"},
+      {"HhtAlphaPositive", "pendulum", "--integrator hht --alpha 0.5", "", 2, "HHT alpha = 0.5: must be in [-1/3, 0]"},
+      {"LoadStepsZero", "clamped_beam", "--elements 2 --load-steps 0", "", 2, "load_steps = 0: must be >= 1"},
+      {"ModesZero", "modal", "--modes 0", "", 2, "--modes = 0: must be >= 1"},
+      {"PerturbIndexOutOfRange", "element", "--perturb 24=0.1", "", 2, "--perturb 24=0.1: expected INDEX=DELTA"},
+      // ---- Bounds ----
+      {"MaxIterationsZero", "clamped_beam", "--elements 2 --max-iterations 0", "", 2, "--max-iterations = 0: must be >= 1"},
+      {"MaxStepsZero", "pendulum", "--max-steps 0", "", 2, "--max-steps = 0: must be >= 1"},
+      {"MaxSecondsZero", "pendulum", "--max-seconds 0", "", 2, "--max-seconds = 0 s: must be > 0"},
+      {"MaxSecondsNegative", "modal", "--max-seconds=-1", "", 2, "--max-seconds = -1 s: must be > 0"},
+      {"MaxStepsNonNumeric", "clamped_beam", "--max-steps many", "", 2, "--max-steps = many"},
+      {"RunnerMaxSecondsZero", "ancfdae", run + " --max-seconds 0", kModel, 2, "--max-seconds = 0 s: must be > 0"},
+      // ---- Unwritable output paths (found before any solver runs) ----
+      {"JsonPathUnwritable", "clamped_beam", "--elements 2 --json /nonexistent/dir/out.json", "", 2,
+       "--json /nonexistent/dir/out.json: cannot open the file for writing"},
+      {"CsvPathUnwritable", "pendulum", "--csv /nonexistent/dir/out.csv", "", 2,
+       "--csv /nonexistent/dir/out.csv: cannot open the file for writing"},
+      {"PendulumJsonPathUnwritable", "pendulum", "--json /nonexistent/dir/out.json", "", 2,
+       "--json /nonexistent/dir/out.json: cannot open the file for writing"},
+      {"ModalCsvPathUnwritable", "modal", "--csv /nonexistent/dir/modes.csv", "", 2,
+       "--csv /nonexistent/dir/modes.csv: cannot open the file for writing"},
+      {"DumpModelPathUnwritable", "clamped_beam", "--elements 2 --dump-model /nonexistent/dir/m.json", "", 2,
+       "--dump-model /nonexistent/dir/m.json: cannot open the file for writing"},
+      {"RunnerOutFolderUncreatable", "ancfdae", "run {MODEL} --out /dev/null/out", kModel, 2,
+       "--out /dev/null/out: cannot create the folder"},
+      {"RunnerSummaryUnwritable", "ancfdae", run,
+       Edit(R"("outputs": {)", R"("outputs": {"summary": "/nonexistent/dir/s.json", )"), 2,
+       "outputs.summary /nonexistent/dir/s.json: cannot open the file for writing"},
+      // ---- Model files: JSON syntax and types ----
+      {"ModelFileMissing", "ancfdae", "validate /nonexistent/model.json", "", 2,
+       "/nonexistent/model.json: cannot open the file for reading"},
+      {"ModelTruncated", "ancfdae", validate, std::string(kModel).substr(0, 120), 2, "invalid JSON"},
+      {"ModelEmpty", "ancfdae", validate, " ", 2, "invalid JSON"},
+      {"ModelNotAnObject", "ancfdae", validate, "[1, 2]", 2, "(top level): [1,2] is an array, expected an object"},
+      {"ModelNanLiteral", "ancfdae", validate, Edit(R"("length": 1)", R"("length": NaN)"), 2, "invalid JSON"},
+      {"ModelNumberOverflow", "ancfdae", run, Edit(R"("length": 1)", R"("length": 1e400)"), 2,
+       "invalid JSON: [json.exception.out_of_range.406] number overflow"},
+      {"ModelDuplicateKey", "ancfdae", validate, Edit(R"("length": 1)", R"("length": 1, "length": 2)"), 2,
+       "invalid JSON: duplicate key 'length'"},
+      {"ModelUnknownKey", "ancfdae", validate, Analysis(R"("analysis": {"type": "static", "steps": 4)"), 2,
+       "analysis.steps: unknown key (expected one of: type, load_steps"},
+      {"ModelWrongTypeString", "ancfdae", validate, Analysis(R"("analysis": {"type": "static", "load_steps": "ten")"),
+       2, "analysis.load_steps: \"ten\" is a string, expected an integer"},
+      {"ModelWrongTypeFraction", "ancfdae", validate, Edit(R"("elements": 4)", R"("elements": 2.5)"), 2,
+       "bodies[0].elements: 2.5 is a number, expected an integer"},
+      {"ModelWrongTypeObject", "ancfdae", validate, Edit(R"("length": 1)", R"("length": {"value": 1})"), 2,
+       "bodies[0].length"},
+      {"ModelVersionUnknown", "ancfdae", validate, Edit("{\n", "{\"version\": 2,\n"), 2, "version: 2, expected 1"},
+      // ---- Model files: values ----
+      {"ModelLengthNegative", "ancfdae", validate, Edit(R"("length": 1)", R"("length": -1)"), 2,
+       "bodies[0].length: -1 m, must be > 0"},
+      {"ModelSideZero", "ancfdae", run, Edit(R"("a0": 0.01)", R"("a0": 0)"), 2, "bodies[0].section.a0: 0 m, must be > 0"},
+      {"ModelPoissonHalf", "ancfdae", validate, Edit(R"("nu": 0)", R"("nu": 0.5)"), 2,
+       "materials[0].nu: 0.5, must be in [0, 0.5)"},
+      {"ModelElementsZero", "ancfdae", validate, Edit(R"("elements": 4)", R"("elements": 0)"), 2,
+       "bodies[0].elements: 0, must be in [1, 100000]"},
+      {"ModelElementsHuge", "ancfdae", validate, Edit(R"("elements": 4)", R"("elements": 1000000)"), 2,
+       "bodies[0].elements: 1000000, must be in [1, 100000]"},
+      {"ModelTaperUnknown", "ancfdae", validate, Edit(R"("elements": 4)", R"("elements": 4, "taper": "III")"), 2,
+       "bodies[0].taper: 'III', expected one of: I, II, II-consistent"},
+      {"ModelMaterialMissing", "ancfdae", validate, Edit(R"("material": "steel")", R"("material": "alu")"), 2,
+       "bodies[0].material: 'alu': no material of that name"},
+      {"ModelVectorTwoComponents", "ancfdae", validate, Edit("[0, 0, 1000]", "[0, 1000]"), 2,
+       "loads[0].moment: [0,1000] is an array, expected an array of 3 numbers [N m]"},
+      {"ModelVectorString", "ancfdae", validate, Edit("[0, 0, 1000]", R"([0, "a", 1000])"), 2,
+       "loads[0].moment: [0,\"a\",1000] is an array, expected an array of 3 numbers"},
+      {"ModelAxisZero", "ancfdae", validate, Edit(R"("length": 1,)", R"("length": 1, "axis": [0, 0, 0],)"), 2,
+       "bodies[0].axis: (0,0,0), must be nonzero"},
+      {"ModelSectionAxisParallel", "ancfdae", validate, Edit(R"("length": 1,)", R"("length": 1, "y_axis": [1, 0, 0],)"),
+       2, "bodies[0].y_axis: (1,0,0), must be nonzero and not parallel"},
+      {"ModelIntegratorUnknown", "ancfdae", validate,
+       Analysis(R"("analysis": {"type": "dynamic", "integrator": "rk4", "t_end": 1, "output_dt": 0.01)"), 2,
+       "analysis.integrator: 'rk4', expected one of: ida, generalized-alpha, newmark, hht"},
+      {"ModelEndTimeZero", "ancfdae", validate,
+       Analysis(R"("analysis": {"type": "dynamic", "integrator": "ida", "t_end": 0, "output_dt": 0.01)"), 2,
+       "analysis.t_end: 0 s, must be > t0 = 0 s"},
+      {"ModelStepNegative", "ancfdae", validate, Analysis(std::string(kAlpha) + R"(, "dt": -0.001)"), 2,
+       "time step dt = -0.001 s: must be finite and > 0"},
+      {"ModelStepAboveEndTime", "ancfdae", validate, Analysis(std::string(kAlpha) + R"(, "dt": 0.5)"), 2,
+       "analysis.dt: 0.5 s, must be <= t_end - t0 = 0.1 s"},
+      {"ModelRelativeToleranceZero", "ancfdae", validate, Analysis(std::string(kIda) + R"(, "rtol": 0)"), 2,
+       "rtol = 0: must be in (0, 1)"},
+      {"ModelMaxStepsZero", "ancfdae", validate, Analysis(R"("analysis": {"type": "static", "max_steps": 0)"), 2,
+       "max_steps = 0: must be >= 1"},
+      {"ModelMaxSecondsNegative", "ancfdae", validate, Analysis(std::string(kIda) + R"(, "max_seconds": -1)"), 2,
+       "analysis.max_seconds: -1 s, must be > 0"},
+      {"ModelMaxIterationsZero", "ancfdae", validate, Analysis(std::string(kIda) + R"(, "max_iterations": 0)"), 2,
+       "max_iterations = 0: must be >= 1"},
+      // ---- Model files: joints ----
+      {"JointOnMissingNode", "ancfdae", validate, Edit("beam:start", "beam:17"), 2,
+       "joints[0].node: 'beam:17': node index 17 out of range (body 'beam' has nodes 0..4)"},
+      {"JointOnMissingBody", "ancfdae", validate, Edit("beam:start", "tower:start"), 2,
+       "joints[0].node: 'tower:start': no body named 'tower'"},
+      {"JointNodeMalformed", "ancfdae", validate, Edit("beam:start", "beam:-1"), 2, "joints[0].node: 'beam:-1', expected"},
+      {"JointKindUnknown", "ancfdae", validate, Edit(R"("type": "clamp")", R"("type": "hinge")"), 2,
+       "joints[0].type: 'hinge', expected one of: clamp"},
+      {"TwoClampsOnOneNode", "ancfdae", validate, WithJoint(R"({"type": "clamp", "name": "again", "node": "beam:start"})"),
+       2, "constraint 1 (clamp at node 0) duplicates constraint 0 (clamp at node 0)"},
+      {"OverConstrainedValidate", "ancfdae", validate,
+       WithJoint(R"({"type": "spherical", "name": "pin", "node": "beam:start"})"), 2,
+       "constraint 1 (spherical joint at node 0 to ground point (0,0,0) m) is redundant with or conflicts with"},
+      {"OverConstrainedRun", "ancfdae", run, WithJoint(R"({"type": "spherical", "name": "pin", "node": "beam:start"})"),
+       2, "is redundant with or conflicts with the constraints before it"},
+      {"WeldToItself", "ancfdae", validate,
+       Edit(R"({"type": "clamp", "name": "root", "node": "beam:start"})",
+            R"({"type": "weld", "name": "w", "node": "beam:start", "to": "beam:start"})"),
+       2, "weld node_b = 0: must differ from node_a = 0"},
+      {"JointNameTwice", "ancfdae", validate, WithJoint(R"({"type": "spherical", "name": "root", "node": "beam:end"})"),
+       2, "joints[1].name: 'root' is used twice"},
+      {"ReactionOfMissingJoint", "ancfdae", validate,
+       Edit(R"({"type": "position", "name": "tip", "node": "beam:end"})", R"({"type": "reaction", "joint": "pin"})"), 2,
+       "outputs.probes[0].joint: 'pin': no joint of that name"},
+      {"LoadOnGround", "ancfdae", validate, Edit(R"("node": "beam:end", "moment")", R"("node": "ground", "moment")"), 2,
+       "loads[0].node: 'ground' is not allowed here"},
+      // ---- Solver failures from bad models: exit 3 with the reason, nothing lost ----
+      {"UnsupportedBeamStatics", "ancfdae", run, Edit(R"({"type": "clamp", "name": "root", "node": "beam:start"})", ""),
+       3, "failed: statics did not converge beyond load factor 0"},
+      {"MomentThatInvertsAnElement", "clamped_beam", "--elements 2 --moment 0,0,1e9", "", 3,
+       "inverted element, det F <= 0"},
+  };
+}
+
+// gtest prints a row by its command instead of its bytes.
+void PrintTo(const Row& row, std::ostream* os) { *os << row.exe << " " << row.args; }
+
+class BadInputCatalogue : public ::testing::TestWithParam<Row> {};
+
+// NaN or infinity as a printed number ("nan", "-nan", "inf", "-inf", "infinity"), not inside a word.
+bool HasNonFiniteToken(const std::string& text) {
+  static const std::regex token(R"((^|[^A-Za-z_])[-+]?(nan|inf|infinity)([^A-Za-z_]|$))", std::regex::icase);
+  return std::regex_search(text, token);
+}
+
+TEST_P(BadInputCatalogue, ExitsWithItsCodeAndMessage) {
+  const Row& row = GetParam();
+  const fs::path dir = fs::temp_directory_path() / ("ancfdae_catalogue_" + row.name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string args = row.args;
+  const auto substitute = [&args](const std::string& key, const std::string& value) {
+    for (std::size_t at = args.find(key); at != std::string::npos; at = args.find(key, at + value.size())) {
+      args.replace(at, key.size(), value);
+    }
+  };
+  if (!row.model.empty()) {
+    std::ofstream(dir / "model.json") << row.model;
+    substitute("{MODEL}", (dir / "model.json").string());
+  }
+  substitute("{OUT}", (dir / "out").string());
+
+  const test::CommandResult r = test::RunExecutable(row.exe, args, kRowTimeLimit);
+  ASSERT_NE(r.exit_code, 124) << row.exe << " " << args << ": did not finish within " << kRowTimeLimit << " s";
+  EXPECT_EQ(r.exit_code, row.exit_code) << row.exe << " " << args << "\nstdout: " << r.out << "\nstderr: " << r.err;
+  if (row.exit_code == 2) {
+    // Bad input: one line on stderr naming the problem, nothing on stdout.
+    EXPECT_NE(r.err.find(row.fragment), std::string::npos) << row.exe << " " << args << " -> " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind(row.exe + ": error: ", 0), 0u) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  } else {
+    // Solver failure: the reason in the summary on stdout.
+    EXPECT_NE(r.out.find(row.fragment), std::string::npos) << row.exe << " " << args << " -> " << r.out << r.err;
+  }
+  EXPECT_FALSE(HasNonFiniteToken(r.out)) << r.out;
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Rows, BadInputCatalogue, ::testing::ValuesIn(Catalogue()),
+                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+
+TEST(BadInputCatalogueSize, HasAtLeastFortyRows) { EXPECT_GE(Catalogue().size(), 40u); }
+
+TEST(BadInputCatalogueTokens, RecognisesNonFiniteNumbersOnly) {
+  EXPECT_TRUE(HasNonFiniteToken("tip: nan 0 0"));
+  EXPECT_TRUE(HasNonFiniteToken("error -inf"));
+  EXPECT_TRUE(HasNonFiniteToken("x,-nan,1"));
+  EXPECT_FALSE(HasNonFiniteToken("information about finite infinitely many"));
+}
+
+}  // namespace
+}  // namespace ancf
