@@ -157,6 +157,10 @@ TEST(ModelFile, EveryAnalysisTypeRoundTrips) {
   EXPECT_EQ(ida.analysis.ida.atol, 1e-9);
   EXPECT_EQ(ida.analysis.ida.linear_solver, IdaSettings::LinearSolver::kKlu);
   EXPECT_TRUE(std::isnan(ida.analysis.ida.atol_position));
+  f = EverythingFile();
+  f.analysis.integrator = "hht";
+  f.analysis.alpha.newton = NewtonUpdate::kReuse;
+  EXPECT_EQ(ReadModelFile(WriteModelFile(f)).analysis.alpha.newton, NewtonUpdate::kReuse);
 }
 
 // A small valid file that each bad case edits.
