@@ -18,4 +18,7 @@ done
 /usr/bin/python3 "$root/tools/plot.py" pendulum "$root/docs/figures/pendulum.png" "$tmp"/ida.csv "$tmp"/generalized-alpha.csv "$tmp"/hht.csv
 /usr/bin/python3 "$root/tools/plot.py" modal "$root/docs/figures/modal.png" "$tmp"/modal_I.json "$tmp"/modal_II.json
 rm -rf "$tmp"
-echo "figures: docs/figures/clamped_beam.png pendulum.png modal.png"
+# Work-precision study (about 4 min: 26 settings x 3 repeats plus 3 reference runs); also
+# rewrites docs/work-precision.csv and docs/work-precision.md.
+/usr/bin/python3 "$root/tools/work_precision.py" --pendulum "$bin/pendulum"
+echo "figures: docs/figures/clamped_beam.png pendulum.png modal.png work_precision.png"
