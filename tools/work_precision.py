@@ -4,7 +4,9 @@
 Case (issue #4's flexible pendulum): `pendulum --E 2.1e8 --elements 8 --t-end 1`, everything else
 the scenario's defaults, except --output-dt 0.02 s so that every step size of the built-in
 stepper divides the output interval (with the default 0.01 s, dt = 4e-3 s would be cut to
-4, 4, 2 ms per interval; IDA only interpolates to output times, so it is unaffected).
+4, 4, 2 ms per interval). IDA interpolates to the output times; only its initial step guess
+depends on the first one (measured against 0.01 s: 6e-8 m at rtol 1e-3, identical tips at 1e-6
+and 1e-9).
 
 Error: Euclidean norm of the tip position at t_end [m] against a reference IDA run (max order
 2, rtol 1e-11). The reference is checked against IDA max order 5 at the same rtol (an independent
