@@ -12,6 +12,7 @@ add_library(ancfdae_engine
   model/kinematics.cpp
   assembly/pattern.cpp
   assembly/assembly.cpp
+  assembly/threads.cpp
   assembly/constraint_rank.cpp
   sundials/sundials.cpp
   statics/statics.cpp
@@ -38,3 +39,11 @@ target_link_libraries(ancfdae_engine
   PRIVATE ancfdae_warnings)
 # Model files (engine/io/model_file) are read and written with nlohmann-json.
 target_link_libraries(ancfdae_engine PUBLIC nlohmann_json::nlohmann_json)
+# Threads of the element loops (engine/assembly/threads.hpp): OpenMP when the compiler has it
+# (g++ always: libgomp), else one thread.
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(ancfdae_engine PUBLIC OpenMP::OpenMP_CXX)
+  target_compile_definitions(ancfdae_engine PRIVATE ANCFDAE_HAVE_OPENMP)
+endif()
+set(ANCFDAE_WITH_OPENMP ${OpenMP_CXX_FOUND} PARENT_SCOPE)

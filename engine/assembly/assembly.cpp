@@ -1,8 +1,11 @@
 // Sparse assembly into fixed patterns (see assembly.hpp).
 #include "engine/assembly/assembly.hpp"
 
+#include <algorithm>
+#include <stdexcept>
 #include <utility>
 
+#include "engine/assembly/threads.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -15,8 +18,27 @@ Vec9 NodeSlopes(const Eigen::VectorXd& q, int node) { return q.segment<9>(NodeDo
 
 }  // namespace
 
-Assembly::Assembly(const Model& model) : model_(model) {
+Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElementThreads()) {
   model_.Validate();
+  // Greedy colouring: each element takes the smallest class none of its nodes' elements has.
+  {
+    std::vector<std::vector<int>> node_colors(static_cast<std::size_t>(model_.num_nodes()));
+    for (std::size_t el = 0; el < model_.elements().size(); ++el) {
+      const ModelElement& e = model_.elements()[el];
+      int color = 0;
+      const auto used = [&](int c) {
+        for (int node : e.nodes) {
+          const auto& nc = node_colors[static_cast<std::size_t>(node)];
+          if (std::find(nc.begin(), nc.end(), c) != nc.end()) return true;
+        }
+        return false;
+      };
+      while (used(color)) ++color;
+      if (color == static_cast<int>(colors_.size())) colors_.emplace_back();
+      colors_[static_cast<std::size_t>(color)].push_back(static_cast<int>(el));
+      for (int node : e.nodes) node_colors[static_cast<std::size_t>(node)].push_back(color);
+    }
+  }
   n_ = model_.num_dofs();
   const auto& constraints = model_.constraints();
   for (const auto& c : constraints) {
@@ -59,7 +81,15 @@ Assembly::Assembly(const Model& model) : model_(model) {
   for (std::size_t el = 0; el < model_.elements().size(); ++el) {
     const ModelElement& e = model_.elements()[el];
     for (int j = 0; j < kElementDofs; ++j) {
-      for (int i = 0; i < kElementDofs; ++i) element_slots_[el][kElementDofs * j + i] = qq_.Find(ElementDof(e, i), ElementDof(e, j));
+      for (int a = 0; a < 2; ++a) {
+        const Index base = qq_.Find(ElementDof(e, kNodeDofs * a), ElementDof(e, j));
+        for (int i = 1; i < kNodeDofs; ++i) {
+          if (qq_.Find(ElementDof(e, kNodeDofs * a + i), ElementDof(e, j)) != base + i) {
+            throw std::logic_error("assembly: node rows not consecutive in the coordinate pattern");
+          }
+        }
+        element_slots_[el][static_cast<std::size_t>(kElementDofs * a + j)] = base;
+      }
     }
   }
   for (std::size_t c = 0; c < constraints.size(); ++c) {
@@ -111,9 +141,14 @@ Vec24 Assembly::Gather(const Eigen::VectorXd& q, int element) const {
 }
 
 void Assembly::ScatterElement(int element, const Mat24& H, std::span<double> kvals) const {
-  const auto& slots = element_slots_[static_cast<std::size_t>(element)];
-  const double* h = H.data();
-  for (int k = 0; k < kElementDofs * kElementDofs; ++k) kvals[slots[k]] += h[k];
+  const auto& base = element_slots_[static_cast<std::size_t>(element)];
+  for (int j = 0; j < kElementDofs; ++j) {
+    for (int a = 0; a < 2; ++a) {
+      double* out = kvals.data() + base[static_cast<std::size_t>(kElementDofs * a + j)];
+      const double* in = H.data() + kElementDofs * j + kNodeDofs * a;
+      for (int i = 0; i < kNodeDofs; ++i) out[i] += in[i];
+    }
+  }
 }
 
 bool Assembly::CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> Q) const {
@@ -148,29 +183,43 @@ bool Assembly::CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, E
 bool Assembly::CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                           Eigen::Ref<Eigen::VectorXd> Q) const {
   bool ok = CalcExternalForces(at, q, Q);
-  // Internal (elastic + damping) forces, subtracted; an inverted element (det F <= 0 at a
-  // Gauss point) makes the evaluation fail so that a solver cuts its step.
-  Vec24 f;
-  for (std::size_t el = 0; el < model_.elements().size(); ++el) {
-    const ModelElement& e = model_.elements()[el];
-    const Vec24 qe = Gather(q, static_cast<int>(el));
-    if (!(e.element.CalcForce(qe, Gather(v, static_cast<int>(el)), f) > 0.0)) ok = false;
-    Q.segment<12>(NodeDof(e.nodes[0], 0)) -= f.head<12>();
-    Q.segment<12>(NodeDof(e.nodes[1], 0)) -= f.tail<12>();
+  // Internal (elastic + damping) forces, subtracted, class by class (threads.hpp); an inverted
+  // element (det F <= 0 at a Gauss point) makes the evaluation fail so that a solver cuts its
+  // step.
+  int inverted = 0;
+  for (const std::vector<int>& color : colors_) {
+    const int count = static_cast<int>(color.size());
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(threads_) if (threads_ > 1 && count >= kMinParallelElements) \
+    reduction(+ : inverted) schedule(static)
+#endif
+    for (int i = 0; i < count; ++i) {
+      const int el = color[static_cast<std::size_t>(i)];
+      const ModelElement& e = model_.elements()[static_cast<std::size_t>(el)];
+      Vec24 f;
+      if (!(e.element.CalcForce(Gather(q, el), Gather(v, el), f) > 0.0)) ++inverted;
+      Q.segment<12>(NodeDof(e.nodes[0], 0)) -= f.head<12>();
+      Q.segment<12>(NodeDof(e.nodes[1], 0)) -= f.tail<12>();
+    }
   }
-  return ok && Q.allFinite();
+  return ok && inverted == 0 && Q.allFinite();
 }
 
 bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK,
                           double wC, double wM, std::span<double> kvals) const {
   // Elements: wK df/dq + wC df/dv (f_int + f_damp = -Q_int).
   if (wK != 0.0 || wC != 0.0) {
-    Mat24 H;
-    for (std::size_t el = 0; el < model_.elements().size(); ++el) {
-      H.setZero();
-      model_.elements()[el].element.AddTangent(Gather(q, static_cast<int>(el)), Gather(v, static_cast<int>(el)), wK,
-                                               wC, H);
-      ScatterElement(static_cast<int>(el), H, kvals);
+    for (const std::vector<int>& color : colors_) {
+      const int count = static_cast<int>(color.size());
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(threads_) if (threads_ > 1 && count >= kMinParallelElements) schedule(static)
+#endif
+      for (int i = 0; i < count; ++i) {
+        const int el = color[static_cast<std::size_t>(i)];
+        Mat24 H = Mat24::Zero();
+        model_.elements()[static_cast<std::size_t>(el)].element.AddTangent(Gather(q, el), Gather(v, el), wK, wC, H);
+        ScatterElement(el, H, kvals);
+      }
     }
   }
   // Mass.

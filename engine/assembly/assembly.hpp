@@ -20,13 +20,18 @@ namespace ancf {
 
 class Assembly {
  public:
-  // Validates the model (Model::Validate); the model must outlive the assembly.
+  // Validates the model (Model::Validate); the model must outlive the assembly. The element
+  // loops use ResolvedElementThreads() threads (threads.hpp), with bitwise identical results for
+  // every count.
   explicit Assembly(const Model& model);
   explicit Assembly(Model&&) = delete;
 
   const Model& model() const { return model_; }
   int num_q() const { return n_; }
   int num_lambda() const { return m_; }
+  int threads() const { return threads_; }
+  // Colour classes of the elements: no two elements of one class share a node.
+  const std::vector<std::vector<int>>& element_colors() const { return colors_; }
   // First multiplier row of constraint c.
   int constraint_offset(int c) const { return constraint_offset_[static_cast<std::size_t>(c)]; }
   const CscPattern& qq_pattern() const { return qq_; }
@@ -71,13 +76,17 @@ class Assembly {
   void ScatterElement(int element, const Mat24& H, std::span<double> kvals) const;
 
   const Model& model_;
+  int threads_ = 1;
+  std::vector<std::vector<int>> colors_;
   int n_ = 0;
   int m_ = 0;
   std::vector<int> constraint_offset_;
   CscPattern qq_;
   CscPattern g_;
   std::vector<double> mass_values_;
-  std::vector<std::array<Index, kElementDofs * kElementDofs>> element_slots_;  // column-major local order
+  // Slot of the first row of node block a in local column j of each element: node a's 12 rows are
+  // consecutive in every column of the pattern, so local entry (12 a + i, j) is at base + i.
+  std::vector<std::array<Index, 2 * kElementDofs>> element_slots_;  // [a * 24 + j]
   std::vector<std::vector<Index>> constraint_g_slots_;     // column-major local order
   std::vector<std::vector<Index>> constraint_h_slots_;     // nonlinear constraints only
   std::vector<std::array<Index, 81>> moment_slots_;        // slope block of each loaded node

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "engine/assembly/threads.hpp"
 #include "engine/version.hpp"
 
 namespace ancf::cli {
@@ -28,16 +29,25 @@ const CLI::Validator kFinite(
     },
     "");
 
+// --threads of the running executable (one per process, like OMP_NUM_THREADS).
+int requested_threads = 0;
+
 }  // namespace
 
 void Configure(CLI::App& app) {
   app.set_version_flag("--version", std::string(kVersion));
   app.get_formatter()->column_width(34);
+  requested_threads = 0;
+  app.add_option("--threads", requested_threads,
+                 "[-] threads of the element loops, 0 = automatic (OMP_NUM_THREADS or all hardware threads); "
+                 "results are bitwise identical for every count (default 0)")
+      ->type_name("N");
 }
 
 int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   try {
     app.parse(argc, argv);
+    SetElementThreads(requested_threads);
     return body();
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

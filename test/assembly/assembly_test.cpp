@@ -2,6 +2,10 @@
 // forces (elements, damping, follower moments, gravity), mass and energies, constraint blocks.
 #include "engine/assembly/assembly.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
 #include <memory>
 #include <random>
 
@@ -10,6 +14,7 @@
 
 #include "constraints/clamp.hpp"
 #include "constraints/spherical_to_ground.hpp"
+#include "engine/assembly/threads.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -89,6 +94,65 @@ TEST(Assembly, TangentMatchesFiniteDifferencesOfForces) {
   const Eigen::MatrixXd M = Dense(assembly.qq_pattern(), assembly.mass_values());
   EXPECT_LT((Dense(assembly.qq_pattern(), H) - 2 * Kd - 3 * Cd - 5 * M).cwiseAbs().maxCoeff(),
             kRelRoundoff * Kd.cwiseAbs().maxCoeff());
+}
+
+TEST(AssemblyThreads, ColourClassesShareNoNodeAndResultsAreBitwiseIdentical) {
+  // Two beams (300 + 41 elements, colour classes above the parallel threshold), damped, bent.
+  Model model;
+  TaperedBeamSpec a;
+  a.name = "a";
+  a.elements = 300;
+  a.material.damping = 1e-3;
+  model.AddTaperedBeam(a);
+  TaperedBeamSpec b = a;
+  b.name = "b";
+  b.elements = 41;
+  b.start = Vec3(0.0, 1.0, 0.0);
+  model.AddTaperedBeam(b);
+  model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
+  Eigen::VectorXd q = model.reference(), v = Eigen::VectorXd::Zero(q.size());
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    q(i) += 1e-4 * std::sin(0.37 * static_cast<double>(i));
+    v(i) = std::cos(0.11 * static_cast<double>(i));
+  }
+  Eigen::VectorXd Q[2];
+  std::vector<double> k[2];
+  for (int t = 0; t < 2; ++t) {
+    SetElementThreads(t + 1);
+    const Assembly assembly(model);
+    EXPECT_EQ(assembly.threads(), HaveOpenMp() ? t + 1 : 1);
+    // Classes: every element once, no node twice within a class.
+    std::vector<int> seen(model.elements().size(), 0);
+    for (const std::vector<int>& color : assembly.element_colors()) {
+      std::vector<int> nodes;
+      for (int el : color) {
+        ++seen[static_cast<std::size_t>(el)];
+        for (int node : model.elements()[static_cast<std::size_t>(el)].nodes) nodes.push_back(node);
+      }
+      std::sort(nodes.begin(), nodes.end());
+      EXPECT_EQ(std::adjacent_find(nodes.begin(), nodes.end()), nodes.end());
+    }
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(seen.size()));
+    EXPECT_EQ(assembly.element_colors().size(), 2u);  // chains: two classes
+    Q[t].resize(assembly.num_q());
+    ASSERT_TRUE(assembly.CalcForces({0.1, 1.0}, q, v, Q[t]));
+    k[t].assign(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0);
+    ASSERT_TRUE(assembly.AddTangent({0.1, 1.0}, q, v, 1.0, 0.5, 2.0, k[t]));
+  }
+  SetElementThreads(0);
+  // Bitwise: exact equality, not a tolerance.
+  EXPECT_TRUE((Q[0].array() == Q[1].array()).all());
+  EXPECT_TRUE(k[0] == k[1]);
+}
+
+TEST(AssemblyThreads, NegativeCountIsRejected) {
+  try {
+    SetElementThreads(-1);
+    FAIL() << "accepted -1 threads";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "threads = -1: must be >= 0 (0 = automatic)");
+  }
+  EXPECT_EQ(RequestedElementThreads(), 0);
 }
 
 TEST(Assembly, InvertedElementIsReportedNotEvaluatedSilently) {

@@ -79,6 +79,7 @@ std::vector<Row> Catalogue() {
       {"SideNan", "element", "--a1 nan", "", 2, "--a1: nan is not a finite number"},
       {"YoungsModulusZero", "clamped_beam", "--elements 2 --E 0", "", 2, "E = 0 Pa: must be > 0"},
       {"DensityNegative", "pendulum", "--rho -1", "", 2, "rho = -1 kg/m3: must be > 0"},
+      {"ThreadsNegative", "clamped_beam", "--threads -1", "", 2, "threads = -1: must be >= 0 (0 = automatic)"},
       {"NewtonUpdateUnknown", "pendulum", "--integrator hht --newton lazy", "", 2,
        "--newton = 'lazy': must be one of full, per-step, reuse"},
       {"DampingNegative", "pendulum", "--damping -1", "", 2, "damping = -1 s: must be >= 0"},

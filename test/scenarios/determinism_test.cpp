@@ -54,5 +54,16 @@ TEST(Determinism, ScenariosGiveBitwiseIdenticalOutput) {
   EXPECT_FALSE(first.empty());
 }
 
+TEST(Determinism, ThreadCountDoesNotChangeAnyBit) {
+  // 256 elements: two colour classes of 128, above the parallel threshold of 64, so the element
+  // loops do run on two threads with --threads 2.
+  const std::string args = "--elements 256 --integrator hht --t-end 0.01 --output-dt 0.002 --quiet";
+  std::string one, two;
+  RunTwiceAndRead("pendulum", args + " --threads 1", "t1", one);
+  RunTwiceAndRead("pendulum", args + " --threads 2", "t2", two);
+  EXPECT_FALSE(one.empty());
+  EXPECT_EQ(one, two) << "pendulum, 1 vs 2 threads";
+}
+
 }  // namespace
 }  // namespace ancf

@@ -1,0 +1,206 @@
+// Scaling of the step cost with the model size (issue #8): a straight steel beam of N elements
+// of 62.5 mm (20 mm square section), pinned at node 0 by a spherical joint, under gravity, for
+// N = 16 ... 16384 and 1 or 2 threads (second argument). Measured per element ("per_element"):
+//   Forces         Assembly::CalcForces (element kernels + scatter into the force vector)
+//   Tangent        Assembly::AddTangent into the fixed CSC values (kernels + slot scatter)
+//   TangentKernels the element tangents alone, no scatter: Tangent - TangentKernels is the
+//                  assembly (scatter) cost
+//   StaticNewton   one static Newton iteration: forces, tangent, KKT scatter, KLU refactor, solve
+//   IdaJacobian    one GGL residual and one GGL Jacobian, the work of an IDA Newton iteration
+//                  with a fresh Jacobian
+//   AlphaStep      one generalized-alpha step (default settings, dt = 1 ms), timed as the
+//                  difference of 6-step and 1-step runs over 5
+// "bytes_per_element": heap bytes of model + assembly (+ the solver's KKT values and KLU factors
+// where it applies) per element, from mallinfo2.
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "constraints/spherical_to_ground.hpp"
+#include "engine/assembly/assembly.hpp"
+#include "engine/assembly/threads.hpp"
+#include "engine/dynamics/generalized_alpha.hpp"
+#include "engine/dynamics/ggl_residual.hpp"
+#include "engine/linalg/klu_solver.hpp"
+
+namespace {
+
+constexpr double kElementLength = 0.0625;  // [m]
+
+// Heap bytes in use: small blocks plus mmapped large ones.
+std::size_t HeapBytes() {
+  const struct mallinfo2 info = mallinfo2();
+  return info.uordblks + info.hblkhd;
+}
+
+std::unique_ptr<ancf::Model> Beam(int elements) {
+  auto model = std::make_unique<ancf::Model>();
+  ancf::TaperedBeamSpec spec;
+  spec.elements = elements;
+  spec.length = kElementLength * elements;
+  spec.section = ancf::Section{0.02, 0.02, 0.02, 0.02};
+  model->AddTaperedBeam(spec);
+  model->AddConstraint(std::make_unique<ancf::SphericalToGround>(0, ancf::Vec3::Zero()));
+  model->AddGravity({ancf::Vec3(0.0, -9.81, 0.0), {}});
+  return model;
+}
+
+// Model and assembly for (N, threads), the heap bytes they took, and a deformed state.
+struct Setup {
+  std::unique_ptr<ancf::Model> model;
+  std::unique_ptr<ancf::Assembly> assembly;
+  std::size_t bytes = 0;
+  Eigen::VectorXd q, v;
+  explicit Setup(const benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    ancf::SetElementThreads(static_cast<int>(state.range(1)));
+    const std::size_t before = HeapBytes();
+    model = Beam(n);
+    assembly = std::make_unique<ancf::Assembly>(*model);
+    bytes = HeapBytes() - before;
+    q = model->reference();
+    // A smooth bend (positions and slopes) so that every element is strained.
+    for (int node = 0; node < model->num_nodes(); ++node) q(12 * node + 1) += 1e-3 * std::sin(0.1 * node);
+    v = Eigen::VectorXd::Zero(q.size());
+  }
+  void Report(benchmark::State& state, std::size_t extra_bytes = 0) const {
+    const double n = static_cast<double>(state.range(0));
+    state.counters["per_element"] =
+        benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+    state.counters["bytes_per_element"] = static_cast<double>(bytes + extra_bytes) / n;
+    state.counters["threads"] = assembly->threads();
+  }
+};
+
+void BM_Forces(benchmark::State& state) {
+  const Setup s(state);
+  Eigen::VectorXd Q(s.q.size());
+  for (auto _ : state) {
+    s.assembly->CalcForces({}, s.q, s.v, Q);
+    benchmark::DoNotOptimize(Q.data());
+  }
+  s.Report(state);
+}
+
+void BM_Tangent(benchmark::State& state) {
+  const Setup s(state);
+  std::vector<double> kvals(static_cast<std::size_t>(s.assembly->qq_pattern().nnz()));
+  for (auto _ : state) {
+    std::fill(kvals.begin(), kvals.end(), 0.0);
+    s.assembly->AddTangent({}, s.q, s.v, 1.0, 0.0, 0.0, kvals);
+    benchmark::DoNotOptimize(kvals.data());
+  }
+  s.Report(state);
+}
+
+void BM_TangentKernels(benchmark::State& state) {
+  const Setup s(state);
+  const auto& elements = s.model->elements();
+  for (auto _ : state) {
+    for (const ancf::ModelElement& e : elements) {
+      ancf::Vec24 qe, ve = ancf::Vec24::Zero();
+      qe.head<12>() = s.q.segment<12>(12 * e.nodes[0]);
+      qe.tail<12>() = s.q.segment<12>(12 * e.nodes[1]);
+      ancf::Mat24 H = ancf::Mat24::Zero();
+      e.element.AddTangent(qe, ve, 1.0, 0.0, H);
+      benchmark::DoNotOptimize(H.data());
+    }
+  }
+  s.Report(state);
+}
+
+void BM_StaticNewton(benchmark::State& state) {
+  const Setup s(state);
+  const ancf::Assembly& a = *s.assembly;
+  const int n = a.num_q(), m = a.num_lambda();
+  const std::size_t before = HeapBytes();
+  const ancf::BlockSystem kkt(n + m, {{&a.qq_pattern(), 0, 0, false}, {&a.g_pattern(), n, 0, false},
+                                      {&a.g_pattern(), 0, n, true}});
+  std::vector<double> kvals(static_cast<std::size_t>(a.qq_pattern().nnz()));
+  std::vector<double> gvals(static_cast<std::size_t>(a.g_pattern().nnz()));
+  std::vector<double> values(static_cast<std::size_t>(kkt.pattern().nnz()));
+  Eigen::VectorXd Q(n), rhs(n + m);
+  ancf::KluSolver klu(kkt.pattern());
+  const auto assemble = [&]() {
+    a.CalcForces({}, s.q, s.v, Q);
+    std::fill(kvals.begin(), kvals.end(), 0.0);
+    a.AddTangent({}, s.q, s.v, 1.0, 0.0, 0.0, kvals);
+    a.CalcConstraintJacobian({}, s.q, gvals);
+    std::fill(values.begin(), values.end(), 0.0);
+    kkt.Scatter(0, 1.0, kvals, values);
+    kkt.Scatter(1, 1.0, gvals, values);
+    kkt.Scatter(2, 1.0, gvals, values);
+  };
+  assemble();
+  if (!klu.Factor(values)) state.SkipWithError("singular KKT matrix");
+  const std::size_t solver_bytes = HeapBytes() - before;
+  for (auto _ : state) {
+    assemble();
+    if (!klu.Refactor(values)) state.SkipWithError("singular KKT matrix");
+    rhs.head(n) = Q;
+    rhs.tail(m).setZero();
+    klu.Solve(rhs);
+    benchmark::DoNotOptimize(rhs.data());
+  }
+  s.Report(state, solver_bytes);
+}
+
+void BM_IdaJacobian(benchmark::State& state) {
+  const Setup s(state);
+  ancf::GglSystem ggl(*s.assembly);
+  const int n = s.assembly->num_q();
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(ggl.size()), yp = Eigen::VectorXd::Zero(ggl.size()), r(ggl.size());
+  y.head(n) = s.q;
+  std::vector<double> values(static_cast<std::size_t>(ggl.pattern().nnz()));
+  for (auto _ : state) {
+    ggl.Residual(0.0, y, yp, r);
+    ggl.Jacobian(0.0, 1e3, y, values);
+    benchmark::DoNotOptimize(r.data());
+    benchmark::DoNotOptimize(values.data());
+  }
+  s.Report(state);
+}
+
+void BM_AlphaStep(benchmark::State& state) {
+  const Setup s(state);
+  ancf::GeneralizedAlphaSettings settings;
+  settings.dt = 1e-3;
+  const auto run = [&](int steps) {
+    ancf::DynamicSettings dyn;
+    dyn.t_end = steps * settings.dt;
+    dyn.output_dt = dyn.t_end;
+    const auto start = std::chrono::steady_clock::now();
+    const ancf::Trajectory tr = ancf::IntegrateGeneralizedAlpha(*s.assembly, dyn, settings);
+    if (!tr.report.ok()) state.SkipWithError(tr.report.message.c_str());
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  for (auto _ : state) {
+    const double one = run(1);
+    const double six = run(6);
+    state.SetIterationTime(std::max(six - one, 0.0) / 5.0);
+  }
+  s.Report(state);
+}
+
+void Sizes(benchmark::internal::Benchmark* b) {
+  for (int threads : {1, 2}) {
+    for (int n : {16, 64, 256, 1024, 4096, 16384}) b->Args({n, threads});
+  }
+  b->ArgNames({"N", "threads"});
+}
+
+BENCHMARK(BM_Forces)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Tangent)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TangentKernels)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StaticNewton)->Apply(Sizes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IdaJacobian)->Apply(Sizes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AlphaStep)->Apply(Sizes)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

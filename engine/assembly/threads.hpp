@@ -1,0 +1,25 @@
+// Threads of the element loops (DESIGN §1.2, issue #8). The element loops of the assembly run
+// over colour classes of elements that share no node, so within a class every element writes
+// its own entries of the force vector and of the matrix values; classes are summed in a fixed
+// order. Results are therefore bitwise identical for every thread count.
+//   0 (default): automatic, the OpenMP default (OMP_NUM_THREADS, else the hardware threads)
+//   n >= 1: n threads
+// A colour class with fewer than kMinParallelElements elements runs on the calling thread (the
+// fork-join cost of a few microseconds exceeds the work).
+#pragma once
+
+namespace ancf {
+
+inline constexpr int kMinParallelElements = 64;
+
+// Sets the process-wide thread count for assemblies constructed afterwards; throws
+// std::invalid_argument for n < 0.
+void SetElementThreads(int n);
+// The requested count (0 = automatic).
+int RequestedElementThreads();
+// The count an assembly uses: the request resolved (1 when built without OpenMP).
+int ResolvedElementThreads();
+// Whether the library was built with OpenMP.
+bool HaveOpenMp();
+
+}  // namespace ancf
