@@ -8,6 +8,7 @@ add_executable(ancfdae_tests
   scenarios/element_cli_test.cpp
   assembly/assembly_test.cpp
   assembly/pattern_test.cpp
+  assembly/allocation_test.cpp
   model/model_test.cpp
   statics/statics_test.cpp
   statics/enhanced_validation_test.cpp

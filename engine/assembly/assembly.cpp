@@ -140,6 +140,22 @@ Vec24 Assembly::Gather(const Eigen::VectorXd& q, int element) const {
   return local;
 }
 
+template <class Fn>
+int Assembly::ForEachInClass(const std::vector<int>& color, Fn&& fn) const {
+  const int count = static_cast<int>(color.size());
+  int sum = 0;
+  if (threads_ > 1 && count >= kMinParallelElements) {
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(threads_) reduction(+ : sum) schedule(static)
+#endif
+    for (int i = 0; i < count; ++i) sum += fn(color[static_cast<std::size_t>(i)]);
+  } else {
+    // On the calling thread without entering an OpenMP region (which allocates).
+    for (int el : color) sum += fn(el);
+  }
+  return sum;
+}
+
 void Assembly::ScatterElement(int element, const Mat24& H, std::span<double> kvals) const {
   const auto& base = element_slots_[static_cast<std::size_t>(element)];
   for (int j = 0; j < kElementDofs; ++j) {
@@ -188,19 +204,14 @@ bool Assembly::CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eig
   // step.
   int inverted = 0;
   for (const std::vector<int>& color : colors_) {
-    const int count = static_cast<int>(color.size());
-#ifdef _OPENMP
-#pragma omp parallel for num_threads(threads_) if (threads_ > 1 && count >= kMinParallelElements) \
-    reduction(+ : inverted) schedule(static)
-#endif
-    for (int i = 0; i < count; ++i) {
-      const int el = color[static_cast<std::size_t>(i)];
+    inverted += ForEachInClass(color, [&](int el) {
       const ModelElement& e = model_.elements()[static_cast<std::size_t>(el)];
       Vec24 f;
-      if (!(e.element.CalcForce(Gather(q, el), Gather(v, el), f) > 0.0)) ++inverted;
+      const bool bad = !(e.element.CalcForce(Gather(q, el), Gather(v, el), f) > 0.0);
       Q.segment<12>(NodeDof(e.nodes[0], 0)) -= f.head<12>();
       Q.segment<12>(NodeDof(e.nodes[1], 0)) -= f.tail<12>();
-    }
+      return bad ? 1 : 0;
+    });
   }
   return ok && inverted == 0 && Q.allFinite();
 }
@@ -210,16 +221,12 @@ bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eig
   // Elements: wK df/dq + wC df/dv (f_int + f_damp = -Q_int).
   if (wK != 0.0 || wC != 0.0) {
     for (const std::vector<int>& color : colors_) {
-      const int count = static_cast<int>(color.size());
-#ifdef _OPENMP
-#pragma omp parallel for num_threads(threads_) if (threads_ > 1 && count >= kMinParallelElements) schedule(static)
-#endif
-      for (int i = 0; i < count; ++i) {
-        const int el = color[static_cast<std::size_t>(i)];
+      ForEachInClass(color, [&](int el) {
         Mat24 H = Mat24::Zero();
         model_.elements()[static_cast<std::size_t>(el)].element.AddTangent(Gather(q, el), Gather(v, el), wK, wC, H);
         ScatterElement(el, H, kvals);
-      }
+        return 0;
+      });
     }
   }
   // Mass.

@@ -74,6 +74,10 @@ class Assembly {
  private:
   Vec24 Gather(const Eigen::VectorXd& q, int element) const;
   void ScatterElement(int element, const Mat24& H, std::span<double> kvals) const;
+  // Sum of fn(element) over one colour class, on threads_ threads when the class is large enough
+  // (every element of a class writes its own entries).
+  template <class Fn>
+  int ForEachInClass(const std::vector<int>& color, Fn&& fn) const;
 
   const Model& model_;
   int threads_ = 1;

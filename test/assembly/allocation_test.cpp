@@ -1,0 +1,116 @@
+// No heap allocation in an evaluation (issue #8): the element kernels and the assembled forces
+// and tangent run without malloc once the assembly exists. The test binary counts calls of
+// malloc, calloc, realloc and the aligned allocators by interposing them over glibc's (the
+// __libc_* entry points); under AddressSanitizer, which interposes them itself, the count is not
+// available and the test is skipped.
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "constraints/spherical_to_ground.hpp"
+#include "engine/assembly/assembly.hpp"
+#include "engine/assembly/threads.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define ANCFDAE_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ANCFDAE_COUNT_MALLOC 0
+#endif
+#endif
+#if !defined(ANCFDAE_COUNT_MALLOC) && defined(__GLIBC__)
+#define ANCFDAE_COUNT_MALLOC 1
+#endif
+
+namespace {
+thread_local long allocations = 0;
+}  // namespace
+
+#if ANCFDAE_COUNT_MALLOC
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+
+void* malloc(std::size_t size) {
+  ++allocations;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  ++allocations;
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  ++allocations;
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  ++allocations;
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  ++allocations;
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  ++allocations;
+  *out = __libc_memalign(alignment, size);
+  return *out ? 0 : 12;  // ENOMEM
+}
+}
+#endif
+
+namespace ancf {
+namespace {
+
+TEST(Allocation, KernelsAndAssembledEvaluationsDoNotAllocate) {
+#if !ANCFDAE_COUNT_MALLOC
+  GTEST_SKIP() << "malloc is interposed by the sanitizer runtime";
+#else
+  // One thread: the OpenMP runtime allocates its thread pool on first use.
+  SetElementThreads(1);
+  Model model;
+  TaperedBeamSpec spec;
+  spec.elements = 8;
+  spec.material.damping = 1e-3;  // the damped (Voigt) path too
+  model.AddTaperedBeam(spec);
+  TaperedBeamSpec enhanced = spec;
+  enhanced.name = "enhanced";
+  enhanced.start = Vec3(0.0, 1.0, 0.0);
+  enhanced.formulation = Formulation::kEnhanced;
+  model.AddTaperedBeam(enhanced);
+  model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
+  model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
+  const Assembly assembly(model);
+  SetElementThreads(0);
+  Eigen::VectorXd q = model.reference(), v = Eigen::VectorXd::Constant(q.size(), 0.1), Q(q.size());
+  q(1) += 1e-3;
+  std::vector<double> kvals(static_cast<std::size_t>(assembly.qq_pattern().nnz()));
+  const BeamElement& element = model.elements().front().element;
+  Vec24 e = element.reference(), f;
+  Mat24 H = Mat24::Zero();
+  // Warm-up: first calls may set up runtime state (OpenMP's thread-local data).
+  ASSERT_TRUE(assembly.CalcForces({}, q, v, Q));
+  ASSERT_TRUE(assembly.AddTangent({}, q, v, 1.0, 0.5, 2.0, kvals));
+  long before = allocations;
+  element.CalcInternalForce(e, f);
+  element.AddTangent(e, Vec24::Zero(), 1.0, 0.0, H);
+  EXPECT_EQ(allocations - before, 0) << "element kernels";
+  before = allocations;
+  ASSERT_TRUE(assembly.CalcForces({}, q, v, Q));
+  EXPECT_EQ(allocations - before, 0) << "Assembly::CalcForces";
+  before = allocations;
+  ASSERT_TRUE(assembly.AddTangent({}, q, v, 1.0, 0.5, 2.0, kvals));
+  EXPECT_EQ(allocations - before, 0) << "Assembly::AddTangent";
+  // The counter works: a vector allocates.
+  const long control = allocations;
+  auto probe = std::make_unique<std::vector<double>>(100);
+  EXPECT_GT(allocations - control, 0);
+#endif
+}
+
+}  // namespace
+}  // namespace ancf
