@@ -10,13 +10,17 @@ namespace {
 
 using ancf::Vec24;
 
-ancf::BeamElement PaperElement(ancf::Taper taper) {
+ancf::BeamElement PaperElement(ancf::Taper taper, ancf::Formulation formulation = ancf::Formulation::kContinuum,
+                               double damping = 0.0) {
   Vec24 e0 = Vec24::Zero();
   for (int node = 0; node < 2; ++node) {
     e0(12 * node) = node * 1.0;
     e0(12 * node + 3) = e0(12 * node + 7) = e0(12 * node + 11) = 1.0;
   }
-  return ancf::BeamElement(e0, ancf::Section{0.01, 0.03, 0.01, 0.03}, ancf::Material{}, taper);
+  ancf::Material material;
+  material.damping = damping;
+  return ancf::BeamElement(e0, ancf::Section{0.01, 0.03, 0.01, 0.03}, material, taper, ancf::Quadrature{},
+                           formulation);
 }
 
 Vec24 DeformedState(const ancf::BeamElement& el) {
@@ -54,7 +58,41 @@ void BM_ForceAndTangent(benchmark::State& state) {
   state.SetLabel(std::string(ancf::ToString(el.taper())));
 }
 
+// The general (Voigt B-matrix) path: the enhanced formulation, and the continuum with
+// Kelvin-Voigt damping (force and both Jacobians), taper II.
+void BM_EnhancedForceAndTangent(benchmark::State& state) {
+  const ancf::BeamElement el = PaperElement(ancf::Taper::kII, ancf::Formulation::kEnhanced);
+  const Vec24 e = DeformedState(el);
+  const Vec24 v = Vec24::Zero();
+  Vec24 f;
+  ancf::Mat24 K;
+  for (auto _ : state) {
+    el.CalcInternalForce(e, f);
+    K.setZero();
+    el.AddTangent(e, v, 1.0, 0.0, K);
+    benchmark::DoNotOptimize(f.data());
+    benchmark::DoNotOptimize(K.data());
+  }
+}
+
+void BM_DampedForceAndTangent(benchmark::State& state) {
+  const ancf::BeamElement el = PaperElement(ancf::Taper::kII, ancf::Formulation::kContinuum, 1e-3);
+  const Vec24 e = DeformedState(el);
+  const Vec24 v = Vec24::Constant(0.1);
+  Vec24 f;
+  ancf::Mat24 K;
+  for (auto _ : state) {
+    el.CalcForce(e, v, f);
+    K.setZero();
+    el.AddTangent(e, v, 1.0, 0.5, K);
+    benchmark::DoNotOptimize(f.data());
+    benchmark::DoNotOptimize(K.data());
+  }
+}
+
 BENCHMARK(BM_InternalForce)->DenseRange(0, 2);
+BENCHMARK(BM_EnhancedForceAndTangent);
+BENCHMARK(BM_DampedForceAndTangent);
 BENCHMARK(BM_ForceAndTangent)->DenseRange(0, 2);
 
 }  // namespace
