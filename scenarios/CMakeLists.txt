@@ -8,7 +8,12 @@ function(ancfdae_scenario name)
   target_link_libraries(${name} PRIVATE ancfdae_cli ancfdae_warnings)
 endfunction()
 
+# The element executable's options and computation, shared with fuzz/element_cli_fuzzer.cpp.
+add_library(ancfdae_element_cli STATIC element/element.cpp)
+target_link_libraries(ancfdae_element_cli PUBLIC ancfdae_cli PRIVATE ancfdae_warnings)
+
 ancfdae_scenario(element element/main.cpp)
+target_link_libraries(element PRIVATE ancfdae_element_cli)
 ancfdae_scenario(clamped_beam clamped_beam/main.cpp)
 ancfdae_scenario(pendulum pendulum/main.cpp)
 ancfdae_scenario(modal modal/main.cpp)
