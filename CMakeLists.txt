@@ -17,9 +17,20 @@ if(ANCFDAE_NATIVE)
   add_compile_options(-march=native)
 endif()
 option(ANCFDAE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tests run under them in CI)" OFF)
-if(ANCFDAE_SANITIZE)
+option(ANCFDAE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ANCFDAE_SANITIZE)" OFF)
+if(ANCFDAE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "ANCFDAE_FUZZ needs clang for libFuzzer, but the C++ compiler is ${CMAKE_CXX_COMPILER_ID} "
+                      "(${CMAKE_CXX_COMPILER}): configure a fresh build folder with -DCMAKE_CXX_COMPILER=clang++ "
+                      "(Debian packages clang and libclang-rt-14-dev)")
+endif()
+if(ANCFDAE_SANITIZE OR ANCFDAE_FUZZ)
+  # No recovery: the first report aborts the process, so a test or fuzz run with a report fails.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(ANCFDAE_FUZZ)
+  # Coverage instrumentation for libFuzzer in every target; only fuzz/ links libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(SUNDIALS 6.4 REQUIRED CONFIG
@@ -63,4 +74,7 @@ endif()
 if(ANCFDAE_BUILD_BENCH)
   find_package(benchmark REQUIRED CONFIG)
   add_subdirectory(bench)
+endif()
+if(ANCFDAE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
