@@ -731,7 +731,8 @@ ModelFile ReadModelFileText(const std::string& text) {
   json j;
   try {
     j = json::parse(text, check);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error for malformed text, out_of_range for a number beyond a double (1e999).
     std::string message = "invalid JSON: ";
     message += e.what();
     throw std::invalid_argument(message);

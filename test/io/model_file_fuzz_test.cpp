@@ -1,0 +1,73 @@
+// Regressions found by fuzz/model_file_fuzzer.cpp: inputs that once ended in something other than
+// a std::invalid_argument naming the problem (each test names the finding).
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "engine/io/model_file.hpp"
+#include "test/support/run_command.hpp"
+
+namespace ancf {
+namespace {
+
+const char* const kModel = R"({
+  "materials": [{"name": "steel", "E": 2.1e11, "nu": 0, "rho": 7850}],
+  "bodies": [{"name": "beam", "material": "steel", "length": LENGTH, "elements": 2,
+              "section": {"a0": 0.01, "a1": 0.03, "b0": 0.01, "b1": 0.03}}],
+  "joints": [{"type": "clamp", "node": "beam:start"}],
+  "analysis": {"type": "static"}
+})";
+
+std::string WithLength(const std::string& length) {
+  std::string text = kModel;
+  text.replace(text.find("LENGTH"), 6, length);
+  return text;
+}
+
+// The message of the std::invalid_argument that reading and building text throws ("" if none);
+// any other exception fails the test.
+std::string ErrorOf(const std::string& text) {
+  try {
+    BuildModel(ReadModelFileText(text));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Finding: a number beyond the range of a double (2.5e308) made nlohmann::json throw
+// json::out_of_range (406), not a parse error; it escaped as a "solver failure" (exit 3).
+TEST(ModelFileFuzz, NumberBeyondADoubleIsInvalidJson) {
+  EXPECT_EQ(ErrorOf(WithLength("1")), "");
+  for (const char* number : {"2.5e308", "1e999", "-1e999"}) {
+    const std::string message = ErrorOf(WithLength(number));
+    EXPECT_NE(message.find("invalid JSON: "), std::string::npos) << number << ": " << message;
+    EXPECT_NE(message.find(std::string("number overflow parsing '") + number + "'"), std::string::npos) << message;
+  }
+  EXPECT_NE(ErrorOf("[1, 2.5e308]").find("invalid JSON: "), std::string::npos);
+}
+
+TEST(ModelFileFuzz, NumberBeyondADoubleExitsTwoInTheRunner) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ancfdae_fuzz_overflow";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path path = dir / "m.json";
+  {
+    std::ofstream out(path);
+    out << WithLength("1e999");
+  }
+  for (const std::string& command : {std::string("validate "), "run --out " + (dir / "out").string() + " "}) {
+    const test::CommandResult r = test::RunExecutable("ancfdae", command + path.string());
+    EXPECT_EQ(r.exit_code, 2) << command << r.err;
+    EXPECT_EQ(r.err, "ancfdae: error: " + path.string() +
+                         ": invalid JSON: [json.exception.out_of_range.406] number overflow parsing '1e999'\n");
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ancf
