@@ -24,6 +24,7 @@ add_executable(ancfdae_tests
   modal/modal_test.cpp
   io/model_file_test.cpp
   io/model_file_fuzz_test.cpp
+  scenarios/element_fuzz_test.cpp
   scenarios/ancfdae_cli_test.cpp
 )
 target_include_directories(ancfdae_tests PRIVATE ${PROJECT_SOURCE_DIR})

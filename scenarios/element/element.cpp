@@ -33,6 +33,22 @@ std::pair<int, double> ParsePerturbation(const std::string& text) {
   return {index, delta};
 }
 
+// A result that overflows (extreme magnitudes of the inputs) is bad input, never printed:
+// "stiffness[0][3] = inf (SI units) is not finite ...".
+void RequireFinite(const Eigen::MatrixXd& values, const std::string& quantity, const std::string& unit) {
+  for (Eigen::Index i = 0; i < values.rows(); ++i) {
+    for (Eigen::Index j = 0; j < values.cols(); ++j) {
+      if (std::isfinite(values(i, j))) continue;
+      std::string where = quantity;
+      if (values.size() > 1) where += "[" + std::to_string(i) + "]";
+      if (values.cols() > 1) where += "[" + std::to_string(j) + "]";
+      throw std::invalid_argument(where + " = " + FormatNumber(values(i, j)) + " " + unit +
+                                  " is not finite (floating-point overflow): the magnitudes of --length, --a0, --a1, "
+                                  "--b0, --b1, --E, --rho, --gravity and --perturb are out of the range of doubles");
+    }
+  }
+}
+
 }  // namespace
 
 void AddOptions(CLI::App& app, Options& o) {
@@ -83,6 +99,12 @@ Result Compute(const Options& o) {
   element.CalcGravityForce(o.gravity, Qg);
   element.CalcInternalForce(r.e, f);
   element.CalcStiffness(r.e, K);
+  const double energy = element.StrainEnergy(r.e);
+  RequireFinite(M, "mass", "(SI units)");
+  RequireFinite(Qg, "gravity_force", "(SI units)");
+  RequireFinite(f, "internal_force", "(SI units)");
+  RequireFinite(K, "stiffness", "(SI units)");
+  RequireFinite(Eigen::MatrixXd::Constant(1, 1, energy), "energy", "J");
 
   r.gauss_points = element.quadrature().nx * element.quadrature().ny * element.quadrature().nz;
   r.length = element.length();
@@ -101,7 +123,7 @@ Result Compute(const Options& o) {
   out["gravity_force"] = Values(Qg);
   out["internal_force"] = Values(f);
   out["stiffness"] = Rows(K);
-  out["energy"] = element.StrainEnergy(r.e);
+  out["energy"] = energy;
   return r;
 }
 
