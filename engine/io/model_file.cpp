@@ -34,6 +34,10 @@ constexpr double kMinDirectionNorm = 1e-12;
 constexpr double kParallelLimit = 1e-6;
 // Upper bound on elements per beam (as Model::AddTaperedBeam).
 constexpr int kMaxElements = 100000;
+// Deepest nesting of arrays and objects accepted in a file (the format needs 4 levels,
+// bodies[i].section): far deeper text would overflow the stack wherever a value is printed
+// recursively (json::dump of an offending value in a message).
+constexpr int kMaxJsonDepth = 64;
 
 const std::vector<std::string_view> kJointKinds = {"clamp",          "spherical", "roller",    "torsion-lock",
                                                    "revolute",       "node-spherical", "weld", "prescribed"};
@@ -719,8 +723,14 @@ ModelFile ReadModelFile(const json& j) {
 
 ModelFile ReadModelFileText(const std::string& text) {
   // Duplicate keys are errors (nlohmann keeps the last one silently): one key set per open object.
+  // Nesting is bounded while parsing (kMaxJsonDepth).
   std::vector<std::set<std::string>> open;
-  const json::parser_callback_t check = [&open](int, json::parse_event_t event, json& parsed) {
+  const json::parser_callback_t check = [&open](int depth, json::parse_event_t event, json& parsed) {
+    if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
+        depth >= kMaxJsonDepth) {
+      throw std::invalid_argument("invalid JSON: arrays and objects nested more than " + std::to_string(kMaxJsonDepth) +
+                                  " levels deep (a model file needs 4)");
+    }
     if (event == json::parse_event_t::object_start) open.emplace_back();
     if (event == json::parse_event_t::object_end && !open.empty()) open.pop_back();
     if (event == json::parse_event_t::key && !open.empty() && !open.back().insert(parsed.get<std::string>()).second) {

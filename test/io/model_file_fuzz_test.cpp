@@ -1,5 +1,6 @@
-// Regressions found by fuzz/model_file_fuzzer.cpp: inputs that once ended in something other than
-// a std::invalid_argument naming the problem (each test names the finding).
+// Regressions found by fuzz/model_file_fuzzer.cpp (and one found while checking what its inputs
+// of at most 4 KB cannot reach): inputs that once ended in something other than a
+// std::invalid_argument naming the problem (each test names the finding).
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -67,6 +68,42 @@ TEST(ModelFileFuzz, NumberBeyondADoubleExitsTwoInTheRunner) {
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
   std::filesystem::remove_all(dir);
+}
+
+// Finding (not reachable by the fuzzer's inputs of at most 4 KB): a million nested arrays parsed
+// (nlohmann parses iteratively), but quoting the offending value in the message (json::dump, which
+// recurses) overflowed the stack: 'ancfdae validate' died with SIGSEGV.
+std::string Nested(int depth, const std::string& open, const std::string& inner, const std::string& close) {
+  std::string text;
+  for (int i = 0; i < depth; ++i) text += open;
+  text += inner;
+  for (int i = 0; i < depth; ++i) text += close;
+  return text;
+}
+
+TEST(ModelFileFuzz, DeepNestingIsRejectedWhileParsing) {
+  const std::string limit = "invalid JSON: arrays and objects nested more than 64 levels deep (a model file needs 4)";
+  EXPECT_EQ(ErrorOf(Nested(1000000, "[", "", "]")), limit);
+  EXPECT_EQ(ErrorOf(Nested(1000000, "{\"a\": ", "1", "}")), limit);
+  EXPECT_EQ(ErrorOf(Nested(65, "[", "", "]")), limit);
+  // 64 levels (the top-level array and 63 inside it) are still read and rejected for what they are.
+  EXPECT_NE(ErrorOf(Nested(64, "[", "", "]")).find("(top level): [[[[[[[["), std::string::npos);
+  std::string title = WithLength("1");
+  title.replace(title.find('{') + 1, 0, "\"title\": " + Nested(1000000, "[", "", "]") + ",");
+  EXPECT_EQ(ErrorOf(title), limit);
+}
+
+TEST(ModelFileFuzz, DeepNestingExitsTwoInTheRunner) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "ancfdae_fuzz_deep.json";
+  {
+    std::ofstream out(path);
+    out << Nested(1000000, "[", "", "]");
+  }
+  const test::CommandResult r = test::RunExecutable("ancfdae", "validate " + path.string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err, "ancfdae: error: " + path.string() +
+                       ": invalid JSON: arrays and objects nested more than 64 levels deep (a model file needs 4)\n");
+  std::filesystem::remove(path);
 }
 
 }  // namespace
