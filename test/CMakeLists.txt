@@ -24,6 +24,8 @@ add_executable(ancfdae_tests
   dynamics/integrator_crosscheck_test.cpp
   modal/modal_test.cpp
   io/model_file_test.cpp
+  io/model_file_fuzz_test.cpp
+  scenarios/element_fuzz_test.cpp
   scenarios/ancfdae_cli_test.cpp
   scenarios/failure_paths_test.cpp
   scenarios/bad_input_catalogue_test.cpp
