@@ -1,5 +1,6 @@
 // Scaling of the step cost with the model size (issue #8): a straight steel beam of N elements
-// of 62.5 mm (20 mm square section), pinned at node 0 by a spherical joint, under gravity, for
+// of 62.5 mm (20 mm square section), pinned at node 0 by a spherical joint (clamped for the
+// static iteration), under gravity, for
 // N = 16 ... 16384 and 1 or 2 threads (second argument). Measured per element ("per_element"):
 //   Forces         Assembly::CalcForces (element kernels + scatter into the force vector)
 //   Tangent        Assembly::AddTangent into the fixed CSC values (kernels + slot scatter)
@@ -21,6 +22,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "constraints/clamp.hpp"
 #include "constraints/spherical_to_ground.hpp"
 #include "engine/assembly/assembly.hpp"
 #include "engine/assembly/threads.hpp"
@@ -38,14 +40,19 @@ std::size_t HeapBytes() {
   return info.uordblks + info.hblkhd;
 }
 
-std::unique_ptr<ancf::Model> Beam(int elements) {
+// clamped: a cantilever (the static case; pinned, the static stiffness would be singular).
+std::unique_ptr<ancf::Model> Beam(int elements, bool clamped) {
   auto model = std::make_unique<ancf::Model>();
   ancf::TaperedBeamSpec spec;
   spec.elements = elements;
   spec.length = kElementLength * elements;
   spec.section = ancf::Section{0.02, 0.02, 0.02, 0.02};
   model->AddTaperedBeam(spec);
-  model->AddConstraint(std::make_unique<ancf::SphericalToGround>(0, ancf::Vec3::Zero()));
+  if (clamped) {
+    model->AddConstraint(std::make_unique<ancf::Clamp>(0, model->node_reference(0)));
+  } else {
+    model->AddConstraint(std::make_unique<ancf::SphericalToGround>(0, ancf::Vec3::Zero()));
+  }
   model->AddGravity({ancf::Vec3(0.0, -9.81, 0.0), {}});
   return model;
 }
@@ -56,11 +63,11 @@ struct Setup {
   std::unique_ptr<ancf::Assembly> assembly;
   std::size_t bytes = 0;
   Eigen::VectorXd q, v;
-  explicit Setup(const benchmark::State& state) {
+  explicit Setup(const benchmark::State& state, bool clamped = false) {
     const int n = static_cast<int>(state.range(0));
     ancf::SetElementThreads(static_cast<int>(state.range(1)));
     const std::size_t before = HeapBytes();
-    model = Beam(n);
+    model = Beam(n, clamped);
     assembly = std::make_unique<ancf::Assembly>(*model);
     bytes = HeapBytes() - before;
     q = model->reference();
@@ -115,7 +122,7 @@ void BM_TangentKernels(benchmark::State& state) {
 }
 
 void BM_StaticNewton(benchmark::State& state) {
-  const Setup s(state);
+  const Setup s(state, true);
   const ancf::Assembly& a = *s.assembly;
   const int n = a.num_q(), m = a.num_lambda();
   const std::size_t before = HeapBytes();
