@@ -14,22 +14,31 @@ Index CscPattern::Find(Index row, Index col) const {
 }
 
 CscPattern MakePattern(Index rows, Index cols, std::vector<std::pair<Index, Index>> entries) {
-  // Sort by (column, row) and drop duplicates: the CSC order.
-  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
-    return a.second != b.second ? a.second < b.second : a.first < b.first;
-  });
-  entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
+  // Bucket the rows by column (a counting sort), then sort and deduplicate each column's short
+  // list: O(entries) plus small sorts, instead of one sort of all (row, column) pairs.
+  std::vector<Index> start(static_cast<std::size_t>(cols + 1), 0);
+  for (const auto& [r, c] : entries) {
+    if (r < 0 || r >= rows || c < 0 || c >= cols) throw std::out_of_range("sparse pattern entry out of range");
+    ++start[static_cast<std::size_t>(c + 1)];
+  }
+  for (Index c = 0; c < cols; ++c) start[static_cast<std::size_t>(c + 1)] += start[static_cast<std::size_t>(c)];
+  std::vector<Index> bucket(entries.size());
+  {
+    std::vector<Index> next(start.begin(), start.end() - 1);
+    for (const auto& [r, c] : entries) bucket[static_cast<std::size_t>(next[static_cast<std::size_t>(c)]++)] = r;
+  }
   CscPattern p;
   p.rows = rows;
   p.cols = cols;
   p.colptr.assign(static_cast<std::size_t>(cols + 1), 0);
   p.rowind.reserve(entries.size());
-  for (const auto& [r, c] : entries) {
-    if (r < 0 || r >= rows || c < 0 || c >= cols) throw std::out_of_range("sparse pattern entry out of range");
-    p.rowind.push_back(r);
-    ++p.colptr[static_cast<std::size_t>(c + 1)];
+  for (Index c = 0; c < cols; ++c) {
+    const auto begin = bucket.begin() + start[static_cast<std::size_t>(c)];
+    const auto end = bucket.begin() + start[static_cast<std::size_t>(c + 1)];
+    std::sort(begin, end);
+    p.rowind.insert(p.rowind.end(), begin, std::unique(begin, end));
+    p.colptr[static_cast<std::size_t>(c + 1)] = static_cast<Index>(p.rowind.size());
   }
-  for (Index c = 0; c < cols; ++c) p.colptr[c + 1] += p.colptr[c];
   return p;
 }
 
