@@ -40,9 +40,9 @@ namespace {
 // Consecutive successful steps after which a halved nominal step is doubled again (Chrono's
 // HHT stepper uses 5, notes/solvers.md §3.3).
 constexpr int kStepsBeforeDoubling = 5;
-// Contraction rate of a kept Newton matrix above which it is formed again [-] (IDA refreshes
-// its Jacobian at a rate of 0.25 to 0.9 depending on the version; 0.3 measured cheapest on
-// the pendulum of issue #8).
+// Contraction rate of a kept Newton matrix above which it is formed again [-]: within the
+// range IDA uses for its own Jacobian refresh; not tuned further (reuse is not the default,
+// and per-step forms a matrix at every step anyway).
 constexpr double kRefreshRate = 0.3;
 // Relative landing tolerance [-] (fixed 1e-6): when the time left to the next output time is
 // <= (1 + kLandingFraction) times the nominal step, the step is exactly that time left (so no
