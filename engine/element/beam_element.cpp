@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include <Eigen/LU>
@@ -75,6 +76,7 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
   const GaussRule1D gx = GaussLegendre(quadrature_.nx);
   const GaussRule1D gy = GaussLegendre(quadrature_.ny);
   const GaussRule1D gz = GaussLegendre(quadrature_.nz);
+  std::vector<PointBlock> blocks, axis_blocks;
   for (int i = 0; i < quadrature_.nx; ++i) {
     for (int j = 0; j < quadrature_.ny; ++j) {
       for (int k = 0; k < quadrature_.nz; ++k) {
@@ -82,7 +84,7 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
         const double eta = 0.5 * gy.points[j];
         const double zeta = 0.5 * gz.points[k];
         const PointGeometry geo = Geometry(xi, eta, zeta);
-        AddPoint(blocks_, geo, 0.125 * gx.weights[i] * gy.weights[j] * gz.weights[k] * geo.det_j0);
+        AddPoint(blocks, geo, 0.125 * gx.weights[i] * gy.weights[j] * gz.weights[k] * geo.det_j0);
       }
     }
   }
@@ -105,9 +107,12 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
     d_axis_.topLeftCorner<3, 3>().diagonal().array() += 2.0 * mu - E;
     for (int i = 0; i < quadrature_.nx; ++i) {
       const PointGeometry geo = Geometry(0.5 * (gx.points[i] + 1.0), 0.0, 0.0);
-      AddPoint(axis_blocks_, geo, 0.5 * gx.weights[i] * geo.det_j0);
+      AddPoint(axis_blocks, geo, 0.5 * gx.weights[i] * geo.det_j0);
     }
   }
+
+  blocks_ = std::make_shared<const std::vector<PointBlock>>(std::move(blocks));
+  axis_blocks_ = std::make_shared<const std::vector<PointBlock>>(std::move(axis_blocks));
 
   // Mass block and gravity shape vector: int rho s s^T dV and int rho s dV.
   const Quadrature mq = MassQuadrature(quadrature_);
@@ -154,6 +159,26 @@ BeamElement::PointGeometry BeamElement::Geometry(double xi, double eta, double z
   const Mat3 f0 = AsNodalVectors(e0_) * geo.D;
   geo.C0 = f0.transpose() * f0;
   return geo;
+}
+
+bool BeamElement::IsTranslationOf(const Vec24& e0) const {
+  // Slopes equal, and node B - node A equal, to round-off of the element length.
+  const double tol = kTranslationTolerance * length_;
+  for (int node = 0; node < 2; ++node) {
+    if ((e0.segment<9>(12 * node + 3) - e0_.segment<9>(12 * node + 3)).cwiseAbs().maxCoeff() > kTranslationTolerance) {
+      return false;
+    }
+  }
+  return ((e0.segment<3>(12) - e0.segment<3>(0)) - (e0_.segment<3>(12) - e0_.segment<3>(0))).cwiseAbs().maxCoeff() <= tol;
+}
+
+BeamElement BeamElement::Translated(const Vec24& e0) const {
+  if (!IsTranslationOf(e0)) {
+    throw std::invalid_argument("element reference: not a translation of the element it is to share data with");
+  }
+  BeamElement copy(*this);
+  copy.e0_ = e0;
+  return copy;
 }
 
 void BeamElement::AddPoint(std::vector<PointBlock>& blocks, const PointGeometry& geo, double w) {
@@ -210,12 +235,12 @@ constexpr int PairIndex(int k, int l) { return k <= l ? k * 8 - k * (k - 1) / 2 
 double BeamElement::StrainEnergy(const Vec24& e) const {
   double U = 0.0;
   if (formulation_ == Formulation::kEnhanced) {
-    EvaluateVoigt(blocks_, d_full_, e, nullptr, 0.0, 0.0, nullptr, nullptr, &U);
-    EvaluateVoigt(axis_blocks_, d_axis_, e, nullptr, 0.0, 0.0, nullptr, nullptr, &U);
+    EvaluateVoigt(*blocks_, d_full_, e, nullptr, 0.0, 0.0, nullptr, nullptr, &U);
+    EvaluateVoigt(*axis_blocks_, d_axis_, e, nullptr, 0.0, 0.0, nullptr, nullptr, &U);
     return U;
   }
   const double lambda = material_.lambda(), mu = material_.mu();
-  ForEachPoint(blocks_, [&](const Mat83& D, const Mat3& C0, double w) {
+  ForEachPoint(*blocks_, [&](const Mat83& D, const Mat3& C0, double w) {
     const Mat3 F = AsNodalVectors(e) * D;
     const Mat3 E = 0.5 * (F.transpose() * F - C0);
     U += 0.5 * w * (StVenantKirchhoff(E, lambda, mu).cwiseProduct(E)).sum();
@@ -244,7 +269,7 @@ void BeamElement::AddTangent(const Vec24& e, const Vec24& v, double wK, double w
 
 double BeamElement::MinDetF(const Vec24& e) const {
   double min_det = std::numeric_limits<double>::infinity();
-  ForEachPoint(blocks_, [&](const Mat83& D, const Mat3&, double) {
+  ForEachPoint(*blocks_, [&](const Mat83& D, const Mat3&, double) {
     min_det = std::min(min_det, (AsNodalVectors(e) * D).determinant());
   });
   return min_det;
@@ -252,11 +277,11 @@ double BeamElement::MinDetF(const Vec24& e) const {
 
 double BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const {
   if (formulation_ == Formulation::kEnhanced) {
-    return std::min(EvaluateVoigt(blocks_, d_full_, e, v, wK, wC, f, H, nullptr),
-                    EvaluateVoigt(axis_blocks_, d_axis_, e, v, wK, wC, f, H, nullptr));
+    return std::min(EvaluateVoigt(*blocks_, d_full_, e, v, wK, wC, f, H, nullptr),
+                    EvaluateVoigt(*axis_blocks_, d_axis_, e, v, wK, wC, f, H, nullptr));
   }
   // Continuum with Kelvin-Voigt damping: the general Voigt path with the isotropic law.
-  if (v && material_.damping > 0.0) return EvaluateVoigt(blocks_, d_iso_, e, v, wK, wC, f, H, nullptr);
+  if (v && material_.damping > 0.0) return EvaluateVoigt(*blocks_, d_iso_, e, v, wK, wC, f, H, nullptr);
   return EvaluateContinuum(e, f, H, wK);
 }
 
@@ -284,7 +309,7 @@ double BeamElement::EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double
     geometric.setZero();
   }
   double min_det = std::numeric_limits<double>::infinity();
-  for (const PointBlock& b : blocks_) {
+  for (const PointBlock& b : *blocks_) {
     BlockArray F[3][3];  // F[i][a] = F_ia at the points
     {
       Block3 Fm;

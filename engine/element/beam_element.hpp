@@ -15,6 +15,7 @@
 // Mass M = (int rho s s^T dV) (x) I3 and gravity (int rho s dV) (x) g (DESIGN §3.4).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "engine/element/material.hpp"
@@ -34,6 +35,8 @@ struct StrainStress {
 // kernel evaluates F, S and the force at a whole block with a few fixed-size products and
 // array operations (issue #8); the last block is padded with zero-weight points.
 inline constexpr int kBlockPoints = 16;
+// Round-off bound of BeamElement::IsTranslationOf [-].
+inline constexpr double kTranslationTolerance = 1e-13;
 using BlockArray = Eigen::Array<double, kBlockPoints, 1>;
 
 class BeamElement {
@@ -43,6 +46,17 @@ class BeamElement {
   // reference (zero length, det J0 <= 0 at a Gauss point).
   BeamElement(const Vec24& e0, const Section& section, const Material& material, Taper taper,
               const Quadrature& quadrature = {}, Formulation formulation = Formulation::kContinuum);
+
+  // Whether e0 is this element's reference translated: equal slopes and equal node B - node A,
+  // to kTranslationTolerance (relative to the length for the positions).
+  bool IsTranslationOf(const Vec24& e0) const;
+  // The same element with the translated reference e0, sharing the precomputed Gauss-point data
+  // (all of it is translation invariant; a uniform beam then keeps one copy for all its
+  // elements). Throws std::invalid_argument unless IsTranslationOf(e0).
+  BeamElement Translated(const Vec24& e0) const;
+
+  // Whether the two elements share their Gauss-point data (Translated).
+  bool SharesDataWith(const BeamElement& other) const { return blocks_ == other.blocks_; }
 
   const Vec24& reference() const { return e0_; }
   const Section& section() const { return section_; }
@@ -116,9 +130,10 @@ class BeamElement {
   double total_mass_ = 0.0;
   Mat8 mass_block_;
   Vec8 gravity_shape_;
-  std::vector<PointBlock> blocks_;       // the stiffness rule
+  // Gauss-point data (shared by translated copies, see Translated).
+  std::shared_ptr<const std::vector<PointBlock>> blocks_;       // the stiffness rule
   Mat6 d_iso_;                           // isotropic law, Voigt form
-  std::vector<PointBlock> axis_blocks_;  // enhanced: eta = zeta = 0 at each axial point
+  std::shared_ptr<const std::vector<PointBlock>> axis_blocks_;  // enhanced: eta = zeta = 0 at each axial point
   Mat6 d_full_ = Mat6::Zero();           // enhanced: D0
   Mat6 d_axis_ = Mat6::Zero();           // enhanced: Dv (normal block only)
 };

@@ -24,11 +24,11 @@
 #define ANCFDAE_COUNT_MALLOC 1
 #endif
 
+#if ANCFDAE_COUNT_MALLOC
 namespace {
 thread_local long allocations = 0;
 }  // namespace
 
-#if ANCFDAE_COUNT_MALLOC
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t n, std::size_t size);

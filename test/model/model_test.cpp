@@ -2,6 +2,7 @@
 // time functions, the follower moment's load stiffness, and rejection of bad models.
 #include "engine/model/model.hpp"
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -50,6 +51,49 @@ TEST(TaperedBeamBuilder, PlacesNodesAndTapersEachElement) {
   // Total mass = rho int a b dx.
   const double volume = 2.0 * (0.01 * 0.02 / 3 + (0.01 * 0.06 + 0.05 * 0.02) / 6 + 0.05 * 0.06 / 3);
   EXPECT_NEAR(model.mass(), 7850 * volume, 1e-12 * model.mass());
+}
+
+TEST(TaperedBeamBuilder, UniformBeamElementsShareTheirGaussPointData) {
+  // A uniform straight beam away from the origin: every element is a translation of the first
+  // and shares its data; its forces and tangent equal those of an element built on its own to
+  // round-off. A tapered beam's elements differ, so none shares.
+  Model model;
+  TaperedBeamSpec spec;
+  spec.elements = 6;
+  spec.start = Vec3(3.0, -2.0, 1.0);
+  spec.axis = Vec3(0.6, 0.8, 0.0);
+  spec.y_axis = Vec3(-0.8, 0.6, 0.0);
+  spec.section = Section{0.02, 0.02, 0.03, 0.03};
+  model.AddTaperedBeam(spec);
+  TaperedBeamSpec tapered;
+  tapered.name = "tapered";
+  tapered.elements = 3;
+  model.AddTaperedBeam(tapered);
+  const auto& els = model.elements();
+  for (int i = 1; i < 6; ++i) EXPECT_TRUE(els[i].element.SharesDataWith(els[0].element)) << i;
+  EXPECT_FALSE(els[6].element.SharesDataWith(els[0].element));
+  EXPECT_FALSE(els[7].element.SharesDataWith(els[6].element));
+  const BeamElement& last = els[5].element;
+  const BeamElement own(last.reference(), last.section(), last.material(), last.taper(), last.quadrature());
+  EXPECT_FALSE(own.SharesDataWith(last));
+  Vec24 e = last.reference();
+  for (int i = 0; i < kElementDofs; ++i) e(i) += 1e-3 * std::sin(1.0 + i);
+  Vec24 f_shared, f_own;
+  Mat24 K_shared = Mat24::Zero(), K_own = Mat24::Zero();
+  last.CalcInternalForce(e, f_shared);
+  own.CalcInternalForce(e, f_own);
+  last.AddTangent(e, Vec24::Zero(), 1.0, 0.0, K_shared);
+  own.AddTangent(e, Vec24::Zero(), 1.0, 0.0, K_own);
+  // Round-off of the reference geometry: the nodes lie about 4 m from the origin, elements 1/6 m.
+  constexpr double kRoundoff = 1e-10;
+  EXPECT_LT((f_shared - f_own).cwiseAbs().maxCoeff(), kRoundoff * f_own.cwiseAbs().maxCoeff());
+  EXPECT_LT((K_shared - K_own).cwiseAbs().maxCoeff(), kRoundoff * K_own.cwiseAbs().maxCoeff());
+  EXPECT_EQ(last.mass(), els[0].element.mass());
+  // Translated refuses what is not a translation.
+  Vec24 bent = last.reference();
+  bent(4) += 0.1;
+  EXPECT_FALSE(last.IsTranslationOf(bent));
+  EXPECT_THROW(last.Translated(bent), std::invalid_argument);
 }
 
 TEST(TaperedBeamBuilder, OrthogonalizesTheSectionAxis) {

@@ -177,6 +177,13 @@ TEST(StaticsJoints, PrescribedTipMotionAndNodeSphericalJoint) {
   const double target = 0.01;
   const int drive = model.AddConstraint(std::make_unique<PrescribedMotion>(tip, 1, 0.0, target, TimeFunction{}));
   model.AddConstraint(std::make_unique<NodeSpherical>(tip, model.bodies()[b].nodes.front()));
+  // Without load the extension could swing and twist freely about the joint (a mechanism: the
+  // static tangent is singular). Its far node is held at the translated position's y and z and
+  // untwisted, which the rigidly translated extension satisfies with zero reactions.
+  const int far = model.bodies()[b].nodes.back();
+  model.AddConstraint(std::make_unique<PrescribedMotion>(far, 1, 0.0, target, TimeFunction{}));
+  model.AddConstraint(std::make_unique<PrescribedMotion>(far, 2, 0.0, 0.0, TimeFunction{}));
+  model.AddConstraint(std::make_unique<TorsionLock>(far, model.node_reference(far)));
   const Assembly assembly(model);
   const StaticResult r = SolveStatics(assembly);
   ASSERT_TRUE(r.report.ok()) << r.report.message;
