@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -163,11 +164,16 @@ void PrintTable(const Options& o, const Reference& ref, const std::vector<Run>& 
             << "uy [m]" << std::setw(14) << "uz [m]" << std::setw(12) << "rot [rad]" << std::setw(12) << "rel. error"
             << std::setw(8) << "Newton" << std::setw(10) << "time [s]" << "  status\n";
   for (const Run& r : runs) {
+    // Relative error to 3 digits, "-" without a reference.
+    std::ostringstream relative;
+    if (std::isfinite(r.relative_error)) {
+      relative << std::setprecision(3) << r.relative_error;
+    } else {
+      relative << "-";
+    }
     std::cout << std::setw(8) << r.elements << std::setw(7) << r.dofs << std::setw(14) << std::setprecision(6)
               << r.tip_displacement.x() << std::setw(14) << r.tip_displacement.y() << std::setw(14)
-              << r.tip_displacement.z() << std::setw(12) << r.tip_rotation.norm() << std::setw(12)
-              << std::setprecision(3)
-              << (std::isfinite(r.relative_error) ? ancf::FormatNumber(r.relative_error) : std::string("-"))
+              << r.tip_displacement.z() << std::setw(12) << r.tip_rotation.norm() << std::setw(12) << relative.str()
               << std::setw(8) << r.newton_iterations << std::setw(10)
               << std::setprecision(3) << r.seconds << "  " << (r.report.ok() ? "converged" : "failed: " + r.report.message)
               << "\n";

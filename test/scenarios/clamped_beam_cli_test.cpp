@@ -1,7 +1,10 @@
 // The clamped_beam executable: JSON keys, the paper's default case against the elastica, CSV
 // rows, a forced solver failure (exit 3, results kept), and bad options (exit 2).
 #include <filesystem>
+#include <iterator>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -39,6 +42,26 @@ TEST(ClampedBeamExecutable, WritesCsvAndTable) {
   EXPECT_EQ(text.rfind("elements,dofs,tip_x", 0), 0u) << text;
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
   std::filesystem::remove(csv);
+}
+
+TEST(ClampedBeamExecutable, SummaryTableHasOneFieldPerColumn) {
+  // elements, DOFs, ux, uy, uz, rot, rel. error (3 digits), Newton, time, status: ten fields
+  // separated by spaces on every result line (the relative error once ran into the rotation).
+  const test::CommandResult r = test::RunExecutable("clamped_beam", "--elements 1,32 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream fields(line);
+    std::vector<std::string> f{std::istream_iterator<std::string>(fields), std::istream_iterator<std::string>()};
+    if (f.size() < 2 || (f[0] != "1" && f[0] != "32")) continue;
+    ++rows;
+    ASSERT_EQ(f.size(), 10u) << line;
+    EXPECT_LE(f[6].size(), 7u) << "relative error to 3 digits: " << line;
+    EXPECT_EQ(f[9], "converged") << line;
+  }
+  EXPECT_EQ(rows, 2) << r.out;
 }
 
 TEST(ClampedBeamExecutable, SolverFailureExitsThreeAndKeepsResults) {
