@@ -42,52 +42,36 @@ void BM_InternalForce(benchmark::State& state) {
   state.SetLabel(std::string(ancf::ToString(el.taper())));
 }
 
-void BM_ForceAndTangent(benchmark::State& state) {
-  const ancf::BeamElement el = PaperElement(static_cast<ancf::Taper>(state.range(0)));
+// Force (CalcForce: elastic, plus Kelvin-Voigt damping at v when the material has it) and the
+// tangent wK = 1, wC per iteration.
+void ForceAndTangent(benchmark::State& state, const ancf::BeamElement& el, const Vec24& v, double wC) {
   const Vec24 e = DeformedState(el);
-  const Vec24 v = Vec24::Zero();
   Vec24 f;
   ancf::Mat24 K;
   for (auto _ : state) {
-    el.CalcInternalForce(e, f);
+    el.CalcForce(e, v, f);
     K.setZero();
-    el.AddTangent(e, v, 1.0, 0.0, K);
+    el.AddTangent(e, v, 1.0, wC, K);
     benchmark::DoNotOptimize(f.data());
     benchmark::DoNotOptimize(K.data());
   }
+}
+
+void BM_ForceAndTangent(benchmark::State& state) {
+  const ancf::BeamElement el = PaperElement(static_cast<ancf::Taper>(state.range(0)));
+  ForceAndTangent(state, el, Vec24::Zero(), 0.0);
   state.SetLabel(std::string(ancf::ToString(el.taper())));
 }
 
 // The general (Voigt B-matrix) path: the enhanced formulation, and the continuum with
 // Kelvin-Voigt damping (force and both Jacobians), taper II.
 void BM_EnhancedForceAndTangent(benchmark::State& state) {
-  const ancf::BeamElement el = PaperElement(ancf::Taper::kII, ancf::Formulation::kEnhanced);
-  const Vec24 e = DeformedState(el);
-  const Vec24 v = Vec24::Zero();
-  Vec24 f;
-  ancf::Mat24 K;
-  for (auto _ : state) {
-    el.CalcInternalForce(e, f);
-    K.setZero();
-    el.AddTangent(e, v, 1.0, 0.0, K);
-    benchmark::DoNotOptimize(f.data());
-    benchmark::DoNotOptimize(K.data());
-  }
+  ForceAndTangent(state, PaperElement(ancf::Taper::kII, ancf::Formulation::kEnhanced), Vec24::Zero(), 0.0);
 }
 
 void BM_DampedForceAndTangent(benchmark::State& state) {
-  const ancf::BeamElement el = PaperElement(ancf::Taper::kII, ancf::Formulation::kContinuum, 1e-3);
-  const Vec24 e = DeformedState(el);
-  const Vec24 v = Vec24::Constant(0.1);
-  Vec24 f;
-  ancf::Mat24 K;
-  for (auto _ : state) {
-    el.CalcForce(e, v, f);
-    K.setZero();
-    el.AddTangent(e, v, 1.0, 0.5, K);
-    benchmark::DoNotOptimize(f.data());
-    benchmark::DoNotOptimize(K.data());
-  }
+  ForceAndTangent(state, PaperElement(ancf::Taper::kII, ancf::Formulation::kContinuum, 1e-3), Vec24::Constant(0.1),
+                  0.5);
 }
 
 BENCHMARK(BM_InternalForce)->DenseRange(0, 2);

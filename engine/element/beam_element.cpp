@@ -267,14 +267,6 @@ void BeamElement::AddTangent(const Vec24& e, const Vec24& v, double wK, double w
   Evaluate(e, material_.damping > 0.0 ? &v : nullptr, wK, wC, nullptr, &H);
 }
 
-double BeamElement::MinDetF(const Vec24& e) const {
-  double min_det = std::numeric_limits<double>::infinity();
-  ForEachPoint(*blocks_, [&](const Mat83& D, const Mat3&, double) {
-    min_det = std::min(min_det, (AsNodalVectors(e) * D).determinant());
-  });
-  return min_det;
-}
-
 double BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const {
   if (formulation_ == Formulation::kEnhanced) {
     return std::min(EvaluateVoigt(*blocks_, d_full_, e, v, wK, wC, f, H, nullptr),

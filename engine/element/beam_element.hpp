@@ -81,12 +81,11 @@ class BeamElement {
   // Elastic tangent K = df/de [N/m].
   void CalcStiffness(const Vec24& e, Mat24& K) const;
   // Internal force with Kelvin-Voigt damping at velocities v: f(e) + f_d(e, v) [N]. Returns
-  // the smallest det F over the Gauss points (as MinDetF), computed on the way.
+  // the smallest det F over the Gauss points, computed on the way (<= 0: the element has
+  // inverted).
   double CalcForce(const Vec24& e, const Vec24& v, Vec24& f) const;
   // H += wK * d(f + f_d)/de + wC * d(f_d)/dv (DESIGN §1.3 with Q = -f - f_d).
   void AddTangent(const Vec24& e, const Vec24& v, double wK, double wC, Mat24& H) const;
-  // Smallest det F over the Gauss points; <= 0 means the element has inverted.
-  double MinDetF(const Vec24& e) const;
 
   // Strain and stress at the parametric point (xi in [0,1], eta, zeta in [-1/2, 1/2]); for the
   // enhanced formulation the stress is D0 E plus the Poisson part Dv evaluated at that point.

@@ -28,10 +28,13 @@ struct Section {
   double b0 = 0.01;  // [m]
   double b1 = 0.01;  // [m]
 
-  // Side along y at xi in [0, 1] [m].
-  double a(double xi) const { return (1.0 - xi) * a0 + xi * a1; }
-  // Side along z at xi in [0, 1] [m].
-  double b(double xi) const { return (1.0 - xi) * b0 + xi * b1; }
+  // Side along y at xi in [0, 1] [m]; a constant side is exactly constant (no round-off of the
+  // interpolation), so that the elements of a uniform beam are equal.
+  double a(double xi) const { return a0 == a1 ? a0 : (1.0 - xi) * a0 + xi * a1; }
+  // Side along z at xi in [0, 1] [m], likewise.
+  double b(double xi) const { return b0 == b1 ? b0 : (1.0 - xi) * b0 + xi * b1; }
+
+  bool operator==(const Section&) const = default;
 };
 
 // Isotropic St. Venant-Kirchhoff material; damping is the Kelvin-Voigt coefficient alpha in

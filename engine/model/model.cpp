@@ -77,28 +77,22 @@ int Model::AddTaperedBeam(const TaperedBeamSpec& spec) {
   }
   // Elements: the linear taper of the beam evaluated at each element's ends.
   const Section& s = spec.section;
-  Section previous{};
   for (int i = 0; i < spec.elements; ++i) {
     const double x0 = static_cast<double>(i) / spec.elements, x1 = static_cast<double>(i + 1) / spec.elements;
-    // A constant side stays exactly constant (not (1 - x) a0 + x a1 with its round-off), so
-    // that the elements of a uniform beam are equal and share their data below.
-    const auto side = [](double v0, double v1, double x) { return v0 == v1 ? v0 : (1.0 - x) * v0 + x * v1; };
-    const Section local{side(s.a0, s.a1, x0), side(s.a0, s.a1, x1), side(s.b0, s.b1, x0), side(s.b0, s.b1, x1)};
+    const Section local{s.a(x0), s.a(x1), s.b(x0), s.b(x1)};
     Vec24 e0;
     e0.head<12>() = node_reference(first + i);
     e0.tail<12>() = node_reference(first + i + 1);
     body.elements.push_back(static_cast<int>(elements_.size()));
     // Consecutive elements of equal section that are translations of each other (a uniform
     // straight beam) share the Gauss-point data of the first one (memory and cache traffic).
-    const bool same_as_previous = i > 0 && local.a0 == previous.a0 && local.a1 == previous.a1 &&
-                                  local.b0 == previous.b0 && local.b1 == previous.b1 &&
-                                  elements_.back().element.IsTranslationOf(e0);
+    const bool same_as_previous =
+        i > 0 && elements_.back().element.section() == local && elements_.back().element.IsTranslationOf(e0);
     elements_.push_back(ModelElement{same_as_previous
                                          ? elements_.back().element.Translated(e0)
                                          : BeamElement(e0, local, spec.material, spec.taper, spec.quadrature,
                                                        spec.formulation),
                                      static_cast<int>(bodies_.size()), {first + i, first + i + 1}});
-    previous = local;
   }
   bodies_.push_back(std::move(body));
   return static_cast<int>(bodies_.size()) - 1;

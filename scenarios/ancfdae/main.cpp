@@ -289,14 +289,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
     j["report"] = ReportJson(traj.report);
     j["t_reached"] = traj.t_reached;
     j["samples"] = traj.samples.size();
-    j["stats"] = {{"steps", traj.stats.steps},
-                  {"residual_evaluations", traj.stats.residual_evaluations},
-                  {"jacobian_evaluations", traj.stats.jacobian_evaluations},
-                  {"newton_iterations", traj.stats.newton_iterations},
-                  {"error_test_failures", traj.stats.error_test_failures},
-                  {"convergence_failures", traj.stats.convergence_failures},
-                  {"last_step", traj.stats.last_step},
-                  {"last_order", traj.stats.last_order}};
+    j["stats"] = ancf::cli::StatsJson(traj.stats);
     j["final_time"] = traj.samples.empty() ? 0.0 : traj.samples.back().t;
     j["probes"] = out.Last(file);
     std::cout << "ancfdae: dynamic (" << a.integrator << "), " << (ok ? "success" : "failed: " + traj.report.message)

@@ -218,4 +218,15 @@ void WriteJson(const nlohmann::json& json, const std::string& path, const std::s
   if (ec) throw std::invalid_argument(option + " " + path + ": cannot rename the temporary file: " + ec.message());
 }
 
+nlohmann::json StatsJson(const IntegratorStats& stats) {
+  return {{"steps", stats.steps},
+          {"residual_evaluations", stats.residual_evaluations},
+          {"jacobian_evaluations", stats.jacobian_evaluations},
+          {"newton_iterations", stats.newton_iterations},
+          {"error_test_failures", stats.error_test_failures},
+          {"convergence_failures", stats.convergence_failures},
+          {"last_step", stats.last_step},
+          {"last_order", stats.last_order}};
+}
+
 }  // namespace ancf::cli

@@ -12,6 +12,7 @@
 #include "engine/element/material.hpp"
 #include "engine/element/quadrature.hpp"
 #include "engine/element/shape_functions.hpp"
+#include "engine/dynamics/trajectory.hpp"
 #include "engine/element/types.hpp"
 #include "engine/io/format.hpp"
 
@@ -67,6 +68,11 @@ CLI::Option* AddMaxIterations(CLI::App& app, int& value, const std::string& text
 // can be created or overwritten ("-" and "" pass): checked before solving, so that bad output
 // paths are bad input (exit 2) and never cost a run. Leaves no file behind.
 void CheckWritable(const std::string& path, const std::string& option);
+
+// The integrator statistics as the JSON object "stats" of the dynamic summaries (pendulum,
+// ancfdae run): steps, residual_evaluations, jacobian_evaluations, newton_iterations,
+// error_test_failures, convergence_failures, last_step [s], last_order.
+nlohmann::json StatsJson(const IntegratorStats& stats);
 
 // Write json to path ("-" = stdout), via a temporary file renamed into place; errors name option.
 void WriteJson(const nlohmann::json& json, const std::string& path, const std::string& option = "--json");

@@ -254,15 +254,8 @@ int main(int argc, char** argv) {
       j["input"]["alpha"] = alpha.alpha;
       j["input"]["max_iterations"] = alpha.max_iterations;
     }
-    j["stats"] = {{"steps", traj.stats.steps},
-                  {"residual_evaluations", traj.stats.residual_evaluations},
-                  {"jacobian_evaluations", traj.stats.jacobian_evaluations},
-                  {"newton_iterations", traj.stats.newton_iterations},
-                  {"error_test_failures", traj.stats.error_test_failures},
-                  {"convergence_failures", traj.stats.convergence_failures},
-                  {"last_step", traj.stats.last_step},
-                  {"last_order", traj.stats.last_order},
-                  {"wall_seconds", wall}};
+    j["stats"] = ancf::cli::StatsJson(traj.stats);
+    j["stats"]["wall_seconds"] = wall;
     j["final"] = {{"t", last.t}, {"tip_position", Values(tip_final)}};
     j["energy_drift_relative"] = mgd > 0.0 ? drift / mgd : 0.0;
     j["max_constraint_violation"] = {{"position", phi_max}, {"velocity", phi_dot_max}};

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/io/model_file.hpp"
+#include "test/support/model_file_errors.hpp"
 #include "test/support/run_command.hpp"
 
 namespace ancf {
@@ -28,16 +29,8 @@ std::string WithLength(const std::string& length) {
   return text;
 }
 
-// The message of the std::invalid_argument that reading and building text throws ("" if none);
-// any other exception fails the test.
-std::string ErrorOf(const std::string& text) {
-  try {
-    BuildModel(ReadModelFileText(text));
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+// The message of the std::invalid_argument that reading and building text throws ("" if none).
+std::string ErrorOf(const std::string& text) { return test::ModelFileErrorOf(text); }
 
 // Finding: a number beyond the range of a double (2.5e308) made nlohmann::json throw
 // json::out_of_range (406), not a parse error; it escaped as a "solver failure" (exit 3).

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test/support/model_file_errors.hpp"
+
 namespace ancf {
 namespace {
 
@@ -175,15 +177,8 @@ const char* const kBase = R"({
   "outputs": {"probes": [{"type": "position", "node": "beam:end"}]}
 })";
 
-// The message of the std::invalid_argument thrown by reading and building text ("" if none).
-std::string ErrorOf(const std::string& text) {
-  try {
-    BuildModel(ReadModelFileText(text));
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+// The message of the std::invalid_argument that reading and building text throws ("" if none).
+std::string ErrorOf(const std::string& text) { return test::ModelFileErrorOf(text); }
 
 TEST(ModelFile, BaseFileIsValid) {
   EXPECT_EQ(ErrorOf(kBase), "");
