@@ -6,7 +6,8 @@
 //   Tangent        Assembly::AddTangent into the fixed CSC values (kernels + slot scatter)
 //   TangentKernels the element tangents alone, no scatter: Tangent - TangentKernels is the
 //                  assembly (scatter) cost
-//   StaticNewton   one static Newton iteration: forces, tangent, KKT scatter, KLU refactor, solve
+//   StaticNewton   one static Newton iteration: forces, tangent into the KKT values, KLU refactor,
+//                  solve
 //   IdaJacobian    one GGL residual and one GGL Jacobian, the work of an IDA Newton iteration
 //                  with a fresh Jacobian
 //   AlphaStep      one generalized-alpha step (default settings, dt = 1 ms), timed as the
@@ -128,18 +129,16 @@ void BM_StaticNewton(benchmark::State& state) {
   const std::size_t before = HeapBytes();
   const ancf::BlockSystem kkt(n + m, {{&a.qq_pattern(), 0, 0, false}, {&a.g_pattern(), n, 0, false},
                                       {&a.g_pattern(), 0, n, true}});
-  std::vector<double> kvals(static_cast<std::size_t>(a.qq_pattern().nnz()));
   std::vector<double> gvals(static_cast<std::size_t>(a.g_pattern().nnz()));
   std::vector<double> values(static_cast<std::size_t>(kkt.pattern().nnz()));
   Eigen::VectorXd Q(n), rhs(n + m);
   ancf::KluSolver klu(kkt.pattern());
   const auto assemble = [&]() {
     a.CalcForces({}, s.q, s.v, Q);
-    std::fill(kvals.begin(), kvals.end(), 0.0);
-    a.AddTangent({}, s.q, s.v, 1.0, 0.0, 0.0, kvals);
-    a.CalcConstraintJacobian({}, s.q, gvals);
+    // As the statics' Jacobian: the tangent added straight into the KKT values.
     std::fill(values.begin(), values.end(), 0.0);
-    kkt.Scatter(0, 1.0, kvals, values);
+    a.AddTangent({}, s.q, s.v, 1.0, 0.0, 0.0, kkt.Placed(0, values));
+    a.CalcConstraintJacobian({}, s.q, gvals);
     kkt.Scatter(1, 1.0, gvals, values);
     kkt.Scatter(2, 1.0, gvals, values);
   };

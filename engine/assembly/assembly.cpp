@@ -2,6 +2,7 @@
 #include "engine/assembly/assembly.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -20,23 +21,32 @@ Vec9 NodeSlopes(const Eigen::VectorXd& q, int node) { return q.segment<9>(NodeDo
 
 Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElementThreads()) {
   model_.Validate();
-  // Greedy colouring: each element takes the smallest class none of its nodes' elements has.
+  // Chunks of consecutive elements; greedy colouring: each chunk takes the smallest class none of
+  // its nodes' chunks has.
   {
+    const int num_elements = static_cast<int>(model_.elements().size());
     std::vector<std::vector<int>> node_colors(static_cast<std::size_t>(model_.num_nodes()));
-    for (std::size_t el = 0; el < model_.elements().size(); ++el) {
-      const ModelElement& e = model_.elements()[el];
-      int color = 0;
+    for (int begin = 0; begin < num_elements; begin += kChunkElements) {
+      const ElementChunk chunk{begin, std::min(begin + kChunkElements, num_elements)};
       const auto used = [&](int c) {
-        for (int node : e.nodes) {
-          const auto& nc = node_colors[static_cast<std::size_t>(node)];
-          if (std::find(nc.begin(), nc.end(), c) != nc.end()) return true;
+        for (int el = chunk.begin; el < chunk.end; ++el) {
+          for (int node : model_.elements()[static_cast<std::size_t>(el)].nodes) {
+            const auto& nc = node_colors[static_cast<std::size_t>(node)];
+            if (std::find(nc.begin(), nc.end(), c) != nc.end()) return true;
+          }
         }
         return false;
       };
+      int color = 0;
       while (used(color)) ++color;
       if (color == static_cast<int>(colors_.size())) colors_.emplace_back();
-      colors_[static_cast<std::size_t>(color)].push_back(static_cast<int>(el));
-      for (int node : e.nodes) node_colors[static_cast<std::size_t>(node)].push_back(color);
+      colors_[static_cast<std::size_t>(color)].push_back(chunk);
+      for (int el = chunk.begin; el < chunk.end; ++el) {
+        for (int node : model_.elements()[static_cast<std::size_t>(el)].nodes) {
+          auto& nc = node_colors[static_cast<std::size_t>(node)];
+          if (std::find(nc.begin(), nc.end(), color) == nc.end()) nc.push_back(color);
+        }
+      }
     }
   }
   n_ = model_.num_dofs();
@@ -141,29 +151,55 @@ Vec24 Assembly::Gather(const Eigen::VectorXd& q, int element) const {
 }
 
 template <class Fn>
-int Assembly::ForEachInClass(const std::vector<int>& color, Fn&& fn) const {
-  const int count = static_cast<int>(color.size());
+int Assembly::ForEachInClass(const std::vector<ElementChunk>& color, Fn&& fn) const {
+  const int chunks = static_cast<int>(color.size());
+  int elements = 0;
+  for (const ElementChunk& chunk : color) elements += chunk.end - chunk.begin;
+  const auto run = [&](const ElementChunk& chunk) {
+    int sum = 0;
+    for (int el = chunk.begin; el < chunk.end; ++el) sum += fn(el);
+    return sum;
+  };
   int sum = 0;
-  if (threads_ > 1 && count >= kMinParallelElements) {
+  if (threads_ > 1 && elements >= kMinParallelElements) {
 #ifdef _OPENMP
 #pragma omp parallel for num_threads(threads_) reduction(+ : sum) schedule(static)
 #endif
-    for (int i = 0; i < count; ++i) sum += fn(color[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < chunks; ++i) sum += run(color[static_cast<std::size_t>(i)]);
   } else {
     // On the calling thread without entering an OpenMP region (which allocates).
-    for (int el : color) sum += fn(el);
+    for (const ElementChunk& chunk : color) sum += run(chunk);
   }
   return sum;
 }
 
-void Assembly::ScatterElement(int element, const Mat24& H, std::span<double> kvals) const {
+void Assembly::ScatterElement(int element, const Mat24& H, const BlockValues& kvals) const {
   const auto& base = element_slots_[static_cast<std::size_t>(element)];
+  const ModelElement& e = model_.elements()[static_cast<std::size_t>(element)];
   for (int j = 0; j < kElementDofs; ++j) {
+    double* column = kvals.column(ElementDof(e, j));
     for (int a = 0; a < 2; ++a) {
-      double* out = kvals.data() + base[static_cast<std::size_t>(kElementDofs * a + j)];
+      double* out = column + base[static_cast<std::size_t>(kElementDofs * a + j)];
       const double* in = H.data() + kElementDofs * j + kNodeDofs * a;
       for (int i = 0; i < kNodeDofs; ++i) out[i] += in[i];
     }
+  }
+}
+
+void Assembly::MultiplyMass(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const {
+  y.setZero();
+  for (const std::vector<ElementChunk>& color : colors_) {
+    ForEachInClass(color, [&](int el) {
+      const ModelElement& e = model_.elements()[static_cast<std::size_t>(el)];
+      // Column k of X is nodal vector k of the element; Y = X m_e (m_e symmetric).
+      Eigen::Matrix<double, 3, 8> X;
+      X.leftCols<4>() = x.segment<12>(NodeDof(e.nodes[0], 0)).reshaped(3, 4);
+      X.rightCols<4>() = x.segment<12>(NodeDof(e.nodes[1], 0)).reshaped(3, 4);
+      const Eigen::Matrix<double, 3, 8> Y = X * e.element.mass_block();
+      y.segment<12>(NodeDof(e.nodes[0], 0)) += Y.leftCols<4>().reshaped();
+      y.segment<12>(NodeDof(e.nodes[1], 0)) += Y.rightCols<4>().reshaped();
+      return 0;
+    });
   }
 }
 
@@ -203,7 +239,7 @@ bool Assembly::CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eig
   // element (det F <= 0 at a Gauss point) makes the evaluation fail so that a solver cuts its
   // step.
   int inverted = 0;
-  for (const std::vector<int>& color : colors_) {
+  for (const std::vector<ElementChunk>& color : colors_) {
     inverted += ForEachInClass(color, [&](int el) {
       const ModelElement& e = model_.elements()[static_cast<std::size_t>(el)];
       Vec24 f;
@@ -217,24 +253,33 @@ bool Assembly::CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eig
 }
 
 bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK,
-                          double wC, double wM, std::span<double> kvals) const {
+                          double wC, double wM, const BlockValues& kvals) const {
   // Elements: wK df/dq + wC df/dv (f_int + f_damp = -Q_int).
+  // Elements whose contribution is zero for these weights (wK = 0 on an undamped element) are
+  // skipped, scatter included. A non-finite element block (any NaN or Inf makes its sum
+  // non-finite) is counted here, so that callers need not scan the assembled values.
+  int non_finite = 0;
   if (wK != 0.0 || wC != 0.0) {
-    for (const std::vector<int>& color : colors_) {
-      ForEachInClass(color, [&](int el) {
+    for (const std::vector<ElementChunk>& color : colors_) {
+      non_finite += ForEachInClass(color, [&](int el) {
+        const BeamElement& element = model_.elements()[static_cast<std::size_t>(el)].element;
+        if (!element.HasTangent(wK, wC)) return 0;
         Mat24 H = Mat24::Zero();
-        model_.elements()[static_cast<std::size_t>(el)].element.AddTangent(Gather(q, el), Gather(v, el), wK, wC, H);
+        element.AddTangent(Gather(q, el), Gather(v, el), wK, wC, H);
         ScatterElement(el, H, kvals);
-        return 0;
+        return std::isfinite(H.sum()) ? 0 : 1;
       });
     }
   }
   // Mass.
   if (wM != 0.0) {
-    for (std::size_t k = 0; k < mass_values_.size(); ++k) kvals[k] += wM * mass_values_[k];
+    for (Index c = 0; c < qq_.cols; ++c) {
+      double* column = kvals.column(c);
+      for (Index k = qq_.colptr[c]; k < qq_.colptr[c + 1]; ++k) column[k] += wM * mass_values_[static_cast<std::size_t>(k)];
+    }
   }
   // Load stiffness of follower moments: -dQ/dq.
-  bool ok = true;
+  bool ok = non_finite == 0 && std::isfinite(wM);
   if (wK != 0.0) {
     for (std::size_t i = 0; i < model_.moments().size(); ++i) {
       const NodalMoment& load = model_.moments()[i];
@@ -243,14 +288,17 @@ bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eig
         ok = false;
         continue;
       }
-      for (int k = 0; k < 81; ++k) kvals[moment_slots_[i][k]] -= wK * dQ.data()[k];
+      for (int j = 0; j < 9; ++j) {
+        double* column = kvals.column(NodeDof(load.node, kSlopeX + j));
+        for (int r = 0; r < 9; ++r) column[moment_slots_[i][9 * j + r]] -= wK * dQ(r, j);
+      }
     }
   }
   return ok;
 }
 
 void Assembly::AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& lambda,
-                                    double w, std::span<double> kvals) const {
+                                    double w, const BlockValues& kvals) const {
   (void)at;
   const auto& constraints = model_.constraints();
   for (std::size_t c = 0; c < constraints.size(); ++c) {
@@ -261,8 +309,13 @@ void Assembly::AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q,
     scratch_lambda_[c] = lambda.segment(constraint_offset_[c], con.size());
     scratch_h_[c].setZero();
     con.AddHessian(scratch_x_[c], scratch_lambda_[c], w, scratch_h_[c]);
-    const double* h = scratch_h_[c].data();
-    for (std::size_t k = 0; k < constraint_h_slots_[c].size(); ++k) kvals[constraint_h_slots_[c][k]] += h[k];
+    const std::size_t nd = dofs.size();
+    for (std::size_t j = 0; j < nd; ++j) {
+      double* column = kvals.column(dofs[j]);
+      for (std::size_t i = 0; i < nd; ++i) {
+        column[constraint_h_slots_[c][j * nd + i]] += scratch_h_[c](static_cast<Index>(i), static_cast<Index>(j));
+      }
+    }
   }
 }
 
@@ -341,7 +394,9 @@ void Assembly::CalcVelocityConstraintJacobian(const Instant& at, const Eigen::Ve
 }
 
 double Assembly::KineticEnergy(const Eigen::VectorXd& v) const {
-  return 0.5 * v.dot(View(qq_, mass_values_) * v);
+  Eigen::VectorXd Mv(v.size());
+  MultiplyMass(v, Mv);
+  return 0.5 * v.dot(Mv);
 }
 
 double Assembly::StrainEnergy(const Eigen::VectorXd& q) const {

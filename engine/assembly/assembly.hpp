@@ -30,14 +30,23 @@ class Assembly {
   int num_q() const { return n_; }
   int num_lambda() const { return m_; }
   int threads() const { return threads_; }
-  // Colour classes of the elements: no two elements of one class share a node.
-  const std::vector<std::vector<int>>& element_colors() const { return colors_; }
+  // Consecutive elements [begin, end), evaluated in order on one thread.
+  struct ElementChunk {
+    int begin;
+    int end;
+  };
+  // Colour classes of element chunks (threads.hpp): no two chunks of one class share a node.
+  const std::vector<std::vector<ElementChunk>>& element_colors() const { return colors_; }
   // First multiplier row of constraint c.
   int constraint_offset(int c) const { return constraint_offset_[static_cast<std::size_t>(c)]; }
   const CscPattern& qq_pattern() const { return qq_; }
   const CscPattern& g_pattern() const { return g_; }
   // The mass matrix values in qq_pattern() order (constant for ANCF).
   std::span<const double> mass_values() const { return mass_values_; }
+  // y = M x, element by element from the 8 x 8 shape mass blocks (M_e = m_e (x) I3): the same
+  // product as View(qq_pattern(), mass_values()) * x up to round-off, without streaming the
+  // sparse values and indices, and bitwise identical for every thread count.
+  void MultiplyMass(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;
 
   // Q_ext: gravity, nodal forces, follower moments, each scaled by its time function and by
   // at.scale. Returns false when a loaded node frame is inverted (det [r_x r_y r_z] <= 0).
@@ -46,12 +55,15 @@ class Assembly {
   // (det F <= 0 at a Gauss point) or an inverted loaded node frame.
   bool CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                   Eigen::Ref<Eigen::VectorXd> Q) const;
-  // kvals += wK (-dQ/dq) + wC (-dQ/dv) + wM M (load stiffness included). false as CalcForces.
+  // kvals += wK (-dQ/dq) + wC (-dQ/dv) + wM M (load stiffness included). Returns false when an
+  // element block is not finite or a loaded node frame is inverted (then kvals is incomplete).
+  // kvals: values in qq_pattern() order, or a system's values through a block placing
+  // qq_pattern() (BlockSystem::Placed), added to directly.
   bool AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC,
-                  double wM, std::span<double> kvals) const;
-  // kvals += w d(Phi_q^T lambda)/dq.
+                  double wM, const BlockValues& kvals) const;
+  // kvals += w d(Phi_q^T lambda)/dq (kvals as for AddTangent).
   void AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& lambda, double w,
-                            std::span<double> kvals) const;
+                            const BlockValues& kvals) const;
 
   // Phi(q, at), Phi_t, and gamma = -(Phi_q v)_q v - 2 Phi_qt v - Phi_tt (m entries each).
   void CalcPhi(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> phi) const;
@@ -73,15 +85,15 @@ class Assembly {
 
  private:
   Vec24 Gather(const Eigen::VectorXd& q, int element) const;
-  void ScatterElement(int element, const Mat24& H, std::span<double> kvals) const;
+  void ScatterElement(int element, const Mat24& H, const BlockValues& kvals) const;
   // Sum of fn(element) over one colour class, on threads_ threads when the class is large enough
-  // (every element of a class writes its own entries).
+  // (every chunk of a class writes its own entries).
   template <class Fn>
-  int ForEachInClass(const std::vector<int>& color, Fn&& fn) const;
+  int ForEachInClass(const std::vector<ElementChunk>& color, Fn&& fn) const;
 
   const Model& model_;
   int threads_ = 1;
-  std::vector<std::vector<int>> colors_;
+  std::vector<std::vector<ElementChunk>> colors_;
   int n_ = 0;
   int m_ = 0;
   std::vector<int> constraint_offset_;

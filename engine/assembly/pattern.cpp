@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace ancf {
 
@@ -70,22 +71,51 @@ BlockSystem::BlockSystem(Index size, const std::vector<Placement>& blocks) {
     }
   }
   pattern_ = MakePattern(size, size, std::move(entries));
-  slots_.resize(blocks.size());
+  runs_.resize(blocks.size());
+  shifts_.resize(blocks.size());
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const Placement& b = blocks[i];
-    slots_[i].resize(static_cast<std::size_t>(b.pattern->nnz()));
+    std::vector<Run>& runs = runs_[i];
+    // Column by column placement: entry k of column c at slot k + shift[c] (untransposed blocks
+    // whose column entries land in consecutive slots).
+    std::vector<Index> shift(static_cast<std::size_t>(b.pattern->cols), 0);
+    bool by_column = !b.transposed;
     for (Index c = 0; c < b.pattern->cols; ++c) {
       for (Index k = b.pattern->colptr[c]; k < b.pattern->colptr[c + 1]; ++k) {
         const auto [row, col] = placed(b, b.pattern->rowind[k], c);
-        slots_[i][k] = pattern_.Find(row, col);
+        const Index slot = pattern_.Find(row, col);
+        if (k == b.pattern->colptr[c]) {
+          shift[static_cast<std::size_t>(c)] = slot - k;
+        } else if (slot - k != shift[static_cast<std::size_t>(c)]) {
+          by_column = false;
+        }
+        if (!runs.empty() && runs.back().entry + runs.back().length == k && runs.back().slot + runs.back().length == slot) {
+          ++runs.back().length;
+        } else {
+          runs.push_back({k, slot, 1});
+        }
       }
     }
+    runs.shrink_to_fit();
+    if (by_column) shifts_[i] = std::move(shift);
   }
 }
 
+BlockValues BlockSystem::Placed(int block, std::span<double> values) const {
+  const auto b = static_cast<std::size_t>(block);
+  if (b >= shifts_.size() || shifts_[b].empty()) {
+    throw std::logic_error("BlockSystem::Placed: block " + std::to_string(block) + " is not placed column by column");
+  }
+  if (static_cast<Index>(values.size()) != pattern_.nnz()) throw std::logic_error("BlockSystem::Placed: wrong values size");
+  return BlockValues(values, shifts_[b]);
+}
+
 void BlockSystem::Scatter(int block, double w, std::span<const double> block_values, std::span<double> values) const {
-  const std::vector<Index>& slots = slots_[static_cast<std::size_t>(block)];
-  for (std::size_t k = 0; k < slots.size(); ++k) values[slots[k]] += w * block_values[k];
+  for (const Run& run : runs_[static_cast<std::size_t>(block)]) {
+    const double* in = block_values.data() + run.entry;
+    double* out = values.data() + run.slot;
+    for (Index i = 0; i < run.length; ++i) out[i] += w * in[i];
+  }
 }
 
 }  // namespace ancf

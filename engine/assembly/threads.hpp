@@ -1,7 +1,10 @@
-// Threads of the element loops (DESIGN §1.2, issue #8). The element loops of the assembly run
-// over colour classes of elements that share no node, so within a class every element writes
-// its own entries of the force vector and of the matrix values; classes are summed in a fixed
-// order. Results are therefore bitwise identical for every thread count.
+// Threads of the element loops (DESIGN §1.2, issue #8). The elements are cut into chunks of up
+// to kChunkElements consecutive elements, and the element loops of the assembly run over colour
+// classes of chunks that share no node: within a class every chunk writes its own entries of the
+// force vector and of the matrix values, each chunk in element order on one thread, and classes
+// are summed in a fixed order. Results are therefore bitwise identical for every thread count.
+// Chunks rather than single elements keep a class's writes together in memory: a beam's two
+// classes then touch each matrix column once, not twice (alternate elements would).
 //   0 (default): automatic, the OpenMP default (OMP_NUM_THREADS, else the hardware threads)
 //   n >= 1: n threads
 // A colour class with fewer than kMinParallelElements elements runs on the calling thread (the
@@ -11,6 +14,7 @@
 namespace ancf {
 
 inline constexpr int kMinParallelElements = 64;
+inline constexpr int kChunkElements = 32;
 
 // Sets the process-wide thread count for assemblies constructed afterwards; throws
 // std::invalid_argument for n < 0.

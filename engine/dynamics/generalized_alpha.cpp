@@ -99,8 +99,8 @@ struct Workspace {
   Eigen::VectorXd Q, Mqdd, r, rhs;
   // Absolute increment tolerances atol_q [m or -] and atol_lambda [N].
   Eigen::VectorXd atol_q, atol_lambda;
-  // Values of the coordinate block, of G = Phi_q and of the KKT matrix.
-  std::vector<double> kvals, gvals, kkt_values;
+  // Values of G = Phi_q and of the KKT matrix.
+  std::vector<double> gvals, kkt_values;
   BlockSystem kkt;
   KluSolver klu;
   // The factorized iteration matrix: valid, for which step size [s], and the last measured
@@ -117,7 +117,6 @@ struct Workspace {
         Q(n), Mqdd(n), r(n + m), rhs(n + m),
         atol_q(n),
         atol_lambda(m),
-        kvals(static_cast<std::size_t>(assembly.qq_pattern().nnz())),
         gvals(static_cast<std::size_t>(assembly.g_pattern().nnz())),
         kkt(n + m, {{&assembly.qq_pattern(), 0, 0, false},
                     {&assembly.g_pattern(), n, 0, false},
@@ -161,7 +160,7 @@ bool CalcResidual(const Assembly& assembly, const Coefficients& c, const Instant
   if (!assembly.CalcForces(at, ws.q, ws.v, ws.Q)) return false;
   assembly.CalcConstraintJacobian(at, ws.q, ws.gvals);
   // Equilibrium rows.
-  ws.Mqdd.noalias() = View(assembly.qq_pattern(), assembly.mass_values()) * ws.qdd;
+  assembly.MultiplyMass(ws.qdd, ws.Mqdd);
   ws.r.head(ws.n) = c.mass_weight * ws.Mqdd - ws.Q + c.history_weight * ws.history_n;
   if (ws.m > 0) {
     ws.r.head(ws.n).noalias() += View(assembly.g_pattern(), ws.gvals).transpose() * ws.lambda;
@@ -229,18 +228,17 @@ StepResult TryStep(const Assembly& assembly, const Coefficients& c, const Genera
     const bool form = !modified || !ws.matrix_valid || ws.matrix_h != h ||
                       (settings.newton == NewtonUpdate::kPerStep && k == 1);
     if (form) {
-      // Scaled coordinate block s S_t (the constraint Hessian included).
-      std::fill(ws.kvals.begin(), ws.kvals.end(), 0.0);
+      // KKT matrix [s S_t, G^T; G, 0]: the scaled coordinate block s S_t (the constraint
+      // Hessian included) added straight into its block, then the numerical factorization.
       ++stats.jacobian_evaluations;
       ws.matrix_valid = false;
-      if (!assembly.AddTangent(at, ws.q, ws.v, wK, wC, wM, ws.kvals)) {
+      std::fill(ws.kkt_values.begin(), ws.kkt_values.end(), 0.0);
+      const BlockValues k_block = ws.kkt.Placed(0, ws.kkt_values);
+      if (!assembly.AddTangent(at, ws.q, ws.v, wK, wC, wM, k_block)) {
         result.failure = StepFailure::kForces;
         return result;
       }
-      if (m > 0) assembly.AddConstraintHessian(at, ws.q, ws.lambda, s, ws.kvals);
-      // KKT matrix [s S_t, G^T; G, 0] and its numerical factorization.
-      std::fill(ws.kkt_values.begin(), ws.kkt_values.end(), 0.0);
-      ws.kkt.Scatter(0, 1.0, ws.kvals, ws.kkt_values);
+      if (m > 0) assembly.AddConstraintHessian(at, ws.q, ws.lambda, s, k_block);
       ws.kkt.Scatter(1, 1.0, ws.gvals, ws.kkt_values);
       ws.kkt.Scatter(2, 1.0, ws.gvals, ws.kkt_values);
       if (!ws.klu.Refactor(ws.kkt_values)) {

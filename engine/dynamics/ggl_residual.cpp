@@ -51,7 +51,7 @@ GglSystem::GglSystem(const Assembly& assembly)
       Q_(n_),
       phi_(m_),
       phi_t_(m_),
-      kvals_(static_cast<std::size_t>(assembly.qq_pattern().nnz())),
+      kvals_(hessian_.nnz() > 0 ? static_cast<std::size_t>(assembly.qq_pattern().nnz()) : 0),
       gvals_(static_cast<std::size_t>(assembly.g_pattern().nnz())),
       gq_vals_(gvals_.size(), 0.0),
       hvals_(static_cast<std::size_t>(hessian_.nnz())),
@@ -76,7 +76,7 @@ bool GglSystem::Residual(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
   // F_q = q' - v + G^T mu, F_v = M v' - Q + G^T lambda (sparse products written in place).
   r.segment(0, n_) = yp.segment(0, n_) - v_;
   r.segment(0, n_).noalias() += G.transpose() * mu_;
-  r.segment(n_, n_).noalias() = View(assembly_.qq_pattern(), assembly_.mass_values()) * yp.segment(n_, n_);
+  assembly_.MultiplyMass(yp.segment(n_, n_), r.segment(n_, n_));
   r.segment(n_, n_) -= Q_;
   r.segment(n_, n_).noalias() += G.transpose() * lambda_;
   if (m_ > 0) {
@@ -103,26 +103,30 @@ bool GglSystem::Jacobian(double t, double cj, const Eigen::Ref<const Eigen::Vect
   system_.Scatter(kQvIdentity, -1.0, ones_, values);
   system_.Scatter(kQmu, 1.0, gvals_, values);
   if (hessian_.nnz() > 0) {
-    std::fill(kvals_.begin(), kvals_.end(), 0.0);
+    // AddConstraintHessian writes only the hessian_ slots of the coordinate pattern.
+    for (Index slot : hessian_slots_) kvals_[static_cast<std::size_t>(slot)] = 0.0;
     assembly_.AddConstraintHessian(at, q_, mu_, 1.0, kvals_);
-    for (std::size_t k = 0; k < hessian_slots_.size(); ++k) hvals_[k] = kvals_[hessian_slots_[k]];
+    for (std::size_t k = 0; k < hessian_slots_.size(); ++k) hvals_[k] = kvals_[static_cast<std::size_t>(hessian_slots_[k])];
     system_.Scatter(kQqHessian, 1.0, hvals_, values);
   }
-  // Row block F_v: K_t + (G^T lambda)_q, cj M + C_t, G^T.
-  std::fill(kvals_.begin(), kvals_.end(), 0.0);
-  bool ok = assembly_.AddTangent(at, q_, v_, 1.0, 0.0, 0.0, kvals_);
-  assembly_.AddConstraintHessian(at, q_, lambda_, 1.0, kvals_);
-  system_.Scatter(kVq, 1.0, kvals_, values);
-  std::fill(kvals_.begin(), kvals_.end(), 0.0);
-  ok = assembly_.AddTangent(at, q_, v_, 0.0, 1.0, cj, kvals_) && ok;
-  system_.Scatter(kVv, 1.0, kvals_, values);
+  // Row block F_v: K_t + (G^T lambda)_q, cj M + C_t, G^T, added straight into the values.
+  const BlockValues vq = system_.Placed(kVq, values), vv = system_.Placed(kVv, values);
+  bool ok = assembly_.AddTangent(at, q_, v_, 1.0, 0.0, 0.0, vq);
+  assembly_.AddConstraintHessian(at, q_, lambda_, 1.0, vq);
+  ok = assembly_.AddTangent(at, q_, v_, 0.0, 1.0, cj, vv) && ok;
   system_.Scatter(kVlambda, 1.0, gvals_, values);
   // Row blocks F_lam: G; F_mu: (G v)_q, G.
   system_.Scatter(kLambdaQ, 1.0, gvals_, values);
   assembly_.CalcVelocityConstraintJacobian(at, q_, v_, gq_vals_);
   system_.Scatter(kMuQ, 1.0, gq_vals_, values);
   system_.Scatter(kMuV, 1.0, gvals_, values);
-  return ok && std::all_of(values.begin(), values.end(), [](double x) { return std::isfinite(x); });
+  // Finite values without scanning them: the element blocks were checked one by one
+  // (AddTangent), the identity and mass blocks are finite, and the constraint blocks are
+  // checked here; the constraint Hessians are finite for a finite state.
+  const auto finite = [](const std::vector<double>& x) {
+    return std::all_of(x.begin(), x.end(), [](double e) { return std::isfinite(e); });
+  };
+  return ok && std::isfinite(cj) && y.allFinite() && finite(gvals_) && finite(gq_vals_) && finite(hvals_);
 }
 
 }  // namespace ancf

@@ -46,7 +46,8 @@ class GglSystem {
   BlockSystem system_;
   // Scratch sized once.
   Eigen::VectorXd q_, v_, lambda_, mu_, Q_, phi_, phi_t_;
-  std::vector<double> kvals_, gvals_, gq_vals_;
+  std::vector<double> kvals_;  // coordinate-pattern values for (G^T mu)_q (nonlinear constraints only)
+  std::vector<double> gvals_, gq_vals_;
   std::vector<double> hvals_;
   std::vector<Index> hessian_slots_;  // qq slot of each hessian_ entry
   std::vector<double> ones_;

@@ -264,6 +264,9 @@ double BeamElement::CalcForce(const Vec24& e, const Vec24& v, Vec24& f) const {
 }
 
 void BeamElement::AddTangent(const Vec24& e, const Vec24& v, double wK, double wC, Mat24& H) const {
+  // Zero weights add nothing (an undamped element under wK = 0, as in the velocity columns of
+  // the GGL Jacobian): skip the whole kernel.
+  if (!HasTangent(wK, wC)) return;
   Evaluate(e, material_.damping > 0.0 ? &v : nullptr, wK, wC, nullptr, &H);
 }
 
@@ -361,7 +364,7 @@ double BeamElement::EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double
         dd.col(PairIndex(k, l)) = (Dc(0, k) * Dc(0, l) + Dc(1, k) * Dc(1, l) + Dc(2, k) * Dc(2, l)).matrix();
       }
     }
-    dd_ff.noalias() += dd.transpose() * ff;
+    dd_ff.noalias() += dd.transpose().lazyProduct(ff);
     Eigen::Matrix<double, 3 * P, 8> sd;  // segment c of column k: sum_a w S_ca D_ak
     for (int k = 0; k < kShapeFunctions; ++k) {
       for (int c = 0; c < 3; ++c) {
@@ -369,7 +372,7 @@ double BeamElement::EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double
             (sw[kSym[c][0]] * Dc(0, k) + sw[kSym[c][1]] * Dc(1, k) + sw[kSym[c][2]] * Dc(2, k)).matrix();
       }
     }
-    geometric.noalias() += b.d.transpose() * sd;
+    geometric.noalias() += b.d.transpose().lazyProduct(sd);
   }
   if (f) {
     for (int k = 0; k < kShapeFunctions; ++k) f->segment<3>(3 * k) += ft.row(k).transpose();

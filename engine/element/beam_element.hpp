@@ -86,6 +86,8 @@ class BeamElement {
   double CalcForce(const Vec24& e, const Vec24& v, Vec24& f) const;
   // H += wK * d(f + f_d)/de + wC * d(f_d)/dv (DESIGN §1.3 with Q = -f - f_d).
   void AddTangent(const Vec24& e, const Vec24& v, double wK, double wC, Mat24& H) const;
+  // Whether AddTangent with these weights adds anything: wK != 0, or wC != 0 with damping.
+  bool HasTangent(double wK, double wC) const { return wK != 0.0 || (wC != 0.0 && material_.damping > 0.0); }
 
   // Strain and stress at the parametric point (xi in [0,1], eta, zeta in [-1/2, 1/2]); for the
   // enhanced formulation the stress is D0 E plus the Poisson part Dv evaluated at that point.

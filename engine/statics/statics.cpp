@@ -43,7 +43,7 @@ struct StaticProblem {
   Instant at;
   int n, m;
   Eigen::VectorXd q, lambda, v0, Q, phi;
-  std::vector<double> kvals, gvals;
+  std::vector<double> gvals;
   BlockSystem system;
   std::string last_error;
 
@@ -57,7 +57,6 @@ struct StaticProblem {
         v0(Eigen::VectorXd::Zero(n)),
         Q(n),
         phi(m),
-        kvals(static_cast<std::size_t>(a.qq_pattern().nnz())),
         gvals(static_cast<std::size_t>(a.g_pattern().nnz())),
         system(n + m, {{&a.qq_pattern(), 0, 0, false}, {&a.g_pattern(), n, 0, false}, {&a.g_pattern(), 0, n, true}}) {}
 
@@ -95,14 +94,14 @@ int ResidualCallback(N_Vector u, N_Vector fval, void* data) {
 int JacobianCallback(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector) try {
   auto* p = static_cast<StaticProblem*>(data);
   p->Unpack(u);
-  std::fill(p->kvals.begin(), p->kvals.end(), 0.0);
-  const bool ok = p->assembly.AddTangent(p->at, p->q, p->v0, 1.0, 0.0, 0.0, p->kvals);
-  p->assembly.AddConstraintHessian(p->at, p->q, p->lambda, 1.0, p->kvals);
-  p->assembly.CalcConstraintJacobian(p->at, p->q, p->gvals);
-  // Pattern arrays first (SUNDIALS zeroes them), then [K, G^T; G, 0].
+  // Pattern arrays first (SUNDIALS zeroes them; WritePattern zeroes the values), then
+  // [K, G^T; G, 0] with K added straight into its block.
   sundials::WritePattern(p->system.pattern(), J);
   std::span<double> values(SUNSparseMatrix_Data(J), static_cast<std::size_t>(p->system.pattern().nnz()));
-  p->system.Scatter(0, 1.0, p->kvals, values);
+  const BlockValues k = p->system.Placed(0, values);
+  const bool ok = p->assembly.AddTangent(p->at, p->q, p->v0, 1.0, 0.0, 0.0, k);
+  p->assembly.AddConstraintHessian(p->at, p->q, p->lambda, 1.0, k);
+  p->assembly.CalcConstraintJacobian(p->at, p->q, p->gvals);
   p->system.Scatter(1, 1.0, p->gvals, values);
   p->system.Scatter(2, 1.0, p->gvals, values);
   return ok ? 0 : 1;

@@ -115,19 +115,28 @@ TEST(AssemblyThreads, ColourClassesShareNoNodeAndResultsAreBitwiseIdentical) {
     q(i) += 1e-4 * std::sin(0.37 * static_cast<double>(i));
     v(i) = std::cos(0.11 * static_cast<double>(i));
   }
-  Eigen::VectorXd Q[2];
+  Eigen::VectorXd Q[2], Mv[2];
   std::vector<double> k[2];
   for (int t = 0; t < 2; ++t) {
     SetElementThreads(t + 1);
     const Assembly assembly(model);
     EXPECT_EQ(assembly.threads(), HaveOpenMp() ? t + 1 : 1);
-    // Classes: every element once, no node twice within a class.
+    // Classes of chunks: every element once, in chunks of at most kChunkElements consecutive
+    // elements, and no node in two chunks of one class.
     std::vector<int> seen(model.elements().size(), 0);
-    for (const std::vector<int>& color : assembly.element_colors()) {
-      std::vector<int> nodes;
-      for (int el : color) {
-        ++seen[static_cast<std::size_t>(el)];
-        for (int node : model.elements()[static_cast<std::size_t>(el)].nodes) nodes.push_back(node);
+    for (const auto& color : assembly.element_colors()) {
+      std::vector<int> nodes;  // each chunk's distinct nodes
+      for (const Assembly::ElementChunk& chunk : color) {
+        EXPECT_GT(chunk.end, chunk.begin);
+        EXPECT_LE(chunk.end - chunk.begin, kChunkElements);
+        std::vector<int> chunk_nodes;
+        for (int el = chunk.begin; el < chunk.end; ++el) {
+          ++seen[static_cast<std::size_t>(el)];
+          for (int node : model.elements()[static_cast<std::size_t>(el)].nodes) chunk_nodes.push_back(node);
+        }
+        std::sort(chunk_nodes.begin(), chunk_nodes.end());
+        chunk_nodes.erase(std::unique(chunk_nodes.begin(), chunk_nodes.end()), chunk_nodes.end());
+        nodes.insert(nodes.end(), chunk_nodes.begin(), chunk_nodes.end());
       }
       std::sort(nodes.begin(), nodes.end());
       EXPECT_EQ(std::adjacent_find(nodes.begin(), nodes.end()), nodes.end());
@@ -138,10 +147,13 @@ TEST(AssemblyThreads, ColourClassesShareNoNodeAndResultsAreBitwiseIdentical) {
     ASSERT_TRUE(assembly.CalcForces({0.1, 1.0}, q, v, Q[t]));
     k[t].assign(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0);
     ASSERT_TRUE(assembly.AddTangent({0.1, 1.0}, q, v, 1.0, 0.5, 2.0, k[t]));
+    Mv[t].resize(assembly.num_q());
+    assembly.MultiplyMass(v, Mv[t]);
   }
   SetElementThreads(0);
   // Bitwise: exact equality, not a tolerance.
   EXPECT_TRUE((Q[0].array() == Q[1].array()).all());
+  EXPECT_TRUE((Mv[0].array() == Mv[1].array()).all());
   EXPECT_TRUE(k[0] == k[1]);
 }
 
@@ -175,6 +187,14 @@ TEST(Assembly, MassEnergiesAndGravityAreConsistent) {
   for (int node = 0; node < model.num_nodes(); ++node) v(NodeDof(node, 2)) = 1.0;
   EXPECT_NEAR(2.0 * assembly.KineticEnergy(v), model.mass(), kRelRoundoff * model.mass());
   EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), kRelRoundoff * M.cwiseAbs().maxCoeff());
+  // The element-by-element product equals the assembled sparse matrix times x.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd x(n), Mx(n);
+  for (int i = 0; i < n; ++i) x(i) = u(rng);
+  assembly.MultiplyMass(x, Mx);
+  const Eigen::VectorXd Mx_sparse = View(assembly.qq_pattern(), assembly.mass_values()) * x;
+  EXPECT_LT((Mx - Mx_sparse).cwiseAbs().maxCoeff(), kRelRoundoff * Mx_sparse.cwiseAbs().maxCoeff());
   // Gravity potential: V = -Q_g^T q, so lifting everything by 1 m along y changes V by m g.
   const Instant at{2.5, 1.0};
   Eigen::VectorXd q = model.reference(), lifted = q;

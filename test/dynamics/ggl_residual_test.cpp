@@ -2,6 +2,7 @@
 // dF/dy + cj dF/dy' against central finite differences.
 #include "engine/dynamics/ggl_residual.hpp"
 
+#include <limits>
 #include <memory>
 #include <random>
 
@@ -10,6 +11,7 @@
 
 #include "constraints/all.hpp"
 #include "engine/dynamics/initial_conditions.hpp"
+#include "engine/model/dofs.hpp"
 
 namespace ancf {
 namespace {
@@ -19,11 +21,13 @@ namespace {
 constexpr double kFdStep = 1e-6;
 constexpr double kFdRelTolerance = 1e-6;
 
-Model DampedPendulumWithJoints() {
+// damping: the Kelvin-Voigt coefficient [s]; undamped elements add nothing to the velocity
+// columns and are skipped there (BeamElement::HasTangent).
+Model PendulumWithJoints(double damping = 1e-3) {
   Model model;
   TaperedBeamSpec beam;
   beam.elements = 3;
-  beam.material.damping = 1e-3;
+  beam.material.damping = damping;
   model.AddTaperedBeam(beam);
   model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
   model.AddConstraint(std::make_unique<PrescribedMotion>(3, 2, 0.0, 0.01, TimeFunction::Ramp(0.0, 1.0)));
@@ -33,7 +37,7 @@ Model DampedPendulumWithJoints() {
 }
 
 TEST(GglResidual, VanishesAtConsistentInitialValues) {
-  const Model model = DampedPendulumWithJoints();
+  const Model model = PendulumWithJoints();
   const Assembly assembly(model);
   GglSystem ggl(assembly);
   const int n = ggl.num_q(), m = ggl.num_lambda();
@@ -49,39 +53,61 @@ TEST(GglResidual, VanishesAtConsistentInitialValues) {
 }
 
 TEST(GglResidual, JacobianMatchesFiniteDifferences) {
-  const Model model = DampedPendulumWithJoints();
+  for (const double damping : {1e-3, 0.0}) {
+    SCOPED_TRACE(damping);
+    const Model model = PendulumWithJoints(damping);
+    const Assembly assembly(model);
+    GglSystem ggl(assembly);
+    const int N = ggl.size();
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> u(-0.02, 0.02);
+    Eigen::VectorXd y(N), yp(N);
+    for (int i = 0; i < N; ++i) {
+      y(i) = u(rng);
+      yp(i) = 50 * u(rng);
+    }
+    y.head(ggl.num_q()) += model.reference();
+    const double t = 0.5, cj = 1234.5;
+    std::vector<double> values(static_cast<std::size_t>(ggl.pattern().nnz()));
+    ASSERT_TRUE(ggl.Jacobian(t, cj, y, values));
+    const Eigen::MatrixXd J(View(ggl.pattern(), values));
+    Eigen::MatrixXd J_fd(N, N);
+    Eigen::VectorXd rp(N), rm(N);
+    for (int j = 0; j < N; ++j) {
+      // dF/dy_j + cj dF/dy'_j.
+      Eigen::VectorXd y_p = y, y_m = y, yp_p = yp, yp_m = yp;
+      y_p(j) += kFdStep;
+      y_m(j) -= kFdStep;
+      ggl.Residual(t, y_p, yp, rp);
+      ggl.Residual(t, y_m, yp, rm);
+      J_fd.col(j) = (rp - rm) / (2 * kFdStep);
+      yp_p(j) += kFdStep;
+      yp_m(j) -= kFdStep;
+      ggl.Residual(t, y, yp_p, rp);
+      ggl.Residual(t, y, yp_m, rm);
+      J_fd.col(j) += cj * (rp - rm) / (2 * kFdStep);
+    }
+    EXPECT_LT((J_fd - J).cwiseAbs().maxCoeff(), kFdRelTolerance * J.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(GglResidual, NonFiniteStateIsReportedByResidualAndJacobian) {
+  // Without a scan of the assembled values, a NaN coordinate must still be reported: the
+  // element blocks are checked one by one.
+  const Model model = PendulumWithJoints(0.0);
   const Assembly assembly(model);
   GglSystem ggl(assembly);
-  const int N = ggl.size();
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<double> u(-0.02, 0.02);
-  Eigen::VectorXd y(N), yp(N);
-  for (int i = 0; i < N; ++i) {
-    y(i) = u(rng);
-    yp(i) = 50 * u(rng);
-  }
-  y.head(ggl.num_q()) += model.reference();
-  const double t = 0.5, cj = 1234.5;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(ggl.size()), yp = y, r(ggl.size());
+  y.head(ggl.num_q()) = model.reference();
   std::vector<double> values(static_cast<std::size_t>(ggl.pattern().nnz()));
-  ASSERT_TRUE(ggl.Jacobian(t, cj, y, values));
-  const Eigen::MatrixXd J(View(ggl.pattern(), values));
-  Eigen::MatrixXd J_fd(N, N);
-  Eigen::VectorXd rp(N), rm(N);
-  for (int j = 0; j < N; ++j) {
-    // dF/dy_j + cj dF/dy'_j.
-    Eigen::VectorXd y_p = y, y_m = y, yp_p = yp, yp_m = yp;
-    y_p(j) += kFdStep;
-    y_m(j) -= kFdStep;
-    ggl.Residual(t, y_p, yp, rp);
-    ggl.Residual(t, y_m, yp, rm);
-    J_fd.col(j) = (rp - rm) / (2 * kFdStep);
-    yp_p(j) += kFdStep;
-    yp_m(j) -= kFdStep;
-    ggl.Residual(t, y, yp_p, rp);
-    ggl.Residual(t, y, yp_m, rm);
-    J_fd.col(j) += cj * (rp - rm) / (2 * kFdStep);
-  }
-  EXPECT_LT((J_fd - J).cwiseAbs().maxCoeff(), kFdRelTolerance * J.cwiseAbs().maxCoeff());
+  ASSERT_TRUE(ggl.Jacobian(0.1, 100.0, y, values));
+  y(NodeDof(2, kSlopeX + 1)) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(ggl.Residual(0.1, y, yp, r));
+  EXPECT_FALSE(ggl.Jacobian(0.1, 100.0, y, values));
+  // The tangent alone reports the element block.
+  std::vector<double> kvals(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0);
+  const Eigen::VectorXd q = y.head(ggl.num_q()), v = Eigen::VectorXd::Zero(ggl.num_q());
+  EXPECT_FALSE(assembly.AddTangent({0.1, 1.0}, q, v, 1.0, 0.0, 0.0, kvals));
 }
 
 }  // namespace

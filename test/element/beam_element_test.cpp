@@ -205,6 +205,26 @@ TEST(BeamElementDerivatives, DampingForceAndMatricesMatchFiniteDifferences) {
   }
 }
 
+TEST(BeamElementDerivatives, UndampedElementHasNoVelocityTangent) {
+  // d f / d v = 0 without damping: AddTangent(wK = 0, wC = 1) adds nothing, and says so.
+  const Vec24 e0 = test::StraightReference(1.0);
+  std::mt19937 rng(5);
+  Material damped = kSteel;
+  damped.damping = 1e-3;
+  for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced}) {
+    const BeamElement el(e0, test::PaperSection(), kSteel, Taper::kII, Quadrature{}, formulation);
+    const BeamElement el_damped(e0, test::PaperSection(), damped, Taper::kII, Quadrature{}, formulation);
+    EXPECT_FALSE(el.HasTangent(0.0, 1.0));
+    EXPECT_TRUE(el.HasTangent(1.0, 0.0));
+    EXPECT_TRUE(el_damped.HasTangent(0.0, 1.0));
+    EXPECT_FALSE(el_damped.HasTangent(0.0, 0.0));
+    const Vec24 e = test::Perturbed(e0, 0.03, rng), v = test::Perturbed(Vec24::Zero(), 0.5, rng);
+    Mat24 H = Mat24::Constant(7.0);
+    el.AddTangent(e, v, 0.0, 1.0, H);
+    EXPECT_EQ(H, Mat24::Constant(7.0));
+  }
+}
+
 TEST(BeamElementDerivatives, DampingForceVanishesForRigidVelocity) {
   Material damped = kSteel;
   damped.damping = 1e-2;
