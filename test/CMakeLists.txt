@@ -9,6 +9,7 @@ add_executable(ancfdae_tests
   assembly/assembly_test.cpp
   assembly/pattern_test.cpp
   assembly/allocation_test.cpp
+  linalg/klu_solver_test.cpp
   model/model_test.cpp
   statics/statics_test.cpp
   statics/enhanced_validation_test.cpp

@@ -1,7 +1,8 @@
-// Sparse LU with SuiteSparse KLU (64-bit API, klu_l_*) on a fixed CSC pattern: the symbolic
-// analysis is done once per pattern, each Factor() is numerical only (a fresh factorization with
-// partial pivoting); Refactor() reuses the last pivot order and falls back to Factor() when that
-// fails or its pivots degrade (rcond < eps^(2/3)).
+// Sparse LU with SuiteSparse KLU on a fixed CSC pattern: the symbolic analysis is done once per
+// pattern, each Factor() is numerical only (a fresh factorization with partial pivoting);
+// Refactor() reuses the last pivot order and falls back to Factor() when that fails or its pivots
+// degrade (rcond < eps^(2/3)). KLU's 32-bit API (klu_*) is used whenever the pattern fits it,
+// the 64-bit one (klu_l_*) otherwise.
 #pragma once
 
 #include <cmath>
@@ -15,9 +16,8 @@ namespace ancf {
 
 class KluSolver {
  public:
-  // Analyses the pattern (kept by reference: it must outlive the solver).
+  // Analyses the pattern (its indices are copied).
   explicit KluSolver(const CscPattern& pattern);
-  explicit KluSolver(CscPattern&&) = delete;
   ~KluSolver();
   KluSolver(const KluSolver&) = delete;
   KluSolver& operator=(const KluSolver&) = delete;
@@ -29,8 +29,11 @@ class KluSolver {
   // rhs <- A^-1 rhs with the last factorization; false if none or the size is wrong.
   bool Solve(Eigen::Ref<Eigen::VectorXd> rhs) const;
 
+  struct Impl;  // one implementation per index width (klu_solver.cpp)
+
  private:
-  struct Impl;
+  Index rows_;
+  Index nnz_;
   Impl* impl_;
 };
 
