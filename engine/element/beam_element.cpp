@@ -379,22 +379,24 @@ double BeamElement::EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double
   }
   if (H) {
     // Blocks (k, l) with k >= l from the lower triangle of Gamma; the tangent is symmetric.
+    // Entry (i, j) of block (k, l): lambda Gamma_(3k+i, 3l+j) + mu Gamma_(3k+j, 3l+i) + the
+    // packed (D D^T) x (F F^T) term + delta_ij geometric(k, l). Scalar loops: as Eigen
+    // expressions of 3 x 3 blocks g++ 12 left a per-coefficient call here.
     for (int l = 0; l < kShapeFunctions; ++l) {
       for (int k = l; k < kShapeFunctions; ++k) {
         const int kl = PairIndex(k, l);
         // Diagonal blocks of Gamma hold only their lower triangle.
-        const Mat3 g = k == l ? Mat3(gram.block<3, 3>(3 * k, 3 * l).selfadjointView<Eigen::Lower>())
-                              : Mat3(gram.block<3, 3>(3 * k, 3 * l));
-        Mat3 K = lambda * g + mu * g.transpose();
-        K.diagonal() += dd_ff.row(kl).head<3>().transpose() + Vec3::Constant(geometric(k, l));
-        K(1, 2) += dd_ff(kl, 3);
-        K(2, 1) += dd_ff(kl, 3);
-        K(0, 2) += dd_ff(kl, 4);
-        K(2, 0) += dd_ff(kl, 4);
-        K(0, 1) += dd_ff(kl, 5);
-        K(1, 0) += dd_ff(kl, 5);
-        H->block<3, 3>(3 * k, 3 * l) += wK * K;
-        if (k != l) H->block<3, 3>(3 * l, 3 * k) += wK * K.transpose();
+        const auto gamma = [&](int i, int j) {
+          return (k == l && j > i) ? gram(3 * k + j, 3 * l + i) : gram(3 * k + i, 3 * l + j);
+        };
+        for (int j = 0; j < 3; ++j) {
+          for (int i = 0; i < 3; ++i) {
+            const double K = lambda * gamma(i, j) + mu * gamma(j, i) + dd_ff(kl, kSym[i][j]) +
+                             (i == j ? geometric(k, l) : 0.0);
+            (*H)(3 * k + i, 3 * l + j) += wK * K;
+            if (k != l) (*H)(3 * l + j, 3 * k + i) += wK * K;
+          }
+        }
       }
     }
   }
