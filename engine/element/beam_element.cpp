@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "engine/io/format.hpp"
@@ -59,6 +60,22 @@ Eigen::Matrix<double, 6, 24> StrainDerivative(const Mat3& F, const Mat83& D) {
 
 }  // namespace
 
+BeamElement::Law BeamElement::MakeLaw(double lambda, const Mat3& m) {
+  Law law;
+  law.lambda = lambda;
+  law.m = m;
+  // M = sum_r sigma_r u_r u_r^T over the eigenvalues that are not round-off.
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(m);
+  const double scale = eig.eigenvalues().cwiseAbs().maxCoeff();
+  for (int r = 0; r < 3; ++r) {
+    if (std::abs(eig.eigenvalues()(r)) <= 1e-14 * scale) continue;
+    law.sigma(law.rank) = eig.eigenvalues()(r);
+    law.u.col(law.rank) = eig.eigenvectors().col(r);
+    ++law.rank;
+  }
+  return law;
+}
+
 BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material& material,
                          Taper taper, const Quadrature& quadrature, Formulation formulation)
     : e0_(e0), section_(section), material_(material), taper_(taper), quadrature_(quadrature),
@@ -98,13 +115,20 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
     d_iso_.bottomRightCorner<3, 3>().diagonal().setConstant(mu);
   }
 
+  law_iso_ = MakeLaw(material_.lambda(), Mat3::Constant(material_.mu()));
   // Enhanced formulation: D0 on the full rule, Dv on the beam axis (weight = section area x l).
+  // As laws S = Lambda tr(E) I + 2 M o E: D0 has Lambda = 0, M_aa = E/2 and the shears mu (23)
+  // and k mu (12, 13); Dv has Lambda = lambda, M = (mu - E/2) I.
   if (formulation_ == Formulation::kEnhanced) {
     const double E = material_.E, lambda = material_.lambda(), mu = material_.mu();
     const double k = 10.0 * (1.0 + material_.nu) / (12.0 + 11.0 * material_.nu);
     d_full_.diagonal() << E, E, E, mu, k * mu, k * mu;
     d_axis_.topLeftCorner<3, 3>().setConstant(lambda);
     d_axis_.topLeftCorner<3, 3>().diagonal().array() += 2.0 * mu - E;
+    Mat3 m_full;
+    m_full << 0.5 * E, k * mu, k * mu, k * mu, 0.5 * E, mu, k * mu, mu, 0.5 * E;
+    law_full_ = MakeLaw(0.0, m_full);
+    law_axis_ = MakeLaw(lambda, (mu - 0.5 * E) * Mat3::Identity());
     for (int i = 0; i < quadrature_.nx; ++i) {
       const PointGeometry geo = Geometry(0.5 * (gx.points[i] + 1.0), 0.0, 0.0);
       AddPoint(axis_blocks, geo, 0.5 * gx.weights[i] * geo.det_j0);
@@ -235,16 +259,11 @@ constexpr int PairIndex(int k, int l) { return k <= l ? k * 8 - k * (k - 1) / 2 
 double BeamElement::StrainEnergy(const Vec24& e) const {
   double U = 0.0;
   if (formulation_ == Formulation::kEnhanced) {
-    EvaluateVoigt(*blocks_, d_full_, e, nullptr, 0.0, 0.0, nullptr, nullptr, &U);
-    EvaluateVoigt(*axis_blocks_, d_axis_, e, nullptr, 0.0, 0.0, nullptr, nullptr, &U);
-    return U;
+    EvaluateBlocks<false>(*blocks_, law_full_, e, nullptr, nullptr, 0.0, &U);
+    EvaluateBlocks<false>(*axis_blocks_, law_axis_, e, nullptr, nullptr, 0.0, &U);
+  } else {
+    EvaluateBlocks<true>(*blocks_, law_iso_, e, nullptr, nullptr, 0.0, &U);
   }
-  const double lambda = material_.lambda(), mu = material_.mu();
-  ForEachPoint(*blocks_, [&](const Mat83& D, const Mat3& C0, double w) {
-    const Mat3 F = AsNodalVectors(e) * D;
-    const Mat3 E = 0.5 * (F.transpose() * F - C0);
-    U += 0.5 * w * (StVenantKirchhoff(E, lambda, mu).cwiseProduct(E)).sum();
-  });
   return U;
 }
 
@@ -271,40 +290,57 @@ void BeamElement::AddTangent(const Vec24& e, const Vec24& v, double wK, double w
 }
 
 double BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const {
+  // Kelvin-Voigt damping: the general Voigt path (strain-derivative matrices per point).
+  const bool damped = v && material_.damping > 0.0;
   if (formulation_ == Formulation::kEnhanced) {
-    return std::min(EvaluateVoigt(*blocks_, d_full_, e, v, wK, wC, f, H, nullptr),
-                    EvaluateVoigt(*axis_blocks_, d_axis_, e, v, wK, wC, f, H, nullptr));
+    if (damped) {
+      return std::min(EvaluateVoigt(*blocks_, d_full_, e, v, wK, wC, f, H, nullptr),
+                      EvaluateVoigt(*axis_blocks_, d_axis_, e, v, wK, wC, f, H, nullptr));
+    }
+    return std::min(EvaluateBlocks<false>(*blocks_, law_full_, e, f, H, wK, nullptr),
+                    EvaluateBlocks<false>(*axis_blocks_, law_axis_, e, f, H, wK, nullptr));
   }
-  // Continuum with Kelvin-Voigt damping: the general Voigt path with the isotropic law.
-  if (v && material_.damping > 0.0) return EvaluateVoigt(*blocks_, d_iso_, e, v, wK, wC, f, H, nullptr);
-  return EvaluateContinuum(e, f, H, wK);
+  if (damped) return EvaluateVoigt(*blocks_, d_iso_, e, v, wK, wC, f, H, nullptr);
+  return EvaluateBlocks<true>(*blocks_, law_iso_, e, f, H, wK, nullptr);
 }
 
-double BeamElement::EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double wK) const {
+template <bool kIsotropic>
+double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const Law& law, const Vec24& e, Vec24* f,
+                                   Mat24* H, double wK, double* U) const {
   // Per block of P points, in structure-of-arrays form (column i, segment a of a 3P x 3 matrix
   // holds F_ia at the P points): F = D X^T with one fixed-size product, the metric, strain and
   // w S by array operations, and the force f^T = D^T (F w S) with one more product.
+  // The law S = Lambda tr(E) I + 2 M o E (M symmetric; isotropic: Lambda = lambda, M = mu).
   // Tangent (DESIGN §3.3), for coordinates (k, i), (l, j) (node-major 3k + i):
-  //   K = lambda Gamma_(ki,lj) + mu Gamma_(kj,li) + sum_g w mu (F F^T)_ij (D D^T)_kl
+  //   K = Lambda sum_g w g_ik g_jl + sum_ab M_ab sum_g w (h^a_jk h^b_il + D_ak D_al F_ib F_jb)
   //       + delta_ij sum_g w (D S D^T)_kl,
-  // with g = F D^T (3 x 8) and Gamma = sum_g w vec(g) vec(g)^T (24 x 24): three products per
-  // block (Gamma, the packed (D D^T) x (F F^T) term, the geometric 8 x 8) and no strain-derivative
+  // with g = F D^T (3 x 8) and h^a_jk = F_ja D_ak. The h terms are Gram matrices: with
+  // M = sum_r sigma_r u_r u_r^T they are sum_r sigma_r Gamma(F diag(u_r) D^T), and for the
+  // isotropic law (u = (1, 1, 1)) the one Gamma(g) of the Lambda term. Per block: the Gram
+  // products, the packed (D D^T) x (F F^T) term, the geometric 8 x 8; no strain-derivative
   // matrices.
   constexpr int P = kBlockPoints;
   using Block3 = Eigen::Matrix<double, 3 * P, 3>;
-  const double lambda = material_.lambda(), mu = material_.mu();
+  using Gram = Eigen::Matrix<double, P, 24>;
+  const double lambda = law.lambda;
+  const double mu = law.m(0, 0);  // the isotropic M
+  double msym[6];                 // M in the order of kSym
+  for (int a = 0; a < 3; ++a) {
+    for (int b = a; b < 3; ++b) msym[kSym[a][b]] = law.m(a, b);
+  }
   const Eigen::Matrix<double, 8, 3> xt = AsNodalVectors(e).transpose();
   Eigen::Matrix<double, 8, 3> ft = Eigen::Matrix<double, 8, 3>::Zero();  // force: ft(k, i) = f(3k + i)
-  Mat24 gram;
-  Eigen::Matrix<double, 36, 6> dd_ff;  // (k <= l, i <= j): sum_g w mu (F F^T)_ij (D D^T)_kl
+  Mat24 gram_l, gram_m;                 // lower triangles: Gamma(g); sum_r sigma_r Gamma(h_r)
+  Eigen::Matrix<double, 36, 6> dd_ff;  // (k <= l, i <= j): sum_g w sum_ab M_ab D_ak D_al F_ib F_jb
   Mat8 geometric;                      // sum_g w D S D^T
   if (H) {
-    gram.setZero();
+    gram_l.setZero();
+    if (!kIsotropic) gram_m.setZero();
     dd_ff.setZero();
     geometric.setZero();
   }
   double min_det = std::numeric_limits<double>::infinity();
-  for (const PointBlock& b : *blocks_) {
+  for (const PointBlock& b : blocks) {
     BlockArray F[3][3];  // F[i][a] = F_ia at the points
     {
       Block3 Fm;
@@ -324,8 +360,13 @@ double BeamElement::EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double
         }
       }
       const BlockArray ltr = lambda * (E[0] + E[1] + E[2]);
-      for (int p = 0; p < 3; ++p) sw[p] = b.w * (2.0 * mu * E[p] + ltr);
-      for (int p = 3; p < 6; ++p) sw[p] = b.w * (2.0 * mu * E[p]);
+      for (int p = 0; p < 3; ++p) sw[p] = b.w * (2.0 * msym[p] * E[p] + ltr);
+      for (int p = 3; p < 6; ++p) sw[p] = b.w * (2.0 * msym[p] * E[p]);
+      // U = int S:E / 2 dV (the shear pairs twice).
+      if (U) {
+        *U += 0.5 * ((E[0] * sw[0] + E[1] * sw[1] + E[2] * sw[2]).sum() +
+                     2.0 * (E[3] * sw[3] + E[4] * sw[4] + E[5] * sw[5]).sum());
+      }
     }
     {
       const BlockArray det = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
@@ -344,27 +385,61 @@ double BeamElement::EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double
       ft.noalias() += b.d.transpose().lazyProduct(Pw);
     }
     if (!H) continue;
-    Eigen::Matrix<double, P, 24> G;  // column 3k + i: sqrt(w) g_ik at the points
     const BlockArray sqrt_w = b.w.sqrt();
-    for (int k = 0; k < kShapeFunctions; ++k) {
+    if (kIsotropic || lambda != 0.0) {
+      Gram G;  // column 3k + i: sqrt(w) g_ik at the points
+      for (int k = 0; k < kShapeFunctions; ++k) {
+        for (int i = 0; i < 3; ++i) {
+          G.col(3 * k + i) = (sqrt_w * (F[i][0] * Dc(0, k) + F[i][1] * Dc(1, k) + F[i][2] * Dc(2, k))).matrix();
+        }
+      }
+      gram_l.selfadjointView<Eigen::Lower>().rankUpdate(G.transpose());
+    }
+    if constexpr (!kIsotropic) {
+      for (int r = 0; r < law.rank; ++r) {
+        const double u0 = law.u(0, r), u1 = law.u(1, r), u2 = law.u(2, r);
+        Gram G;  // column 3k + j: sqrt(w) sum_a u_a F_ja D_ak
+        for (int k = 0; k < kShapeFunctions; ++k) {
+          for (int j = 0; j < 3; ++j) {
+            G.col(3 * k + j) =
+                (sqrt_w * (u0 * F[j][0] * Dc(0, k) + u1 * F[j][1] * Dc(1, k) + u2 * F[j][2] * Dc(2, k))).matrix();
+          }
+        }
+        gram_m.selfadjointView<Eigen::Lower>().rankUpdate(G.transpose(), law.sigma(r));
+      }
+    }
+    if constexpr (kIsotropic) {
+      Eigen::Matrix<double, P, 6> ff;  // w mu (F F^T)_ij
       for (int i = 0; i < 3; ++i) {
-        G.col(3 * k + i) = (sqrt_w * (F[i][0] * Dc(0, k) + F[i][1] * Dc(1, k) + F[i][2] * Dc(2, k))).matrix();
+        for (int j = i; j < 3; ++j) {
+          ff.col(kSym[i][j]) = (mu * b.w * (F[i][0] * F[j][0] + F[i][1] * F[j][1] + F[i][2] * F[j][2])).matrix();
+        }
       }
-    }
-    gram.selfadjointView<Eigen::Lower>().rankUpdate(G.transpose());
-    Eigen::Matrix<double, P, 6> ff;  // w mu (F F^T)_ij
-    for (int i = 0; i < 3; ++i) {
-      for (int j = i; j < 3; ++j) {
-        ff.col(kSym[i][j]) = (mu * b.w * (F[i][0] * F[j][0] + F[i][1] * F[j][1] + F[i][2] * F[j][2])).matrix();
+      Eigen::Matrix<double, P, 36> dd;  // (D D^T)_kl, k <= l
+      for (int k = 0; k < kShapeFunctions; ++k) {
+        for (int l = k; l < kShapeFunctions; ++l) {
+          dd.col(PairIndex(k, l)) = (Dc(0, k) * Dc(0, l) + Dc(1, k) * Dc(1, l) + Dc(2, k) * Dc(2, l)).matrix();
+        }
       }
-    }
-    Eigen::Matrix<double, P, 36> dd;  // (D D^T)_kl, k <= l
-    for (int k = 0; k < kShapeFunctions; ++k) {
-      for (int l = k; l < kShapeFunctions; ++l) {
-        dd.col(PairIndex(k, l)) = (Dc(0, k) * Dc(0, l) + Dc(1, k) * Dc(1, l) + Dc(2, k) * Dc(2, l)).matrix();
+      dd_ff.noalias() += dd.transpose().lazyProduct(ff);
+    } else {
+      // Stacked over a: D_ak D_al and w sum_b M_ab F_ib F_jb.
+      Eigen::Matrix<double, 3 * P, 36> dd;
+      Eigen::Matrix<double, 3 * P, 6> ff;
+      for (int a = 0; a < 3; ++a) {
+        for (int k = 0; k < kShapeFunctions; ++k) {
+          for (int l = k; l < kShapeFunctions; ++l) dd.col(PairIndex(k, l)).segment<P>(a * P) = (Dc(a, k) * Dc(a, l)).matrix();
+        }
+        const double m0 = law.m(a, 0), m1 = law.m(a, 1), m2 = law.m(a, 2);
+        for (int i = 0; i < 3; ++i) {
+          for (int j = i; j < 3; ++j) {
+            ff.col(kSym[i][j]).segment<P>(a * P) =
+                (b.w * (m0 * F[i][0] * F[j][0] + m1 * F[i][1] * F[j][1] + m2 * F[i][2] * F[j][2])).matrix();
+          }
+        }
       }
+      dd_ff.noalias() += dd.transpose().lazyProduct(ff);
     }
-    dd_ff.noalias() += dd.transpose().lazyProduct(ff);
     Eigen::Matrix<double, 3 * P, 8> sd;  // segment c of column k: sum_a w S_ca D_ak
     for (int k = 0; k < kShapeFunctions; ++k) {
       for (int c = 0; c < 3; ++c) {
@@ -378,21 +453,22 @@ double BeamElement::EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double
     for (int k = 0; k < kShapeFunctions; ++k) f->segment<3>(3 * k) += ft.row(k).transpose();
   }
   if (H) {
-    // Blocks (k, l) with k >= l from the lower triangle of Gamma; the tangent is symmetric.
-    // Entry (i, j) of block (k, l): lambda Gamma_(3k+i, 3l+j) + mu Gamma_(3k+j, 3l+i) + the
-    // packed (D D^T) x (F F^T) term + delta_ij geometric(k, l). Scalar loops: as Eigen
-    // expressions of 3 x 3 blocks g++ 12 left a per-coefficient call here.
+    // Blocks (k, l) with k >= l from the lower triangles; the tangent is symmetric. Entry (i, j)
+    // of block (k, l): Lambda Gamma_l(3k+i, 3l+j) + Gamma_m(3k+j, 3l+i) (isotropic:
+    // mu Gamma_l(3k+j, 3l+i)) + the packed term + delta_ij geometric(k, l). Scalar loops: as
+    // Eigen expressions of 3 x 3 blocks g++ 12 left a per-coefficient call here.
     for (int l = 0; l < kShapeFunctions; ++l) {
       for (int k = l; k < kShapeFunctions; ++k) {
         const int kl = PairIndex(k, l);
-        // Diagonal blocks of Gamma hold only their lower triangle.
-        const auto gamma = [&](int i, int j) {
+        // Diagonal blocks hold only their lower triangle.
+        const auto entry = [&](const Mat24& gram, int i, int j) {
           return (k == l && j > i) ? gram(3 * k + j, 3 * l + i) : gram(3 * k + i, 3 * l + j);
         };
         for (int j = 0; j < 3; ++j) {
           for (int i = 0; i < 3; ++i) {
-            const double K = lambda * gamma(i, j) + mu * gamma(j, i) + dd_ff(kl, kSym[i][j]) +
-                             (i == j ? geometric(k, l) : 0.0);
+            const double m_term = kIsotropic ? mu * entry(gram_l, j, i) : entry(gram_m, j, i);
+            const double l_term = (kIsotropic || lambda != 0.0) ? lambda * entry(gram_l, i, j) : 0.0;
+            const double K = l_term + m_term + dd_ff(kl, kSym[i][j]) + (i == j ? geometric(k, l) : 0.0);
             (*H)(3 * k + i, 3 * l + j) += wK * K;
             if (k != l) (*H)(3 * l + j, 3 * k + i) += wK * K;
           }

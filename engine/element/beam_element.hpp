@@ -6,12 +6,13 @@
 //   f = dU/de = int F S D^T dV, tangent K = df/de = int (D S D^T) (x) I3 dV + material part
 //   w [lambda g_ik g_jl + mu ((F F^T)_ij (D D^T)_kl + g_il g_jk)] with g = F D^T (DESIGN §3.3).
 //   Kelvin-Voigt damping adds S_d = alpha C : dE/dt to S.
-// The elastic continuum kernel works on blocks of Gauss points in structure-of-arrays form (F
-// at a block with one fixed-size product, stress by array operations, the force with one more
-// product, the tangent from three products per block); see EvaluateContinuum.
-// The enhanced formulation (Formulation::kEnhanced) replaces the isotropic law by the Voigt
-// split D0 (full rule) + Dv (beam axis) of material.hpp, evaluated by the same kernel through
-// the strain-derivative matrix B (6 x 24): f = int B^T S_v dV, material tangent int B^T D B dV.
+// The elastic kernel works on blocks of Gauss points in structure-of-arrays form (F at a block
+// with one fixed-size product, stress by array operations, the force with one more product, the
+// tangent from Gram products per block); see EvaluateBlocks. It serves both formulations: the
+// enhanced one (Formulation::kEnhanced) replaces the isotropic law by the Voigt split D0 (full
+// rule) + Dv (beam axis) of material.hpp, both of the form S = Lambda tr(E) I + 2 M o E.
+// Kelvin-Voigt damping runs the general Voigt path through the strain-derivative matrix B
+// (6 x 24): f = int B^T S_v dV, material tangent int B^T D B dV (EvaluateVoigt).
 // Mass M = (int rho s s^T dV) (x) I3 and gravity (int rho s dV) (x) g (DESIGN §3.4).
 #pragma once
 
@@ -114,8 +115,24 @@ class BeamElement {
   // f += force, H += wK dF/de + wC dF/dv, for the non-null outputs; v == nullptr: no damping.
   // Returns the smallest det F over the Gauss points.
   double Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const;
-  // The elastic continuum (St. Venant-Kirchhoff) on whole blocks.
-  double EvaluateContinuum(const Vec24& e, Vec24* f, Mat24* H, double wK) const;
+  // A St. Venant-Kirchhoff-type law S = Lambda tr(E) I + 2 M o E (M symmetric, o the
+  // entry-wise product): the isotropic law (Lambda = lambda, every M_ab = mu) and the two parts
+  // of the enhanced formulation. M = sum_r sigma_r u_r u_r^T (r < rank) gives the tangent's
+  // Gram terms.
+  struct Law {
+    double lambda = 0.0;
+    Mat3 m = Mat3::Zero();
+    int rank = 0;
+    Vec3 sigma = Vec3::Zero();
+    Mat3 u = Mat3::Zero();
+  };
+  static Law MakeLaw(double lambda, const Mat3& m);
+  // The elastic kernel on whole blocks of points for a law (kIsotropic: every M_ab equal, one
+  // Gram matrix serves both terms): f += force, H += wK tangent, *U += strain energy, for the
+  // non-null outputs. Returns the smallest det F over the points.
+  template <bool kIsotropic>
+  double EvaluateBlocks(const std::vector<PointBlock>& blocks, const Law& law, const Vec24& e, Vec24* f, Mat24* H,
+                        double wK, double* U) const;
   // The same for a Voigt law D (6 x 6, engineering shears) over the given points; adds the strain
   // energy of those points to *U when U is not null. Returns the smallest det F.
   double EvaluateVoigt(const std::vector<PointBlock>& blocks, const Mat6& D, const Vec24& e, const Vec24* v,
@@ -137,6 +154,7 @@ class BeamElement {
   std::shared_ptr<const std::vector<PointBlock>> axis_blocks_;  // enhanced: eta = zeta = 0 at each axial point
   Mat6 d_full_ = Mat6::Zero();           // enhanced: D0
   Mat6 d_axis_ = Mat6::Zero();           // enhanced: Dv (normal block only)
+  Law law_iso_, law_full_, law_axis_;    // the same three laws for EvaluateBlocks
 };
 
 }  // namespace ancf

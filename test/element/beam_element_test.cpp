@@ -205,6 +205,32 @@ TEST(BeamElementDerivatives, DampingForceAndMatricesMatchFiniteDifferences) {
   }
 }
 
+TEST(BeamElementDerivatives, BlockKernelMatchesTheVoigtPathForBothFormulations) {
+  // Two independent implementations of each law: the block kernel (undamped elements) and the
+  // Voigt path with strain-derivative matrices (damped elements, here at zero velocity, where
+  // the damping stress vanishes but its d/dv part remains).
+  std::mt19937 rng(17);
+  Material damped = kSteel;
+  damped.damping = 1e-3;
+  for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
+  for (Taper taper : test::kAllTapers) {
+    const Vec24 e0 = test::StraightReference(0.7, Vec3(0.0, 0.1, 0.0), test::RandomRotation(rng));
+    const BeamElement blocks(e0, test::PaperSection(), kSteel, taper, Quadrature{5, 3, 3}, formulation);
+    const BeamElement voigt(e0, test::PaperSection(), damped, taper, Quadrature{5, 3, 3}, formulation);
+    const Vec24 e = test::Perturbed(e0, 0.05, rng), v = Vec24::Zero();
+    Vec24 f_blocks, f_voigt;
+    const double det_blocks = blocks.CalcForce(e, v, f_blocks);
+    const double det_voigt = voigt.CalcForce(e, v, f_voigt);
+    Mat24 K_blocks = Mat24::Zero(), K_voigt = Mat24::Zero();
+    blocks.AddTangent(e, v, 1.0, 0.0, K_blocks);
+    voigt.AddTangent(e, v, 1.0, 0.0, K_voigt);
+    EXPECT_LT((f_blocks - f_voigt).cwiseAbs().maxCoeff(), kRelRoundoff * f_voigt.cwiseAbs().maxCoeff())
+        << ToString(formulation) << " " << ToString(taper);
+    EXPECT_LT(MaxAbs(K_blocks - K_voigt), kRelRoundoff * MaxAbs(K_voigt)) << ToString(formulation) << " " << ToString(taper);
+    EXPECT_NEAR(det_blocks, det_voigt, kRelRoundoff);
+  }
+}
+
 TEST(BeamElementDerivatives, UndampedElementHasNoVelocityTangent) {
   // d f / d v = 0 without damping: AddTangent(wK = 0, wC = 1) adds nothing, and says so.
   const Vec24 e0 = test::StraightReference(1.0);
