@@ -193,19 +193,25 @@ void BM_AlphaStep(benchmark::State& state) {
   s.Report(state);
 }
 
+// N = 16 ... 16384 on a given number of threads.
+template <int kThreads>
 void Sizes(benchmark::internal::Benchmark* b) {
-  for (int threads : {1, 2}) {
-    for (int n : {16, 64, 256, 1024, 4096, 16384}) b->Args({n, threads});
-  }
+  for (int n : {16, 64, 256, 1024, 4096, 16384}) b->Args({n, kThreads});
   b->ArgNames({"N", "threads"});
 }
 
-BENCHMARK(BM_Forces)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Tangent)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_TangentKernels)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StaticNewton)->Apply(Sizes)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_IdaJacobian)->Apply(Sizes)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_AlphaStep)->Apply(Sizes)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
+// Every one-thread run first: once an OpenMP team has run, later one-thread runs in the same
+// process were measured up to 40 % slower on this machine kind.
+#define ANCF_SCALING_BENCHMARKS(threads)                                                                    \
+  BENCHMARK(BM_Forces)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond);                            \
+  BENCHMARK(BM_Tangent)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond);                           \
+  BENCHMARK(BM_TangentKernels)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond);                    \
+  BENCHMARK(BM_StaticNewton)->Apply(Sizes<threads>)->Unit(benchmark::kMillisecond);                      \
+  BENCHMARK(BM_IdaJacobian)->Apply(Sizes<threads>)->Unit(benchmark::kMillisecond);                       \
+  BENCHMARK(BM_AlphaStep)->Apply(Sizes<threads>)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond)
+
+ANCF_SCALING_BENCHMARKS(1);
+ANCF_SCALING_BENCHMARKS(2);
 
 }  // namespace
 

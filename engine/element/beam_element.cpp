@@ -457,22 +457,34 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
     // of block (k, l): Lambda Gamma_l(3k+i, 3l+j) + Gamma_m(3k+j, 3l+i) (isotropic:
     // mu Gamma_l(3k+j, 3l+i)) + the packed term + delta_ij geometric(k, l). Scalar loops: as
     // Eigen expressions of 3 x 3 blocks g++ 12 left a per-coefficient call here.
-    for (int l = 0; l < kShapeFunctions; ++l) {
-      for (int k = l; k < kShapeFunctions; ++k) {
-        const int kl = PairIndex(k, l);
-        // Diagonal blocks hold only their lower triangle.
-        const auto entry = [&](const Mat24& gram, int i, int j) {
-          return (k == l && j > i) ? gram(3 * k + j, 3 * l + i) : gram(3 * k + i, 3 * l + j);
-        };
-        for (int j = 0; j < 3; ++j) {
-          for (int i = 0; i < 3; ++i) {
-            const double m_term = kIsotropic ? mu * entry(gram_l, j, i) : entry(gram_m, j, i);
-            const double l_term = (kIsotropic || lambda != 0.0) ? lambda * entry(gram_l, i, j) : 0.0;
-            const double K = l_term + m_term + dd_ff(kl, kSym[i][j]) + (i == j ? geometric(k, l) : 0.0);
-            (*H)(3 * k + i, 3 * l + j) += wK * K;
-            if (k != l) (*H)(3 * l + j, 3 * k + i) += wK * K;
-          }
+    // Block (k, l) from the Gram entries gl(i, j) = Gamma_l(3k+i, 3l+j), gm likewise.
+    const auto add_block = [&](int k, int l, const auto& gl, const auto& gm) {
+      const int kl = PairIndex(k, l);
+      double K[3][3];
+      for (int j = 0; j < 3; ++j) {
+        for (int i = 0; i < 3; ++i) {
+          const double m_term = kIsotropic ? mu * gl(j, i) : gm(j, i);
+          const double l_term = (kIsotropic || lambda != 0.0) ? lambda * gl(i, j) : 0.0;
+          K[j][i] = l_term + m_term + dd_ff(kl, kSym[i][j]) + (i == j ? geometric(k, l) : 0.0);
         }
+      }
+      for (int j = 0; j < 3; ++j) {
+        for (int i = 0; i < 3; ++i) (*H)(3 * k + i, 3 * l + j) += wK * K[j][i];
+      }
+      if (k == l) return;
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) (*H)(3 * l + j, 3 * k + i) += wK * K[j][i];
+      }
+    };
+    for (int l = 0; l < kShapeFunctions; ++l) {
+      // Diagonal blocks of the Gram matrices hold only their lower triangle.
+      add_block(
+          l, l, [&](int i, int j) { return i >= j ? gram_l(3 * l + i, 3 * l + j) : gram_l(3 * l + j, 3 * l + i); },
+          [&](int i, int j) { return i >= j ? gram_m(3 * l + i, 3 * l + j) : gram_m(3 * l + j, 3 * l + i); });
+      for (int k = l + 1; k < kShapeFunctions; ++k) {
+        add_block(
+            k, l, [&](int i, int j) { return gram_l(3 * k + i, 3 * l + j); },
+            [&](int i, int j) { return gram_m(3 * k + i, 3 * l + j); });
       }
     }
   }
