@@ -59,6 +59,14 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
   // Coordinate pattern: every node's 12 x 12 block, every element's 24 x 24 block, the
   // coordinate blocks of nonlinear constraints (their Hessians).
   std::vector<std::pair<Index, Index>> entries;
+  {
+    std::size_t count = static_cast<std::size_t>(model_.num_nodes()) * kNodeDofs * kNodeDofs +
+                        model_.elements().size() * kElementDofs * kElementDofs;
+    for (const auto& c : constraints) {
+      if (!c->is_linear()) count += c->dofs().size() * c->dofs().size();
+    }
+    entries.reserve(count);
+  }
   for (int node = 0; node < model_.num_nodes(); ++node) {
     for (int i = 0; i < kNodeDofs; ++i) {
       for (int j = 0; j < kNodeDofs; ++j) entries.emplace_back(NodeDof(node, i), NodeDof(node, j));

@@ -65,6 +65,11 @@ BlockSystem::BlockSystem(Index size, const std::vector<Placement>& blocks) {
                         : std::pair<Index, Index>{b.row_offset + r, b.col_offset + c};
   };
   std::vector<std::pair<Index, Index>> entries;
+  {
+    std::size_t count = 0;
+    for (const Placement& b : blocks) count += static_cast<std::size_t>(b.pattern->nnz());
+    entries.reserve(count);
+  }
   for (const Placement& b : blocks) {
     for (Index c = 0; c < b.pattern->cols; ++c) {
       for (Index k = b.pattern->colptr[c]; k < b.pattern->colptr[c + 1]; ++k) entries.push_back(placed(b, b.pattern->rowind[k], c));
