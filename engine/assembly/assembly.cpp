@@ -305,6 +305,13 @@ bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eig
   return ok;
 }
 
+void Assembly::AssignMass(double wM, const BlockValues& kvals) const {
+  for (Index c = 0; c < qq_.cols; ++c) {
+    double* column = kvals.column(c);
+    for (Index k = qq_.colptr[c]; k < qq_.colptr[c + 1]; ++k) column[k] = wM * mass_values_[static_cast<std::size_t>(k)];
+  }
+}
+
 void Assembly::AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& lambda,
                                     double w, const BlockValues& kvals) const {
   (void)at;

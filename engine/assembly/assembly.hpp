@@ -61,6 +61,9 @@ class Assembly {
   // qq_pattern() (BlockSystem::Placed), added to directly.
   bool AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC,
                   double wM, const BlockValues& kvals) const;
+  // kvals = wM M, every entry of the coordinate pattern assigned (kvals as for AddTangent): a
+  // block that starts with the mass needs no zeroing.
+  void AssignMass(double wM, const BlockValues& kvals) const;
   // kvals += w d(Phi_q^T lambda)/dq (kvals as for AddTangent).
   void AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& lambda, double w,
                             const BlockValues& kvals) const;

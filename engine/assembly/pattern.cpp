@@ -123,4 +123,12 @@ void BlockSystem::Scatter(int block, double w, std::span<const double> block_val
   }
 }
 
+void BlockSystem::Assign(int block, double w, std::span<const double> block_values, std::span<double> values) const {
+  for (const Run& run : runs_[static_cast<std::size_t>(block)]) {
+    const double* in = block_values.data() + run.entry;
+    double* out = values.data() + run.slot;
+    for (Index i = 0; i < run.length; ++i) out[i] = w * in[i];
+  }
+}
+
 }  // namespace ancf

@@ -66,6 +66,9 @@ class BlockSystem {
   const CscPattern& pattern() const { return pattern_; }
   // values[slot(block, k)] += w * block_values[k] for every entry k of the block.
   void Scatter(int block, double w, std::span<const double> block_values, std::span<double> values) const;
+  // values[slot(block, k)] = w * block_values[k]: for slots no other block writes, which then
+  // need no zeroing first.
+  void Assign(int block, double w, std::span<const double> block_values, std::span<double> values) const;
   // Number of runs of block (entries k ... k + len - 1 to slots s ... s + len - 1).
   std::size_t runs(int block) const { return runs_[static_cast<std::size_t>(block)].size(); }
   // The system values in the entry order of block, which must be untransposed with each column

@@ -96,11 +96,16 @@ bool GglSystem::Jacobian(double t, double cj, const Eigen::Ref<const Eigen::Vect
   v_ = y.segment(n_, n_);
   lambda_ = y.segment(2 * n_, m_);
   mu_ = y.segment(2 * n_ + m_, m_);
-  std::fill(values.begin(), values.end(), 0.0);
+  // Zeroed: the position, lambda and mu columns. The velocity columns are assigned block by
+  // block (-I, cj M, G: disjoint row ranges that cover them), which saves zeroing a third of
+  // the values.
+  const auto& colptr = system_.pattern().colptr;
+  std::fill(values.begin(), values.begin() + colptr[static_cast<std::size_t>(n_)], 0.0);
+  std::fill(values.begin() + colptr[static_cast<std::size_t>(2 * n_)], values.end(), 0.0);
   assembly_.CalcConstraintJacobian(at, q_, gvals_);
   // Row block F_q: cj I + (G^T mu)_q, -I, G^T.
   system_.Scatter(kQqDiag, cj, ones_, values);
-  system_.Scatter(kQvIdentity, -1.0, ones_, values);
+  system_.Assign(kQvIdentity, -1.0, ones_, values);
   system_.Scatter(kQmu, 1.0, gvals_, values);
   if (hessian_.nnz() > 0) {
     // AddConstraintHessian writes only the hessian_ slots of the coordinate pattern.
@@ -113,13 +118,14 @@ bool GglSystem::Jacobian(double t, double cj, const Eigen::Ref<const Eigen::Vect
   const BlockValues vq = system_.Placed(kVq, values), vv = system_.Placed(kVv, values);
   bool ok = assembly_.AddTangent(at, q_, v_, 1.0, 0.0, 0.0, vq);
   assembly_.AddConstraintHessian(at, q_, lambda_, 1.0, vq);
-  ok = assembly_.AddTangent(at, q_, v_, 0.0, 1.0, cj, vv) && ok;
+  assembly_.AssignMass(cj, vv);
+  ok = assembly_.AddTangent(at, q_, v_, 0.0, 1.0, 0.0, vv) && ok;
   system_.Scatter(kVlambda, 1.0, gvals_, values);
   // Row blocks F_lam: G; F_mu: (G v)_q, G.
   system_.Scatter(kLambdaQ, 1.0, gvals_, values);
   assembly_.CalcVelocityConstraintJacobian(at, q_, v_, gq_vals_);
   system_.Scatter(kMuQ, 1.0, gq_vals_, values);
-  system_.Scatter(kMuV, 1.0, gvals_, values);
+  system_.Assign(kMuV, 1.0, gvals_, values);
   // Finite values without scanning them: the element blocks were checked one by one
   // (AddTangent), the identity and mass blocks are finite, and the constraint blocks are
   // checked here; the constraint Hessians are finite for a finite state.

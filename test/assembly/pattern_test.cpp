@@ -93,6 +93,14 @@ TEST(BlockSystem, PlacedViewAddsWhereScatterWould) {
     for (Index e = K.colptr[c]; e < K.colptr[c + 1]; ++e) view.column(c)[e] += k[static_cast<std::size_t>(e)];
   }
   EXPECT_EQ(placed, scattered);
+  // Assign overwrites the block's slots whatever they held.
+  std::vector<double> assigned(scattered.size(), 99.0);
+  sys.Assign(0, 1.0, k, assigned);
+  for (std::size_t i = 0; i < assigned.size(); ++i) {
+    if (scattered[i] != 0.0) {
+      EXPECT_EQ(assigned[i], scattered[i]) << i;
+    }
+  }
   EXPECT_NO_THROW(sys.Placed(1, placed));
   // A transposed block, or a values array of the wrong size, has no such view.
   EXPECT_THROW(sys.Placed(2, placed), std::logic_error);
