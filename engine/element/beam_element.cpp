@@ -40,23 +40,6 @@ Mat3 StressFromVoigt(const Vec6& s) {
   return S;
 }
 
-// Voigt pairs (A, B) of the six rows.
-constexpr int kVoigtA[6] = {0, 1, 2, 1, 0, 0};
-constexpr int kVoigtB[6] = {0, 1, 2, 2, 2, 1};
-
-// B = dE_v/de (6 x 24) for the deformation gradient F and the gradients D (row k = D_k):
-// dE_AA/de_ki = F_iA D_kA, d(2 E_AB)/de_ki = F_iA D_kB + F_iB D_kA.
-Eigen::Matrix<double, 6, 24> StrainDerivative(const Mat3& F, const Mat83& D) {
-  Eigen::Matrix<double, 6, 24> B;
-  for (int r = 0; r < 6; ++r) {
-    const int a = kVoigtA[r], b = kVoigtB[r];
-    for (int k = 0; k < kShapeFunctions; ++k) {
-      const Vec3 col = (a == b) ? Vec3(F.col(a) * D(k, a)) : Vec3(F.col(a) * D(k, b) + F.col(b) * D(k, a));
-      B.block<1, 3>(r, 3 * k) = col.transpose();
-    }
-  }
-  return B;
-}
 
 }  // namespace
 
@@ -104,15 +87,6 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
         AddPoint(blocks, geo, 0.125 * gx.weights[i] * gy.weights[j] * gz.weights[k] * geo.det_j0);
       }
     }
-  }
-
-  // The isotropic law in Voigt form, for the damped continuum.
-  {
-    const double lambda = material_.lambda(), mu = material_.mu();
-    d_iso_.setZero();
-    d_iso_.topLeftCorner<3, 3>().setConstant(lambda);
-    d_iso_.topLeftCorner<3, 3>().diagonal().array() += 2.0 * mu;
-    d_iso_.bottomRightCorner<3, 3>().diagonal().setConstant(mu);
   }
 
   law_iso_ = MakeLaw(material_.lambda(), Mat3::Constant(material_.mu()));
@@ -234,20 +208,6 @@ void BeamElement::CalcGravityForce(const Vec3& g, Vec24& Q) const {
 
 namespace {
 
-// Calls fn(D_g, C0_g, w_g) for every real Gauss point of the blocks.
-template <class Blocks, class Fn>
-void ForEachPoint(const Blocks& blocks, Fn&& fn) {
-  for (const auto& b : blocks) {
-    for (int g = 0; g < b.count; ++g) {
-      Mat83 D;
-      for (int a = 0; a < 3; ++a) D.col(a) = b.d.row(a * kBlockPoints + g).transpose();
-      Mat3 C0;
-      C0 << b.c0(g, 0), b.c0(g, 5), b.c0(g, 4), b.c0(g, 5), b.c0(g, 1), b.c0(g, 3), b.c0(g, 4), b.c0(g, 3), b.c0(g, 2);
-      fn(D, C0, b.w(g));
-    }
-  }
-}
-
 // Index of the symmetric pair (a, b) in the order [11, 22, 33, 23, 13, 12] of PointBlock::c0.
 constexpr int kSym[3][3] = {{0, 5, 4}, {5, 1, 3}, {4, 3, 2}};
 
@@ -259,10 +219,10 @@ constexpr int PairIndex(int k, int l) { return k <= l ? k * 8 - k * (k - 1) / 2 
 double BeamElement::StrainEnergy(const Vec24& e) const {
   double U = 0.0;
   if (formulation_ == Formulation::kEnhanced) {
-    EvaluateBlocks<false>(*blocks_, law_full_, e, nullptr, nullptr, 0.0, &U);
-    EvaluateBlocks<false>(*axis_blocks_, law_axis_, e, nullptr, nullptr, 0.0, &U);
+    EvaluateBlocks<false>(*blocks_, law_full_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
+    EvaluateBlocks<false>(*axis_blocks_, law_axis_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
   } else {
-    EvaluateBlocks<true>(*blocks_, law_iso_, e, nullptr, nullptr, 0.0, &U);
+    EvaluateBlocks<true>(*blocks_, law_iso_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
   }
   return U;
 }
@@ -290,23 +250,18 @@ void BeamElement::AddTangent(const Vec24& e, const Vec24& v, double wK, double w
 }
 
 double BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const {
-  // Kelvin-Voigt damping: the general Voigt path (strain-derivative matrices per point).
-  const bool damped = v && material_.damping > 0.0;
+  const double alpha = (v && material_.damping > 0.0) ? material_.damping : 0.0;
   if (formulation_ == Formulation::kEnhanced) {
-    if (damped) {
-      return std::min(EvaluateVoigt(*blocks_, d_full_, e, v, wK, wC, f, H, nullptr),
-                      EvaluateVoigt(*axis_blocks_, d_axis_, e, v, wK, wC, f, H, nullptr));
-    }
-    return std::min(EvaluateBlocks<false>(*blocks_, law_full_, e, f, H, wK, nullptr),
-                    EvaluateBlocks<false>(*axis_blocks_, law_axis_, e, f, H, wK, nullptr));
+    return std::min(EvaluateBlocks<false>(*blocks_, law_full_, e, v, alpha, f, H, wK, wC, nullptr),
+                    EvaluateBlocks<false>(*axis_blocks_, law_axis_, e, v, alpha, f, H, wK, wC, nullptr));
   }
-  if (damped) return EvaluateVoigt(*blocks_, d_iso_, e, v, wK, wC, f, H, nullptr);
-  return EvaluateBlocks<true>(*blocks_, law_iso_, e, f, H, wK, nullptr);
+  return EvaluateBlocks<true>(*blocks_, law_iso_, e, v, alpha, f, H, wK, wC, nullptr);
 }
 
 template <bool kIsotropic>
-double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const Law& law, const Vec24& e, Vec24* f,
-                                   Mat24* H, double wK, double* U) const {
+double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const Law& law, const Vec24& e,
+                                   const Vec24* v, double alpha, Vec24* f, Mat24* H, double wK, double wC,
+                                   double* U) const {
   // Per block of P points, in structure-of-arrays form (column i, segment a of a 3P x 3 matrix
   // holds F_ia at the P points): F = D X^T with one fixed-size product, the metric, strain and
   // w S by array operations, and the force f^T = D^T (F w S) with one more product.
@@ -319,6 +274,11 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
   // isotropic law (u = (1, 1, 1)) the one Gamma(g) of the Lambda term. Per block: the Gram
   // products, the packed (D D^T) x (F F^T) term, the geometric 8 x 8; no strain-derivative
   // matrices.
+  // Kelvin-Voigt damping (v, alpha > 0): S += alpha S(dE/dt) with dE/dt = sym(F^T Fd), Fd = V D^T.
+  // Its d/dv is alpha times the material part above, so that part is weighted wK + wC alpha;
+  // its d/de adds wK alpha X with the same terms for the pair (F, Fd) instead of (F, F):
+  //   X = Lambda sum w g_ik gd_jl + sum_ab M_ab sum w (hd^a_jk h^b_il + D_ak D_al F_ib Fd_jb),
+  // not symmetric (cross Gram products G^T Gd and a 9-column packed term).
   constexpr int P = kBlockPoints;
   using Block3 = Eigen::Matrix<double, 3 * P, 3>;
   using Gram = Eigen::Matrix<double, P, 24>;
@@ -328,16 +288,28 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
   for (int a = 0; a < 3; ++a) {
     for (int b = a; b < 3; ++b) msym[kSym[a][b]] = law.m(a, b);
   }
+  const bool damped = v != nullptr && alpha > 0.0;
+  const bool cross = damped && H && wK != 0.0;  // the d/de of the damping stress
+  const bool need_g = kIsotropic || lambda != 0.0;
   const Eigen::Matrix<double, 8, 3> xt = AsNodalVectors(e).transpose();
+  Eigen::Matrix<double, 8, 3> vt = Eigen::Matrix<double, 8, 3>::Zero();
+  if (damped) vt = AsNodalVectors(*v).transpose();
   Eigen::Matrix<double, 8, 3> ft = Eigen::Matrix<double, 8, 3>::Zero();  // force: ft(k, i) = f(3k + i)
   Mat24 gram_l, gram_m;                 // lower triangles: Gamma(g); sum_r sigma_r Gamma(h_r)
+  Mat24 gram_x, gram_mx;                // damping, full: sum w G^T Gd; sum_r sigma_r Hd_r^T H_r
   Eigen::Matrix<double, 36, 6> dd_ff;  // (k <= l, i <= j): sum_g w sum_ab M_ab D_ak D_al F_ib F_jb
+  Eigen::Matrix<double, 36, 9> dd_ffx;  // (k <= l, 3 i + j): the same with (F, Fd)
   Mat8 geometric;                      // sum_g w D S D^T
   if (H) {
     gram_l.setZero();
     if (!kIsotropic) gram_m.setZero();
     dd_ff.setZero();
     geometric.setZero();
+  }
+  if (cross) {
+    gram_x.setZero();
+    if (!kIsotropic) gram_mx.setZero();
+    dd_ffx.setZero();
   }
   double min_det = std::numeric_limits<double>::infinity();
   for (const PointBlock& b : blocks) {
@@ -347,6 +319,14 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
       Fm.noalias() = b.d.lazyProduct(xt);
       for (int i = 0; i < 3; ++i) {
         for (int a = 0; a < 3; ++a) F[i][a] = Fm.col(i).segment<P>(a * P).array();
+      }
+    }
+    BlockArray Fd[3][3];  // the rate Fd_ia at the points (damped only)
+    if (damped) {
+      Block3 Fm;
+      Fm.noalias() = b.d.lazyProduct(vt);
+      for (int i = 0; i < 3; ++i) {
+        for (int a = 0; a < 3; ++a) Fd[i][a] = Fm.col(i).segment<P>(a * P).array();
       }
     }
     const auto Dc = [&b](int a, int k) { return b.d.col(k).segment<P>(a * P).array(); };
@@ -362,11 +342,23 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
       const BlockArray ltr = lambda * (E[0] + E[1] + E[2]);
       for (int p = 0; p < 3; ++p) sw[p] = b.w * (2.0 * msym[p] * E[p] + ltr);
       for (int p = 3; p < 6; ++p) sw[p] = b.w * (2.0 * msym[p] * E[p]);
-      // U = int S:E / 2 dV (the shear pairs twice).
+      // U = int S:E / 2 dV (the shear pairs twice), elastic.
       if (U) {
         *U += 0.5 * ((E[0] * sw[0] + E[1] * sw[1] + E[2] * sw[2]).sum() +
                      2.0 * (E[3] * sw[3] + E[4] * sw[4] + E[5] * sw[5]).sum());
       }
+    }
+    if (damped) {
+      BlockArray Ed[6];  // dE/dt = sym(F^T Fd)
+      for (int a = 0; a < 3; ++a) {
+        for (int c = a; c < 3; ++c) {
+          Ed[kSym[a][c]] = 0.5 * (F[0][a] * Fd[0][c] + F[1][a] * Fd[1][c] + F[2][a] * Fd[2][c] +
+                                  Fd[0][a] * F[0][c] + Fd[1][a] * F[1][c] + Fd[2][a] * F[2][c]);
+        }
+      }
+      const BlockArray ltr = lambda * (Ed[0] + Ed[1] + Ed[2]);
+      for (int p = 0; p < 3; ++p) sw[p] += (alpha * b.w) * (2.0 * msym[p] * Ed[p] + ltr);
+      for (int p = 3; p < 6; ++p) sw[p] += (alpha * b.w) * (2.0 * msym[p] * Ed[p]);
     }
     {
       const BlockArray det = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
@@ -386,26 +378,35 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
     }
     if (!H) continue;
     const BlockArray sqrt_w = b.w.sqrt();
-    if (kIsotropic || lambda != 0.0) {
-      Gram G;  // column 3k + i: sqrt(w) g_ik at the points
+    // Column 3k + i of the Gram factor of (u, X): sqrt(w) sum_a u_a X_ia D_ak at the points.
+    const auto gram_factor = [&](const BlockArray (&X)[3][3], double u0, double u1, double u2, Gram& G) {
       for (int k = 0; k < kShapeFunctions; ++k) {
         for (int i = 0; i < 3; ++i) {
-          G.col(3 * k + i) = (sqrt_w * (F[i][0] * Dc(0, k) + F[i][1] * Dc(1, k) + F[i][2] * Dc(2, k))).matrix();
+          G.col(3 * k + i) =
+              (sqrt_w * (u0 * X[i][0] * Dc(0, k) + u1 * X[i][1] * Dc(1, k) + u2 * X[i][2] * Dc(2, k))).matrix();
         }
       }
+    };
+    if (need_g) {
+      Gram G;  // sqrt(w) g_ik
+      gram_factor(F, 1.0, 1.0, 1.0, G);
       gram_l.selfadjointView<Eigen::Lower>().rankUpdate(G.transpose());
+      if (cross) {
+        Gram Gd;
+        gram_factor(Fd, 1.0, 1.0, 1.0, Gd);
+        gram_x.noalias() += G.transpose().lazyProduct(Gd);
+      }
     }
     if constexpr (!kIsotropic) {
       for (int r = 0; r < law.rank; ++r) {
-        const double u0 = law.u(0, r), u1 = law.u(1, r), u2 = law.u(2, r);
-        Gram G;  // column 3k + j: sqrt(w) sum_a u_a F_ja D_ak
-        for (int k = 0; k < kShapeFunctions; ++k) {
-          for (int j = 0; j < 3; ++j) {
-            G.col(3 * k + j) =
-                (sqrt_w * (u0 * F[j][0] * Dc(0, k) + u1 * F[j][1] * Dc(1, k) + u2 * F[j][2] * Dc(2, k))).matrix();
-          }
-        }
+        Gram G;  // sqrt(w) sum_a u_a F_ja D_ak
+        gram_factor(F, law.u(0, r), law.u(1, r), law.u(2, r), G);
         gram_m.selfadjointView<Eigen::Lower>().rankUpdate(G.transpose(), law.sigma(r));
+        if (cross) {
+          Gram Gd;
+          gram_factor(Fd, law.u(0, r), law.u(1, r), law.u(2, r), Gd);
+          gram_mx.noalias() += law.sigma(r) * Gd.transpose().lazyProduct(G);
+        }
       }
     }
     if constexpr (kIsotropic) {
@@ -422,6 +423,15 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
         }
       }
       dd_ff.noalias() += dd.transpose().lazyProduct(ff);
+      if (cross) {
+        Eigen::Matrix<double, P, 9> ffx;  // w mu (F Fd^T)_ij
+        for (int i = 0; i < 3; ++i) {
+          for (int j = 0; j < 3; ++j) {
+            ffx.col(3 * i + j) = (mu * b.w * (F[i][0] * Fd[j][0] + F[i][1] * Fd[j][1] + F[i][2] * Fd[j][2])).matrix();
+          }
+        }
+        dd_ffx.noalias() += dd.transpose().lazyProduct(ffx);
+      }
     } else {
       // Stacked over a: D_ak D_al and w sum_b M_ab F_ib F_jb.
       Eigen::Matrix<double, 3 * P, 36> dd;
@@ -439,6 +449,19 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
         }
       }
       dd_ff.noalias() += dd.transpose().lazyProduct(ff);
+      if (cross) {
+        Eigen::Matrix<double, 3 * P, 9> ffx;  // segment a: w sum_b M_ab F_ib Fd_jb
+        for (int a = 0; a < 3; ++a) {
+          const double m0 = law.m(a, 0), m1 = law.m(a, 1), m2 = law.m(a, 2);
+          for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+              ffx.col(3 * i + j).segment<P>(a * P) =
+                  (b.w * (m0 * F[i][0] * Fd[j][0] + m1 * F[i][1] * Fd[j][1] + m2 * F[i][2] * Fd[j][2])).matrix();
+            }
+          }
+        }
+        dd_ffx.noalias() += dd.transpose().lazyProduct(ffx);
+      }
     }
     Eigen::Matrix<double, 3 * P, 8> sd;  // segment c of column k: sum_a w S_ca D_ak
     for (int k = 0; k < kShapeFunctions; ++k) {
@@ -457,6 +480,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
     // of block (k, l): Lambda Gamma_l(3k+i, 3l+j) + Gamma_m(3k+j, 3l+i) (isotropic:
     // mu Gamma_l(3k+j, 3l+i)) + the packed term + delta_ij geometric(k, l). Scalar loops: as
     // Eigen expressions of 3 x 3 blocks g++ 12 left a per-coefficient call here.
+    const double w_mat = wK + (damped ? wC * alpha : 0.0);  // weight of the material part
     // Block (k, l) from the Gram entries gl(i, j) = Gamma_l(3k+i, 3l+j), gm likewise.
     const auto add_block = [&](int k, int l, const auto& gl, const auto& gm) {
       const int kl = PairIndex(k, l);
@@ -465,15 +489,15 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
         for (int i = 0; i < 3; ++i) {
           const double m_term = kIsotropic ? mu * gl(j, i) : gm(j, i);
           const double l_term = (kIsotropic || lambda != 0.0) ? lambda * gl(i, j) : 0.0;
-          K[j][i] = l_term + m_term + dd_ff(kl, kSym[i][j]) + (i == j ? geometric(k, l) : 0.0);
+          K[j][i] = w_mat * (l_term + m_term + dd_ff(kl, kSym[i][j])) + (i == j ? wK * geometric(k, l) : 0.0);
         }
       }
       for (int j = 0; j < 3; ++j) {
-        for (int i = 0; i < 3; ++i) (*H)(3 * k + i, 3 * l + j) += wK * K[j][i];
+        for (int i = 0; i < 3; ++i) (*H)(3 * k + i, 3 * l + j) += K[j][i];
       }
       if (k == l) return;
       for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) (*H)(3 * l + j, 3 * k + i) += wK * K[j][i];
+        for (int j = 0; j < 3; ++j) (*H)(3 * l + j, 3 * k + i) += K[j][i];
       }
     };
     for (int l = 0; l < kShapeFunctions; ++l) {
@@ -487,46 +511,23 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
             [&](int i, int j) { return gram_m(3 * k + i, 3 * l + j); });
       }
     }
+    // The damping stress's d/de, every block (not symmetric).
+    if (cross) {
+      const double w_x = wK * alpha;
+      for (int l = 0; l < kShapeFunctions; ++l) {
+        for (int k = 0; k < kShapeFunctions; ++k) {
+          const int kl = PairIndex(k, l);
+          for (int j = 0; j < 3; ++j) {
+            for (int i = 0; i < 3; ++i) {
+              const double l_term = need_g ? lambda * gram_x(3 * k + i, 3 * l + j) : 0.0;
+              const double m_term = kIsotropic ? mu * gram_x(3 * l + i, 3 * k + j) : gram_mx(3 * k + j, 3 * l + i);
+              (*H)(3 * k + i, 3 * l + j) += w_x * (l_term + m_term + dd_ffx(kl, 3 * i + j));
+            }
+          }
+        }
+      }
+    }
   }
-  return min_det;
-}
-
-double BeamElement::EvaluateVoigt(const std::vector<PointBlock>& blocks, const Mat6& Dv, const Vec24& e,
-                                  const Vec24* v, double wK, double wC, Vec24* f, Mat24* H, double* U) const {
-  const double alpha = v ? material_.damping : 0.0;
-  const Eigen::Map<const Mat38> nodal = AsNodalVectors(e);
-  Mat38 force = Mat38::Zero();
-  double min_det = std::numeric_limits<double>::infinity();
-  ForEachPoint(blocks, [&](const Mat83& D, const Mat3& C0, double w) {
-    // Strain in Voigt form, stress S_v = D E_v (+ alpha D dE_v/dt).
-    const Mat3 F = nodal * D;
-    min_det = std::min(min_det, F.determinant());
-    const Vec6 Ev = ToVoigt(0.5 * (F.transpose() * F - C0));
-    Vec6 Sv = Dv * Ev;
-    if (U) *U += 0.5 * w * Ev.dot(Sv);
-    Mat3 Fdot = Mat3::Zero();
-    if (alpha > 0.0) {
-      Fdot.noalias() = Eigen::Map<const Mat38>(v->data()) * D;
-      const Mat3 FtFdot = F.transpose() * Fdot;
-      Sv += alpha * (Dv * ToVoigt(0.5 * (FtFdot + FtFdot.transpose())));
-    }
-    const Mat3 S = StressFromVoigt(Sv);
-    // Force f = int F S D^T dV (= int B^T S_v dV).
-    if (f) force.noalias() += w * (F * S) * D.transpose();
-    if (!H) return;
-    // Tangent: geometric (D S D^T) (x) I, material (wK + wC alpha) B^T D B, damping wK alpha B^T D B(Fdot).
-    const Eigen::Matrix<double, 6, 24> B = StrainDerivative(F, D);
-    const Eigen::Matrix<double, 6, 24> DB = Dv * B;
-    H->noalias() += (w * (wK + wC * alpha)) * B.transpose() * DB;
-    if (alpha > 0.0 && wK != 0.0) {
-      H->noalias() += (w * wK * alpha) * DB.transpose() * StrainDerivative(Fdot, D);
-    }
-    const Mat8 DSD = D * S * D.transpose();
-    for (int l = 0; l < kShapeFunctions; ++l) {
-      for (int k = 0; k < kShapeFunctions; ++k) H->block<3, 3>(3 * k, 3 * l).diagonal().array() += w * wK * DSD(k, l);
-    }
-  });
-  if (f) *f += Eigen::Map<const Vec24>(force.data());
   return min_det;
 }
 

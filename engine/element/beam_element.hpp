@@ -10,9 +10,8 @@
 // with one fixed-size product, stress by array operations, the force with one more product, the
 // tangent from Gram products per block); see EvaluateBlocks. It serves both formulations: the
 // enhanced one (Formulation::kEnhanced) replaces the isotropic law by the Voigt split D0 (full
-// rule) + Dv (beam axis) of material.hpp, both of the form S = Lambda tr(E) I + 2 M o E.
-// Kelvin-Voigt damping runs the general Voigt path through the strain-derivative matrix B
-// (6 x 24): f = int B^T S_v dV, material tangent int B^T D B dV (EvaluateVoigt).
+// rule) + Dv (beam axis) of material.hpp, both of the form S = Lambda tr(E) I + 2 M o E, and
+// Kelvin-Voigt damping (S += alpha S(dE/dt)) in both.
 // Mass M = (int rho s s^T dV) (x) I3 and gravity (int rho s dV) (x) g (DESIGN §3.4).
 #pragma once
 
@@ -127,16 +126,13 @@ class BeamElement {
     Mat3 u = Mat3::Zero();
   };
   static Law MakeLaw(double lambda, const Mat3& m);
-  // The elastic kernel on whole blocks of points for a law (kIsotropic: every M_ab equal, one
-  // Gram matrix serves both terms): f += force, H += wK tangent, *U += strain energy, for the
+  // The kernel on whole blocks of points for a law (kIsotropic: every M_ab equal, one Gram
+  // matrix serves both terms), with Kelvin-Voigt damping alpha [s] at velocities v (nullptr or
+  // alpha = 0: none): f += force, H += wK d/de + wC d/dv, *U += elastic strain energy, for the
   // non-null outputs. Returns the smallest det F over the points.
   template <bool kIsotropic>
-  double EvaluateBlocks(const std::vector<PointBlock>& blocks, const Law& law, const Vec24& e, Vec24* f, Mat24* H,
-                        double wK, double* U) const;
-  // The same for a Voigt law D (6 x 6, engineering shears) over the given points; adds the strain
-  // energy of those points to *U when U is not null. Returns the smallest det F.
-  double EvaluateVoigt(const std::vector<PointBlock>& blocks, const Mat6& D, const Vec24& e, const Vec24* v,
-                       double wK, double wC, Vec24* f, Mat24* H, double* U) const;
+  double EvaluateBlocks(const std::vector<PointBlock>& blocks, const Law& law, const Vec24& e, const Vec24* v,
+                        double alpha, Vec24* f, Mat24* H, double wK, double wC, double* U) const;
 
   Vec24 e0_;
   Section section_;
@@ -150,7 +146,6 @@ class BeamElement {
   Vec8 gravity_shape_;
   // Gauss-point data (shared by translated copies, see Translated).
   std::shared_ptr<const std::vector<PointBlock>> blocks_;       // the stiffness rule
-  Mat6 d_iso_;                           // isotropic law, Voigt form
   std::shared_ptr<const std::vector<PointBlock>> axis_blocks_;  // enhanced: eta = zeta = 0 at each axial point
   Mat6 d_full_ = Mat6::Zero();           // enhanced: D0
   Mat6 d_axis_ = Mat6::Zero();           // enhanced: Dv (normal block only)

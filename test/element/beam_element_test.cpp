@@ -205,29 +205,40 @@ TEST(BeamElementDerivatives, DampingForceAndMatricesMatchFiniteDifferences) {
   }
 }
 
-TEST(BeamElementDerivatives, BlockKernelMatchesTheVoigtPathForBothFormulations) {
-  // Two independent implementations of each law: the block kernel (undamped elements) and the
-  // Voigt path with strain-derivative matrices (damped elements, here at zero velocity, where
-  // the damping stress vanishes but its d/dv part remains).
+TEST(BeamElementDerivatives, KelvinVoigtDampingIsAlphaTimesTheMaterialTangent) {
+  // Kelvin-Voigt: f_d(e, v) = alpha int B^T D B v dV is linear in v with d f_d / dv the material
+  // part of the stiffness times alpha. In the reference configuration (S = 0, no geometric part)
+  // that is alpha K(e0), with K from the undamped element (checked against its energy above).
   std::mt19937 rng(17);
   Material damped = kSteel;
   damped.damping = 1e-3;
   for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
   for (Taper taper : test::kAllTapers) {
+    SCOPED_TRACE(std::string(ToString(formulation)) + " " + std::string(ToString(taper)));
     const Vec24 e0 = test::StraightReference(0.7, Vec3(0.0, 0.1, 0.0), test::RandomRotation(rng));
-    const BeamElement blocks(e0, test::PaperSection(), kSteel, taper, Quadrature{5, 3, 3}, formulation);
-    const BeamElement voigt(e0, test::PaperSection(), damped, taper, Quadrature{5, 3, 3}, formulation);
-    const Vec24 e = test::Perturbed(e0, 0.05, rng), v = Vec24::Zero();
-    Vec24 f_blocks, f_voigt;
-    const double det_blocks = blocks.CalcForce(e, v, f_blocks);
-    const double det_voigt = voigt.CalcForce(e, v, f_voigt);
-    Mat24 K_blocks = Mat24::Zero(), K_voigt = Mat24::Zero();
-    blocks.AddTangent(e, v, 1.0, 0.0, K_blocks);
-    voigt.AddTangent(e, v, 1.0, 0.0, K_voigt);
-    EXPECT_LT((f_blocks - f_voigt).cwiseAbs().maxCoeff(), kRelRoundoff * f_voigt.cwiseAbs().maxCoeff())
-        << ToString(formulation) << " " << ToString(taper);
-    EXPECT_LT(MaxAbs(K_blocks - K_voigt), kRelRoundoff * MaxAbs(K_voigt)) << ToString(formulation) << " " << ToString(taper);
-    EXPECT_NEAR(det_blocks, det_voigt, kRelRoundoff);
+    const BeamElement elastic(e0, test::PaperSection(), kSteel, taper, Quadrature{5, 3, 3}, formulation);
+    const BeamElement el(e0, test::PaperSection(), damped, taper, Quadrature{5, 3, 3}, formulation);
+    const Vec24 v = test::Perturbed(Vec24::Zero(), 0.5, rng), zero = Vec24::Zero();
+    Mat24 K0, C0 = Mat24::Zero();
+    elastic.CalcStiffness(e0, K0);
+    el.AddTangent(e0, v, 0.0, 1.0, C0);
+    EXPECT_LT(MaxAbs(C0 - damped.damping * K0), kRelRoundoff * MaxAbs(C0));
+    // At a deformed state: f(e, v) - f(e, 0) = C(e) v, and f(e, 0) is the elastic force.
+    const Vec24 e = test::Perturbed(e0, 0.05, rng);
+    Vec24 f_v, f_0, f_elastic;
+    el.CalcForce(e, v, f_v);
+    el.CalcForce(e, zero, f_0);
+    elastic.CalcInternalForce(e, f_elastic);
+    Mat24 C = Mat24::Zero();
+    el.AddTangent(e, v, 0.0, 1.0, C);
+    const Vec24 f_d = f_v - f_0;
+    EXPECT_LT((f_d - C * v).cwiseAbs().maxCoeff(), kRelRoundoff * f_d.cwiseAbs().maxCoeff());
+    EXPECT_LT((f_0 - f_elastic).cwiseAbs().maxCoeff(), kRelRoundoff * f_elastic.cwiseAbs().maxCoeff());
+    // At zero velocity the d/de of the damped element is the elastic stiffness.
+    Mat24 K_damped = Mat24::Zero(), K = Mat24::Zero();
+    el.AddTangent(e, zero, 1.0, 0.0, K_damped);
+    elastic.AddTangent(e, zero, 1.0, 0.0, K);
+    EXPECT_LT(MaxAbs(K_damped - K), kRelRoundoff * MaxAbs(K));
   }
 }
 
