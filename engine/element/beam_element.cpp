@@ -219,10 +219,10 @@ constexpr int PairIndex(int k, int l) { return k <= l ? k * 8 - k * (k - 1) / 2 
 double BeamElement::StrainEnergy(const Vec24& e) const {
   double U = 0.0;
   if (formulation_ == Formulation::kEnhanced) {
-    EvaluateBlocks<false>(*blocks_, law_full_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
-    EvaluateBlocks<false>(*axis_blocks_, law_axis_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
+    EvaluateBlocks<false, false>(*blocks_, law_full_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
+    EvaluateBlocks<false, false>(*axis_blocks_, law_axis_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
   } else {
-    EvaluateBlocks<true>(*blocks_, law_iso_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
+    EvaluateBlocks<true, false>(*blocks_, law_iso_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
   }
   return U;
 }
@@ -250,15 +250,22 @@ void BeamElement::AddTangent(const Vec24& e, const Vec24& v, double wK, double w
 }
 
 double BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const {
-  const double alpha = (v && material_.damping > 0.0) ? material_.damping : 0.0;
-  if (formulation_ == Formulation::kEnhanced) {
-    return std::min(EvaluateBlocks<false>(*blocks_, law_full_, e, v, alpha, f, H, wK, wC, nullptr),
-                    EvaluateBlocks<false>(*axis_blocks_, law_axis_, e, v, alpha, f, H, wK, wC, nullptr));
+  const double alpha = material_.damping;
+  if (v && alpha > 0.0) {
+    if (formulation_ == Formulation::kEnhanced) {
+      return std::min(EvaluateBlocks<false, true>(*blocks_, law_full_, e, v, alpha, f, H, wK, wC, nullptr),
+                      EvaluateBlocks<false, true>(*axis_blocks_, law_axis_, e, v, alpha, f, H, wK, wC, nullptr));
+    }
+    return EvaluateBlocks<true, true>(*blocks_, law_iso_, e, v, alpha, f, H, wK, wC, nullptr);
   }
-  return EvaluateBlocks<true>(*blocks_, law_iso_, e, v, alpha, f, H, wK, wC, nullptr);
+  if (formulation_ == Formulation::kEnhanced) {
+    return std::min(EvaluateBlocks<false, false>(*blocks_, law_full_, e, nullptr, 0.0, f, H, wK, 0.0, nullptr),
+                    EvaluateBlocks<false, false>(*axis_blocks_, law_axis_, e, nullptr, 0.0, f, H, wK, 0.0, nullptr));
+  }
+  return EvaluateBlocks<true, false>(*blocks_, law_iso_, e, nullptr, 0.0, f, H, wK, 0.0, nullptr);
 }
 
-template <bool kIsotropic>
+template <bool kIsotropic, bool kDamped>
 double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const Law& law, const Vec24& e,
                                    const Vec24* v, double alpha, Vec24* f, Mat24* H, double wK, double wC,
                                    double* U) const {
@@ -288,12 +295,14 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
   for (int a = 0; a < 3; ++a) {
     for (int b = a; b < 3; ++b) msym[kSym[a][b]] = law.m(a, b);
   }
-  const bool damped = v != nullptr && alpha > 0.0;
+  // kDamped: v != nullptr and alpha > 0 (a template flag, so that the elastic kernel carries no
+  // damping code).
+  constexpr bool damped = kDamped;
   const bool cross = damped && H && wK != 0.0;  // the d/de of the damping stress
   const bool need_g = kIsotropic || lambda != 0.0;
   const Eigen::Matrix<double, 8, 3> xt = AsNodalVectors(e).transpose();
-  Eigen::Matrix<double, 8, 3> vt = Eigen::Matrix<double, 8, 3>::Zero();
-  if (damped) vt = AsNodalVectors(*v).transpose();
+  Eigen::Matrix<double, 8, 3> vt;
+  if constexpr (damped) vt = AsNodalVectors(*v).transpose();
   Eigen::Matrix<double, 8, 3> ft = Eigen::Matrix<double, 8, 3>::Zero();  // force: ft(k, i) = f(3k + i)
   Mat24 gram_l, gram_m;                 // lower triangles: Gamma(g); sum_r sigma_r Gamma(h_r)
   Mat24 gram_x, gram_mx;                // damping, full: sum w G^T Gd; sum_r sigma_r Hd_r^T H_r
@@ -322,7 +331,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
       }
     }
     BlockArray Fd[3][3];  // the rate Fd_ia at the points (damped only)
-    if (damped) {
+    if constexpr (damped) {
       Block3 Fm;
       Fm.noalias() = b.d.lazyProduct(vt);
       for (int i = 0; i < 3; ++i) {
@@ -348,7 +357,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
                      2.0 * (E[3] * sw[3] + E[4] * sw[4] + E[5] * sw[5]).sum());
       }
     }
-    if (damped) {
+    if constexpr (damped) {
       BlockArray Ed[6];  // dE/dt = sym(F^T Fd)
       for (int a = 0; a < 3; ++a) {
         for (int c = a; c < 3; ++c) {

@@ -127,10 +127,10 @@ class BeamElement {
   };
   static Law MakeLaw(double lambda, const Mat3& m);
   // The kernel on whole blocks of points for a law (kIsotropic: every M_ab equal, one Gram
-  // matrix serves both terms), with Kelvin-Voigt damping alpha [s] at velocities v (nullptr or
-  // alpha = 0: none): f += force, H += wK d/de + wC d/dv, *U += elastic strain energy, for the
-  // non-null outputs. Returns the smallest det F over the points.
-  template <bool kIsotropic>
+  // matrix serves both terms), with Kelvin-Voigt damping alpha [s] > 0 at velocities v when
+  // kDamped: f += force, H += wK d/de + wC d/dv, *U += elastic strain energy, for the non-null
+  // outputs. Returns the smallest det F over the points.
+  template <bool kIsotropic, bool kDamped>
   double EvaluateBlocks(const std::vector<PointBlock>& blocks, const Law& law, const Vec24& e, const Vec24* v,
                         double alpha, Vec24* f, Mat24* H, double wK, double wC, double* U) const;
 
