@@ -63,8 +63,8 @@ void BM_ForceAndTangent(benchmark::State& state) {
   state.SetLabel(std::string(ancf::ToString(el.taper())));
 }
 
-// The general (Voigt B-matrix) path: the enhanced formulation, and the continuum with
-// Kelvin-Voigt damping (force and both Jacobians), taper II.
+// The enhanced formulation (two laws, more Gram matrices), and the continuum with Kelvin-Voigt
+// damping (force and both Jacobians), taper II.
 void BM_EnhancedForceAndTangent(benchmark::State& state) {
   ForceAndTangent(state, PaperElement(ancf::Taper::kII, ancf::Formulation::kEnhanced), Vec24::Zero(), 0.0);
 }

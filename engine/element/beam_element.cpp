@@ -22,25 +22,6 @@ namespace {
 // 5-point mass shifts that frequency by 1 %.
 Quadrature MassQuadrature(const Quadrature& q) { return {std::max(q.nx, 4), std::max(q.ny, 2), std::max(q.nz, 2)}; }
 
-// Green-Lagrange strain E = (C - C0) / 2 and S = lambda tr(E) I + 2 mu E.
-Mat3 StVenantKirchhoff(const Mat3& E, double lambda, double mu) {
-  return lambda * E.trace() * Mat3::Identity() + 2.0 * mu * E;
-}
-
-// Voigt order [E11, E22, E33, 2 E23, 2 E13, 2 E12] (engineering shears) and its inverse for a
-// stress [S11, S22, S33, S23, S13, S12].
-Vec6 ToVoigt(const Mat3& E) {
-  Vec6 v;
-  v << E(0, 0), E(1, 1), E(2, 2), 2.0 * E(1, 2), 2.0 * E(0, 2), 2.0 * E(0, 1);
-  return v;
-}
-Mat3 StressFromVoigt(const Vec6& s) {
-  Mat3 S;
-  S << s(0), s(5), s(4), s(5), s(1), s(3), s(4), s(3), s(2);
-  return S;
-}
-
-
 }  // namespace
 
 BeamElement::Law BeamElement::MakeLaw(double lambda, const Mat3& m) {
@@ -96,9 +77,6 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
   if (formulation_ == Formulation::kEnhanced) {
     const double E = material_.E, lambda = material_.lambda(), mu = material_.mu();
     const double k = 10.0 * (1.0 + material_.nu) / (12.0 + 11.0 * material_.nu);
-    d_full_.diagonal() << E, E, E, mu, k * mu, k * mu;
-    d_axis_.topLeftCorner<3, 3>().setConstant(lambda);
-    d_axis_.topLeftCorner<3, 3>().diagonal().array() += 2.0 * mu - E;
     Mat3 m_full;
     m_full << 0.5 * E, k * mu, k * mu, k * mu, 0.5 * E, mu, k * mu, mu, 0.5 * E;
     law_full_ = MakeLaw(0.0, m_full);
@@ -365,6 +343,8 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
                                   Fd[0][a] * F[0][c] + Fd[1][a] * F[1][c] + Fd[2][a] * F[2][c]);
         }
       }
+      // The same law for dE/dt, times alpha (written out as above: through a shared helper the
+      // elastic force measured 15 % slower).
       const BlockArray ltr = lambda * (Ed[0] + Ed[1] + Ed[2]);
       for (int p = 0; p < 3; ++p) sw[p] += (alpha * b.w) * (2.0 * msym[p] * Ed[p] + ltr);
       for (int p = 3; p < 6; ++p) sw[p] += (alpha * b.w) * (2.0 * msym[p] * Ed[p]);
@@ -545,9 +525,8 @@ StrainStress BeamElement::CalcStrainStress(const Vec24& e, double xi, double eta
   const Mat3 F = AsNodalVectors(e) * geo.D;
   StrainStress out;
   out.strain = 0.5 * (F.transpose() * F - geo.C0);
-  out.stress = formulation_ == Formulation::kEnhanced
-                   ? StressFromVoigt((d_full_ + d_axis_) * ToVoigt(out.strain))
-                   : StVenantKirchhoff(out.strain, material_.lambda(), material_.mu());
+  out.stress = formulation_ == Formulation::kEnhanced ? Mat3(law_full_.Stress(out.strain) + law_axis_.Stress(out.strain))
+                                                      : law_iso_.Stress(out.strain);
   return out;
 }
 

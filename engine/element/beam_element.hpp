@@ -124,6 +124,7 @@ class BeamElement {
     int rank = 0;
     Vec3 sigma = Vec3::Zero();
     Mat3 u = Mat3::Zero();
+    Mat3 Stress(const Mat3& E) const { return lambda * E.trace() * Mat3::Identity() + 2.0 * m.cwiseProduct(E); }
   };
   static Law MakeLaw(double lambda, const Mat3& m);
   // The kernel on whole blocks of points for a law (kIsotropic: every M_ab equal, one Gram
@@ -147,9 +148,8 @@ class BeamElement {
   // Gauss-point data (shared by translated copies, see Translated).
   std::shared_ptr<const std::vector<PointBlock>> blocks_;       // the stiffness rule
   std::shared_ptr<const std::vector<PointBlock>> axis_blocks_;  // enhanced: eta = zeta = 0 at each axial point
-  Mat6 d_full_ = Mat6::Zero();           // enhanced: D0
-  Mat6 d_axis_ = Mat6::Zero();           // enhanced: Dv (normal block only)
-  Law law_iso_, law_full_, law_axis_;    // the same three laws for EvaluateBlocks
+  // The isotropic law, and the enhanced formulation's D0 (full rule) and Dv (beam axis).
+  Law law_iso_, law_full_, law_axis_;
 };
 
 }  // namespace ancf

@@ -401,6 +401,29 @@ TEST(BeamElementEnhanced, UniaxialStretchCarriesOnlyTheAxialPoissonCouplingOnThe
   EXPECT_THROW(ParseFormulation("reduced"), std::invalid_argument);
 }
 
+TEST(BeamElementEnhanced, PointStressIsD0PlusDvWithShearCorrectedTransverseShears) {
+  // Homogeneous deformation F of a straight uniform element along x (reference gradient I):
+  // E = (F^T F - I) / 2 everywhere.
+  // D0 + Dv in Voigt form (material.hpp): normals lambda tr(E) + 2 mu E_aa, shears mu (23) and
+  // k mu (12, 13) times the engineering strain 2 E_ab, k = 10 (1 + nu) / (12 + 11 nu).
+  Mat3 F;
+  F << 1.01, 0.004, -0.003, 0.002, 0.995, 0.006, -0.005, 0.001, 1.003;
+  const Vec24 e0 = test::StraightReference(0.8);
+  Vec24 e;
+  for (int k = 0; k < 8; ++k) e.segment<3>(3 * k) = F * e0.segment<3>(3 * k);
+  const BeamElement el(e0, Section{0.02, 0.02, 0.03, 0.03}, kSteel, Taper::kII, Quadrature{}, Formulation::kEnhanced);
+  const StrainStress ss = el.CalcStrainStress(e, 0.4, 0.2, -0.1);
+  const Mat3 E = 0.5 * (F.transpose() * F - Mat3::Identity());
+  const double lambda = kSteel.lambda(), mu = kSteel.mu(), nu = kSteel.nu;
+  const double k = 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu);
+  Mat3 S = lambda * E.trace() * Mat3::Identity() + 2.0 * mu * E;
+  S(1, 2) = S(2, 1) = mu * 2.0 * E(1, 2);
+  S(0, 2) = S(2, 0) = k * mu * 2.0 * E(0, 2);
+  S(0, 1) = S(1, 0) = k * mu * 2.0 * E(0, 1);
+  EXPECT_LT((ss.strain - E).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((ss.stress - S).cwiseAbs().maxCoeff(), 1e-12 * kSteel.E) << ss.stress << "\n\n" << S;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Invalid construction
 
