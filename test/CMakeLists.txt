@@ -19,6 +19,7 @@ add_executable(ancfdae_tests
   scenarios/modal_cli_test.cpp
   scenarios/vtk_output_test.cpp
   scenarios/determinism_test.cpp
+  scenarios/golden_output_test.cpp
   dynamics/generalized_alpha_test.cpp
   dynamics/ggl_residual_test.cpp
   dynamics/ida_test.cpp
