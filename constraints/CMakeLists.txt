@@ -1,6 +1,5 @@
 # Joints and supports (DESIGN §1.4, §3.5), compiled into ancfdae::engine.
 target_sources(ancfdae_engine PRIVATE
-  constraint.cpp
   common.cpp
   clamp.cpp
   spherical_to_ground.cpp

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "constraints/clamp.hpp"
-#include "constraints/constraint.hpp"
+#include "engine/model/constraint.hpp"
 #include "constraints/node_spherical.hpp"
 #include "constraints/node_weld.hpp"
 #include "constraints/prescribed_motion.hpp"

@@ -5,22 +5,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
-
-std::string FormatVector(const Vec3& v) {
-  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "(" + std::string&&.
-  std::string text(1, '(');
-  text += FormatNumber(v.x());
-  text += ',';
-  text += FormatNumber(v.y());
-  text += ',';
-  text += FormatNumber(v.z());
-  text += ')';
-  return text;
-}
 
 int RequireNode(std::string_view owner, std::string_view name, int node) {
   if (node >= 0) return node;

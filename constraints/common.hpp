@@ -8,15 +8,13 @@
 
 #include <Eigen/Core>
 
-#include "engine/element/types.hpp"
+#include "engine/base/format.hpp"
+#include "engine/base/types.hpp"
 
 namespace ancf {
 
 // One node's coordinates [r (m), r_x (-), r_y (-), r_z (-)].
 using NodeVector = Eigen::Matrix<double, kNodeDofs, 1>;
-
-// "(x,y,z)" with each entry as FormatNumber writes it.
-std::string FormatVector(const Vec3& v);
 
 // Return node; throw "<owner> <name> = <node>: must be a node index >= 0" if node < 0.
 int RequireNode(std::string_view owner, std::string_view name, int node);

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "constraints/common.hpp"
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {

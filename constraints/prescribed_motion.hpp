@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "constraints/constraint.hpp"
+#include "engine/model/constraint.hpp"
 #include "engine/model/time_function.hpp"
 
 namespace ancf {

@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "constraints/common.hpp"
-#include "constraints/constraint.hpp"
+#include "engine/model/constraint.hpp"
 
 namespace ancf {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "constraints/common.hpp"
-#include "constraints/constraint.hpp"
+#include "engine/model/constraint.hpp"
 
 namespace ancf {
 

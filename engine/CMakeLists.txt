@@ -1,30 +1,32 @@
-# The library ancfdae::engine: element kernels and (later) model, assembly and solvers.
+# The library ancfdae::engine, listed layer by layer from the bottom (docs/architecture.md;
+# scripts/check-layers.sh keeps the includes pointing down).
 add_library(ancfdae_engine
+  base/format.cpp
+  linalg/pattern.cpp
+  linalg/klu_solver.cpp
   element/material.cpp
   element/quadrature.cpp
   element/shape_functions.cpp
   element/beam_element.cpp
-  io/format.cpp
-  io/model_file.cpp
   model/time_function.cpp
   model/loads.cpp
+  model/constraint.cpp
   model/model.cpp
   model/kinematics.cpp
-  assembly/pattern.cpp
-  assembly/assembly.cpp
+  theory/beam_theory.cpp
   assembly/threads.cpp
+  assembly/assembly.cpp
   assembly/constraint_rank.cpp
   sundials/sundials.cpp
   statics/statics.cpp
-  theory/beam_theory.cpp
-  linalg/klu_solver.cpp
   dynamics/trajectory.cpp
   dynamics/initial_conditions.cpp
   dynamics/ggl_residual.cpp
   dynamics/ida_integrator.cpp
-  modal/modal.cpp
-  io/vtk_writer.cpp
   dynamics/generalized_alpha.cpp
+  modal/modal.cpp
+  io/model_file.cpp
+  io/vtk_writer.cpp
 )
 add_library(ancfdae::engine ALIAS ancfdae_engine)
 set_target_properties(ancfdae_engine PROPERTIES OUTPUT_NAME ancfdae EXPORT_NAME engine)

@@ -7,7 +7,7 @@ add_executable(ancfdae_tests
   element/beam_element_test.cpp
   scenarios/element_cli_test.cpp
   assembly/assembly_test.cpp
-  assembly/pattern_test.cpp
+  linalg/pattern_test.cpp
   assembly/allocation_test.cpp
   linalg/klu_solver_test.cpp
   model/model_test.cpp
@@ -41,3 +41,5 @@ target_link_libraries(ancfdae_tests PRIVATE ancfdae::engine GTest::gtest_main nl
 add_dependencies(ancfdae_tests element clamped_beam pendulum modal ancfdae)
 add_subdirectory(constraints)
 gtest_discover_tests(ancfdae_tests DISCOVERY_TIMEOUT 60)
+# The include graph points down the layers (scripts/check-layers.sh).
+add_test(NAME include_layers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh)

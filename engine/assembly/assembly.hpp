@@ -12,8 +12,8 @@
 
 #include <Eigen/Core>
 
-#include "constraints/constraint.hpp"
-#include "engine/assembly/pattern.hpp"
+#include "engine/model/constraint.hpp"
+#include "engine/linalg/pattern.hpp"
 #include "engine/model/model.hpp"
 
 namespace ancf {

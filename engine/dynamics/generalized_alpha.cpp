@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "engine/dynamics/initial_conditions.hpp"
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/linalg/klu_solver.hpp"
 #include "engine/model/dofs.hpp"
 

@@ -17,7 +17,7 @@
 
 #include "engine/dynamics/ggl_residual.hpp"
 #include "engine/dynamics/initial_conditions.hpp"
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/sundials/sundials.hpp"
 

@@ -8,7 +8,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "engine/assembly/constraint_rank.hpp"
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/linalg/klu_solver.hpp"
 
 namespace ancf {

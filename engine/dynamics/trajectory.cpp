@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 
 namespace ancf {
 

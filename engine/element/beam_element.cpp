@@ -10,7 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 
 namespace ancf {
 namespace {

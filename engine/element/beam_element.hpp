@@ -21,7 +21,7 @@
 #include "engine/element/material.hpp"
 #include "engine/element/quadrature.hpp"
 #include "engine/element/shape_functions.hpp"
-#include "engine/element/types.hpp"
+#include "engine/base/types.hpp"
 
 namespace ancf {
 

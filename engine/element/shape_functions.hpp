@@ -10,7 +10,7 @@
 #include <string_view>
 
 #include "engine/element/material.hpp"
-#include "engine/element/types.hpp"
+#include "engine/base/types.hpp"
 
 namespace ancf {
 

@@ -16,7 +16,7 @@
 #include <string_view>
 
 #include "constraints/all.hpp"
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/model/kinematics.hpp"
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "engine/element/shape_functions.hpp"
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/modal/modal.hpp"
 #include "engine/model/dofs.hpp"
 

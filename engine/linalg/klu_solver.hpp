@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/assembly/pattern.hpp"
+#include "engine/linalg/pattern.hpp"
 
 namespace ancf {
 

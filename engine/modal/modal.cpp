@@ -14,7 +14,7 @@
 #include <Eigen/LU>
 #include <Spectra/SymGEigsShiftSolver.h>
 
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/linalg/klu_solver.hpp"
 #include "engine/model/dofs.hpp"
 

@@ -15,7 +15,7 @@
 #include <Eigen/Core>
 
 #include "engine/assembly/assembly.hpp"
-#include "engine/solve_report.hpp"
+#include "engine/base/solve_report.hpp"
 
 namespace ancf {
 

@@ -2,7 +2,7 @@
 // order [r, r_x, r_y, r_z] (DESIGN §2).
 #pragma once
 
-#include "engine/element/types.hpp"
+#include "engine/base/types.hpp"
 
 namespace ancf {
 

@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/element/types.hpp"
+#include "engine/base/types.hpp"
 #include "engine/model/model.hpp"
 
 namespace ancf {

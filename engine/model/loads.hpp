@@ -7,7 +7,7 @@
 //                 (Recuero et al. 2016); its load stiffness is dQ_k/dr_l = -1/2 [M]x g^l g^k^T.
 #pragma once
 
-#include "engine/element/types.hpp"
+#include "engine/base/types.hpp"
 #include "engine/model/time_function.hpp"
 
 namespace ancf {

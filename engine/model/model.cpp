@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -19,13 +19,9 @@ constexpr double kUnitTolerance = 1e-9;
 // Upper bound on elements per beam (about 1 GB of precomputed element data).
 constexpr int kMaxElementsPerBeam = 100000;
 
-std::string FormatVec(const Vec3& v) {
-  return "(" + FormatNumber(v.x()) + "," + FormatNumber(v.y()) + "," + FormatNumber(v.z()) + ")";
-}
-
 void RequireUnit(const Vec3& v, const std::string& what) {
   if (!v.allFinite() || std::abs(v.norm() - 1.0) > kUnitTolerance) {
-    throw std::invalid_argument(what + " = " + FormatVec(v) + ": must be a unit vector");
+    throw std::invalid_argument(what + " = " + FormatVector(v) + ": must be a unit vector");
   }
 }
 
@@ -40,14 +36,14 @@ int Model::AddTaperedBeam(const TaperedBeamSpec& spec) {
   if (!std::isfinite(spec.length) || !(spec.length > 0.0)) {
     throw std::invalid_argument(where + "length = " + FormatNumber(spec.length) + " m: must be > 0");
   }
-  if (!spec.start.allFinite()) throw std::invalid_argument(where + "start = " + FormatVec(spec.start) + " m: must be finite");
+  if (!spec.start.allFinite()) throw std::invalid_argument(where + "start = " + FormatVector(spec.start) + " m: must be finite");
   RequireUnit(spec.axis, where + "axis");
   RequireUnit(spec.y_axis, where + "y_axis");
   // Section frame: y made perpendicular to the axis, z = axis x y.
   Vec3 y = spec.y_axis - spec.y_axis.dot(spec.axis) * spec.axis;
   if (y.norm() < 1e-6) {
-    throw std::invalid_argument(where + "y_axis = " + FormatVec(spec.y_axis) + " is parallel to axis = " +
-                                FormatVec(spec.axis) + ": must not be");
+    throw std::invalid_argument(where + "y_axis = " + FormatVector(spec.y_axis) + " is parallel to axis = " +
+                                FormatVector(spec.axis) + ": must not be");
   }
   y.normalize();
   const Vec3 z = spec.axis.cross(y);
@@ -139,20 +135,20 @@ void Model::Validate() const {
   }
   // Loads: existing nodes, finite values, valid time functions.
   for (const GravityLoad& g : gravity_) {
-    if (!g.g.allFinite()) throw std::invalid_argument("gravity = " + FormatVec(g.g) + " m/s2: must be finite");
+    if (!g.g.allFinite()) throw std::invalid_argument("gravity = " + FormatVector(g.g) + " m/s2: must be finite");
     ancf::Validate(g.f);
   }
   for (std::size_t i = 0; i < forces_.size(); ++i) {
     const std::string what = "nodal force " + std::to_string(i);
     check_node(forces_[i].node, what);
-    if (!forces_[i].force.allFinite()) throw std::invalid_argument(what + " = " + FormatVec(forces_[i].force) + " N: must be finite");
+    if (!forces_[i].force.allFinite()) throw std::invalid_argument(what + " = " + FormatVector(forces_[i].force) + " N: must be finite");
     ancf::Validate(forces_[i].f);
   }
   for (std::size_t i = 0; i < moments_.size(); ++i) {
     const std::string what = "nodal moment " + std::to_string(i);
     check_node(moments_[i].node, what);
     if (!moments_[i].moment.allFinite()) {
-      throw std::invalid_argument(what + " = " + FormatVec(moments_[i].moment) + " N m: must be finite");
+      throw std::invalid_argument(what + " = " + FormatVector(moments_[i].moment) + " N m: must be finite");
     }
     ancf::Validate(moments_[i].f);
   }

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "constraints/constraint.hpp"
+#include "engine/model/constraint.hpp"
 #include "engine/element/beam_element.hpp"
 #include "engine/model/loads.hpp"
 

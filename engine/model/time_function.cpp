@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 
 namespace ancf {
 

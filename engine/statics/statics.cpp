@@ -13,7 +13,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "engine/assembly/constraint_rank.hpp"
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/sundials/sundials.hpp"
 

@@ -13,7 +13,7 @@
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
 
-#include "engine/assembly/pattern.hpp"
+#include "engine/linalg/pattern.hpp"
 
 namespace ancf::sundials {
 

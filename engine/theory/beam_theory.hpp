@@ -11,7 +11,7 @@
 #pragma once
 
 #include "engine/element/material.hpp"
-#include "engine/element/types.hpp"
+#include "engine/base/types.hpp"
 
 namespace ancf {
 

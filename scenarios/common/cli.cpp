@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "engine/assembly/threads.hpp"
-#include "engine/version.hpp"
+#include "engine/base/version.hpp"
 
 namespace ancf::cli {
 namespace {

@@ -13,8 +13,8 @@
 #include "engine/element/quadrature.hpp"
 #include "engine/element/shape_functions.hpp"
 #include "engine/dynamics/trajectory.hpp"
-#include "engine/element/types.hpp"
-#include "engine/io/format.hpp"
+#include "engine/base/types.hpp"
+#include "engine/base/format.hpp"
 
 namespace ancf::cli {
 

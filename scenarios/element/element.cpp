@@ -6,7 +6,7 @@
 #include <string>
 #include <utility>
 
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 
 namespace ancf::element_cli {
 namespace {

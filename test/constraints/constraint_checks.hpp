@@ -15,7 +15,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "constraints/constraint.hpp"
+#include "engine/model/constraint.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf::test {

@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "constraints/spherical_to_ground.hpp"
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 #include "engine/model/kinematics.hpp"
 #include "test/support/pendulum_fixture.hpp"
 

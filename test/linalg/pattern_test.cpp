@@ -1,5 +1,5 @@
 // CSC patterns and block placement.
-#include "engine/assembly/pattern.hpp"
+#include "engine/linalg/pattern.hpp"
 
 #include <algorithm>
 #include <stdexcept>

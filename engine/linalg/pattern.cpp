@@ -1,5 +1,5 @@
 // CSC pattern construction and block placement.
-#include "engine/assembly/pattern.hpp"
+#include "engine/linalg/pattern.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,5 +1,5 @@
 // Defaults of the constraint interface: scleronomic (Phi_t = 0), linear (no Hessian).
-#include "constraints/constraint.hpp"
+#include "engine/model/constraint.hpp"
 
 namespace ancf {
 

@@ -1,5 +1,5 @@
 // Shortest round-trip formatting through std::to_chars.
-#include "engine/io/format.hpp"
+#include "engine/base/format.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -12,6 +12,18 @@ std::string FormatNumber(double value) {
   char buffer[32];
   const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof(buffer), value);
   return std::string(buffer, r.ptr);
+}
+
+std::string FormatVector(const Vec3& v) {
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "(" + std::string&&.
+  std::string text(1, '(');
+  text += FormatNumber(v.x());
+  text += ',';
+  text += FormatNumber(v.y());
+  text += ',';
+  text += FormatNumber(v.z());
+  text += ')';
+  return text;
 }
 
 }  // namespace ancf
