@@ -50,9 +50,9 @@ std::unique_ptr<ancf::Model> Beam(int elements, bool clamped) {
   spec.section = ancf::Section{0.02, 0.02, 0.02, 0.02};
   model->AddTaperedBeam(spec);
   if (clamped) {
-    model->AddConstraint(std::make_unique<ancf::Clamp>(0, model->node_reference(0)));
+    model->AddConstraint(ancf::MakeClamp(0, model->node_reference(0)));
   } else {
-    model->AddConstraint(std::make_unique<ancf::SphericalToGround>(0, ancf::Vec3::Zero()));
+    model->AddConstraint(ancf::MakeSphericalToGround(0, ancf::Vec3::Zero()));
   }
   model->AddGravity({ancf::Vec3(0.0, -9.81, 0.0), {}});
   return model;

@@ -22,7 +22,7 @@ void Solve(benchmark::State& state, const ancf::Section& section, const ancf::Ve
     spec.material.nu = 0.0;
     model.AddTaperedBeam(spec);
     const int tip = model.num_nodes() - 1;
-    model.AddConstraint(std::make_unique<ancf::Clamp>(0, model.node_reference(0)));
+    model.AddConstraint(ancf::MakeClamp(0, model.node_reference(0)));
     if (!force.isZero(0.0)) model.AddNodalForce({tip, force, {}});
     if (!moment.isZero(0.0)) model.AddNodalMoment({tip, moment, {}});
     const ancf::Assembly assembly(model);

@@ -1,6 +1,7 @@
-# Joints and supports (DESIGN §1.4, §3.5), compiled into ancfdae::engine.
+# Joint and support kinds (docs/theory.md §5), compiled into ancfdae::engine.
 target_sources(ancfdae_engine PRIVATE
   common.cpp
+  linear_constraint.cpp
   clamp.cpp
   spherical_to_ground.cpp
   roller.cpp

@@ -1,8 +1,7 @@
-// Every joint and support kind of DESIGN §3.5, for code that builds constraints by kind.
+// Every joint and support kind (docs/theory.md §5.2), for code that builds constraints by kind.
 #pragma once
 
 #include "constraints/clamp.hpp"
-#include "engine/model/constraint.hpp"
 #include "constraints/node_spherical.hpp"
 #include "constraints/node_weld.hpp"
 #include "constraints/prescribed_motion.hpp"

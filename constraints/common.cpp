@@ -1,11 +1,11 @@
-// Argument checks and formatting shared by the constraint kinds' constructors.
+// Argument checks, coordinate lists and the node-to-node equality shared by the constraint kinds.
 #include "constraints/common.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/base/format.hpp"
+#include "constraints/linear_constraint.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -49,6 +49,17 @@ std::vector<int> NodeDofRange(int node, int first, int count) {
   std::vector<int> dofs(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) dofs[static_cast<std::size_t>(i)] = NodeDof(node, first + i);
   return dofs;
+}
+
+std::unique_ptr<Constraint> MakeNodeEquality(std::string kind, std::string description, int node_a, int node_b,
+                                             int first, int count) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(count, 2 * count);
+  const int offset_a = node_a < node_b ? 0 : count, offset_b = node_a < node_b ? count : 0;
+  A.block(0, offset_a, count, count).setIdentity();
+  A.block(0, offset_b, count, count) = -Eigen::MatrixXd::Identity(count, count);
+  return std::make_unique<LinearConstraint>(std::move(kind), std::move(description),
+                                            NodePairDofs(node_a, node_b, first, count), std::vector<int>{node_a, node_b},
+                                            std::move(A), Eigen::VectorXd::Zero(count));
 }
 
 }  // namespace ancf

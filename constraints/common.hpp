@@ -1,7 +1,9 @@
-// Shared by the constraint kinds: the 12 coordinates of one node as a type, and the checks and
-// formatting of constructor arguments (DESIGN §1.5: the message names parameter, value, unit).
+// Shared by the constraint kinds: the 12 coordinates of one node as a type, the checks of their
+// arguments (the message names parameter, value and unit), coordinate lists, and the equality of
+// coordinates of two nodes that the node-to-node kinds are.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,6 +12,7 @@
 
 #include "engine/base/format.hpp"
 #include "engine/base/types.hpp"
+#include "engine/model/constraint.hpp"
 
 namespace ancf {
 
@@ -35,5 +38,11 @@ std::vector<int> NodePairDofs(int node_a, int node_b, int first, int count);
 
 // Global indices NodeDof(node, first) .. NodeDof(node, first + count - 1), ascending.
 std::vector<int> NodeDofRange(int node, int first, int count);
+
+// Coordinates first .. first + count - 1 of two distinct nodes equal:
+//   Phi = x_a - x_b,   Phi_q = [I, -I] in the columns of a and b,
+// x = the lower-numbered node's coordinates, then the other's.
+std::unique_ptr<Constraint> MakeNodeEquality(std::string kind, std::string description, int node_a, int node_b,
+                                             int first, int count);
 
 }  // namespace ancf

@@ -1,12 +1,11 @@
 // Revolute joint to ground: Phi = [r - p; t1 . r_k; t2 . r_k], constant Phi_q = [I 0; 0 t1^T; 0 t2^T].
 #include "constraints/revolute_to_ground.hpp"
 
-#include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 
-#include "engine/base/format.hpp"
+#include "constraints/linear_constraint.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -23,27 +22,17 @@ Vec3 UnitAxis(const Vec3& axis) {
   return axis.normalized();
 }
 
-// Offset (kSlopeX, kSlopeY or kSlopeZ) of the first nonzero gradient of q0 parallel to the axis,
-// |r_k x n| <= kParallelTolerance |r_k| with n = axis / |axis|; throw if there is none.
-int AxialGradient(const NodeVector& q0, const Vec3& axis) {
-  RequireFinite(kOwner, "q0", q0);
-  const Vec3 n = UnitAxis(axis);
+// Offset (kSlopeX, kSlopeY or kSlopeZ) of the first nonzero gradient of q0 parallel to the unit
+// axis n, |r_k x n| <= kRevoluteParallelTolerance |r_k|; throw if there is none.
+int AxialGradient(const NodeVector& q0, const Vec3& n, const Vec3& axis) {
   for (int offset : {kSlopeX, kSlopeY, kSlopeZ}) {
     const Vec3 r_k = q0.segment<3>(offset);
     const double length = r_k.norm();
-    if (length > 0.0 && r_k.cross(n).norm() <= RevoluteToGround::kParallelTolerance * length) return offset;
+    if (length > 0.0 && r_k.cross(n).norm() <= kRevoluteParallelTolerance * length) return offset;
   }
   throw std::invalid_argument(std::string(kOwner) + " axis n = " + FormatVector(axis) +
                               " (dimensionless): no gradient r_x, r_y, r_z of q0 is parallel to it within relative tolerance " +
-                              FormatNumber(RevoluteToGround::kParallelTolerance));
-}
-
-// Dofs [r, r_k] of node, ascending since the position comes first.
-std::vector<int> RevoluteDofs(int node, int gradient) {
-  std::vector<int> dofs = NodeDofRange(node, kPosition, 3);
-  const std::vector<int> slope = NodeDofRange(node, gradient, 3);
-  dofs.insert(dofs.end(), slope.begin(), slope.end());
-  return dofs;
+                              FormatNumber(kRevoluteParallelTolerance));
 }
 
 // A unit vector perpendicular to the unit n: the coordinate axis least aligned with n, with its
@@ -57,40 +46,29 @@ Vec3 Perpendicular(const Vec3& n) {
 
 }  // namespace
 
-RevoluteToGround::RevoluteToGround(int node, const NodeVector& q0, const Vec3& point, const Vec3& axis)
-    : Constraint(5, RevoluteDofs(RequireNode(kOwner, "node", node), AxialGradient(q0, axis)), {node}),
-      node_(node),
-      point_(point),
-      n_(UnitAxis(axis)),
-      gradient_(AxialGradient(q0, axis)),
-      t1_(Perpendicular(n_)),
-      t2_(n_.cross(t1_)) {
-  RequireFinite(kOwner, "point p", point_, "m");
-}
-
-std::string RevoluteToGround::Describe() const {
+std::unique_ptr<Constraint> MakeRevoluteToGround(int node, const NodeVector& q0, const Vec3& point, const Vec3& axis) {
+  RequireNode(kOwner, "node", node);
+  RequireFinite(kOwner, "q0", q0);
+  const Vec3 n = UnitAxis(axis);
+  const int gradient = AxialGradient(q0, n, axis);
+  RequireFinite(kOwner, "point p", point, "m");
+  const Vec3 t1 = Perpendicular(n), t2 = n.cross(t1);
+  // Rows: the position fixed, the gradient's components across the axis zero.
+  std::vector<int> dofs = NodeDofRange(node, kPosition, 3);
+  const std::vector<int> slope = NodeDofRange(node, gradient, 3);
+  dofs.insert(dofs.end(), slope.begin(), slope.end());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(5, 6);
+  A.topLeftCorner<3, 3>().setIdentity();
+  A.block<1, 3>(3, 3) = t1.transpose();
+  A.block<1, 3>(4, 3) = t2.transpose();
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(5);
+  c.head<3>() = point;
   const char* gradient_names[] = {"r_x", "r_y", "r_z"};
-  return "revolute joint at node " + std::to_string(node_) + " to ground point " + FormatVector(point_) +
-         " m about axis " + FormatVector(n_) + " (" + gradient_names[(gradient_ - kSlopeX) / 3] + " kept parallel)";
-}
-
-void RevoluteToGround::CalcPhi(const ConstVecRef& x, const Instant&, VecRef phi) const {
-  // Position fixed.
-  phi.head<3>() = x.head<3>() - point_;
-  // Gradient components across the axis vanish.
-  phi(3) = t1_.dot(x.tail<3>());
-  phi(4) = t2_.dot(x.tail<3>());
-}
-
-void RevoluteToGround::CalcJacobian(const ConstVecRef&, const Instant&, MatRef G) const {
-  G.setZero();
-  G.topLeftCorner<3, 3>().setIdentity();
-  G.block<1, 3>(3, 3) = t1_.transpose();
-  G.block<1, 3>(4, 3) = t2_.transpose();
-}
-
-void RevoluteToGround::CalcGamma(const ConstVecRef&, const ConstVecRef&, const Instant&, VecRef gamma) const {
-  gamma.setZero();
+  return std::make_unique<LinearConstraint>(
+      "revolute",
+      "revolute joint at node " + std::to_string(node) + " to ground point " + FormatVector(point) + " m about axis " +
+          FormatVector(n) + " (" + gradient_names[(gradient - kSlopeX) / 3] + " kept parallel)",
+      std::move(dofs), std::vector<int>{node}, std::move(A), std::move(c));
 }
 
 }  // namespace ancf

@@ -1044,22 +1044,22 @@ BuiltModel BuildModel(const ModelFile& f) {
     std::unique_ptr<Constraint> c;
     Prefixed(Item("joints", i), [&]() {
       if (e.kind == "clamp") {
-        c = std::make_unique<Clamp>(node, model.node_reference(node));
+        c = MakeClamp(node, model.node_reference(node));
       } else if (e.kind == "spherical") {
-        c = std::make_unique<SphericalToGround>(node, point);
+        c = MakeSphericalToGround(node, point);
       } else if (e.kind == "roller") {
-        c = std::make_unique<Roller>(node, e.fixed, point);
+        c = MakeRoller(node, e.fixed, point);
       } else if (e.kind == "torsion-lock") {
-        c = std::make_unique<TorsionLock>(node, model.node_reference(node));
+        c = MakeTorsionLock(node, model.node_reference(node));
       } else if (e.kind == "revolute") {
-        c = std::make_unique<RevoluteToGround>(node, model.node_reference(node), point, e.axis);
+        c = MakeRevoluteToGround(node, model.node_reference(node), point, e.axis);
       } else if (e.kind == "node-spherical") {
-        c = std::make_unique<NodeSpherical>(node, GlobalNode(f, first_node, e.other));
+        c = MakeNodeSpherical(node, GlobalNode(f, first_node, e.other));
       } else if (e.kind == "weld") {
-        c = std::make_unique<NodeWeld>(node, GlobalNode(f, first_node, e.other));
+        c = MakeNodeWeld(node, GlobalNode(f, first_node, e.other));
       } else {
         const double value = e.has_value ? e.value : q0[NodeDof(node, e.component)];
-        c = std::make_unique<PrescribedMotion>(node, e.component, value, e.amplitude, e.function);
+        c = MakePrescribedMotion(node, e.component, value, e.amplitude, e.function);
       }
     });
     built.joint_constraint.push_back(model.AddConstraint(std::move(c)));

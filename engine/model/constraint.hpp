@@ -1,4 +1,4 @@
-// The one interface behind which every joint and support kind lives (DESIGN §1.4, §3.5).
+// The one interface behind which every joint and support kind lives (docs/theory.md §5.1).
 // A constraint depends on a fixed list of global coordinates x = q[dofs()] and provides
 //   Phi(x, t)                       size() equations, written as lengths where possible,
 //   Phi_q = dPhi/dx                 a dense size() x dofs().size() block,
@@ -6,7 +6,8 @@
 //   gamma = -(Phi_q v)_q v - 2 Phi_qt v - Phi_tt   so that Phi_q a = gamma,
 //   AddHessian: H += w d(Phi_q^T lambda)/dx      (zero for linear constraints).
 // Rheonomic terms are multiplied by Instant::scale, the static load factor (1 in dynamics).
-// Engine code never branches on the kind.
+// A kind is its equations behind these virtual functions (most kinds are rows of the one
+// LinearConstraint in constraints/); engine code never branches on the kind.
 #pragma once
 
 #include <string>
@@ -26,14 +27,20 @@ using VecRef = Eigen::Ref<Eigen::VectorXd>;
 using ConstVecRef = Eigen::Ref<const Eigen::VectorXd>;
 using MatRef = Eigen::Ref<Eigen::MatrixXd>;
 
+// Largest number of coordinates and of equations of one constraint: four nodes, two full
+// nodes' worth of equations. The assembly evaluates each constraint in buffers of this size on
+// the stack, so that no evaluation allocates.
+inline constexpr int kMaxConstraintDofs = 48;
+inline constexpr int kMaxConstraintEquations = 24;
+
 class Constraint {
  public:
   virtual ~Constraint() = default;
 
   // Kind name as used in model files and messages ("clamp", "spherical", ...).
-  virtual std::string kind() const = 0;
+  const std::string& kind() const { return kind_; }
   // Human description naming the nodes: "clamp at node 0".
-  virtual std::string Describe() const = 0;
+  const std::string& Describe() const { return description_; }
   // Number of equations.
   int size() const { return size_; }
   // Global coordinates the constraint depends on (fixed, sorted as the implementation likes).
@@ -55,10 +62,12 @@ class Constraint {
   virtual void AddHessian(const ConstVecRef& x, const ConstVecRef& lambda, double w, MatRef H) const;
 
  protected:
-  Constraint(int size, std::vector<int> dofs, std::vector<int> nodes)
-      : size_(size), dofs_(std::move(dofs)), nodes_(std::move(nodes)) {}
+  // Throws std::invalid_argument when size or the number of dofs exceeds the limits above.
+  Constraint(std::string kind, std::string description, int size, std::vector<int> dofs, std::vector<int> nodes);
 
  private:
+  std::string kind_;
+  std::string description_;
   int size_;
   std::vector<int> dofs_;
   std::vector<int> nodes_;

@@ -15,7 +15,7 @@ int main() {
   beam.material.nu = 0.0;
   model.AddTaperedBeam(beam);
   const int tip = model.num_nodes() - 1;
-  model.AddConstraint(std::make_unique<ancf::Clamp>(0, model.node_reference(0)));
+  model.AddConstraint(ancf::MakeClamp(0, model.node_reference(0)));
   model.AddNodalMoment({tip, ancf::Vec3(0.0, 0.0, 1.09038), {}});
   const ancf::Assembly assembly(model);
   const ancf::StaticResult result = ancf::SolveStatics(assembly);

@@ -83,7 +83,7 @@ Run Solve(const Options& o, int elements, const Reference& ref, const ancf::Stat
   spec.elements = elements;
   const int body = model.AddTaperedBeam(spec);
   const int root = model.bodies()[body].nodes.front(), tip = model.bodies()[body].nodes.back();
-  model.AddConstraint(std::make_unique<ancf::Clamp>(root, model.node_reference(root)));
+  model.AddConstraint(ancf::MakeClamp(root, model.node_reference(root)));
   if (o.has_moment) model.AddNodalMoment({tip, o.moment, {}});
   if (o.has_force) model.AddNodalForce({tip, o.force, {}});
   if (o.has_gravity) model.AddGravity({o.gravity, {}});

@@ -46,15 +46,15 @@ struct Run {
 void AddSupports(ancf::Model& model, const std::string& supports) {
   const int root = 0, tip = model.num_nodes() - 1;
   if (supports == "simply") {
-    model.AddConstraint(std::make_unique<ancf::SphericalToGround>(root, model.reference().segment<3>(0)));
-    model.AddConstraint(std::make_unique<ancf::TorsionLock>(root, model.node_reference(root)));
-    model.AddConstraint(std::make_unique<ancf::Roller>(tip, std::array<bool, 3>{false, true, true},
+    model.AddConstraint(ancf::MakeSphericalToGround(root, model.reference().segment<3>(0)));
+    model.AddConstraint(ancf::MakeTorsionLock(root, model.node_reference(root)));
+    model.AddConstraint(ancf::MakeRoller(tip, std::array<bool, 3>{false, true, true},
                                                        model.reference().segment<3>(12 * tip)));
   } else if (supports == "clamped-free") {
-    model.AddConstraint(std::make_unique<ancf::Clamp>(root, model.node_reference(root)));
+    model.AddConstraint(ancf::MakeClamp(root, model.node_reference(root)));
   } else if (supports == "clamped-clamped") {
-    model.AddConstraint(std::make_unique<ancf::Clamp>(root, model.node_reference(root)));
-    model.AddConstraint(std::make_unique<ancf::Clamp>(tip, model.node_reference(tip)));
+    model.AddConstraint(ancf::MakeClamp(root, model.node_reference(root)));
+    model.AddConstraint(ancf::MakeClamp(tip, model.node_reference(tip)));
   } else if (supports != "free-free") {
     throw std::invalid_argument("--supports = '" + supports +
                                 "': must be one of simply, clamped-free, clamped-clamped, free-free");

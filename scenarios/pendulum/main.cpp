@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
     ancf::Model model;
     const int body = model.AddTaperedBeam(beam);
     const int pin = model.bodies()[body].nodes.front(), tip = model.bodies()[body].nodes.back();
-    model.AddConstraint(std::make_unique<ancf::SphericalToGround>(pin, ancf::NodePosition(model.reference(), pin)));
+    model.AddConstraint(ancf::MakeSphericalToGround(pin, ancf::NodePosition(model.reference(), pin)));
     model.AddGravity({gravity, {}});
     const ancf::Assembly assembly(model);
     ancf::Validate(dyn, model.num_dofs());

@@ -82,7 +82,7 @@ TEST(Allocation, KernelsAndAssembledEvaluationsDoNotAllocate) {
   enhanced.start = Vec3(0.0, 1.0, 0.0);
   enhanced.formulation = Formulation::kEnhanced;
   model.AddTaperedBeam(enhanced);
-  model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
+  model.AddConstraint(MakeSphericalToGround(0, Vec3::Zero()));
   model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
   const Assembly assembly(model);
   SetElementThreads(0);

@@ -46,8 +46,8 @@ Model TwoBeamModel(double damping) {
   model.AddNodalForce({3, Vec3(1.0, 2.0, -3.0), {}});
   model.AddNodalMoment({3, Vec3(50.0, -20.0, 100.0), {}});
   model.AddNodalMoment({6, Vec3(0.0, 30.0, 0.0), {}});
-  model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
-  model.AddConstraint(std::make_unique<SphericalToGround>(4, Vec3(0.0, 0.5, 0.0)));
+  model.AddConstraint(MakeClamp(0, model.node_reference(0)));
+  model.AddConstraint(MakeSphericalToGround(4, Vec3(0.0, 0.5, 0.0)));
   return model;
 }
 

@@ -22,7 +22,8 @@ NodeVector RandomNodeVector(std::mt19937& rng) {
 TEST(ClampConstraint, PassesGenericChecks) {
   std::mt19937 rng(1);
   const NodeVector q0 = RandomNodeVector(rng);
-  const Clamp clamp(kNode, q0);
+  const std::unique_ptr<Constraint> clamp_owner = MakeClamp(kNode, q0);
+  const Constraint& clamp = *clamp_owner;
   test::ConstraintCase k;
   // Consistent: node 1 at q0, the other nodes anywhere; its velocity zero.
   k.q_consistent = test::RandomCoordinates(rng);
@@ -36,7 +37,8 @@ TEST(ClampConstraint, PassesGenericChecks) {
 TEST(ClampConstraint, FixesAllTwelveCoordinatesOfItsNode) {
   std::mt19937 rng(2);
   const NodeVector q0 = RandomNodeVector(rng);
-  const Clamp clamp(kNode, q0);
+  const std::unique_ptr<Constraint> clamp_owner = MakeClamp(kNode, q0);
+  const Constraint& clamp = *clamp_owner;
   EXPECT_EQ(clamp.kind(), "clamp");
   EXPECT_EQ(clamp.Describe(), "clamp at node 1");
   EXPECT_EQ(clamp.size(), kNodeDofs);
@@ -60,10 +62,10 @@ TEST(ClampConstraint, FixesAllTwelveCoordinatesOfItsNode) {
 
 TEST(ClampConstraint, RejectsInvalidArguments) {
   const NodeVector q0 = NodeVector::Zero();
-  test::ExpectInvalid([&] { Clamp(-1, q0); }, "node");
+  test::ExpectInvalid([&] { MakeClamp(-1, q0); }, "node");
   NodeVector bad = q0;
   bad(7) = std::numeric_limits<double>::quiet_NaN();
-  test::ExpectInvalid([&] { Clamp(0, bad); }, "q0");
+  test::ExpectInvalid([&] { MakeClamp(0, bad); }, "q0");
 }
 
 }  // namespace

@@ -17,14 +17,14 @@ std::vector<std::unique_ptr<Constraint>> OneOfEachKind(const Eigen::VectorXd& q)
   const NodeVector q1 = q.segment<kNodeDofs>(NodeDof(1, 0));
   const Vec3 r1 = q1.head<3>();
   std::vector<std::unique_ptr<Constraint>> all;
-  all.push_back(std::make_unique<Clamp>(1, q1));
-  all.push_back(std::make_unique<SphericalToGround>(1, r1));
-  all.push_back(std::make_unique<Roller>(1, std::array<bool, 3>{false, true, true}, r1));
-  all.push_back(std::make_unique<TorsionLock>(1, q1));
-  all.push_back(std::make_unique<RevoluteToGround>(1, q1, r1, Vec3::UnitY()));
-  all.push_back(std::make_unique<NodeSpherical>(1, 2));
-  all.push_back(std::make_unique<NodeWeld>(1, 2));
-  all.push_back(std::make_unique<PrescribedMotion>(1, 0, r1.x(), 0.1, TimeFunction::Ramp(0.0, 1.0)));
+  all.push_back(MakeClamp(1, q1));
+  all.push_back(MakeSphericalToGround(1, r1));
+  all.push_back(MakeRoller(1, std::array<bool, 3>{false, true, true}, r1));
+  all.push_back(MakeTorsionLock(1, q1));
+  all.push_back(MakeRevoluteToGround(1, q1, r1, Vec3::UnitY()));
+  all.push_back(MakeNodeSpherical(1, 2));
+  all.push_back(MakeNodeWeld(1, 2));
+  all.push_back(MakePrescribedMotion(1, 0, r1.x(), 0.1, TimeFunction::Ramp(0.0, 1.0)));
   return all;
 }
 

@@ -17,7 +17,8 @@ constexpr double kRoundoff = 1e-15;
 TEST(NodeSpherical, PassesGenericChecksForBothNodeOrders) {
   std::mt19937 rng(7);
   for (const auto& [a, b] : {std::pair<int, int>{0, 2}, std::pair<int, int>{2, 0}, std::pair<int, int>{1, 2}}) {
-    const NodeSpherical joint(a, b);
+    const std::unique_ptr<Constraint> joint_owner = MakeNodeSpherical(a, b);
+    const Constraint& joint = *joint_owner;
     test::ConstraintCase k;
     // Consistent: r_a = r_b and equal position velocities.
     k.q_consistent = test::RandomCoordinates(rng);
@@ -30,7 +31,8 @@ TEST(NodeSpherical, PassesGenericChecksForBothNodeOrders) {
 }
 
 TEST(NodeSpherical, PhiIsPositionOfAMinusPositionOfB) {
-  const NodeSpherical joint(2, 0);
+  const std::unique_ptr<Constraint> joint_owner = MakeNodeSpherical(2, 0);
+  const Constraint& joint = *joint_owner;
   EXPECT_EQ(joint.kind(), "node-spherical");
   EXPECT_EQ(joint.Describe(), "spherical joint between nodes 2 and 0");
   EXPECT_EQ(joint.nodes(), (std::vector<int>{2, 0}));
@@ -46,9 +48,9 @@ TEST(NodeSpherical, PhiIsPositionOfAMinusPositionOfB) {
 }
 
 TEST(NodeSpherical, RejectsInvalidArguments) {
-  test::ExpectInvalid([] { NodeSpherical(-1, 0); }, "node_a");
-  test::ExpectInvalid([] { NodeSpherical(0, -1); }, "node_b");
-  test::ExpectInvalid([] { NodeSpherical(1, 1); }, "node_b");
+  test::ExpectInvalid([] { MakeNodeSpherical(-1, 0); }, "node_a");
+  test::ExpectInvalid([] { MakeNodeSpherical(0, -1); }, "node_b");
+  test::ExpectInvalid([] { MakeNodeSpherical(1, 1); }, "node_b");
 }
 
 }  // namespace

@@ -14,7 +14,8 @@ namespace {
 TEST(NodeWeld, PassesGenericChecksForBothNodeOrders) {
   std::mt19937 rng(8);
   for (const auto& [a, b] : {std::pair<int, int>{1, 2}, std::pair<int, int>{2, 1}, std::pair<int, int>{0, 2}}) {
-    const NodeWeld weld(a, b);
+    const std::unique_ptr<Constraint> weld_owner = MakeNodeWeld(a, b);
+    const Constraint& weld = *weld_owner;
     test::ConstraintCase k;
     // Consistent: equal coordinates and equal velocities of the two nodes.
     k.q_consistent = test::RandomCoordinates(rng);
@@ -28,7 +29,8 @@ TEST(NodeWeld, PassesGenericChecksForBothNodeOrders) {
 
 TEST(NodeWeld, PhiIsCoordinatesOfAMinusCoordinatesOfB) {
   std::mt19937 rng(9);
-  const NodeWeld weld(2, 1);
+  const std::unique_ptr<Constraint> weld_owner = MakeNodeWeld(2, 1);
+  const Constraint& weld = *weld_owner;
   EXPECT_EQ(weld.kind(), "weld");
   EXPECT_EQ(weld.Describe(), "weld between nodes 2 and 1");
   EXPECT_EQ(weld.size(), kNodeDofs);
@@ -48,9 +50,9 @@ TEST(NodeWeld, PhiIsCoordinatesOfAMinusCoordinatesOfB) {
 }
 
 TEST(NodeWeld, RejectsInvalidArguments) {
-  test::ExpectInvalid([] { NodeWeld(-4, 0); }, "node_a");
-  test::ExpectInvalid([] { NodeWeld(0, -1); }, "node_b");
-  test::ExpectInvalid([] { NodeWeld(2, 2); }, "node_b");
+  test::ExpectInvalid([] { MakeNodeWeld(-4, 0); }, "node_a");
+  test::ExpectInvalid([] { MakeNodeWeld(0, -1); }, "node_b");
+  test::ExpectInvalid([] { MakeNodeWeld(2, 2); }, "node_b");
 }
 
 }  // namespace

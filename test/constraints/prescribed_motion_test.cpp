@@ -21,13 +21,19 @@ const TimeFunction kRamp = TimeFunction::Ramp(0.2, 1.2);
 // Absolute bound [m or -] on sums of a few O(1) products: a few roundings.
 constexpr double kRoundoff = 1e-15;
 
+// The prescribed value q0 + s A f(t) [m or -]: Phi = x - target, so the target is -Phi at x = 0.
+double Target(const Constraint& motion, const Instant& at) {
+  return -test::EvalPhi(motion, Eigen::VectorXd::Zero(test::kTestNodes * kNodeDofs), at)(0);
+}
+
 TEST(PrescribedMotion, PassesGenericChecksForRampAndConstant) {
   std::mt19937 rng(10);
   // Inside the ramp (f' != 0) with a partial load factor, after it, and a constant function.
   const Instant instants[] = {{0.7, 0.6}, {1.5, 1.0}, {0.3, 1.0}};
   const TimeFunction functions[] = {kRamp, kRamp, TimeFunction::Constant()};
   for (int i = 0; i < 3; ++i) {
-    const PrescribedMotion motion(kNode, kComponent, kQ0, kAmplitude, functions[i]);
+    const std::unique_ptr<Constraint> motion_owner = MakePrescribedMotion(kNode, kComponent, kQ0, kAmplitude, functions[i]);
+    const Constraint& motion = *motion_owner;
     const Instant at = instants[i];
     test::ConstraintCase k;
     k.at = at;
@@ -35,7 +41,7 @@ TEST(PrescribedMotion, PassesGenericChecksForRampAndConstant) {
     // Consistent: the coordinate on its target, moving at its prescribed rate.
     const int dof = NodeDof(kNode, kComponent);
     k.q_consistent = test::RandomCoordinates(rng);
-    k.q_consistent(dof) = motion.Target(at);
+    k.q_consistent(dof) = Target(motion, at);
     k.q_inconsistent = k.q_consistent;
     k.q_inconsistent(dof) += 0.1;
     k.v_consistent = test::RandomCoordinates(rng);
@@ -45,7 +51,8 @@ TEST(PrescribedMotion, PassesGenericChecksForRampAndConstant) {
 }
 
 TEST(PrescribedMotion, FollowsTheScaledTimeFunction) {
-  const PrescribedMotion motion(kNode, kComponent, kQ0, kAmplitude, kRamp);
+  const std::unique_ptr<Constraint> motion_owner = MakePrescribedMotion(kNode, kComponent, kQ0, kAmplitude, kRamp);
+  const Constraint& motion = *motion_owner;
   EXPECT_EQ(motion.kind(), "prescribed");
   EXPECT_NE(motion.Describe().find("node 1"), std::string::npos) << motion.Describe();
   EXPECT_NE(motion.Describe().find("ramp(0.2,1.2)"), std::string::npos) << motion.Describe();
@@ -55,23 +62,24 @@ TEST(PrescribedMotion, FollowsTheScaledTimeFunction) {
   Eigen::VectorXd v = Eigen::VectorXd::Zero(q.size());
   // Halfway through the ramp with load factor 0.6: f = 0.5, f' = 1 / (1 s).
   const Instant at{0.7, 0.6};
-  EXPECT_NEAR(motion.Target(at), kQ0 + 0.6 * kAmplitude * 0.5, kRoundoff);
+  EXPECT_NEAR(Target(motion, at), kQ0 + 0.6 * kAmplitude * 0.5, kRoundoff);
   EXPECT_NEAR(test::EvalPhi(motion, q, at)(0), 0.3 - kQ0 - 0.6 * kAmplitude * 0.5, kRoundoff);
   EXPECT_NEAR(test::EvalPhiT(motion, q, at)(0), -0.6 * kAmplitude, kRoundoff);
   EXPECT_EQ(test::EvalGamma(motion, q, v, at)(0), 0.0);
   EXPECT_EQ(test::EvalJacobian(motion, q, at)(0, 0), 1.0);
   // Before the ramp and with load factor 0: the coordinate rests at q0.
-  EXPECT_EQ(motion.Target({0.1, 1.0}), kQ0);
-  EXPECT_EQ(motion.Target({0.7, 0.0}), kQ0);
+  EXPECT_EQ(Target(motion, {0.1, 1.0}), kQ0);
+  EXPECT_EQ(Target(motion, {0.7, 0.0}), kQ0);
   EXPECT_EQ(test::EvalPhiT(motion, q, {0.1, 1.0})(0), 0.0);
   // After the ramp: q0 + s A, at rest.
-  EXPECT_NEAR(motion.Target({2.0, 1.0}), kQ0 + kAmplitude, kRoundoff);
+  EXPECT_NEAR(Target(motion, {2.0, 1.0}), kQ0 + kAmplitude, kRoundoff);
   EXPECT_EQ(test::EvalPhiT(motion, q, {2.0, 1.0})(0), 0.0);
 }
 
 TEST(PrescribedMotion, AddressesEveryNodalCoordinate) {
   for (int c = 0; c < kNodeDofs; ++c) {
-    const PrescribedMotion motion(2, c, 0.0, 1.0, TimeFunction::Constant());
+    const std::unique_ptr<Constraint> motion_owner = MakePrescribedMotion(2, c, 0.0, 1.0, TimeFunction::Constant());
+    const Constraint& motion = *motion_owner;
     EXPECT_EQ(motion.dofs(), std::vector<int>{NodeDof(2, c)});
     EXPECT_EQ(motion.nodes(), std::vector<int>{2});
   }
@@ -79,13 +87,13 @@ TEST(PrescribedMotion, AddressesEveryNodalCoordinate) {
 
 TEST(PrescribedMotion, RejectsInvalidArguments) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  test::ExpectInvalid([] { PrescribedMotion(-1, 0, kQ0, kAmplitude, kRamp); }, "node");
-  test::ExpectInvalid([] { PrescribedMotion(0, -1, kQ0, kAmplitude, kRamp); }, "component");
-  test::ExpectInvalid([] { PrescribedMotion(0, kNodeDofs, kQ0, kAmplitude, kRamp); }, "component");
-  test::ExpectInvalid([&] { PrescribedMotion(0, 0, nan, kAmplitude, kRamp); }, "q0");
-  test::ExpectInvalid([] { PrescribedMotion(0, 0, kQ0, std::numeric_limits<double>::infinity(), kRamp); },
+  test::ExpectInvalid([] { MakePrescribedMotion(-1, 0, kQ0, kAmplitude, kRamp); }, "node");
+  test::ExpectInvalid([] { MakePrescribedMotion(0, -1, kQ0, kAmplitude, kRamp); }, "component");
+  test::ExpectInvalid([] { MakePrescribedMotion(0, kNodeDofs, kQ0, kAmplitude, kRamp); }, "component");
+  test::ExpectInvalid([&] { MakePrescribedMotion(0, 0, nan, kAmplitude, kRamp); }, "q0");
+  test::ExpectInvalid([] { MakePrescribedMotion(0, 0, kQ0, std::numeric_limits<double>::infinity(), kRamp); },
                       "amplitude");
-  test::ExpectInvalid([] { PrescribedMotion(0, 0, kQ0, kAmplitude, TimeFunction::Ramp(1.0, 1.0)); },
+  test::ExpectInvalid([] { MakePrescribedMotion(0, 0, kQ0, kAmplitude, TimeFunction::Ramp(1.0, 1.0)); },
                       "time function f");
 }
 

@@ -39,7 +39,8 @@ TEST(RevoluteToGround, PassesGenericChecks) {
   std::mt19937 rng(6);
   const Mat3 R0 = test::Rotation(1.3, Vec3(0.6, 0.1, -0.7));
   const Vec3 n = R0.col(1);
-  const RevoluteToGround joint(kNode, TurnedReference(R0), kPoint, 2.5 * n);
+  const std::unique_ptr<Constraint> joint_owner = MakeRevoluteToGround(kNode, TurnedReference(R0), kPoint, 2.5 * n);
+  const Constraint& joint = *joint_owner;
   test::ConstraintCase k;
   // Consistent: position at the point, r_y a multiple of n; velocities likewise.
   k.q_consistent = test::RandomCoordinates(rng);
@@ -58,11 +59,11 @@ TEST(RevoluteToGround, SelectsTheGradientParallelToTheAxis) {
   for (int i = 0; i < 3; ++i) {
     // Either orientation of the axis, any length.
     for (double sign : {1.0, -1.0}) {
-      const RevoluteToGround joint(kNode, TurnedReference(R0), kPoint, sign * 3.0 * R0.col(i));
+      const std::unique_ptr<Constraint> joint_owner = MakeRevoluteToGround(kNode, TurnedReference(R0), kPoint, sign * 3.0 * R0.col(i));
+      const Constraint& joint = *joint_owner;
       EXPECT_EQ(joint.kind(), "revolute");
       EXPECT_NE(joint.Describe().find("node 1"), std::string::npos) << joint.Describe();
-      EXPECT_EQ(joint.gradient(), offsets[i]);
-      EXPECT_NEAR(joint.axis().norm(), 1.0, kRoundoff);
+      EXPECT_EQ(joint.dofs()[3] - NodeDof(kNode, 0), offsets[i]);  // the gradient held parallel
       EXPECT_EQ(joint.size(), 5);
       std::vector<int> dofs;
       for (int c = 0; c < 3; ++c) dofs.push_back(NodeDof(kNode, kPosition + c));
@@ -74,8 +75,11 @@ TEST(RevoluteToGround, SelectsTheGradientParallelToTheAxis) {
       EXPECT_NEAR(t1.norm(), 1.0, kRoundoff);
       EXPECT_NEAR(t2.norm(), 1.0, kRoundoff);
       EXPECT_NEAR(t1.dot(t2), 0.0, kRoundoff);
-      EXPECT_NEAR(t1.dot(joint.axis()), 0.0, kRoundoff);
-      EXPECT_NEAR(t2.dot(joint.axis()), 0.0, kRoundoff);
+      // Perpendicular to the given axis, and spanning the plane across it (|t1 x t2 . n| = 1).
+      const Vec3 n = sign * R0.col(i);
+      EXPECT_NEAR(t1.dot(n), 0.0, kRoundoff);
+      EXPECT_NEAR(t2.dot(n), 0.0, kRoundoff);
+      EXPECT_NEAR(std::abs(t1.cross(t2).dot(n)), 1.0, kRoundoff);
       EXPECT_TRUE(G.topLeftCorner(3, 3).isIdentity(0.0));
     }
   }
@@ -86,7 +90,8 @@ TEST(RevoluteToGround, AllowsRotationAboutTheAxisOnly) {
   const Mat3 R_general = test::Rotation(2.4, Vec3(-0.3, 0.9, 0.5));
   for (const auto& [R0, axis] : {std::pair<Mat3, int>{Mat3::Identity(), 2}, std::pair<Mat3, int>{R_general, 1}}) {
     const Vec3 n = R0.col(axis);
-    const RevoluteToGround joint(kNode, TurnedReference(R0), kPoint, n);
+    const std::unique_ptr<Constraint> joint_owner = MakeRevoluteToGround(kNode, TurnedReference(R0), kPoint, n);
+    const Constraint& joint = *joint_owner;
     EXPECT_LT(test::Violation(joint, WithNode(TurnedReference(R0))), kRoundoff);
     for (double angle : {0.4, -1.7, 3.0}) {
       // About n: Phi stays 0.
@@ -115,20 +120,20 @@ TEST(RevoluteToGround, AllowsRotationAboutTheAxisOnly) {
 TEST(RevoluteToGround, RejectsInvalidArguments) {
   const NodeVector q0 = TurnedReference(Mat3::Identity());
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  test::ExpectInvalid([&] { RevoluteToGround(-2, q0, kPoint, Vec3::UnitZ()); }, "node");
-  test::ExpectInvalid([&] { RevoluteToGround(0, q0, kPoint, Vec3::Zero()); }, "axis n");
-  test::ExpectInvalid([&] { RevoluteToGround(0, q0, kPoint, Vec3(nan, 0.0, 1.0)); }, "axis n");
+  test::ExpectInvalid([&] { MakeRevoluteToGround(-2, q0, kPoint, Vec3::UnitZ()); }, "node");
+  test::ExpectInvalid([&] { MakeRevoluteToGround(0, q0, kPoint, Vec3::Zero()); }, "axis n");
+  test::ExpectInvalid([&] { MakeRevoluteToGround(0, q0, kPoint, Vec3(nan, 0.0, 1.0)); }, "axis n");
   // Not parallel to any gradient: diagonal, and tilted by 1e-6 rad (far above the 1e-9 tolerance).
-  test::ExpectInvalid([&] { RevoluteToGround(0, q0, kPoint, Vec3(1.0, 1.0, 0.0)); }, "axis n");
-  test::ExpectInvalid([&] { RevoluteToGround(0, q0, kPoint, Vec3(0.0, 1e-6, 1.0)); }, "axis n");
-  test::ExpectInvalid([&] { RevoluteToGround(0, q0, Vec3(0.0, 0.0, -std::numeric_limits<double>::infinity()),
+  test::ExpectInvalid([&] { MakeRevoluteToGround(0, q0, kPoint, Vec3(1.0, 1.0, 0.0)); }, "axis n");
+  test::ExpectInvalid([&] { MakeRevoluteToGround(0, q0, kPoint, Vec3(0.0, 1e-6, 1.0)); }, "axis n");
+  test::ExpectInvalid([&] { MakeRevoluteToGround(0, q0, Vec3(0.0, 0.0, -std::numeric_limits<double>::infinity()),
                                              Vec3::UnitZ()); },
                       "point p");
   NodeVector bad = q0;
   bad(10) = nan;
-  test::ExpectInvalid([&] { RevoluteToGround(0, bad, kPoint, Vec3::UnitX()); }, "q0");
+  test::ExpectInvalid([&] { MakeRevoluteToGround(0, bad, kPoint, Vec3::UnitX()); }, "q0");
   // Within the tolerance the axis is accepted.
-  EXPECT_NO_THROW(RevoluteToGround(0, q0, kPoint, Vec3(0.0, 1e-12, 1.0)));
+  EXPECT_NO_THROW(MakeRevoluteToGround(0, q0, kPoint, Vec3(0.0, 1e-12, 1.0)));
 }
 
 }  // namespace

@@ -27,7 +27,8 @@ std::vector<std::array<bool, 3>> AllChoices() {
 TEST(Roller, PassesGenericChecksForEveryChoiceOfComponents) {
   std::mt19937 rng(4);
   for (const std::array<bool, 3>& fixed : AllChoices()) {
-    const Roller roller(kNode, fixed, kPoint);
+    const std::unique_ptr<Constraint> roller_owner = MakeRoller(kNode, fixed, kPoint);
+    const Constraint& roller = *roller_owner;
     test::ConstraintCase k;
     // Consistent: the fixed components at the point, their velocities zero.
     k.q_consistent = test::RandomCoordinates(rng);
@@ -44,7 +45,8 @@ TEST(Roller, PassesGenericChecksForEveryChoiceOfComponents) {
 
 TEST(Roller, RowsMatchTheFixedComponents) {
   for (const std::array<bool, 3>& fixed : AllChoices()) {
-    const Roller roller(kNode, fixed, kPoint);
+    const std::unique_ptr<Constraint> roller_owner = MakeRoller(kNode, fixed, kPoint);
+    const Constraint& roller = *roller_owner;
     EXPECT_EQ(roller.kind(), "roller");
     EXPECT_NE(roller.Describe().find("node 1"), std::string::npos) << roller.Describe();
     std::vector<int> components, dofs;
@@ -54,7 +56,9 @@ TEST(Roller, RowsMatchTheFixedComponents) {
       dofs.push_back(NodeDof(kNode, c));
     }
     EXPECT_EQ(roller.size(), static_cast<int>(components.size()));
-    EXPECT_EQ(roller.components(), components);
+    std::vector<int> fixed_components;  // the coordinates' offsets in the node
+    for (int dof : roller.dofs()) fixed_components.push_back(dof - NodeDof(kNode, 0));
+    EXPECT_EQ(fixed_components, components);
     EXPECT_EQ(roller.dofs(), dofs);
     // Row i is r_c - p_c for c = components[i]: move each position component in turn.
     for (int c = 0; c < 3; ++c) {
@@ -72,7 +76,8 @@ TEST(Roller, RowsMatchTheFixedComponents) {
 
 TEST(Roller, SlidesAlongTheFreeComponent) {
   // Fixed x and z: sliding along y and turning the node frame keep Phi = 0.
-  const Roller roller(kNode, {true, false, true}, kPoint);
+  const std::unique_ptr<Constraint> roller_owner = MakeRoller(kNode, {true, false, true}, kPoint);
+  const Constraint& roller = *roller_owner;
   EXPECT_NE(roller.Describe().find("xz"), std::string::npos) << roller.Describe();
   Eigen::VectorXd q = test::ReferenceCoordinates();
   q.segment<3>(NodeDof(kNode, kPosition)) = kPoint + Vec3(0.0, 3.5, 0.0);
@@ -81,9 +86,9 @@ TEST(Roller, SlidesAlongTheFreeComponent) {
 }
 
 TEST(Roller, RejectsInvalidArguments) {
-  test::ExpectInvalid([] { Roller(-1, {true, true, true}, kPoint); }, "node");
-  test::ExpectInvalid([] { Roller(0, {false, false, false}, kPoint); }, "fixed");
-  test::ExpectInvalid([] { Roller(0, {true, false, false}, Vec3(std::nan(""), 0.0, 0.0)); }, "point p");
+  test::ExpectInvalid([] { MakeRoller(-1, {true, true, true}, kPoint); }, "node");
+  test::ExpectInvalid([] { MakeRoller(0, {false, false, false}, kPoint); }, "fixed");
+  test::ExpectInvalid([] { MakeRoller(0, {true, false, false}, Vec3(std::nan(""), 0.0, 0.0)); }, "point p");
 }
 
 }  // namespace

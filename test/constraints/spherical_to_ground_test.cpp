@@ -19,7 +19,8 @@ constexpr double kRoundoff = 1e-15;
 
 TEST(SphericalToGround, PassesGenericChecks) {
   std::mt19937 rng(3);
-  const SphericalToGround joint(kNode, kPoint);
+  const std::unique_ptr<Constraint> joint_owner = MakeSphericalToGround(kNode, kPoint);
+  const Constraint& joint = *joint_owner;
   test::ConstraintCase k;
   // Consistent: node 2 at the point, everything else anywhere; its position velocity zero.
   k.q_consistent = test::RandomCoordinates(rng);
@@ -31,7 +32,8 @@ TEST(SphericalToGround, PassesGenericChecks) {
 }
 
 TEST(SphericalToGround, HoldsThePositionAndLetsTheNodeFrameTurn) {
-  const SphericalToGround joint(kNode, kPoint);
+  const std::unique_ptr<Constraint> joint_owner = MakeSphericalToGround(kNode, kPoint);
+  const Constraint& joint = *joint_owner;
   EXPECT_EQ(joint.kind(), "spherical");
   EXPECT_NE(joint.Describe().find("node 2"), std::string::npos) << joint.Describe();
   EXPECT_EQ(joint.dofs(), (std::vector<int>{NodeDof(kNode, 0), NodeDof(kNode, 1), NodeDof(kNode, 2)}));
@@ -49,8 +51,8 @@ TEST(SphericalToGround, HoldsThePositionAndLetsTheNodeFrameTurn) {
 }
 
 TEST(SphericalToGround, RejectsInvalidArguments) {
-  test::ExpectInvalid([] { SphericalToGround(-3, kPoint); }, "node");
-  test::ExpectInvalid([] { SphericalToGround(0, Vec3(0.0, std::numeric_limits<double>::infinity(), 0.0)); },
+  test::ExpectInvalid([] { MakeSphericalToGround(-3, kPoint); }, "node");
+  test::ExpectInvalid([] { MakeSphericalToGround(0, Vec3(0.0, std::numeric_limits<double>::infinity(), 0.0)); },
                       "point p");
 }
 

@@ -35,9 +35,12 @@ void ProjectSlopeY(Eigen::VectorXd& q, const Vec3& z0) {
 TEST(TorsionLock, PassesGenericChecks) {
   std::mt19937 rng(5);
   const Mat3 R0 = test::Rotation(0.9, Vec3(0.3, -0.5, 1.0));
-  const TorsionLock lock(kNode, TurnedReference(R0));
+  const std::unique_ptr<Constraint> lock_owner = MakeTorsionLock(kNode, TurnedReference(R0));
+  const Constraint& lock = *lock_owner;
   const Vec3 z0 = R0.col(2);
-  EXPECT_LT((lock.normal() - z0).norm(), kRoundoff);
+  // Phi_q = z0^T: the unit normal r_y must stay perpendicular to.
+  const Vec3 normal = test::EvalJacobian(lock, test::ReferenceCoordinates(), {}).row(0).transpose();
+  EXPECT_LT((normal - z0).norm(), kRoundoff);
   test::ConstraintCase k;
   // Consistent: r_y perpendicular to z0, its rate too; inconsistent: r_y tilted towards z0.
   k.q_consistent = test::RandomCoordinates(rng);
@@ -50,7 +53,8 @@ TEST(TorsionLock, PassesGenericChecks) {
 }
 
 TEST(TorsionLock, DependsOnlyOnTheSlopeY) {
-  const TorsionLock lock(kNode, TurnedReference(Mat3::Identity()));
+  const std::unique_ptr<Constraint> lock_owner = MakeTorsionLock(kNode, TurnedReference(Mat3::Identity()));
+  const Constraint& lock = *lock_owner;
   EXPECT_EQ(lock.kind(), "torsion-lock");
   EXPECT_NE(lock.Describe().find("node 0"), std::string::npos) << lock.Describe();
   EXPECT_EQ(lock.size(), 1);
@@ -64,7 +68,8 @@ TEST(TorsionLock, DependsOnlyOnTheSlopeY) {
 TEST(TorsionLock, AllowsBendingRotationsButNotTwist) {
   // Reference frames: the identity and a general one.
   for (const Mat3& R0 : {Mat3(Mat3::Identity()), test::Rotation(2.1, Vec3(-0.4, 0.8, 0.2))}) {
-    const TorsionLock lock(kNode, TurnedReference(R0));
+    const std::unique_ptr<Constraint> lock_owner = MakeTorsionLock(kNode, TurnedReference(R0));
+    const Constraint& lock = *lock_owner;
     for (double angle : {0.3, -1.2, 2.5}) {
       // About the node's y or z axis: Phi stays 0.
       for (int axis : {1, 2}) {
@@ -82,13 +87,13 @@ TEST(TorsionLock, AllowsBendingRotationsButNotTwist) {
 
 TEST(TorsionLock, RejectsInvalidArguments) {
   const NodeVector q0 = TurnedReference(Mat3::Identity());
-  test::ExpectInvalid([&] { TorsionLock(-1, q0); }, "node");
+  test::ExpectInvalid([&] { MakeTorsionLock(-1, q0); }, "node");
   NodeVector flat = q0;
   flat.segment<3>(kSlopeZ).setZero();
-  test::ExpectInvalid([&] { TorsionLock(0, flat); }, "r_z");
+  test::ExpectInvalid([&] { MakeTorsionLock(0, flat); }, "r_z");
   NodeVector bad = q0;
   bad(1) = std::numeric_limits<double>::infinity();
-  test::ExpectInvalid([&] { TorsionLock(0, bad); }, "q0");
+  test::ExpectInvalid([&] { MakeTorsionLock(0, bad); }, "q0");
 }
 
 }  // namespace

@@ -29,8 +29,8 @@ Model PendulumWithJoints(double damping = 1e-3) {
   beam.elements = 3;
   beam.material.damping = damping;
   model.AddTaperedBeam(beam);
-  model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
-  model.AddConstraint(std::make_unique<PrescribedMotion>(3, 2, 0.0, 0.01, TimeFunction::Ramp(0.0, 1.0)));
+  model.AddConstraint(MakeSphericalToGround(0, Vec3::Zero()));
+  model.AddConstraint(MakePrescribedMotion(3, 2, 0.0, 0.01, TimeFunction::Ramp(0.0, 1.0)));
   model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
   model.AddNodalMoment({3, Vec3(0.0, 0.0, 5.0), {}});
   return model;

@@ -20,7 +20,7 @@ TEST(IntegratorCrossCheck, IdaAndGeneralizedAlphaAgreeOnTheFlexiblePendulum) {
   beam.elements = 8;
   beam.material.E = 2.1e8;
   model.AddTaperedBeam(beam);
-  model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
+  model.AddConstraint(MakeSphericalToGround(0, Vec3::Zero()));
   model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
   const Assembly assembly(model);
   DynamicSettings dyn;

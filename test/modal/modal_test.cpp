@@ -24,9 +24,9 @@ ModalResult SimplySupported(Taper taper, int elements) {
   beam.taper = taper;
   model.AddTaperedBeam(beam);
   const int tip = model.num_nodes() - 1;
-  model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
-  model.AddConstraint(std::make_unique<TorsionLock>(0, model.node_reference(0)));
-  model.AddConstraint(std::make_unique<Roller>(tip, std::array<bool, 3>{false, true, true}, Vec3(1.0, 0.0, 0.0)));
+  model.AddConstraint(MakeSphericalToGround(0, Vec3::Zero()));
+  model.AddConstraint(MakeTorsionLock(0, model.node_reference(0)));
+  model.AddConstraint(MakeRoller(tip, std::array<bool, 3>{false, true, true}, Vec3(1.0, 0.0, 0.0)));
   const Assembly assembly(model);
   ModalSettings settings;
   settings.modes = 24;
@@ -104,11 +104,11 @@ Model UniformBeam(int elements, const std::string& supports) {
   model.AddTaperedBeam(beam);
   const int tip = model.num_nodes() - 1;
   if (supports == "simply") {
-    model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
-    model.AddConstraint(std::make_unique<TorsionLock>(0, model.node_reference(0)));
-    model.AddConstraint(std::make_unique<Roller>(tip, std::array<bool, 3>{false, true, true}, Vec3(1.0, 0.0, 0.0)));
+    model.AddConstraint(MakeSphericalToGround(0, Vec3::Zero()));
+    model.AddConstraint(MakeTorsionLock(0, model.node_reference(0)));
+    model.AddConstraint(MakeRoller(tip, std::array<bool, 3>{false, true, true}, Vec3(1.0, 0.0, 0.0)));
   } else if (supports == "clamped-free") {
-    model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
+    model.AddConstraint(MakeClamp(0, model.node_reference(0)));
   }
   return model;
 }

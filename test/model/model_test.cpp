@@ -123,14 +123,14 @@ TEST(ModelValidation, RejectsBadBeamsAndModels) {
   EXPECT_NE(ErrorOf([] { Model().Validate(); }).find("no elements"), std::string::npos);
   Model model;
   model.AddTaperedBeam(TaperedBeamSpec{});
-  model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
-  model.AddConstraint(std::make_unique<SphericalToGround>(7, Vec3::Zero()));
+  model.AddConstraint(MakeClamp(0, model.node_reference(0)));
+  model.AddConstraint(MakeSphericalToGround(7, Vec3::Zero()));
   EXPECT_NE(ErrorOf([&] { model.Validate(); }).find("node 7 does not exist"), std::string::npos);
 
   Model dup;
   dup.AddTaperedBeam(TaperedBeamSpec{});
-  dup.AddConstraint(std::make_unique<Clamp>(1, dup.node_reference(1)));
-  dup.AddConstraint(std::make_unique<Clamp>(1, dup.node_reference(1)));
+  dup.AddConstraint(MakeClamp(1, dup.node_reference(1)));
+  dup.AddConstraint(MakeClamp(1, dup.node_reference(1)));
   EXPECT_NE(ErrorOf([&] { dup.Validate(); }).find("duplicates constraint 0"), std::string::npos);
 
   Model load;

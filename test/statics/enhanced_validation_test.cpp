@@ -33,7 +33,7 @@ Tip Solve(Formulation formulation, double nu, const Section& section, const Vec3
   beam.formulation = formulation;
   model.AddTaperedBeam(beam);
   const int tip = model.num_nodes() - 1;
-  model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
+  model.AddConstraint(MakeClamp(0, model.node_reference(0)));
   if (!F.isZero(0.0)) model.AddNodalForce({tip, F, {}});
   if (!M.isZero(0.0)) model.AddNodalMoment({tip, M, {}});
   if (!g.isZero(0.0)) model.AddGravity({g, {}});

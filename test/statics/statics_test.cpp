@@ -38,7 +38,7 @@ Tip SolveCantilever(const TaperedBeamSpec& spec, const Vec3& F, const Vec3& M, c
   Model model;
   model.AddTaperedBeam(spec);
   const int tip = model.num_nodes() - 1;
-  model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
+  model.AddConstraint(MakeClamp(0, model.node_reference(0)));
   if (!F.isZero(0.0)) model.AddNodalForce({tip, F, {}});
   if (!M.isZero(0.0)) model.AddNodalMoment({tip, M, {}});
   const Assembly assembly(model);
@@ -118,7 +118,7 @@ TEST(StaticsEquilibrium, ClampReactionBalancesForceAndMoment) {
   Model model;
   model.AddTaperedBeam(Beam(6, kPaper));
   const int tip = model.num_nodes() - 1;
-  model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
+  model.AddConstraint(MakeClamp(0, model.node_reference(0)));
   model.AddNodalForce({tip, F, {}});
   model.AddNodalMoment({tip, M, {}});
   const Assembly assembly(model);
@@ -150,8 +150,8 @@ TEST(StaticsJoints, TwoBeamsWeldedEndToEndBehaveAsOneBeam) {
   second.length = 0.5;
   second.start = Vec3(1.0, 0.0, 0.0);
   const int a = model.AddTaperedBeam(first), b = model.AddTaperedBeam(second);
-  model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
-  model.AddConstraint(std::make_unique<NodeWeld>(model.bodies()[a].nodes.back(), model.bodies()[b].nodes.front()));
+  model.AddConstraint(MakeClamp(0, model.node_reference(0)));
+  model.AddConstraint(MakeNodeWeld(model.bodies()[a].nodes.back(), model.bodies()[b].nodes.front()));
   const int tip = model.bodies()[b].nodes.back();
   model.AddNodalForce({tip, F, {}});
   const Assembly assembly(model);
@@ -173,17 +173,17 @@ TEST(StaticsJoints, PrescribedTipMotionAndNodeSphericalJoint) {
   extension.length = 0.2;
   const int b = model.AddTaperedBeam(extension);
   const int tip = model.bodies()[a].nodes.back();
-  model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
+  model.AddConstraint(MakeClamp(0, model.node_reference(0)));
   const double target = 0.01;
-  const int drive = model.AddConstraint(std::make_unique<PrescribedMotion>(tip, 1, 0.0, target, TimeFunction{}));
-  model.AddConstraint(std::make_unique<NodeSpherical>(tip, model.bodies()[b].nodes.front()));
+  const int drive = model.AddConstraint(MakePrescribedMotion(tip, 1, 0.0, target, TimeFunction{}));
+  model.AddConstraint(MakeNodeSpherical(tip, model.bodies()[b].nodes.front()));
   // Without load the extension could swing and twist freely about the joint (a mechanism: the
   // static tangent is singular). Its far node is held at the translated position's y and z and
   // untwisted, which the rigidly translated extension satisfies with zero reactions.
   const int far = model.bodies()[b].nodes.back();
-  model.AddConstraint(std::make_unique<PrescribedMotion>(far, 1, 0.0, target, TimeFunction{}));
-  model.AddConstraint(std::make_unique<PrescribedMotion>(far, 2, 0.0, 0.0, TimeFunction{}));
-  model.AddConstraint(std::make_unique<TorsionLock>(far, model.node_reference(far)));
+  model.AddConstraint(MakePrescribedMotion(far, 1, 0.0, target, TimeFunction{}));
+  model.AddConstraint(MakePrescribedMotion(far, 2, 0.0, 0.0, TimeFunction{}));
+  model.AddConstraint(MakeTorsionLock(far, model.node_reference(far)));
   const Assembly assembly(model);
   const StaticResult r = SolveStatics(assembly);
   ASSERT_TRUE(r.report.ok()) << r.report.message;
@@ -273,8 +273,8 @@ TEST(StaticsSettingsValidation, RejectsBadBounds) {
 TEST(StaticsFailure, RedundantConstraintsAreReportedBeforeSolving) {
   Model model;
   model.AddTaperedBeam(Beam(2, kPaper));
-  model.AddConstraint(std::make_unique<Clamp>(0, model.node_reference(0)));
-  model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
+  model.AddConstraint(MakeClamp(0, model.node_reference(0)));
+  model.AddConstraint(MakeSphericalToGround(0, Vec3::Zero()));
   const Assembly assembly(model);
   try {
     SolveStatics(assembly);

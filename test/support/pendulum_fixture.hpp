@@ -24,7 +24,7 @@ inline Model Pendulum(double E, int elements) {
   spec.elements = elements;
   spec.material.E = E;
   model.AddTaperedBeam(spec);
-  model.AddConstraint(std::make_unique<SphericalToGround>(0, Vec3::Zero()));
+  model.AddConstraint(MakeSphericalToGround(0, Vec3::Zero()));
   model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
   return model;
 }
