@@ -4,6 +4,7 @@ add_library(ancfdae_engine
   base/format.cpp
   linalg/pattern.cpp
   linalg/klu_solver.cpp
+  linalg/kkt_system.cpp
   element/material.cpp
   element/quadrature.cpp
   element/shape_functions.cpp
@@ -17,6 +18,8 @@ add_library(ancfdae_engine
   assembly/threads.cpp
   assembly/assembly.cpp
   assembly/constraint_rank.cpp
+  assembly/scales.cpp
+  assembly/equation_of_motion.cpp
   sundials/sundials.cpp
   statics/statics.cpp
   dynamics/trajectory.cpp

@@ -7,9 +7,11 @@ add_executable(ancfdae_tests
   element/beam_element_test.cpp
   scenarios/element_cli_test.cpp
   assembly/assembly_test.cpp
+  assembly/equation_of_motion_test.cpp
   linalg/pattern_test.cpp
   assembly/allocation_test.cpp
   linalg/klu_solver_test.cpp
+  linalg/kkt_system_test.cpp
   model/model_test.cpp
   statics/statics_test.cpp
   statics/enhanced_validation_test.cpp

@@ -126,12 +126,6 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
       }
     }
     constraint_h_slots_.push_back(std::move(hs));
-    scratch_x_.emplace_back(nd);
-    scratch_v_.emplace_back(nd);
-    scratch_phi_.emplace_back(con.size());
-    scratch_lambda_.emplace_back(con.size());
-    scratch_g_.emplace_back(con.size(), nd);
-    scratch_h_.emplace_back(nd, nd);
   }
   for (const NodalMoment& load : model_.moments()) {
     std::array<Index, 81> slots;
@@ -156,6 +150,13 @@ Vec24 Assembly::Gather(const Eigen::VectorXd& q, int element) const {
   local.head<12>() = q.segment<12>(NodeDof(e.nodes[0], 0));
   local.tail<12>() = q.segment<12>(NodeDof(e.nodes[1], 0));
   return local;
+}
+
+Assembly::ConstraintVector Assembly::GatherConstraint(const Constraint& c, const Eigen::VectorXd& q) {
+  const std::vector<int>& dofs = c.dofs();
+  ConstraintVector x(static_cast<Index>(dofs.size()));
+  for (std::size_t i = 0; i < dofs.size(); ++i) x(static_cast<Index>(i)) = q(dofs[i]);
+  return x;
 }
 
 template <class Fn>
@@ -320,16 +321,14 @@ void Assembly::AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q,
     const Constraint& con = *constraints[c];
     if (con.is_linear()) continue;
     const std::vector<int>& dofs = con.dofs();
-    for (std::size_t i = 0; i < dofs.size(); ++i) scratch_x_[c](static_cast<Index>(i)) = q(dofs[i]);
-    scratch_lambda_[c] = lambda.segment(constraint_offset_[c], con.size());
-    scratch_h_[c].setZero();
-    con.AddHessian(scratch_x_[c], scratch_lambda_[c], w, scratch_h_[c]);
-    const std::size_t nd = dofs.size();
-    for (std::size_t j = 0; j < nd; ++j) {
-      double* column = kvals.column(dofs[j]);
-      for (std::size_t i = 0; i < nd; ++i) {
-        column[constraint_h_slots_[c][j * nd + i]] += scratch_h_[c](static_cast<Index>(i), static_cast<Index>(j));
-      }
+    const auto nd = static_cast<Index>(dofs.size());
+    const ConstraintVector x = GatherConstraint(con, q);
+    const ConstraintVector lambda_c = lambda.segment(constraint_offset_[c], con.size());
+    ConstraintSquare h = ConstraintSquare::Zero(nd, nd);
+    con.AddHessian(x, lambda_c, w, h);
+    for (Index j = 0; j < nd; ++j) {
+      double* column = kvals.column(dofs[static_cast<std::size_t>(j)]);
+      for (Index i = 0; i < nd; ++i) column[constraint_h_slots_[c][static_cast<std::size_t>(j * nd + i)]] += h(i, j);
     }
   }
 }
@@ -337,20 +336,15 @@ void Assembly::AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q,
 void Assembly::CalcPhi(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> phi) const {
   const auto& constraints = model_.constraints();
   for (std::size_t c = 0; c < constraints.size(); ++c) {
-    const std::vector<int>& dofs = constraints[c]->dofs();
-    for (std::size_t i = 0; i < dofs.size(); ++i) scratch_x_[c](static_cast<Index>(i)) = q(dofs[i]);
-    constraints[c]->CalcPhi(scratch_x_[c], at, scratch_phi_[c]);
-    phi.segment(constraint_offset_[c], constraints[c]->size()) = scratch_phi_[c];
+    constraints[c]->CalcPhi(GatherConstraint(*constraints[c], q), at, phi.segment(constraint_offset_[c], constraints[c]->size()));
   }
 }
 
 void Assembly::CalcPhiT(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> phi_t) const {
   const auto& constraints = model_.constraints();
   for (std::size_t c = 0; c < constraints.size(); ++c) {
-    const std::vector<int>& dofs = constraints[c]->dofs();
-    for (std::size_t i = 0; i < dofs.size(); ++i) scratch_x_[c](static_cast<Index>(i)) = q(dofs[i]);
-    constraints[c]->CalcPhiT(scratch_x_[c], at, scratch_phi_[c]);
-    phi_t.segment(constraint_offset_[c], constraints[c]->size()) = scratch_phi_[c];
+    constraints[c]->CalcPhiT(GatherConstraint(*constraints[c], q), at,
+                             phi_t.segment(constraint_offset_[c], constraints[c]->size()));
   }
 }
 
@@ -358,24 +352,19 @@ void Assembly::CalcGamma(const Instant& at, const Eigen::VectorXd& q, const Eige
                          Eigen::Ref<Eigen::VectorXd> gamma) const {
   const auto& constraints = model_.constraints();
   for (std::size_t c = 0; c < constraints.size(); ++c) {
-    const std::vector<int>& dofs = constraints[c]->dofs();
-    for (std::size_t i = 0; i < dofs.size(); ++i) {
-      scratch_x_[c](static_cast<Index>(i)) = q(dofs[i]);
-      scratch_v_[c](static_cast<Index>(i)) = v(dofs[i]);
-    }
-    constraints[c]->CalcGamma(scratch_x_[c], scratch_v_[c], at, scratch_phi_[c]);
-    gamma.segment(constraint_offset_[c], constraints[c]->size()) = scratch_phi_[c];
+    constraints[c]->CalcGamma(GatherConstraint(*constraints[c], q), GatherConstraint(*constraints[c], v), at,
+                              gamma.segment(constraint_offset_[c], constraints[c]->size()));
   }
 }
 
 void Assembly::CalcConstraintJacobian(const Instant& at, const Eigen::VectorXd& q, std::span<double> gvals) const {
   const auto& constraints = model_.constraints();
   for (std::size_t c = 0; c < constraints.size(); ++c) {
-    const std::vector<int>& dofs = constraints[c]->dofs();
-    for (std::size_t i = 0; i < dofs.size(); ++i) scratch_x_[c](static_cast<Index>(i)) = q(dofs[i]);
-    constraints[c]->CalcJacobian(scratch_x_[c], at, scratch_g_[c]);
-    const double* g = scratch_g_[c].data();
-    for (std::size_t k = 0; k < constraint_g_slots_[c].size(); ++k) gvals[constraint_g_slots_[c][k]] = g[k];
+    const Constraint& con = *constraints[c];
+    ConstraintRows g(con.size(), static_cast<Index>(con.dofs().size()));
+    con.CalcJacobian(GatherConstraint(con, q), at, g);
+    const double* values = g.data();
+    for (std::size_t k = 0; k < constraint_g_slots_[c].size(); ++k) gvals[constraint_g_slots_[c][k]] = values[k];
   }
 }
 
@@ -391,20 +380,18 @@ void Assembly::CalcVelocityConstraintJacobian(const Instant& at, const Eigen::Ve
       continue;
     }
     // Row i of (G v)_q is (H_i v)^T with H_i the Hessian of Phi_i (AddHessian with lambda = e_i).
-    const std::vector<int>& dofs = con.dofs();
-    for (std::size_t i = 0; i < dofs.size(); ++i) {
-      scratch_x_[c](static_cast<Index>(i)) = q(dofs[i]);
-      scratch_v_[c](static_cast<Index>(i)) = v(dofs[i]);
-    }
+    const auto nd = static_cast<Index>(con.dofs().size());
+    const ConstraintVector x = GatherConstraint(con, q), xdot = GatherConstraint(con, v);
+    ConstraintRows gq(con.size(), nd);
     for (int row = 0; row < con.size(); ++row) {
-      scratch_lambda_[c].setZero();
-      scratch_lambda_[c](row) = 1.0;
-      scratch_h_[c].setZero();
-      con.AddHessian(scratch_x_[c], scratch_lambda_[c], 1.0, scratch_h_[c]);
-      scratch_g_[c].row(row) = (scratch_h_[c] * scratch_v_[c]).transpose();
+      ConstraintVector unit = ConstraintVector::Zero(con.size());
+      unit(row) = 1.0;
+      ConstraintSquare h = ConstraintSquare::Zero(nd, nd);
+      con.AddHessian(x, unit, 1.0, h);
+      gq.row(row) = (h * xdot).transpose();
     }
-    const double* g = scratch_g_[c].data();
-    for (std::size_t k = 0; k < slots.size(); ++k) gq_vals[slots[k]] = g[k];
+    const double* values = gq.data();
+    for (std::size_t k = 0; k < slots.size(); ++k) gq_vals[slots[k]] = values[k];
   }
 }
 

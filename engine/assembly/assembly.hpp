@@ -88,6 +88,13 @@ class Assembly {
 
  private:
   Vec24 Gather(const Eigen::VectorXd& q, int element) const;
+  // Coordinates, equations and blocks of one constraint, on the stack (no member scratch: the
+  // const methods are safe to call from several threads at once).
+  using ConstraintVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxConstraintDofs, 1>;
+  using ConstraintRows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintEquations, kMaxConstraintDofs>;
+  using ConstraintSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintDofs, kMaxConstraintDofs>;
+  // x = q[dofs()] of a constraint.
+  static ConstraintVector GatherConstraint(const Constraint& c, const Eigen::VectorXd& q);
   void ScatterElement(int element, const Mat24& H, const BlockValues& kvals) const;
   // Sum of fn(element) over one colour class, on threads_ threads when the class is large enough
   // (every chunk of a class writes its own entries).
@@ -109,9 +116,6 @@ class Assembly {
   std::vector<std::vector<Index>> constraint_g_slots_;     // column-major local order
   std::vector<std::vector<Index>> constraint_h_slots_;     // nonlinear constraints only
   std::vector<std::array<Index, 81>> moment_slots_;        // slope block of each loaded node
-  // Scratch sized once: gathered coordinates and local blocks per constraint.
-  mutable std::vector<Eigen::VectorXd> scratch_x_, scratch_v_, scratch_phi_, scratch_lambda_;
-  mutable std::vector<Eigen::MatrixXd> scratch_g_, scratch_h_;
 };
 
 }  // namespace ancf

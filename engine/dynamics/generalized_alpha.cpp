@@ -29,9 +29,11 @@
 #include <utility>
 #include <vector>
 
+#include "engine/assembly/equation_of_motion.hpp"
+#include "engine/assembly/scales.hpp"
 #include "engine/dynamics/initial_conditions.hpp"
 #include "engine/base/format.hpp"
-#include "engine/linalg/klu_solver.hpp"
+#include "engine/linalg/kkt_system.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -91,18 +93,17 @@ Coefficients MakeCoefficients(const GeneralizedAlphaSettings& settings) {
 struct Workspace {
   int n;
   int m;
+  // The equation of motion at the iterate (its forces and G = Phi_q) and the KKT system.
+  EquationOfMotion eom;
+  KktSystem kkt;
   // Accepted state at t_n; history_n = [Phi_q^T lambda - Q]_n.
   Eigen::VectorXd q_n, v_n, qdd_n, a_n, lambda_n, history_n;
   // Newton iterate at t_{n+1}, its algorithmic acceleration and force history.
   Eigen::VectorXd q, v, qdd, a, lambda, history;
-  // Forces Q [N], M qdd [N], residual [r_q (N); r_lambda (m)], Newton right-hand side.
-  Eigen::VectorXd Q, Mqdd, r, rhs;
+  // Residual [r_q (N); r_lambda (m)] and the Newton increment [dq; dlambda].
+  Eigen::VectorXd r, dx;
   // Absolute increment tolerances atol_q [m or -] and atol_lambda [N].
   Eigen::VectorXd atol_q, atol_lambda;
-  // Values of G = Phi_q and of the KKT matrix.
-  std::vector<double> gvals, kkt_values;
-  BlockSystem kkt;
-  KluSolver klu;
   // The factorized iteration matrix: valid, for which step size [s], and the last measured
   // contraction rate of the iteration with it [-].
   bool matrix_valid = false;
@@ -112,18 +113,13 @@ struct Workspace {
   explicit Workspace(const Assembly& assembly)
       : n(assembly.num_q()),
         m(assembly.num_lambda()),
+        eom(assembly),
+        kkt(assembly.qq_pattern(), assembly.g_pattern()),
         q_n(n), v_n(n), qdd_n(n), a_n(n), lambda_n(m), history_n(n),
         q(n), v(n), qdd(n), a(n), lambda(m), history(n),
-        Q(n), Mqdd(n), r(n + m), rhs(n + m),
+        r(n + m), dx(n + m),
         atol_q(n),
-        atol_lambda(m),
-        gvals(static_cast<std::size_t>(assembly.g_pattern().nnz())),
-        kkt(n + m, {{&assembly.qq_pattern(), 0, 0, false},
-                    {&assembly.g_pattern(), n, 0, false},
-                    {&assembly.g_pattern(), 0, n, true}}),
-        klu(kkt.pattern()) {
-    kkt_values.resize(static_cast<std::size_t>(kkt.pattern().nnz()));
-  }
+        atol_lambda(m) {}
 };
 
 enum class StepFailure { kNone, kForces, kNonFinite, kSingular, kNoConvergence };
@@ -136,37 +132,14 @@ struct StepResult {
   double residual_norm = std::numeric_limits<double>::quiet_NaN();   // max |r| of the last residual, unscaled
 };
 
-// Reference length [m]: the longest body (positions get atol = rtol L_ref).
-double ReferenceLength(const Model& model) {
-  double L_ref = 0.0;
-  for (const Body& b : model.bodies()) L_ref = std::max(L_ref, b.spec.length);
-  return L_ref > 0.0 ? L_ref : 1.0;
-}
-
-// Reference force [N]: the total weight m |g| of the model, or 1 N without gravity.
-double ReferenceForce(const Model& model) {
-  Vec3 g = Vec3::Zero();
-  for (const GravityLoad& load : model.gravity()) g += load.g;
-  const double weight = model.mass() * g.norm();
-  return weight > 0.0 ? weight : 1.0;
-}
-
 // Forces at the iterate, G = Phi_q, and the unscaled residual
 // r = [w_M M qdd - Q + G^T lambda + w_H history_n; Phi]; false when the forces cannot be
 // evaluated (non-finite value or inverted element frame).
-bool CalcResidual(const Assembly& assembly, const Coefficients& c, const Instant& at, Workspace& ws,
-                  IntegratorStats& stats) {
+bool CalcResidual(const Coefficients& c, const Instant& at, Workspace& ws, IntegratorStats& stats) {
   ++stats.residual_evaluations;
-  if (!assembly.CalcForces(at, ws.q, ws.v, ws.Q)) return false;
-  assembly.CalcConstraintJacobian(at, ws.q, ws.gvals);
-  // Equilibrium rows.
-  assembly.MultiplyMass(ws.qdd, ws.Mqdd);
-  ws.r.head(ws.n) = c.mass_weight * ws.Mqdd - ws.Q + c.history_weight * ws.history_n;
-  if (ws.m > 0) {
-    ws.r.head(ws.n).noalias() += View(assembly.g_pattern(), ws.gvals).transpose() * ws.lambda;
-    // Constraint rows.
-    assembly.CalcPhi(at, ws.q, ws.r.tail(ws.m));
-  }
+  if (!ws.eom.Evaluate(at, ws.q, ws.v)) return false;
+  ws.eom.CalcResidual(c.mass_weight, ws.qdd, ws.lambda, ws.r.head(ws.n), c.history_weight, &ws.history_n);
+  if (ws.m > 0) ws.eom.assembly().CalcPhi(at, ws.q, ws.r.tail(ws.m));
   return true;
 }
 
@@ -187,8 +160,8 @@ double WrmsNorm(const Eigen::Ref<const Eigen::VectorXd>& dx, const Eigen::Vector
 // meaningless and the accepted state is untouched.
 // full_newton: a fresh matrix at every iteration whatever settings.newton says (the retry of a
 // step that failed with a kept matrix).
-StepResult TryStep(const Assembly& assembly, const Coefficients& c, const GeneralizedAlphaSettings& settings,
-                   double t_new, double h, Workspace& ws, IntegratorStats& stats, bool full_newton = false) {
+StepResult TryStep(const Coefficients& c, const GeneralizedAlphaSettings& settings, double t_new, double h,
+                   Workspace& ws, IntegratorStats& stats, bool full_newton = false) {
   const Instant at{t_new, 1.0};
   const int n = ws.n, m = ws.m;
   // Scaling s = beta h^2 [s^2] and the derivatives of v and qdd with respect to q.
@@ -216,7 +189,7 @@ StepResult TryStep(const Assembly& assembly, const Coefficients& c, const Genera
     result.iterations = k;
     ++stats.newton_iterations;
     // Unscaled residual at the iterate.
-    if (!CalcResidual(assembly, c, at, ws, stats)) {
+    if (!CalcResidual(c, at, ws, stats)) {
       result.failure = StepFailure::kForces;
       return result;
     }
@@ -232,16 +205,13 @@ StepResult TryStep(const Assembly& assembly, const Coefficients& c, const Genera
       // Hessian included) added straight into its block, then the numerical factorization.
       ++stats.jacobian_evaluations;
       ws.matrix_valid = false;
-      std::fill(ws.kkt_values.begin(), ws.kkt_values.end(), 0.0);
-      const BlockValues k_block = ws.kkt.Placed(0, ws.kkt_values);
-      if (!assembly.AddTangent(at, ws.q, ws.v, wK, wC, wM, k_block)) {
+      std::fill(ws.kkt.values().begin(), ws.kkt.values().end(), 0.0);
+      if (!ws.eom.AddTangent(at, ws.q, ws.v, ws.lambda, wK, wC, wM, ws.kkt.H())) {
         result.failure = StepFailure::kForces;
         return result;
       }
-      if (m > 0) assembly.AddConstraintHessian(at, ws.q, ws.lambda, s, k_block);
-      ws.kkt.Scatter(1, 1.0, ws.gvals, ws.kkt_values);
-      ws.kkt.Scatter(2, 1.0, ws.gvals, ws.kkt_values);
-      if (!ws.klu.Refactor(ws.kkt_values)) {
+      ws.kkt.AddConstraintJacobian(ws.eom.constraint_jacobian());
+      if (!ws.kkt.Refactor()) {
         result.failure = StepFailure::kSingular;
         return result;
       }
@@ -251,24 +221,21 @@ StepResult TryStep(const Assembly& assembly, const Coefficients& c, const Genera
     } else {
       result.kept_matrix = true;
     }
-    // Increment: solve [s S_t, G^T; G, 0] [dq; dlambda~] = -[s r_q; r_lambda].
-    ws.rhs.head(n) = -s * ws.r.head(n);
-    ws.rhs.tail(m) = -ws.r.tail(m);
-    if (!ws.klu.Solve(ws.rhs) || !ws.rhs.allFinite()) {
+    // Increment: solve [s S_t, G^T; G, 0] [dq; s dlambda] = -[s r_q; r_lambda].
+    if (!ws.kkt.SolveScaled(s, ws.r, ws.dx) || !ws.dx.allFinite()) {
       result.failure = StepFailure::kNonFinite;
       return result;
     }
-    // Kinematic updates and the unscaled multiplier increment dlambda = dlambda~ / s.
-    ws.q += ws.rhs.head(n);
-    ws.v += dv_dq * ws.rhs.head(n);
-    ws.qdd += dqdd_dq * ws.rhs.head(n);
-    ws.rhs.tail(m) /= s;
-    ws.lambda += ws.rhs.tail(m);
+    // Kinematic updates and the multiplier increment.
+    ws.q += ws.dx.head(n);
+    ws.v += dv_dq * ws.dx.head(n);
+    ws.qdd += dqdd_dq * ws.dx.head(n);
+    ws.lambda += ws.dx.tail(m);
     // Convergence: WRMS of dq and of dlambda, each <= 1.
-    const double norm_q = WrmsNorm(ws.rhs.head(n), ws.q, settings.rtol, ws.atol_q);
+    const double norm_q = WrmsNorm(ws.dx.head(n), ws.q, settings.rtol, ws.atol_q);
     double norm_lambda = 0.0;
     if (m > 0) {
-      norm_lambda = WrmsNorm(ws.rhs.tail(m), ws.lambda, settings.rtol, ws.atol_lambda);
+      norm_lambda = WrmsNorm(ws.dx.tail(m), ws.lambda, settings.rtol, ws.atol_lambda);
     }
     result.increment_norm = std::max(norm_q, norm_lambda);
     if (!std::isfinite(result.increment_norm)) {
@@ -297,7 +264,7 @@ StepResult TryStep(const Assembly& assembly, const Coefficients& c, const Genera
   }
 
   // Converged: residual and force history at the new state, algorithmic acceleration a_{n+1}.
-  if (!CalcResidual(assembly, c, at, ws, stats)) {
+  if (!CalcResidual(c, at, ws, stats)) {
     result.failure = StepFailure::kForces;
     return result;
   }
@@ -306,8 +273,7 @@ StepResult TryStep(const Assembly& assembly, const Coefficients& c, const Genera
     result.failure = StepFailure::kNonFinite;
     return result;
   }
-  ws.history = -ws.Q;
-  if (m > 0) ws.history.noalias() += View(assembly.g_pattern(), ws.gvals).transpose() * ws.lambda;
+  ws.eom.CalcForceResidual(ws.lambda, ws.history);
   ws.a = ((1.0 - c.alpha_f) * ws.qdd + c.alpha_f * ws.qdd_n - c.alpha_m * ws.a_n) / (1.0 - c.alpha_m);
   return result;
 }
@@ -448,7 +414,7 @@ void Validate(const GeneralizedAlphaSettings& s) {
 
 Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSettings& dyn,
                                      const GeneralizedAlphaSettings& settings, const SampleCallback& on_sample) {
-  const int n = assembly.num_q(), m = assembly.num_lambda();
+  const int n = assembly.num_q();
   Validate(dyn, n);
   Validate(settings);
   const Model& model = assembly.model();
@@ -462,11 +428,9 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
 
   // Workspace, tolerances and the start values of the history.
   Workspace ws(assembly);
-  const double L_ref = ReferenceLength(model);
-  for (int i = 0; i < n; ++i) {
-    ws.atol_q(i) = (i % kNodeDofs) < kSlopeX ? settings.rtol * L_ref : settings.rtol;
-  }
-  ws.atol_lambda.setConstant(settings.rtol * ReferenceForce(model));
+  const ReferenceScales scales = Scales(assembly, Instant{dyn.t0, 1.0});
+  for (int i = 0; i < n; ++i) ws.atol_q(i) = IsSlope(i) ? settings.rtol : settings.rtol * scales.length;
+  ws.atol_lambda.setConstant(settings.rtol * scales.force);
   ws.q_n = initial.q;
   ws.v_n = initial.v;
   ws.qdd_n = initial.a;
@@ -483,18 +447,12 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
     if (on_sample) on_sample(trajectory.samples.back());
   };
   emit(dyn.t0);
-  {
-    const Instant at0{dyn.t0, 1.0};
-    std::vector<double> g0(static_cast<std::size_t>(assembly.g_pattern().nnz()));
-    if (!assembly.CalcForces(at0, ws.q_n, ws.v_n, ws.Q)) {
-      Fail(trajectory, dyn.t0, "the forces at t0 could not be evaluated (non-finite value or inverted element frame)",
-           "FORCE_FAIL");
-      return trajectory;
-    }
-    assembly.CalcConstraintJacobian(at0, ws.q_n, g0);
-    ws.history_n = -ws.Q;
-    if (m > 0) ws.history_n.noalias() += View(assembly.g_pattern(), g0).transpose() * ws.lambda_n;
+  if (!ws.eom.Evaluate(Instant{dyn.t0, 1.0}, ws.q_n, ws.v_n)) {
+    Fail(trajectory, dyn.t0, "the forces at t0 could not be evaluated (non-finite value or inverted element frame)",
+         "FORCE_FAIL");
+    return trajectory;
   }
+  ws.eom.CalcForceResidual(ws.lambda_n, ws.history_n);
 
 
   // Time loop: steps of dt, shortened to land on every output time.
@@ -533,13 +491,13 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
       double t_new = 0.0;
       for (;;) {
         t_new = h == left ? t_out : t + h;
-        StepResult step = TryStep(assembly, c, settings, t_new, h, ws, stats);
+        StepResult step = TryStep(c, settings, t_new, h, ws, stats);
         if (step.failure != StepFailure::kNone && step.kept_matrix) {
           // The kept matrix failed: once more with Newton's method (counted as a convergence
           // failure, as IDA counts its failures with an old Jacobian).
           ++stats.convergence_failures;
           ws.matrix_valid = false;
-          step = TryStep(assembly, c, settings, t_new, h, ws, stats, true);
+          step = TryStep(c, settings, t_new, h, ws, stats, true);
         }
         if (step.failure == StepFailure::kNone) {
           last_residual = step.residual_norm;

@@ -26,7 +26,7 @@ CscPattern HessianPattern(const Assembly& assembly) {
 }  // namespace
 
 GglSystem::GglSystem(const Assembly& assembly)
-    : assembly_(assembly),
+    : eom_(assembly),
       n_(assembly.num_q()),
       m_(assembly.num_lambda()),
       identity_(IdentityPattern(n_)),
@@ -48,12 +48,9 @@ GglSystem::GglSystem(const Assembly& assembly)
       v_(n_),
       lambda_(m_),
       mu_(m_),
-      Q_(n_),
-      phi_(m_),
       phi_t_(m_),
       kvals_(hessian_.nnz() > 0 ? static_cast<std::size_t>(assembly.qq_pattern().nnz()) : 0),
-      gvals_(static_cast<std::size_t>(assembly.g_pattern().nnz())),
-      gq_vals_(gvals_.size(), 0.0),
+      gq_vals_(static_cast<std::size_t>(assembly.g_pattern().nnz()), 0.0),
       hvals_(static_cast<std::size_t>(hessian_.nnz())),
       ones_(static_cast<std::size_t>(n_), 1.0) {
   for (Index c = 0; c < hessian_.cols; ++c) {
@@ -70,21 +67,16 @@ bool GglSystem::Residual(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
   v_ = y.segment(n_, n_);
   lambda_ = y.segment(2 * n_, m_);
   mu_ = y.segment(2 * n_ + m_, m_);
-  const bool ok = assembly_.CalcForces(at, q_, v_, Q_);
-  assembly_.CalcConstraintJacobian(at, q_, gvals_);
-  const auto G = View(assembly_.g_pattern(), gvals_);
+  const bool ok = eom_.Evaluate(at, q_, v_);
   // F_q = q' - v + G^T mu, F_v = M v' - Q + G^T lambda (sparse products written in place).
   r.segment(0, n_) = yp.segment(0, n_) - v_;
-  r.segment(0, n_).noalias() += G.transpose() * mu_;
-  assembly_.MultiplyMass(yp.segment(n_, n_), r.segment(n_, n_));
-  r.segment(n_, n_) -= Q_;
-  r.segment(n_, n_).noalias() += G.transpose() * lambda_;
+  r.segment(0, n_).noalias() += eom_.G().transpose() * mu_;
+  eom_.CalcResidual(1.0, yp.segment(n_, n_), lambda_, r.segment(n_, n_));
   if (m_ > 0) {
     // F_lam = Phi, F_mu = G v + Phi_t.
-    assembly_.CalcPhi(at, q_, phi_);
-    assembly_.CalcPhiT(at, q_, phi_t_);
-    r.segment(2 * n_, m_) = phi_;
-    r.segment(2 * n_ + m_, m_).noalias() = G * v_;
+    assembly().CalcPhi(at, q_, r.segment(2 * n_, m_));
+    assembly().CalcPhiT(at, q_, phi_t_);
+    r.segment(2 * n_ + m_, m_).noalias() = eom_.G() * v_;
     r.segment(2 * n_ + m_, m_) += phi_t_;
   }
   return ok && r.allFinite();
@@ -102,37 +94,37 @@ bool GglSystem::Jacobian(double t, double cj, const Eigen::Ref<const Eigen::Vect
   const auto& colptr = system_.pattern().colptr;
   std::fill(values.begin(), values.begin() + colptr[static_cast<std::size_t>(n_)], 0.0);
   std::fill(values.begin() + colptr[static_cast<std::size_t>(2 * n_)], values.end(), 0.0);
-  assembly_.CalcConstraintJacobian(at, q_, gvals_);
+  eom_.EvaluateConstraintJacobian(at, q_);
+  const std::span<const double> gvals = eom_.constraint_jacobian();
   // Row block F_q: cj I + (G^T mu)_q, -I, G^T.
   system_.Scatter(kQqDiag, cj, ones_, values);
   system_.Assign(kQvIdentity, -1.0, ones_, values);
-  system_.Scatter(kQmu, 1.0, gvals_, values);
+  system_.Scatter(kQmu, 1.0, gvals, values);
   if (hessian_.nnz() > 0) {
     // AddConstraintHessian writes only the hessian_ slots of the coordinate pattern.
     for (Index slot : hessian_slots_) kvals_[static_cast<std::size_t>(slot)] = 0.0;
-    assembly_.AddConstraintHessian(at, q_, mu_, 1.0, kvals_);
+    assembly().AddConstraintHessian(at, q_, mu_, 1.0, kvals_);
     for (std::size_t k = 0; k < hessian_slots_.size(); ++k) hvals_[k] = kvals_[static_cast<std::size_t>(hessian_slots_[k])];
     system_.Scatter(kQqHessian, 1.0, hvals_, values);
   }
-  // Row block F_v: K_t + (G^T lambda)_q, cj M + C_t, G^T, added straight into the values.
-  const BlockValues vq = system_.Placed(kVq, values), vv = system_.Placed(kVv, values);
-  bool ok = assembly_.AddTangent(at, q_, v_, 1.0, 0.0, 0.0, vq);
-  assembly_.AddConstraintHessian(at, q_, lambda_, 1.0, vq);
-  assembly_.AssignMass(cj, vv);
-  ok = assembly_.AddTangent(at, q_, v_, 0.0, 1.0, 0.0, vv) && ok;
-  system_.Scatter(kVlambda, 1.0, gvals_, values);
+  // Row block F_v: dF_v/dq = K_t + (G^T lambda)_q and dF_v/dv + cj dF_v/dv' = C_t + cj M (the
+  // equation of motion's tangent with weights wK = 1 and wC = 1, wM = cj), G^T; added straight
+  // into the values.
+  bool ok = eom_.AddTangent(at, q_, v_, lambda_, 1.0, 0.0, 0.0, system_.Placed(kVq, values));
+  ok = eom_.SetTangent(at, q_, v_, lambda_, 0.0, 1.0, cj, system_.Placed(kVv, values)) && ok;
+  system_.Scatter(kVlambda, 1.0, gvals, values);
   // Row blocks F_lam: G; F_mu: (G v)_q, G.
-  system_.Scatter(kLambdaQ, 1.0, gvals_, values);
-  assembly_.CalcVelocityConstraintJacobian(at, q_, v_, gq_vals_);
+  system_.Scatter(kLambdaQ, 1.0, gvals, values);
+  assembly().CalcVelocityConstraintJacobian(at, q_, v_, gq_vals_);
   system_.Scatter(kMuQ, 1.0, gq_vals_, values);
-  system_.Assign(kMuV, 1.0, gvals_, values);
+  system_.Assign(kMuV, 1.0, gvals, values);
   // Finite values without scanning them: the element blocks were checked one by one
   // (AddTangent), the identity and mass blocks are finite, and the constraint blocks are
   // checked here; the constraint Hessians are finite for a finite state.
-  const auto finite = [](const std::vector<double>& x) {
+  const auto finite = [](std::span<const double> x) {
     return std::all_of(x.begin(), x.end(), [](double e) { return std::isfinite(e); });
   };
-  return ok && std::isfinite(cj) && y.allFinite() && finite(gvals_) && finite(gq_vals_) && finite(hvals_);
+  return ok && std::isfinite(cj) && y.allFinite() && finite(gvals) && finite(gq_vals_) && finite(hvals_);
 }
 
 }  // namespace ancf

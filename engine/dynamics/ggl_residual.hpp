@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/assembly/assembly.hpp"
+#include "engine/assembly/equation_of_motion.hpp"
 
 namespace ancf {
 
@@ -30,7 +30,7 @@ class GglSystem {
   int num_q() const { return n_; }
   int num_lambda() const { return m_; }
   const CscPattern& pattern() const { return system_.pattern(); }
-  const Assembly& assembly() const { return assembly_; }
+  const Assembly& assembly() const { return eom_.assembly(); }
 
   // r = F(t, y, y'); false on a non-finite value or an inverted frame (recoverable for IDA).
   bool Residual(double t, const Eigen::Ref<const Eigen::VectorXd>& y, const Eigen::Ref<const Eigen::VectorXd>& yp,
@@ -39,15 +39,15 @@ class GglSystem {
   bool Jacobian(double t, double cj, const Eigen::Ref<const Eigen::VectorXd>& y, std::span<double> values);
 
  private:
-  const Assembly& assembly_;
+  EquationOfMotion eom_;  // F_v = M v' - Q + G^T lambda, its forces and G
   int n_, m_;
   CscPattern identity_;
   CscPattern hessian_;  // coordinate pairs of nonlinear constraints (empty when all are linear)
   BlockSystem system_;
   // Scratch sized once.
-  Eigen::VectorXd q_, v_, lambda_, mu_, Q_, phi_, phi_t_;
+  Eigen::VectorXd q_, v_, lambda_, mu_, phi_t_;
   std::vector<double> kvals_;  // coordinate-pattern values for (G^T mu)_q (nonlinear constraints only)
-  std::vector<double> gvals_, gq_vals_;
+  std::vector<double> gq_vals_;
   std::vector<double> hvals_;
   std::vector<Index> hessian_slots_;  // qq slot of each hessian_ entry
   std::vector<double> ones_;

@@ -15,6 +15,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "engine/assembly/scales.hpp"
 #include "engine/dynamics/ggl_residual.hpp"
 #include "engine/dynamics/initial_conditions.hpp"
 #include "engine/base/format.hpp"
@@ -180,12 +181,8 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
     ype.segment(n, n) = s0.a;
   }
   // Reference scales and the absolute tolerances per variable class.
-  double L_ref = 0.0;
-  for (const Body& b : model.bodies()) L_ref = std::max(L_ref, b.spec.length);
-  double g_norm = 0.0;
-  for (const GravityLoad& g : model.gravity()) g_norm = std::max(g_norm, g.g.norm());
-  const double V_ref = g_norm > 0.0 ? std::sqrt(g_norm * L_ref) : L_ref;
-  const double F_ref = g_norm > 0.0 ? model.mass() * g_norm : 1.0;
+  const ReferenceScales scales = Scales(assembly, Instant{dyn.t0, 1.0});
+  const double L_ref = scales.length, V_ref = scales.velocity, F_ref = scales.force;
   const double rtol = settings.rtol;
   const double a_pos = ValueOr(settings.atol, ValueOr(settings.atol_position, rtol * L_ref));
   const double a_slope = ValueOr(settings.atol, ValueOr(settings.atol_slope, rtol));
@@ -199,11 +196,11 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
     // Slope rates out of the error test unless asked for (see IdaSettings::slope_rate_error_test).
     if (!settings.slope_rate_error_test) {
       for (int i = 0; i < n; ++i) {
-        if ((i % kNodeDofs) >= kSlopeX) ide(n + i) = 0.0;
+        if (IsSlope(i)) ide(n + i) = 0.0;
       }
     }
     for (int i = 0; i < n; ++i) {
-      const bool position = (i % kNodeDofs) < kSlopeX;
+      const bool position = !IsSlope(i);
       at(i) = position ? a_pos : a_slope;
       at(n + i) = position ? a_vel : a_rate;
     }

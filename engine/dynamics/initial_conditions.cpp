@@ -8,8 +8,9 @@
 #include <Eigen/SparseCholesky>
 
 #include "engine/assembly/constraint_rank.hpp"
+#include "engine/assembly/equation_of_motion.hpp"
 #include "engine/base/format.hpp"
-#include "engine/linalg/klu_solver.hpp"
+#include "engine/linalg/kkt_system.hpp"
 
 namespace ancf {
 namespace {
@@ -34,24 +35,17 @@ bool SolveAccelerations(const Assembly& assembly, double t, const Eigen::VectorX
                         Eigen::VectorXd& a, Eigen::VectorXd& lambda) {
   const int n = assembly.num_q(), m = assembly.num_lambda();
   const Instant at{t, 1.0};
-  const BlockSystem kkt(n + m, {{&assembly.qq_pattern(), 0, 0, false},
-                                {&assembly.g_pattern(), n, 0, false},
-                                {&assembly.g_pattern(), 0, n, true}});
-  std::vector<double> values(static_cast<std::size_t>(kkt.pattern().nnz()), 0.0);
-  std::vector<double> g(static_cast<std::size_t>(assembly.g_pattern().nnz()));
-  assembly.CalcConstraintJacobian(at, q, g);
-  kkt.Scatter(0, 1.0, assembly.mass_values(), values);
-  kkt.Scatter(1, 1.0, g, values);
-  kkt.Scatter(2, 1.0, g, values);
+  // [M G^T; G 0]: the equation of motion's tangent with wM = 1 alone, G at the state.
+  EquationOfMotion eom(assembly);
+  KktSystem kkt(assembly.qq_pattern(), assembly.g_pattern());
+  const bool ok = eom.Evaluate(at, q, v);
+  eom.AddTangent(at, q, v, Eigen::VectorXd::Zero(m), 0.0, 0.0, 1.0, kkt.H());
+  kkt.AddConstraintJacobian(eom.constraint_jacobian());
+  // Right-hand side [Q; gamma].
   Eigen::VectorXd rhs(n + m);
-  bool ok = assembly.CalcForces(at, q, v, rhs.head(n));
-  if (m > 0) {
-    Eigen::VectorXd gamma(m);
-    assembly.CalcGamma(at, q, v, gamma);
-    rhs.tail(m) = gamma;
-  }
-  KluSolver klu(kkt.pattern());
-  if (!ok || !klu.Factor(values) || !klu.Solve(rhs) || !rhs.allFinite()) return false;
+  rhs.head(n) = eom.forces();
+  if (m > 0) assembly.CalcGamma(at, q, v, rhs.tail(m));
+  if (!ok || !kkt.Factor() || !kkt.Solve(rhs) || !rhs.allFinite()) return false;
   a = rhs.head(n);
   lambda = rhs.tail(m);
   return true;

@@ -15,7 +15,8 @@
 #include <Spectra/SymGEigsShiftSolver.h>
 
 #include "engine/base/format.hpp"
-#include "engine/linalg/klu_solver.hpp"
+#include "engine/assembly/equation_of_motion.hpp"
+#include "engine/linalg/kkt_system.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -72,41 +73,34 @@ class ConstrainedShiftInvert {
   ConstrainedShiftInvert(const Assembly& assembly, std::span<const double> k, std::span<const double> g)
       : n_(assembly.num_q()),
         m_(assembly.num_lambda()),
-        kkt_(n_ + m_, {{&assembly.qq_pattern(), 0, 0, false},
-                       {&assembly.g_pattern(), n_, 0, false},
-                       {&assembly.g_pattern(), 0, n_, true}}),
-        klu_(kkt_.pattern()),
+        kkt_(assembly.qq_pattern(), assembly.g_pattern()),
         k_(k),
         g_(g),
         mass_(assembly.mass_values()),
-        values_(static_cast<std::size_t>(kkt_.pattern().nnz())),
         rhs_(n_ + m_) {}
   Eigen::Index rows() const { return n_; }
   Eigen::Index cols() const { return n_; }
   void set_shift(double sigma) {
-    std::fill(values_.begin(), values_.end(), 0.0);
-    kkt_.Scatter(0, 1.0, k_, values_);
-    kkt_.Scatter(0, -sigma, mass_, values_);
-    kkt_.Scatter(1, 1.0, g_, values_);
-    kkt_.Scatter(2, 1.0, g_, values_);
-    if (!klu_.Factor(values_)) {
+    std::fill(kkt_.values().begin(), kkt_.values().end(), 0.0);
+    kkt_.AddToH(1.0, k_);
+    kkt_.AddToH(-sigma, mass_);
+    kkt_.AddConstraintJacobian(g_);
+    if (!kkt_.Factor()) {
       throw std::runtime_error("K - sigma M is singular on the constraint null space at sigma = " + FormatNumber(sigma));
     }
   }
   void perform_op(const double* x, double* y) const {
     rhs_.head(n_) = Eigen::Map<const Eigen::VectorXd>(x, n_);
     rhs_.tail(m_).setZero();
-    if (!klu_.Solve(rhs_)) rhs_.setConstant(std::numeric_limits<double>::quiet_NaN());
+    if (!kkt_.Solve(rhs_)) rhs_.setConstant(std::numeric_limits<double>::quiet_NaN());
     Eigen::Map<Eigen::VectorXd>(y, n_) = rhs_.head(n_);
   }
 
  private:
   int n_, m_;
-  BlockSystem kkt_;
-  KluSolver klu_;
+  KktSystem kkt_;
   std::span<const double> k_, g_, mass_;
-  std::vector<double> values_;
-  mutable Eigen::VectorXd rhs_;
+  mutable Eigen::VectorXd rhs_;  // Spectra calls perform_op on a const operator
 };
 
 // Spectra's B operator: y = M x.
@@ -150,10 +144,11 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
                                 std::to_string(m) + ")");
   }
   const Instant at{0.0, 1.0};
-  // Tangent stiffness with load stiffness and constraint Hessian, and the mass.
+  // Tangent stiffness with load stiffness and constraint Hessian (the equation of motion's
+  // tangent with wK = 1 alone), the mass, and G at q.
+  EquationOfMotion eom(assembly);
   std::vector<double> k(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0);
-  assembly.AddTangent(at, q, Eigen::VectorXd::Zero(n), 1.0, 0.0, 0.0, k);
-  assembly.AddConstraintHessian(at, q, lambda, 1.0, k);
+  eom.AddTangent(at, q, Eigen::VectorXd::Zero(n), lambda, 1.0, 0.0, 0.0, k);
   // Symmetric part (follower loads make K unsymmetric; the modal problem uses (K + K^T)/2).
   const CscPattern& p = assembly.qq_pattern();
   std::vector<double> k_sym(k.size());
@@ -162,8 +157,8 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
   }
   k = std::move(k_sym);
   const Eigen::Map<const SparseMatrix> M = View(p, assembly.mass_values());
-  std::vector<double> g(static_cast<std::size_t>(assembly.g_pattern().nnz()));
-  assembly.CalcConstraintJacobian(at, q, g);
+  eom.EvaluateConstraintJacobian(at, q);
+  const std::span<const double> g = eom.constraint_jacobian();
   const bool dense = settings.solver == ModalSettings::Solver::kDense ||
                      (settings.solver == ModalSettings::Solver::kAuto && n <= settings.dense_max_dofs);
   ModalResult result;

@@ -13,7 +13,10 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "engine/assembly/constraint_rank.hpp"
+#include "engine/assembly/equation_of_motion.hpp"
+#include "engine/assembly/scales.hpp"
 #include "engine/base/format.hpp"
+#include "engine/linalg/kkt_system.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/sundials/sundials.hpp"
 
@@ -37,28 +40,25 @@ struct KinsolDeleter {
   void operator()(void* mem) const { KINFree(&mem); }
 };
 
-// Everything the KINSOL callbacks read and write, sized once.
+// Everything the KINSOL callbacks read and write, sized once: the equation of motion with a = 0
+// (wM = 0), its KKT layout in KINSOL's matrix, the iterate.
 struct StaticProblem {
-  const Assembly& assembly;
+  EquationOfMotion eom;
+  KktSystem kkt;
   Instant at;
   int n, m;
-  Eigen::VectorXd q, lambda, v0, Q, phi;
-  std::vector<double> gvals;
-  BlockSystem system;
+  Eigen::VectorXd q, lambda, v0;
   std::string last_error;
 
   StaticProblem(const Assembly& a, double time)
-      : assembly(a),
+      : eom(a),
+        kkt(a.qq_pattern(), a.g_pattern()),
         at{time, 0.0},
         n(a.num_q()),
         m(a.num_lambda()),
         q(n),
         lambda(m),
-        v0(Eigen::VectorXd::Zero(n)),
-        Q(n),
-        phi(m),
-        gvals(static_cast<std::size_t>(a.g_pattern().nnz())),
-        system(n + m, {{&a.qq_pattern(), 0, 0, false}, {&a.g_pattern(), n, 0, false}, {&a.g_pattern(), 0, n, true}}) {}
+        v0(Eigen::VectorXd::Zero(n)) {}
 
   void Unpack(N_Vector u) {
     const auto x = sundials::AsEigen(u);
@@ -68,14 +68,9 @@ struct StaticProblem {
 
   // R = [-Q(q) + Phi_q^T lambda; Phi(q)]; false on a non-finite value or inverted frame.
   bool Residual(Eigen::Ref<Eigen::VectorXd> r) {
-    const bool ok = assembly.CalcForces(at, q, v0, Q);
-    assembly.CalcConstraintJacobian(at, q, gvals);
-    r.head(n) = -Q;
-    if (m > 0) {
-      r.head(n).noalias() += View(assembly.g_pattern(), gvals).transpose() * lambda;
-      assembly.CalcPhi(at, q, phi);
-      r.tail(m) = phi;
-    }
+    const bool ok = eom.Evaluate(at, q, v0);
+    eom.CalcForceResidual(lambda, r.head(n));
+    if (m > 0) eom.assembly().CalcPhi(at, q, r.tail(m));
     return ok && r.allFinite();
   }
 };
@@ -95,15 +90,13 @@ int JacobianCallback(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_
   auto* p = static_cast<StaticProblem*>(data);
   p->Unpack(u);
   // Pattern arrays first (SUNDIALS zeroes them; WritePattern zeroes the values), then
-  // [K, G^T; G, 0] with K added straight into its block.
-  sundials::WritePattern(p->system.pattern(), J);
-  std::span<double> values(SUNSparseMatrix_Data(J), static_cast<std::size_t>(p->system.pattern().nnz()));
-  const BlockValues k = p->system.Placed(0, values);
-  const bool ok = p->assembly.AddTangent(p->at, p->q, p->v0, 1.0, 0.0, 0.0, k);
-  p->assembly.AddConstraintHessian(p->at, p->q, p->lambda, 1.0, k);
-  p->assembly.CalcConstraintJacobian(p->at, p->q, p->gvals);
-  p->system.Scatter(1, 1.0, p->gvals, values);
-  p->system.Scatter(2, 1.0, p->gvals, values);
+  // [K + (G^T lambda)_q, G^T; G, 0] with the tangent added straight into its block and G that of
+  // the residual KINSOL evaluated at this iterate.
+  sundials::WritePattern(p->kkt.pattern(), J);
+  std::span<double> values(SUNSparseMatrix_Data(J), static_cast<std::size_t>(p->kkt.pattern().nnz()));
+  const bool ok = p->eom.AddTangent(p->at, p->q, p->v0, p->lambda, 1.0, 0.0, 0.0, p->kkt.H(values));
+  p->eom.EvaluateConstraintJacobian(p->at, p->q);
+  p->kkt.AddConstraintJacobian(p->eom.constraint_jacobian(), values);
   return ok ? 0 : 1;
 } catch (...) {
   return -1;
@@ -173,16 +166,11 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
   if (q0.size() != n) throw std::invalid_argument("statics: start vector has " + std::to_string(q0.size()) + " entries, expected " + std::to_string(n));
   CheckConstraintRank(assembly, problem.at, q0);
 
-  // Reference scales: force F_ref from the full external load, length L_ref of the longest body.
-  Eigen::VectorXd Qext(n);
-  assembly.CalcExternalForces(Instant{settings.time, 1.0}, q0, Qext);
-  double max_stiffness = 0.0, L_ref = 0.0;
-  for (const ModelElement& e : model.elements()) {
-    const Section& s = e.element.section();
-    max_stiffness = std::max(max_stiffness, e.element.material().E * std::max(s.a0 * s.b0, s.a1 * s.b1));
-  }
-  for (const Body& b : model.bodies()) L_ref = std::max(L_ref, b.spec.length);
-  const double F_ref = std::max(Qext.cwiseAbs().maxCoeff(), kMinReferenceForce * max_stiffness);
+  // Reference scales: length L, force F_ref = max(F, kMinReferenceForce EA) with the loads at
+  // full value at the load time.
+  const ReferenceScales scales = Scales(assembly, Instant{settings.time, 1.0});
+  const double L_ref = scales.length;
+  const double F_ref = std::max(scales.force, kMinReferenceForce * scales.axial_stiffness);
 
   // KINSOL objects.
   sundials::Context ctx;
@@ -191,7 +179,7 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
   sundials::Vector f_scale = sundials::MakeVector(n + m, ctx);
   {
     auto us = sundials::AsEigen(u_scale.get()), fs = sundials::AsEigen(f_scale.get());
-    for (int i = 0; i < n; ++i) us(i) = (i % kNodeDofs) < kSlopeX ? 1.0 / L_ref : 1.0;
+    for (int i = 0; i < n; ++i) us(i) = IsSlope(i) ? 1.0 : 1.0 / L_ref;
     us.tail(m).setConstant(1.0 / F_ref);
     fs.head(n).setConstant(1.0 / F_ref);
     fs.tail(m).setConstant(1.0);
@@ -199,7 +187,7 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
     x.head(n) = q0;
     x.tail(m).setZero();
   }
-  sundials::Matrix J = sundials::MakeSparseMatrix(problem.system.pattern(), ctx);
+  sundials::Matrix J = sundials::MakeSparseMatrix(problem.kkt.pattern(), ctx);
   sundials::LinearSolver ls = sundials::MakeKlu(u.get(), J.get(), ctx);
   std::unique_ptr<void, KinsolDeleter> kin(KINCreate(ctx));
   if (!kin) throw std::runtime_error("KINCreate failed");

@@ -11,6 +11,7 @@
 
 #include "constraints/spherical_to_ground.hpp"
 #include "engine/assembly/assembly.hpp"
+#include "engine/assembly/equation_of_motion.hpp"
 #include "engine/assembly/threads.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -105,6 +106,24 @@ TEST(Allocation, KernelsAndAssembledEvaluationsDoNotAllocate) {
   before = allocations;
   ASSERT_TRUE(assembly.AddTangent({}, q, v, 1.0, 0.5, 2.0, kvals));
   EXPECT_EQ(allocations - before, 0) << "Assembly::AddTangent";
+  // The constraint functions (evaluated in buffers on the stack) and the equation of motion.
+  Eigen::VectorXd phi(assembly.num_lambda()), lambda = Eigen::VectorXd::Ones(assembly.num_lambda());
+  std::vector<double> g(static_cast<std::size_t>(assembly.g_pattern().nnz()));
+  EquationOfMotion eom(assembly);
+  Eigen::VectorXd r(q.size());
+  ASSERT_TRUE(eom.Evaluate({}, q, v));
+  before = allocations;
+  assembly.CalcPhi({}, q, phi);
+  assembly.CalcGamma({}, q, v, phi);
+  assembly.CalcConstraintJacobian({}, q, g);
+  assembly.AddConstraintHessian({}, q, lambda, 1.0, kvals);
+  EXPECT_EQ(allocations - before, 0) << "constraint functions";
+  q(2) += 1e-4;  // a new state: G evaluated again
+  before = allocations;
+  ASSERT_TRUE(eom.Evaluate({}, q, v));
+  eom.CalcResidual(1.0, v, lambda, r);
+  ASSERT_TRUE(eom.AddTangent({}, q, v, lambda, 1.0, 0.5, 2.0, kvals));
+  EXPECT_EQ(allocations - before, 0) << "EquationOfMotion";
   // The counter works: a vector allocates.
   const long control = allocations;
   auto probe = std::make_unique<std::vector<double>>(100);

@@ -1,0 +1,46 @@
+// The KKT system (see kkt_system.hpp).
+#include "engine/linalg/kkt_system.hpp"
+
+namespace ancf {
+namespace {
+
+// Block indices of the placements: H, G below it, G^T beside it.
+enum Block { kH = 0, kG = 1, kGt = 2 };
+
+}  // namespace
+
+KktSystem::KktSystem(const CscPattern& h, const CscPattern& g)
+    : n_(h.rows),
+      m_(g.rows),
+      system_(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}}),
+      values_(static_cast<std::size_t>(system_.pattern().nnz()), 0.0) {}
+
+void KktSystem::AddToH(double w, std::span<const double> h_values, std::span<double> values) const {
+  system_.Scatter(kH, w, h_values, values);
+}
+
+void KktSystem::AddConstraintJacobian(std::span<const double> g_values, std::span<double> values) const {
+  system_.Scatter(kG, 1.0, g_values, values);
+  system_.Scatter(kGt, 1.0, g_values, values);
+}
+
+KluSolver& KktSystem::Klu() {
+  if (!klu_) klu_ = std::make_unique<KluSolver>(system_.pattern());
+  return *klu_;
+}
+
+bool KktSystem::Factor() { return Klu().Factor(values_); }
+
+bool KktSystem::Refactor() { return Klu().Refactor(values_); }
+
+bool KktSystem::Solve(Eigen::Ref<Eigen::VectorXd> rhs) const { return klu_ && klu_->Solve(rhs); }
+
+bool KktSystem::SolveScaled(double s, const Eigen::Ref<const Eigen::VectorXd>& r, Eigen::Ref<Eigen::VectorXd> dx) const {
+  dx.head(n_) = -s * r.head(n_);
+  dx.tail(m_) = -r.tail(m_);
+  if (!Solve(dx)) return false;
+  dx.tail(m_) /= s;
+  return true;
+}
+
+}  // namespace ancf

@@ -1,0 +1,67 @@
+// The saddle-point (KKT) system of every constrained solve (docs/theory.md §6.4),
+//   [H  G^T] [x]   [b]
+//   [G  0  ] [y] = [c],
+// with H (n x n) on the coordinate pattern and G = Phi_q (m x n) on the constraint pattern, laid
+// out once in one CSC pattern. Statics (H = K, in KINSOL's matrix), generalized-alpha (H = the
+// scaled iteration matrix), consistent initial conditions (H = M) and modal analysis
+// (H = K - sigma M) fill it; KLU analyses the pattern once, on the first factorization, and
+// refactors after. Values are in pattern() order: the system's own, or a solver's array of
+// the same layout.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/linalg/klu_solver.hpp"
+#include "engine/linalg/pattern.hpp"
+
+namespace ancf {
+
+class KktSystem {
+ public:
+  // h: n x n, g: m x n (both must outlive the system).
+  KktSystem(const CscPattern& h, const CscPattern& g);
+  KktSystem(const KktSystem&) = delete;
+  KktSystem& operator=(const KktSystem&) = delete;
+
+  Index num_q() const { return n_; }
+  Index num_lambda() const { return m_; }
+  const CscPattern& pattern() const { return system_.pattern(); }
+
+  // The system's own values (zero after construction).
+  std::span<double> values() { return values_; }
+  // The H block of values, to add an assembled matrix straight in (BlockValues of the h pattern).
+  BlockValues H(std::span<double> values) const { return system_.Placed(0, values); }
+  BlockValues H() { return H(values_); }
+  // values(H block) += w h_values (h pattern order).
+  void AddToH(double w, std::span<const double> h_values, std::span<double> values) const;
+  void AddToH(double w, std::span<const double> h_values) { AddToH(w, h_values, values_); }
+  // values(G and G^T blocks) += g_values (g pattern order); on zeroed values this writes them.
+  void AddConstraintJacobian(std::span<const double> g_values, std::span<double> values) const;
+  void AddConstraintJacobian(std::span<const double> g_values) { AddConstraintJacobian(g_values, values_); }
+
+  // Factorization of the own values: fresh with partial pivoting, or reusing the last pivot
+  // order (KluSolver::Refactor); false when singular.
+  bool Factor();
+  bool Refactor();
+  // rhs <- [x; y] for rhs = [b; c] with the last factorization; false if there is none.
+  bool Solve(Eigen::Ref<Eigen::VectorXd> rhs) const;
+  // A Newton increment with the equilibrium rows scaled by s > 0 (the factorized matrix is
+  // [s H', G^T; G, 0] for the unscaled tangent H'): for the residual r = [r_q; r_lambda], solves
+  //   [s H', G^T; G, 0] [dq; s dlambda] = -[s r_q; r_lambda]
+  // and returns dx = [dq; dlambda]. False as Solve.
+  bool SolveScaled(double s, const Eigen::Ref<const Eigen::VectorXd>& r, Eigen::Ref<Eigen::VectorXd> dx) const;
+
+ private:
+  KluSolver& Klu();
+
+  Index n_, m_;
+  BlockSystem system_;
+  std::vector<double> values_;
+  std::unique_ptr<KluSolver> klu_;  // analysed on the first factorization
+};
+
+}  // namespace ancf
