@@ -2,6 +2,7 @@
 # scripts/check-layers.sh keeps the includes pointing down).
 add_library(ancfdae_engine
   base/format.cpp
+  base/errors.cpp
   linalg/pattern.cpp
   linalg/klu_solver.cpp
   linalg/kkt_system.cpp

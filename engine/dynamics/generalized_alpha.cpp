@@ -17,6 +17,7 @@
 // matrix [S_t G^T; G 0], S_t = w_M beta' M + gamma' C_t + K_t + (G^T lambda)_q, is used with the
 // equilibrium rows scaled by s = beta h^2 and the multiplier unknown dlambda~ = s dlambda
 // (Bottasso, Bauchau & Cardona, SIAM J. Sci. Comput. 29 (2007) 397-414), so s S_t = O(1).
+#include "engine/base/errors.hpp"
 #include "engine/dynamics/generalized_alpha.hpp"
 
 #include <algorithm>
@@ -289,8 +290,15 @@ std::string Rounded(double value, int digits = 3) {
   return FormatNumber(rounded);
 }
 
-// The report of a failed step in words, and its short flag.
-std::pair<std::string, std::string> DescribeFailure(AlphaScheme scheme, const StepResult& step, double t_new, double h,
+// How a step or the run failed: status, the reason in words and the short flag.
+struct Failure {
+  SolveReport::Status status;
+  std::string message;
+  std::string flag;
+};
+
+// The failure of a step.
+Failure DescribeFailure(AlphaScheme scheme, const StepResult& step, double t_new, double h,
                                                     int halvings) {
   // Where: " at t = ... s (step ... s[ after N halvings])", without round-off digits.
   std::string where(" at t = ");
@@ -312,14 +320,14 @@ std::pair<std::string, std::string> DescribeFailure(AlphaScheme scheme, const St
     case StepFailure::kForces:
       message += " step failed" + where + ": the forces could not be evaluated (non-finite value or inverted " +
                  "element frame)" + iteration;
-      return {message, "FORCE_FAIL"};
+      return {SolveReport::Status::kEvaluationFailed, message, "FORCE_FAIL"};
     case StepFailure::kNonFinite:
       message += " step failed" + where + ": non-finite residual or increment" + iteration + " (max residual " +
                  Rounded(step.residual_norm) + ")";
-      return {message, "NON_FINITE"};
+      return {SolveReport::Status::kEvaluationFailed, message, "NON_FINITE"};
     case StepFailure::kSingular:
       message += " step failed" + where + ": singular iteration matrix" + iteration;
-      return {message, "SINGULAR"};
+      return {SolveReport::Status::kSingular, message, "SINGULAR"};
     case StepFailure::kNoConvergence:
     case StepFailure::kNone:
       break;
@@ -327,89 +335,35 @@ std::pair<std::string, std::string> DescribeFailure(AlphaScheme scheme, const St
   message += " Newton iteration did not converge" + where + ": WRMS increment " + Rounded(step.increment_norm) +
              " after " + std::to_string(step.iterations) + " iterations (max residual " +
              Rounded(step.residual_norm) + ")";
-  return {message, "NEWTON_FAIL"};
+  return {SolveReport::Status::kNoConvergence, message, "NEWTON_FAIL"};
 }
 
-// Ends the run: failed report with message and flag, time reached.
-void Fail(Trajectory& trajectory, double t_reached, std::string message, std::string flag) {
-  trajectory.report.status = SolveReport::Status::kFailed;
-  trajectory.report.message = std::move(message);
-  trajectory.report.flag = std::move(flag);
+// Ends the run: failed report with status, message and flag, time reached.
+void Fail(Trajectory& trajectory, double t_reached, Failure failure) {
+  trajectory.report.status = failure.status;
+  trajectory.report.message = std::move(failure.message);
+  trajectory.report.flag = std::move(failure.flag);
   trajectory.t_reached = t_reached;
   trajectory.report.iterations = trajectory.stats.newton_iterations;
 }
 
 }  // namespace
 
-std::string_view ToString(AlphaScheme scheme) {
-  switch (scheme) {
-    case AlphaScheme::kNewmark:
-      return "newmark";
-    case AlphaScheme::kHht:
-      return "hht";
-    case AlphaScheme::kGeneralizedAlpha:
-      return "generalized-alpha";
-  }
-  return "unknown";
-}
-
-std::string_view ToString(NewtonUpdate update) {
-  switch (update) {
-    case NewtonUpdate::kFull:
-      return "full";
-    case NewtonUpdate::kPerStep:
-      return "per-step";
-    case NewtonUpdate::kReuse:
-      return "reuse";
-  }
-  return "unknown";
-}
-
-NewtonUpdate ParseNewtonUpdate(std::string_view name) {
-  for (NewtonUpdate update : {NewtonUpdate::kFull, NewtonUpdate::kPerStep, NewtonUpdate::kReuse}) {
-    if (name == ToString(update)) return update;
-  }
-  std::string message("Newton matrix update \"");
-  message += name;
-  message += "\": unknown (choices: full, per-step, reuse)";
-  throw std::invalid_argument(message);
-}
-
-AlphaScheme ParseAlphaScheme(std::string_view name) {
-  for (AlphaScheme scheme : {AlphaScheme::kNewmark, AlphaScheme::kHht, AlphaScheme::kGeneralizedAlpha}) {
-    if (name == ToString(scheme)) return scheme;
-  }
-  std::string message("integration scheme \"");
-  message += name;
-  message += "\": unknown (choices: newmark, hht, generalized-alpha)";
-  throw std::invalid_argument(message);
-}
-
 void Validate(const GeneralizedAlphaSettings& s) {
-  if (!std::isfinite(s.dt) || !(s.dt > 0.0)) {
-    throw std::invalid_argument("time step dt = " + FormatNumber(s.dt) + " s: must be finite and > 0");
-  }
-  if (!(s.rho_inf >= 0.0 && s.rho_inf <= 1.0)) {
-    throw std::invalid_argument("spectral radius rho_inf = " + FormatNumber(s.rho_inf) + ": must be in [0, 1]");
-  }
-  if (!(s.alpha >= -1.0 / 3.0 && s.alpha <= 0.0)) {
-    throw std::invalid_argument("HHT alpha = " + FormatNumber(s.alpha) + ": must be in [-1/3, 0]");
-  }
-  if (!std::isfinite(s.beta) || !(s.beta > 0.0)) {
-    throw std::invalid_argument("Newmark beta = " + FormatNumber(s.beta) + ": must be finite and > 0");
-  }
-  if (!std::isfinite(s.gamma) || !(s.gamma >= 0.5)) {
-    throw std::invalid_argument("Newmark gamma = " + FormatNumber(s.gamma) + ": must be finite and >= 1/2");
-  }
-  if (!(s.rtol > 0.0 && s.rtol < 1.0)) {
-    throw std::invalid_argument("relative tolerance rtol = " + FormatNumber(s.rtol) + ": must be in (0, 1)");
-  }
-  if (s.max_iterations < 1) {
-    throw std::invalid_argument("max_iterations = " + std::to_string(s.max_iterations) + ": must be >= 1");
-  }
-  if (s.max_halvings < 0) {
-    throw std::invalid_argument("max_halvings = " + std::to_string(s.max_halvings) + ": must be >= 0");
-  }
+  // InvalidParameter(key, "<what> <key> = <value>: must be <requirement>") unless ok (and finite).
+  const auto require = [](bool ok, const char* what, const char* key, double value, const char* unit,
+                          const char* requirement) {
+    if (ok && std::isfinite(value)) return;
+    throw InvalidParameter(key, std::string(what) + key + " = " + FormatNumber(value) + unit + ": must be " + requirement);
+  };
+  require(s.dt > 0.0, "time step ", "dt", s.dt, " s", "finite and > 0");
+  require(s.rho_inf >= 0.0 && s.rho_inf <= 1.0, "spectral radius ", "rho_inf", s.rho_inf, "", "in [0, 1]");
+  require(s.alpha >= -1.0 / 3.0 && s.alpha <= 0.0, "HHT ", "alpha", s.alpha, "", "in [-1/3, 0]");
+  require(s.beta > 0.0, "Newmark ", "beta", s.beta, "", "finite and > 0");
+  require(s.gamma >= 0.5, "Newmark ", "gamma", s.gamma, "", "finite and >= 1/2");
+  require(s.rtol > 0.0 && s.rtol < 1.0, "relative tolerance ", "rtol", s.rtol, "", "in (0, 1)");
+  RequireCount(s.max_iterations >= 1, "max_iterations", s.max_iterations, ">= 1");
+  RequireCount(s.max_halvings >= 0, "max_halvings", s.max_halvings, ">= 0");
 }
 
 Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSettings& dyn,
@@ -448,8 +402,9 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   };
   emit(dyn.t0);
   if (!ws.eom.Evaluate(Instant{dyn.t0, 1.0}, ws.q_n, ws.v_n)) {
-    Fail(trajectory, dyn.t0, "the forces at t0 could not be evaluated (non-finite value or inverted element frame)",
-         "FORCE_FAIL");
+    Fail(trajectory, dyn.t0,
+         {SolveReport::Status::kEvaluationFailed,
+          "the forces at t0 could not be evaluated (non-finite value or inverted element frame)", "FORCE_FAIL"});
     return trajectory;
   }
   ws.eom.CalcForceResidual(ws.lambda_n, ws.history_n);
@@ -471,15 +426,17 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
           std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
       if (elapsed > dyn.max_seconds) {
         Fail(trajectory, t,
-             "wall-time limit max_seconds = " + FormatNumber(dyn.max_seconds) + " s reached at t = " +
-                 FormatNumber(t) + " s after " + std::to_string(stats.steps) + " steps",
-             "MAX_SECONDS");
+             {SolveReport::Status::kTimeLimit,
+              "wall-time limit max_seconds = " + FormatNumber(dyn.max_seconds) + " s reached at t = " +
+                  FormatNumber(t) + " s after " + std::to_string(stats.steps) + " steps",
+              "MAX_SECONDS"});
         return trajectory;
       }
       if (stats.steps >= dyn.max_steps) {
         Fail(trajectory, t,
-             "step limit max_steps = " + std::to_string(dyn.max_steps) + " reached at t = " + FormatNumber(t) + " s",
-             "MAX_STEPS");
+             {SolveReport::Status::kStepLimit,
+              "step limit max_steps = " + std::to_string(dyn.max_steps) + " reached at t = " + FormatNumber(t) + " s",
+              "MAX_STEPS"});
         return trajectory;
       }
       // Step size: the nominal h_run, or exactly the time left when it is within the landing
@@ -511,8 +468,7 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
           ++halvings;
           continue;
         }
-        auto [message, flag] = DescribeFailure(settings.scheme, step, t_new, h, halvings);
-        Fail(trajectory, t, std::move(message), std::move(flag));
+        Fail(trajectory, t, DescribeFailure(settings.scheme, step, t_new, h, halvings));
         trajectory.report.residual_norm = step.residual_norm;
         return trajectory;
       }

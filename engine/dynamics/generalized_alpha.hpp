@@ -8,9 +8,11 @@
 // not grow like h^-2; KLU on a fixed pattern.
 #pragma once
 
+#include <array>
 #include <string>
 #include <string_view>
 
+#include "engine/base/names.hpp"
 #include "engine/dynamics/trajectory.hpp"
 
 namespace ancf {
@@ -25,13 +27,21 @@ enum class AlphaScheme { kNewmark, kHht, kGeneralizedAlpha };
 //             step size changes, the contraction rate exceeds 0.3, or a step fails with the old
 //             matrix (the step is then retried once with a fresh one)
 enum class NewtonUpdate { kFull, kPerStep, kReuse };
-std::string_view ToString(NewtonUpdate update);
-NewtonUpdate ParseNewtonUpdate(std::string_view name);
+inline constexpr std::array<Named<NewtonUpdate>, 3> kNewtonUpdateNames{
+    {{NewtonUpdate::kFull, "full"}, {NewtonUpdate::kPerStep, "per-step"}, {NewtonUpdate::kReuse, "reuse"}}};
+inline std::string_view ToString(NewtonUpdate update) { return NameOf(kNewtonUpdateNames, update); }
+// Throws InvalidParameter(key) naming the value and the choices.
+inline NewtonUpdate ParseNewtonUpdate(std::string_view name, std::string_view key = "newton") {
+  return ValueNamed(kNewtonUpdateNames, name, key);
+}
 
-// "newmark", "hht", "generalized-alpha".
-std::string_view ToString(AlphaScheme scheme);
-// Inverse of ToString; throws std::invalid_argument naming the value and the choices.
-AlphaScheme ParseAlphaScheme(std::string_view name);
+inline constexpr std::array<Named<AlphaScheme>, 3> kAlphaSchemeNames{
+    {{AlphaScheme::kNewmark, "newmark"}, {AlphaScheme::kHht, "hht"}, {AlphaScheme::kGeneralizedAlpha, "generalized-alpha"}}};
+inline std::string_view ToString(AlphaScheme scheme) { return NameOf(kAlphaSchemeNames, scheme); }
+// Throws InvalidParameter(key) naming the value and the choices.
+inline AlphaScheme ParseAlphaScheme(std::string_view name, std::string_view key = "scheme") {
+  return ValueNamed(kAlphaSchemeNames, name, key);
+}
 
 struct GeneralizedAlphaSettings {
   AlphaScheme scheme = AlphaScheme::kGeneralizedAlpha;

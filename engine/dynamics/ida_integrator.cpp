@@ -1,4 +1,5 @@
 // IDA adapter (see ida_integrator.hpp).
+#include "engine/base/errors.hpp"
 #include "engine/dynamics/ida_integrator.hpp"
 
 #include <chrono>
@@ -112,6 +113,21 @@ std::string Describe(int flag) {
   }
 }
 
+// The engine's status of a failed IDASolve.
+SolveReport::Status StatusOf(int flag) {
+  switch (flag) {
+    case IDA_LSETUP_FAIL:
+    case IDA_LSOLVE_FAIL:
+      return SolveReport::Status::kSingular;
+    case IDA_REP_RES_ERR:
+    case IDA_FIRST_RES_FAIL:
+    case IDA_RES_FAIL:
+      return SolveReport::Status::kEvaluationFailed;
+    default:
+      return SolveReport::Status::kNoConvergence;
+  }
+}
+
 void Check(int flag, const char* call) {
   if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + FlagName(flag));
 }
@@ -129,24 +145,21 @@ double ValueOr(double value, double fallback) { return std::isfinite(value) ? va
 }  // namespace
 
 void Validate(const IdaSettings& s) {
-  if (!(s.rtol > 0.0 && s.rtol < 1.0)) throw std::invalid_argument("rtol = " + FormatNumber(s.rtol) + ": must be in (0, 1)");
-  for (double atol : {s.atol_position, s.atol_slope, s.atol_velocity, s.atol_multiplier, s.atol}) {
-    if (!std::isnan(atol) && !(atol > 0.0 && std::isfinite(atol))) {
-      throw std::invalid_argument("atol = " + FormatNumber(atol) + ": must be > 0");
-    }
+  RequireParameter(s.rtol > 0.0 && s.rtol < 1.0, "rtol", s.rtol, "", "in (0, 1)");
+  // Absolute tolerances: NaN means derived.
+  const std::pair<const char*, double> atols[] = {{"atol_position", s.atol_position}, {"atol_slope", s.atol_slope},
+                                                  {"atol_velocity", s.atol_velocity}, {"atol_multiplier", s.atol_multiplier},
+                                                  {"atol", s.atol}};
+  for (const auto& [key, atol] : atols) {
+    if (!std::isnan(atol)) RequireParameter(atol > 0.0, key, atol, "", "> 0");
   }
-  if (!(s.max_step >= 0.0 && std::isfinite(s.max_step))) {
-    throw std::invalid_argument("max_step = " + FormatNumber(s.max_step) + " s: must be >= 0 (0 = no limit)");
-  }
-  if (!(s.min_step >= 0.0 && std::isfinite(s.min_step)) || (s.max_step > 0.0 && s.min_step > s.max_step)) {
-    throw std::invalid_argument("min_step = " + FormatNumber(s.min_step) +
-                                " s: must be >= 0 (0 = none) and not above max_step");
-  }
-  if (s.max_order < 1 || s.max_order > 5) throw std::invalid_argument("max_order = " + std::to_string(s.max_order) + ": must be in [1, 5]");
-  if (s.max_iterations < 1) {
-    throw std::invalid_argument("max_iterations = " + std::to_string(s.max_iterations) + ": must be >= 1");
-  }
-  if (!(s.delta_cj >= 0.0 && s.delta_cj < 1.0)) throw std::invalid_argument("delta_cj = " + FormatNumber(s.delta_cj) + ": must be in [0, 1)");
+  RequireParameter(s.max_step >= 0.0, "max_step", s.max_step, "s", ">= 0 (0 = no limit)");
+  RequireParameter(s.min_step >= 0.0 && !(s.max_step > 0.0 && s.min_step > s.max_step), "min_step", s.min_step, "s",
+                   ">= 0 (0 = none) and not above max_step");
+  RequireCount(s.max_order >= 1 && s.max_order <= 5, "max_order", s.max_order, "in [1, 5]");
+  RequireCount(s.max_iterations >= 1, "max_iterations", s.max_iterations, ">= 1");
+  RequireParameter(s.delta_cj >= 0.0 && s.delta_cj < 1.0, "delta_cj", s.delta_cj, "", "in [0, 1)");
+  RequireCount(s.dense_threshold >= 0, "dense_threshold", s.dense_threshold, ">= 0");
 }
 
 Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, const IdaSettings& settings,
@@ -306,17 +319,17 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   IDAGetCurrentTime(ida.get(), &t_fail);
   const std::string where = " at t = " + FormatNumber(t_fail) + " s (last output t = " + FormatNumber(traj.t_reached) + " s)";
   if (problem.out_of_time) {
-    traj.report.status = SolveReport::Status::kFailed;
+    traj.report.status = SolveReport::Status::kTimeLimit;
     traj.report.flag = "MAX_SECONDS";
     traj.report.message = "IDA failed" + where + ": wall-time limit max_seconds = " + FormatNumber(dyn.max_seconds) +
                           " s reached after " + std::to_string(nst) + " steps";
   } else if (flag == IDA_TOO_MUCH_WORK) {
-    traj.report.status = SolveReport::Status::kFailed;
+    traj.report.status = SolveReport::Status::kStepLimit;
     traj.report.flag = FlagName(flag);
     traj.report.message = "IDA failed" + where + " (" + traj.report.flag + "): step limit max_steps = " +
                           std::to_string(dyn.max_steps) + " reached before t_end";
   } else if (flag < 0) {
-    traj.report.status = SolveReport::Status::kFailed;
+    traj.report.status = StatusOf(flag);
     traj.report.flag = FlagName(flag);
     traj.report.message = "IDA failed" + where + " (" + traj.report.flag + "): " + Describe(flag) +
                           (problem.last_error.empty() ? "" : "; " + problem.last_error);

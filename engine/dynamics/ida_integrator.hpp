@@ -4,8 +4,10 @@
 // dense LU for small systems and KLU with the analytic CSC Jacobian for large ones.
 #pragma once
 
+#include <array>
 #include <limits>
 
+#include "engine/base/names.hpp"
 #include "engine/dynamics/trajectory.hpp"
 
 namespace ancf {
@@ -47,7 +49,17 @@ struct IdaSettings {
   bool slope_rate_error_test = false;
 };
 
-// Throws std::invalid_argument naming a setting out of range.
+inline constexpr std::array<Named<IdaSettings::LinearSolver>, 3> kIdaLinearSolverNames{
+    {{IdaSettings::LinearSolver::kAuto, "auto"},
+     {IdaSettings::LinearSolver::kDense, "dense"},
+     {IdaSettings::LinearSolver::kKlu, "klu"}}};
+inline std::string_view ToString(IdaSettings::LinearSolver solver) { return NameOf(kIdaLinearSolverNames, solver); }
+// Throws InvalidParameter(key) naming the value and the choices.
+inline IdaSettings::LinearSolver ParseIdaLinearSolver(std::string_view name, std::string_view key = "linear_solver") {
+  return ValueNamed(kIdaLinearSolverNames, name, key);
+}
+
+// Throws InvalidParameter naming a setting out of range.
 void Validate(const IdaSettings& settings);
 
 // Integrate from consistent initial values to t_end with output at OutputTimes(dyn). An IDA

@@ -1,4 +1,5 @@
 // Samples, output times and validation of dynamic settings.
+#include "engine/base/errors.hpp"
 #include "engine/dynamics/trajectory.hpp"
 
 #include <cmath>
@@ -10,14 +11,9 @@
 namespace ancf {
 
 void Validate(const DynamicSettings& s, int num_q) {
-  if (!std::isfinite(s.t0)) throw std::invalid_argument("t0 = " + FormatNumber(s.t0) + " s: must be finite");
-  if (!std::isfinite(s.t_end) || !(s.t_end > s.t0)) {
-    throw std::invalid_argument("t_end = " + FormatNumber(s.t_end) + " s: must be finite and > t0 = " +
-                                FormatNumber(s.t0) + " s");
-  }
-  if (!std::isfinite(s.output_dt) || !(s.output_dt > 0.0)) {
-    throw std::invalid_argument("output_dt = " + FormatNumber(s.output_dt) + " s: must be > 0");
-  }
+  RequireParameter(true, "t0", s.t0, "s", "finite");
+  RequireParameter(s.t_end > s.t0, "t_end", s.t_end, "s", "finite and > t0 = " + FormatNumber(s.t0) + " s");
+  RequireParameter(s.output_dt > 0.0, "output_dt", s.output_dt, "s", "> 0");
   if (s.q0.size() != 0 && (s.q0.size() != num_q || !s.q0.allFinite())) {
     throw std::invalid_argument("initial coordinates: " + std::to_string(s.q0.size()) + " values, expected " +
                                 std::to_string(num_q) + " finite ones");
@@ -26,8 +22,8 @@ void Validate(const DynamicSettings& s, int num_q) {
     throw std::invalid_argument("initial velocities: " + std::to_string(s.v0.size()) + " values, expected " +
                                 std::to_string(num_q) + " finite ones");
   }
-  if (!(s.max_seconds > 0.0)) throw std::invalid_argument("max_seconds = " + FormatNumber(s.max_seconds) + " s: must be > 0");
-  if (s.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(s.max_steps) + ": must be >= 1");
+  RequireParameter(s.max_seconds > 0.0, "max_seconds", s.max_seconds, "s", "> 0", true);
+  RequireCount(s.max_steps >= 1, "max_steps", s.max_steps, ">= 1");
 }
 
 std::vector<double> OutputTimes(const DynamicSettings& s) {

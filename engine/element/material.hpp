@@ -3,7 +3,10 @@
 // its value and its unit (DESIGN §1.5).
 #pragma once
 
+#include <array>
 #include <string_view>
+
+#include "engine/base/names.hpp"
 
 namespace ancf {
 
@@ -15,10 +18,13 @@ namespace ancf {
 // integrated on the beam axis only (eta = zeta = 0, weighted by the section area).
 enum class Formulation { kContinuum, kEnhanced };
 
-// "continuum", "enhanced".
-std::string_view ToString(Formulation formulation);
-// Inverse of ToString; throws std::invalid_argument naming the value and the choices.
-Formulation ParseFormulation(std::string_view name);
+inline constexpr std::array<Named<Formulation>, 2> kFormulationNames{
+    {{Formulation::kContinuum, "continuum"}, {Formulation::kEnhanced, "enhanced"}}};
+inline std::string_view ToString(Formulation formulation) { return NameOf(kFormulationNames, formulation); }
+// Throws InvalidParameter(key) naming the value and the choices.
+inline Formulation ParseFormulation(std::string_view name, std::string_view key = "formulation") {
+  return ValueNamed(kFormulationNames, name, key);
+}
 
 // Rectangular cross section whose sides vary linearly between the element's two nodes:
 // a along the section's y axis, b along z; a0, b0 at node A (xi = 0), a1, b1 at node B.

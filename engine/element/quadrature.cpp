@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/base/errors.hpp"
+
 namespace ancf {
 
 GaussRule1D GaussLegendre(int n) {
@@ -44,9 +46,10 @@ void Validate(const Quadrature& q) {
   const char* names[3] = {"nx", "ny", "nz"};
   for (int d = 0; d < 3; ++d) {
     if (counts[d] < 1 || counts[d] > kMaxGaussPoints) {
-      throw std::invalid_argument(std::string("quadrature ") + names[d] + " = " +
-                                  std::to_string(counts[d]) + " points: must be in [1, " +
-                                  std::to_string(kMaxGaussPoints) + "]");
+      // Key "quadrature[d]": the model file's array entry.
+      throw InvalidParameter("quadrature[" + std::to_string(d) + "]",
+                             std::string("quadrature ") + names[d] + " = " + std::to_string(counts[d]) +
+                                 " points: must be in [1, " + std::to_string(kMaxGaussPoints) + "]");
     }
   }
 }

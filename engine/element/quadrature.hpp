@@ -24,7 +24,7 @@ struct Quadrature {
   int nz = 2;
 };
 
-// Throw std::invalid_argument unless each count is in [1, kMaxGaussPoints].
+// Throw InvalidParameter (key "quadrature[d]") unless each count is in [1, kMaxGaussPoints].
 void Validate(const Quadrature& q);
 
 }  // namespace ancf

@@ -5,23 +5,6 @@
 
 namespace ancf {
 
-std::string_view ToString(Taper taper) {
-  switch (taper) {
-    case Taper::kI: return "I";
-    case Taper::kII: return "II";
-    case Taper::kIIConsistent: return "II-consistent";
-  }
-  return "?";
-}
-
-Taper ParseTaper(std::string_view name) {
-  if (name == "I") return Taper::kI;
-  if (name == "II") return Taper::kII;
-  if (name == "II-consistent") return Taper::kIIConsistent;
-  throw std::invalid_argument("taper = '" + std::string(name) +
-                              "': must be one of I, II, II-consistent");
-}
-
 ShapeAt EvalShape(Taper taper, double l, const Section& sec, double xi, double eta, double zeta) {
   ShapeAt out;
   const double xi2 = xi * xi, xi3 = xi2 * xi;

@@ -6,23 +6,26 @@
 //   model II: s3 = a0 (1-xi) eta,    s4 = b0 (1-xi) zeta,    s7 = a1 xi eta,    s8 = b1 xi zeta.
 #pragma once
 
+#include <array>
 #include <string>
 #include <string_view>
 
 #include "engine/element/material.hpp"
+#include "engine/base/names.hpp"
 #include "engine/base/types.hpp"
 
 namespace ancf {
 
-// The three taper variants of DESIGN §3.2: I (model I, exact F), II (model II as published:
+// The three taper variants (docs/theory.md §3.2): I (model I, exact F), II (model II as published:
 // simplified slope derivatives and reference metric subtracted), II-consistent (model II shape
 // functions with the exact F = J J0^-1).
 enum class Taper { kI, kII, kIIConsistent };
 
-// "I", "II", "II-consistent".
-std::string_view ToString(Taper taper);
-// Inverse of ToString; throws std::invalid_argument naming the value and the choices.
-Taper ParseTaper(std::string_view name);
+inline constexpr std::array<Named<Taper>, 3> kTaperNames{
+    {{Taper::kI, "I"}, {Taper::kII, "II"}, {Taper::kIIConsistent, "II-consistent"}}};
+inline std::string_view ToString(Taper taper) { return NameOf(kTaperNames, taper); }
+// Throws InvalidParameter(key) naming the value and the choices.
+inline Taper ParseTaper(std::string_view name, std::string_view key = "taper") { return ValueNamed(kTaperNames, name, key); }
 
 // Values s_k and parametric derivatives ds_k/d(xi, eta, zeta) (row k) at one point.
 struct ShapeAt {

@@ -16,6 +16,7 @@
 
 #include "engine/base/format.hpp"
 #include "engine/assembly/equation_of_motion.hpp"
+#include "engine/base/errors.hpp"
 #include "engine/linalg/kkt_system.hpp"
 #include "engine/model/dofs.hpp"
 
@@ -56,13 +57,15 @@ EnergySplit Split(const Model& model, const Eigen::Map<const SparseMatrix>& M, c
   return s;
 }
 
-std::string Kind(const EnergySplit& s) {
-  const std::pair<double, const char*> shares[] = {
-      {s.axial, "axial"}, {s.bending_y, "bending-y"}, {s.bending_z, "bending-z"}, {s.torsion, "torsion"}};
-  for (const auto& [share, name] : shares) {
-    if (share > kDominantShare) return name;
+ModeKind Kind(const EnergySplit& s) {
+  const std::pair<double, ModeKind> shares[] = {{s.axial, ModeKind::kAxial},
+                                                {s.bending_y, ModeKind::kBendingY},
+                                                {s.bending_z, ModeKind::kBendingZ},
+                                                {s.torsion, ModeKind::kTorsion}};
+  for (const auto& [share, kind] : shares) {
+    if (share > kDominantShare) return kind;
   }
-  return "mixed";
+  return ModeKind::kMixed;
 }
 
 // Spectra operator y = (K - sigma M)^-1 x restricted to Phi_q y = 0: the KKT solve
@@ -120,14 +123,24 @@ class MassProduct {
 
 }  // namespace
 
+void Validate(const ModalSettings& s) {
+  RequireCount(s.modes >= 1, "modes", s.modes, ">= 1");
+  RequireCount(s.dense_max_dofs >= 1, "dense_max_dofs", s.dense_max_dofs, ">= 1");
+  RequireParameter(true, "shift", s.shift, "rad2/s2", "finite");
+  RequireParameter(s.tolerance > 0.0 && s.tolerance < 1.0, "tolerance", s.tolerance, "", "in (0, 1)");
+  RequireCount(s.max_iterations >= 1, "max_iterations", s.max_iterations, ">= 1");
+  RequireParameter(s.rigid_threshold >= 0.0 && s.rigid_threshold < 1.0, "rigid_threshold", s.rigid_threshold, "",
+                   "in [0, 1)");
+}
+
 ModeFamilies GroupModes(const ModalResult& result, double pair_tolerance) {
   ModeFamilies f;
   for (const Mode& m : result.modes) {
-    if (m.kind == "bending-y" || m.kind == "bending-z") {
+    if (m.kind == ModeKind::kBendingY || m.kind == ModeKind::kBendingZ) {
       if (f.bending.empty() || m.frequency_hz > f.bending.back() * (1.0 + pair_tolerance)) f.bending.push_back(m.frequency_hz);
-    } else if (m.kind == "torsion") {
+    } else if (m.kind == ModeKind::kTorsion) {
       f.torsion.push_back(m.frequency_hz);
-    } else if (m.kind == "axial") {
+    } else if (m.kind == ModeKind::kAxial) {
       f.axial.push_back(m.frequency_hz);
     }
   }
@@ -136,7 +149,7 @@ ModeFamilies GroupModes(const ModalResult& result, double pair_tolerance) {
 
 ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, const Eigen::VectorXd& lambda,
                          const ModalSettings& settings) {
-  if (settings.modes < 1) throw std::invalid_argument("modes = " + std::to_string(settings.modes) + ": must be >= 1");
+  Validate(settings);
   const int n = assembly.num_q(), m = assembly.num_lambda();
   if (q.size() != n || lambda.size() != m) {
     throw std::invalid_argument("modal analysis: q has " + std::to_string(q.size()) + " entries (expected " +
@@ -186,6 +199,7 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kr, Mr);
     if (eig.info() != Eigen::Success) {
       result.report.message = "generalized eigenproblem failed (mass matrix not positive definite on the constraint null space)";
+      result.report.status = SolveReport::Status::kNoConvergence;
       result.report.flag = "EIGEN_FAIL";
       return result;
     }
@@ -218,6 +232,7 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     if (solver.info() != Spectra::CompInfo::Successful) {
       result.report.message = "shift-invert Lanczos did not converge in " + std::to_string(settings.max_iterations) +
                               " iterations (" + std::to_string(nev) + " modes requested)";
+      result.report.status = SolveReport::Status::kNoConvergence;
       result.report.flag = "SPECTRA_NOT_CONVERGING";
       return result;
     }
@@ -231,6 +246,7 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     null_dimension = n - m;
     } catch (const std::runtime_error& e) {
       result.report.message = std::string("shift-invert Lanczos: ") + e.what();
+      result.report.status = SolveReport::Status::kSingular;
       result.report.flag = "SPECTRA_SHIFT_SINGULAR";
       return result;
     }
@@ -245,7 +261,7 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     mode.shape = vectors.col(i);
     mode.shape /= std::sqrt(mode.shape.dot(M * mode.shape));
     mode.energy_split = Split(assembly.model(), M, mode.shape);
-    mode.kind = rigid ? "rigid" : Kind(mode.energy_split);
+    mode.kind = rigid ? ModeKind::kRigid : Kind(mode.energy_split);
     result.modes.push_back(std::move(mode));
   }
   result.report.status = SolveReport::Status::kSuccess;

@@ -9,12 +9,14 @@
 // into axial, bending about the section's y and z axes, and torsion, in each body's frame.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "engine/assembly/assembly.hpp"
+#include "engine/base/names.hpp"
 #include "engine/base/solve_report.hpp"
 
 namespace ancf {
@@ -27,13 +29,24 @@ struct EnergySplit {
   double torsion = 0.0;    // rotation of the section about the axis
 };
 
+// What a mode's motion mostly is: the kind with more than half of its modal kinetic energy,
+// rigid for a zero frequency, mixed otherwise.
+enum class ModeKind { kAxial, kBendingY, kBendingZ, kTorsion, kRigid, kMixed };
+inline constexpr std::array<Named<ModeKind>, 6> kModeKindNames{{{ModeKind::kAxial, "axial"},
+                                                                {ModeKind::kBendingY, "bending-y"},
+                                                                {ModeKind::kBendingZ, "bending-z"},
+                                                                {ModeKind::kTorsion, "torsion"},
+                                                                {ModeKind::kRigid, "rigid"},
+                                                                {ModeKind::kMixed, "mixed"}}};
+inline std::string_view ToString(ModeKind kind) { return NameOf(kModeKindNames, kind); }
+
 struct Mode {
   int index = 0;              // 1-based, ascending frequency
   double omega_rad_s = 0.0;   // [rad/s] (rigid modes: the computed round-off value)
   double frequency_hz = 0.0;  // [Hz]
   Eigen::VectorXd shape;      // full coordinates, phi^T M phi = 1
   EnergySplit energy_split;
-  std::string kind;  // axial, bending-y, bending-z, torsion, rigid, mixed
+  ModeKind kind = ModeKind::kMixed;
 };
 
 struct ModalSettings {
@@ -52,6 +65,17 @@ struct ModalSettings {
   double rigid_threshold = 1e-12;
 };
 
+inline constexpr std::array<Named<ModalSettings::Solver>, 3> kModalSolverNames{
+    {{ModalSettings::Solver::kAuto, "auto"}, {ModalSettings::Solver::kDense, "dense"}, {ModalSettings::Solver::kSparse, "sparse"}}};
+inline std::string_view ToString(ModalSettings::Solver solver) { return NameOf(kModalSolverNames, solver); }
+// Throws InvalidParameter(key) naming the value and the choices.
+inline ModalSettings::Solver ParseModalSolver(std::string_view name, std::string_view key = "solver") {
+  return ValueNamed(kModalSolverNames, name, key);
+}
+
+// Throws InvalidParameter naming a setting out of range.
+void Validate(const ModalSettings& settings);
+
 struct ModalResult {
   SolveReport report;
   std::vector<Mode> modes;
@@ -67,8 +91,8 @@ struct ModeFamilies {
 };
 ModeFamilies GroupModes(const ModalResult& result, double pair_tolerance = 1e-6);
 
-// Throws std::invalid_argument on bad settings or a lambda of the wrong size; failures of the
-// eigen solver are reported in report.
+// Throws std::invalid_argument on bad settings (Validate) or a lambda of the wrong size; failures
+// of the eigen solver are reported in report.
 ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, const Eigen::VectorXd& lambda,
                          const ModalSettings& settings = {});
 

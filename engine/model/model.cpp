@@ -8,46 +8,51 @@
 
 #include <Eigen/Geometry>
 
+#include "engine/base/errors.hpp"
 #include "engine/base/format.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
 namespace {
 
-// Unit vectors must have |n| = 1 within this relative tolerance.
-constexpr double kUnitTolerance = 1e-9;
+// Directions shorter than this are taken as zero [-].
+constexpr double kMinDirectionNorm = 1e-12;
+// y_axis is parallel to the axis when its part perpendicular to it is shorter than this,
+// relative to its length [-].
+constexpr double kParallelLimit = 1e-6;
 // Upper bound on elements per beam (about 1 GB of precomputed element data).
 constexpr int kMaxElementsPerBeam = 100000;
 
-void RequireUnit(const Vec3& v, const std::string& what) {
-  if (!v.allFinite() || std::abs(v.norm() - 1.0) > kUnitTolerance) {
-    throw std::invalid_argument(what + " = " + FormatVector(v) + ": must be a unit vector");
+// v / |v|; InvalidParameter(key) unless v is finite and nonzero.
+Vec3 Direction(const Vec3& v, const std::string& where, const std::string& key) {
+  if (!v.allFinite() || !(v.norm() > kMinDirectionNorm)) {
+    throw InvalidParameter(key, where + key + " = " + FormatVector(v) + ": must be a nonzero finite direction");
   }
+  return v.normalized();
 }
 
 }  // namespace
 
-int Model::AddTaperedBeam(const TaperedBeamSpec& spec) {
+int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
+  TaperedBeamSpec spec = spec_in;
   const std::string where = "beam '" + spec.name + "' ";
   if (spec.elements < 1 || spec.elements > kMaxElementsPerBeam) {
-    throw std::invalid_argument(where + "elements = " + std::to_string(spec.elements) + ": must be in [1, " +
-                                std::to_string(kMaxElementsPerBeam) + "]");
+    throw InvalidParameter("elements", where + "elements = " + std::to_string(spec.elements) + ": must be in [1, " +
+                                           std::to_string(kMaxElementsPerBeam) + "]");
   }
-  if (!std::isfinite(spec.length) || !(spec.length > 0.0)) {
-    throw std::invalid_argument(where + "length = " + FormatNumber(spec.length) + " m: must be > 0");
-  }
-  if (!spec.start.allFinite()) throw std::invalid_argument(where + "start = " + FormatVector(spec.start) + " m: must be finite");
-  RequireUnit(spec.axis, where + "axis");
-  RequireUnit(spec.y_axis, where + "y_axis");
-  // Section frame: y made perpendicular to the axis, z = axis x y.
+  RequireParameter(spec.length > 0.0, "length", spec.length, "m", "> 0");
+  if (!spec.start.allFinite()) throw InvalidParameter("start", where + "start = " + FormatVector(spec.start) + " m: must be finite");
+  // Section frame: the axis, y made perpendicular to it, z = axis x y.
+  spec.axis = Direction(spec.axis, where, "axis");
+  spec.y_axis = Direction(spec.y_axis, where, "y_axis");
   Vec3 y = spec.y_axis - spec.y_axis.dot(spec.axis) * spec.axis;
-  if (y.norm() < 1e-6) {
-    throw std::invalid_argument(where + "y_axis = " + FormatVector(spec.y_axis) + " is parallel to axis = " +
-                                FormatVector(spec.axis) + ": must not be");
+  if (y.norm() < kParallelLimit) {
+    throw InvalidParameter("y_axis", where + "y_axis = " + FormatVector(spec_in.y_axis) + " is parallel to axis = " +
+                                         FormatVector(spec_in.axis) + ": must not be");
   }
   y.normalize();
   const Vec3 z = spec.axis.cross(y);
-  ancf::Validate(spec.section);
+  WithinObject("section", [&]() { ancf::Validate(spec.section); });
   ancf::Validate(spec.material);
   ancf::Validate(spec.quadrature);
 

@@ -18,16 +18,17 @@ namespace ancf {
 
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 
-// A straight beam of N equal elements from start along the unit axis; y_axis (unit) gives the
-// section's y direction (made perpendicular to axis by Gram-Schmidt), z = axis x y. The section
+// A straight beam of N equal elements from start along the axis; y_axis gives the section's y
+// direction (made perpendicular to axis by Gram-Schmidt), z = axis x y; both directions are
+// normalized (the body keeps the normalized ones). The section
 // tapers linearly over the whole beam: a0, b0 at the start, a1, b1 at the end, so each element
 // gets its own end sides. The reference is stress-free: positions on the axis, gradients equal
 // to the frame (axis, y, z).
 struct TaperedBeamSpec {
   std::string name = "beam";
   Vec3 start = Vec3::Zero();      // [m]
-  Vec3 axis = Vec3::UnitX();      // unit [-]
-  Vec3 y_axis = Vec3::UnitY();    // unit [-]
+  Vec3 axis = Vec3::UnitX();      // direction [-], nonzero
+  Vec3 y_axis = Vec3::UnitY();    // direction [-], not parallel to axis
   double length = 1.0;            // [m]
   int elements = 1;
   Section section{0.01, 0.03, 0.01, 0.03};  // sides at start (a0, b0) and end (a1, b1) [m]
@@ -57,7 +58,8 @@ class Model {
   Model(Model&&) = default;
   Model& operator=(Model&&) = default;
 
-  // Add a tapered beam; returns its body index. Throws std::invalid_argument on a bad spec.
+  // Add a tapered beam; returns its body index. Throws InvalidParameter on a bad spec, its key
+  // that of the spec's field ("length", "section.a0", "quadrature[0]"; the material's "E", ...).
   int AddTaperedBeam(const TaperedBeamSpec& spec);
   // Add a constraint (owned by the model); returns its index.
   int AddConstraint(std::unique_ptr<Constraint> constraint);

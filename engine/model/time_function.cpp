@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/base/errors.hpp"
 #include "engine/base/format.hpp"
 
 namespace ancf {
@@ -27,10 +28,8 @@ std::string TimeFunction::Describe() const {
 
 void Validate(const TimeFunction& f) {
   if (f.kind == TimeFunction::Kind::kConstant) return;
-  if (!std::isfinite(f.t0) || !std::isfinite(f.t1) || !(f.t1 > f.t0)) {
-    throw std::invalid_argument("ramp time function t0 = " + FormatNumber(f.t0) + " s, t1 = " + FormatNumber(f.t1) +
-                                " s: must be finite with t1 > t0");
-  }
+  RequireParameter(std::isfinite(f.t0), "t0", f.t0, "s", "finite (ramp start)");
+  RequireParameter(f.t1 > f.t0, "t1", f.t1, "s", "> t0 = " + FormatNumber(f.t0) + " s (ramp end)");
 }
 
 }  // namespace ancf

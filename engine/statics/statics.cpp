@@ -1,4 +1,5 @@
 // KINSOL + KLU statics with load stepping and bisection (see statics.hpp; notes/solvers.md §2.8).
+#include "engine/base/errors.hpp"
 #include "engine/statics/statics.hpp"
 
 #include <algorithm>
@@ -132,6 +133,21 @@ std::string Describe(int flag) {
   }
 }
 
+// The engine's status of a failed KINSol.
+SolveReport::Status StatusOf(int flag) {
+  switch (flag) {
+    case KIN_FIRST_SYSFUNC_ERR:
+    case KIN_REPTD_SYSFUNC_ERR:
+      return SolveReport::Status::kEvaluationFailed;
+    case KIN_LSETUP_FAIL:
+    case KIN_LSOLVE_FAIL:
+    case KIN_LINSOLV_NO_RECOVERY:
+      return SolveReport::Status::kSingular;
+    default:
+      return SolveReport::Status::kNoConvergence;
+  }
+}
+
 void Check(int flag, const char* call) {
   if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + sundials::KinsolFlagName(flag));
 }
@@ -139,21 +155,14 @@ void Check(int flag, const char* call) {
 }  // namespace
 
 void Validate(const StaticSettings& s) {
-  if (s.load_steps < 1) throw std::invalid_argument("load_steps = " + std::to_string(s.load_steps) + ": must be >= 1");
-  if (!(s.min_step_fraction > 0.0 && s.min_step_fraction <= 1.0)) {
-    throw std::invalid_argument("min_step_fraction = " + FormatNumber(s.min_step_fraction) + ": must be in (0, 1]");
-  }
-  if (s.max_iterations < 1) {
-    throw std::invalid_argument("max_iterations = " + std::to_string(s.max_iterations) + ": must be >= 1");
-  }
-  if (!(s.tolerance > 0.0 && s.tolerance < 1.0)) {
-    throw std::invalid_argument("tolerance = " + FormatNumber(s.tolerance) + ": must be in (0, 1)");
-  }
-  if (!std::isfinite(s.time)) throw std::invalid_argument("time = " + FormatNumber(s.time) + " s: must be finite");
-  if (s.max_steps < 1) throw std::invalid_argument("max_steps = " + std::to_string(s.max_steps) + ": must be >= 1");
-  if (!(s.max_seconds > 0.0)) {
-    throw std::invalid_argument("max_seconds = " + FormatNumber(s.max_seconds) + " s: must be > 0");
-  }
+  RequireCount(s.load_steps >= 1, "load_steps", s.load_steps, ">= 1");
+  RequireParameter(s.min_step_fraction > 0.0 && s.min_step_fraction <= 1.0, "min_step_fraction", s.min_step_fraction, "",
+                   "in (0, 1]");
+  RequireCount(s.max_iterations >= 1, "max_iterations", s.max_iterations, ">= 1");
+  RequireParameter(s.tolerance > 0.0 && s.tolerance < 1.0, "tolerance", s.tolerance, "", "in (0, 1)");
+  RequireParameter(true, "time", s.time, "s", "finite");
+  RequireCount(s.max_steps >= 1, "max_steps", s.max_steps, ">= 1");
+  RequireParameter(s.max_seconds > 0.0, "max_seconds", s.max_seconds, "s", "> 0", true);
 }
 
 StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settings, const Eigen::VectorXd* q_start) {
@@ -217,7 +226,7 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
     if (attempts >= settings.max_steps || elapsed > settings.max_seconds) {
       const bool steps = attempts >= settings.max_steps;
-      result.report.status = SolveReport::Status::kFailed;
+      result.report.status = steps ? SolveReport::Status::kStepLimit : SolveReport::Status::kTimeLimit;
       result.report.flag = steps ? "MAX_STEPS" : "MAX_SECONDS";
       result.report.message = "statics stopped at load factor " + FormatNumber(s) + ": " +
                               (steps ? "step limit max_steps = " + std::to_string(settings.max_steps) +
@@ -254,7 +263,7 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
     sundials::AsEigen(u.get()) = accepted;
     ds *= 0.5;
     if (ds < settings.min_step_fraction) {
-      result.report.status = SolveReport::Status::kFailed;
+      result.report.status = StatusOf(flag);
       result.report.flag = last_flag;
       result.report.message = "statics did not converge beyond load factor " + FormatNumber(s) + ": the step to " +
                               FormatNumber(target) + " failed (" + last_flag + ": " + Describe(flag) +

@@ -322,12 +322,12 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
       j["modes"] = json::array();
       std::cout << "ancfdae: modal (" << r.report.message << ")\n  index  kind          f [Hz]\n";
       for (const ancf::Mode& m : r.modes) {
-        j["modes"].push_back({{"index", m.index}, {"kind", m.kind}, {"frequency_hz", m.frequency_hz},
+        j["modes"].push_back({{"index", m.index}, {"kind", std::string(ancf::ToString(m.kind))}, {"frequency_hz", m.frequency_hz},
                               {"omega_rad_s", m.omega_rad_s},
                               {"energy_split", {{"axial", m.energy_split.axial}, {"bending_y", m.energy_split.bending_y},
                                                 {"bending_z", m.energy_split.bending_z},
                                                 {"torsion", m.energy_split.torsion}}}});
-        std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << m.kind << std::right
+        std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << ancf::ToString(m.kind) << std::right
                   << std::setw(12) << std::setprecision(6) << m.frequency_hz << "\n";
       }
     } else {

@@ -114,7 +114,7 @@ Run Solve(const Options& o, int elements, const Reference& ref, const ancf::Stat
   }
   run.report = result.report;
   // The wall-time bound is shared by all runs: name the user's, not what was left of it.
-  if (run.report.flag == "MAX_SECONDS") {
+  if (run.report.status == ancf::SolveReport::Status::kTimeLimit) {
     run.report.message = "statics stopped at load factor " + ancf::FormatNumber(result.load_factor) +
                          ": wall-time limit max_seconds = " + ancf::FormatNumber(o.statics.max_seconds) +
                          " s of all runs reached";

@@ -258,12 +258,12 @@ int main(int argc, char** argv) {
       }
       all_ok = all_ok && run.result.report.ok();
       for (const ancf::Mode& m : run.result.modes) {
-        modes.push_back({{"index", m.index}, {"kind", m.kind}, {"frequency_hz", m.frequency_hz},
+        modes.push_back({{"index", m.index}, {"kind", std::string(ancf::ToString(m.kind))}, {"frequency_hz", m.frequency_hz},
                          {"omega_rad_s", m.omega_rad_s},
                          {"energy_split", {{"axial", m.energy_split.axial}, {"bending_y", m.energy_split.bending_y},
                                            {"bending_z", m.energy_split.bending_z}, {"torsion", m.energy_split.torsion}}}});
         if (human) {
-          std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << m.kind << std::right
+          std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << ancf::ToString(m.kind) << std::right
                     << std::setw(12) << std::setprecision(6) << m.frequency_hz << "\n";
         }
       }
@@ -315,7 +315,7 @@ int main(int argc, char** argv) {
           << std::setprecision(17);
       for (const Run& run : runs) {
         for (const ancf::Mode& m : run.result.modes) {
-          csv << run.elements << "," << ancf::ToString(beam.taper) << "," << m.index << "," << m.kind << ","
+          csv << run.elements << "," << ancf::ToString(beam.taper) << "," << m.index << "," << ancf::ToString(m.kind) << ","
               << m.frequency_hz << "," << m.omega_rad_s << "," << m.energy_split.axial << "," << m.energy_split.bending_y
               << "," << m.energy_split.bending_z << "," << m.energy_split.torsion << "\n";
         }

@@ -330,7 +330,7 @@ TEST(GeneralizedAlphaNewton, UpdateNamesRoundTrip) {
     ParseNewtonUpdate("sometimes");
     FAIL() << "accepted an unknown name";
   } catch (const std::invalid_argument& e) {
-    EXPECT_TRUE(Contains(e.what(), "\"sometimes\": unknown (choices: full, per-step, reuse)")) << e.what();
+    EXPECT_TRUE(Contains(e.what(), "newton = 'sometimes': must be one of full, per-step, reuse")) << e.what();
   }
 }
 
@@ -344,6 +344,7 @@ TEST(GeneralizedAlphaFailure, HopelessFirstStepEndsFailedWithTheReason) {
   const Trajectory tr = Swing(kSteelE, 4, Span(1.0, 0.2), settings, [&](const Sample&) { ++streamed; });
   EXPECT_FALSE(tr.report.ok());
   EXPECT_EQ(tr.report.flag, "NEWTON_FAIL");
+  EXPECT_EQ(tr.report.status, SolveReport::Status::kNoConvergence);
   EXPECT_TRUE(Contains(tr.report.message, "generalized-alpha Newton iteration did not converge at t = 0.2 s (step 0.2 s)"))
       << tr.report.message;
   EXPECT_TRUE(Contains(tr.report.message, "WRMS increment")) << tr.report.message;
@@ -368,6 +369,7 @@ TEST(GeneralizedAlphaFailure, LateFailureKeepsTheSamplesSoFar) {
       Swing(kSteelE, 4, Span(1.0, 0.02), settings, [&](const Sample& s) { streamed.push_back(s.t); });
   EXPECT_FALSE(tr.report.ok());
   EXPECT_EQ(tr.report.flag, "NEWTON_FAIL");
+  EXPECT_EQ(tr.report.status, SolveReport::Status::kNoConvergence);
   EXPECT_TRUE(Contains(tr.report.message, "did not converge at t = ")) << tr.report.message;
   EXPECT_TRUE(Contains(tr.report.message, "(step 0.02 s)")) << tr.report.message;
   EXPECT_TRUE(Contains(tr.report.message, "after 6 iterations")) << tr.report.message;
@@ -400,6 +402,7 @@ TEST(GeneralizedAlphaFailure, WallTimeLimitEndsTheRun) {
   const Trajectory tr = Swing(kSteelE, 4, dyn, Scheme(AlphaScheme::kGeneralizedAlpha, 1e-3));
   EXPECT_FALSE(tr.report.ok());
   EXPECT_EQ(tr.report.flag, "MAX_SECONDS");
+  EXPECT_EQ(tr.report.status, SolveReport::Status::kTimeLimit);
   EXPECT_TRUE(Contains(tr.report.message, "max_seconds = 1e-09 s")) << tr.report.message;
   EXPECT_LT(tr.t_reached, 1.0);
   EXPECT_GE(tr.samples.size(), 1u);
@@ -458,7 +461,7 @@ TEST(GeneralizedAlphaSettings, SchemeNamesRoundTripAndUnknownNamesThrow) {
     ParseAlphaScheme("bdf");
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_TRUE(Contains(e.what(), "\"bdf\"")) << e.what();
+    EXPECT_TRUE(Contains(e.what(), "'bdf'")) << e.what();
     EXPECT_TRUE(Contains(e.what(), "generalized-alpha")) << e.what();
   }
 }

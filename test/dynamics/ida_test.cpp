@@ -157,6 +157,7 @@ TEST(IdaFailure, StepBoundHoldsOverTheWholeRunNotPerInterval) {
   const Trajectory traj = IntegrateIda(assembly, dyn, IdaSettings{});
   EXPECT_FALSE(traj.report.ok());
   EXPECT_EQ(traj.report.flag, "IDA_TOO_MUCH_WORK");
+  EXPECT_EQ(traj.report.status, SolveReport::Status::kStepLimit);
   EXPECT_EQ(traj.stats.steps, 40);
   EXPECT_NE(traj.report.message.find("max_steps = 40"), std::string::npos) << traj.report.message;
   EXPECT_LT(traj.t_reached, 1.0);
@@ -176,6 +177,7 @@ TEST(IdaFailure, WallTimeBoundHoldsInsideAnOutputInterval) {
   const Trajectory traj = IntegrateIda(assembly, dyn, ida);
   EXPECT_FALSE(traj.report.ok());
   EXPECT_EQ(traj.report.flag, "MAX_SECONDS");
+  EXPECT_EQ(traj.report.status, SolveReport::Status::kTimeLimit);
   EXPECT_NE(traj.report.message.find("max_seconds = 0.2 s"), std::string::npos) << traj.report.message;
   EXPECT_EQ(traj.samples.size(), 1u);  // t0 only
   EXPECT_EQ(traj.t_reached, 0.0);
@@ -193,6 +195,7 @@ TEST(IdaFailure, MinimumStepTurnsCrawlingIntoAFailure) {
   const Trajectory traj = IntegrateIda(assembly, dyn, ida);
   EXPECT_FALSE(traj.report.ok());
   EXPECT_TRUE(traj.report.flag == "IDA_ERR_FAIL" || traj.report.flag == "IDA_CONV_FAIL") << traj.report.flag;
+  EXPECT_EQ(traj.report.status, SolveReport::Status::kNoConvergence);
   EXPECT_NE(traj.report.message.find("IDA failed at t = "), std::string::npos) << traj.report.message;
   for (const Sample& s : traj.samples) EXPECT_TRUE(s.q.allFinite());
 }

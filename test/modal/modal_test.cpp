@@ -78,8 +78,8 @@ TEST(ModalFreeFree, SixRigidModesLabelledRigid) {
   const Assembly assembly(model);
   const ModalResult r = ComputeModes(assembly, model.reference(), Eigen::VectorXd());
   ASSERT_TRUE(r.report.ok()) << r.report.message;
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(r.modes[i].kind, "rigid") << i;
-  EXPECT_NE(r.modes[6].kind, "rigid");
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(r.modes[i].kind, ModeKind::kRigid) << i;
+  EXPECT_NE(r.modes[6].kind, ModeKind::kRigid);
   EXPECT_GT(r.modes[6].frequency_hz, 1.0);
   // Unit modal mass.
   const Eigen::MatrixXd M(View(assembly.qq_pattern(), assembly.mass_values()));
@@ -177,10 +177,10 @@ TEST(ModalFreeFree, RigidModesAreBelowAMillionthOfTheFirstElasticFrequency) {
   // omega ~ 1e-2 rad/s), hence the bound applies to the eigenvalues omega^2 (measured 4e-9 of
   // omega_1^2), not to omega (6e-5).
   for (int i = 0; i < 6; ++i) {
-    EXPECT_EQ(r.modes[i].kind, "rigid");
+    EXPECT_EQ(r.modes[i].kind, ModeKind::kRigid);
     EXPECT_LT(std::pow(r.modes[i].omega_rad_s, 2), 1e-6 * std::pow(r.modes[6].omega_rad_s, 2)) << i;
   }
-  EXPECT_NE(r.modes[6].kind, "rigid");
+  EXPECT_NE(r.modes[6].kind, ModeKind::kRigid);
 }
 
 TEST(ModalSolvers, DenseAndSparseAgreeOnA64ElementBeam) {
@@ -206,8 +206,9 @@ TEST(ModalSolvers, DenseAndSparseAgreeOnA64ElementBeam) {
   // Free-free: the sparse solver finds the rigid modes too.
   const ModalResult free = Modes(UniformBeam(64, "free-free"), 8, ModalSettings::Solver::kSparse);
   ASSERT_TRUE(free.report.ok()) << free.report.message;
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(free.modes[i].kind, "rigid") << i;
-  EXPECT_EQ(free.modes[6].kind.rfind("bending", 0), 0u);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(free.modes[i].kind, ModeKind::kRigid) << i;
+  EXPECT_TRUE(free.modes[6].kind == ModeKind::kBendingY || free.modes[6].kind == ModeKind::kBendingZ)
+      << ToString(free.modes[6].kind);
 }
 
 // First bending frequency of the simply supported beam under a tip axial force (tension > 0).

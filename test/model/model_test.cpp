@@ -115,7 +115,22 @@ TEST(ModelValidation, RejectsBadBeamsAndModels) {
   };
   EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.elements = 0; }).find("elements = 0"), std::string::npos);
   EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.length = -1; }).find("length = -1 m"), std::string::npos);
-  EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.axis = Vec3(2, 0, 0); }).find("axis = (2,0,0)"), std::string::npos);
+  // Directions are normalized (a model file gives any nonzero one); zero and non-finite ones are
+  // rejected.
+  EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.axis = Vec3(0, 0, 0); }).find("axis = (0,0,0)"), std::string::npos);
+  EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.y_axis = Vec3(0, std::nan(""), 0); }).find("y_axis = (0,nan,0)"),
+            std::string::npos);
+  EXPECT_EQ(beam_error([](TaperedBeamSpec& s) { s.axis = Vec3(2, 0, 0); }), "");
+  {
+    Model scaled, unit;
+    TaperedBeamSpec spec;
+    unit.AddTaperedBeam(spec);
+    spec.axis = Vec3(2, 0, 0);
+    spec.y_axis = Vec3(0, 0.5, 0);
+    scaled.AddTaperedBeam(spec);
+    EXPECT_EQ(scaled.reference(), unit.reference());
+    EXPECT_EQ(scaled.bodies()[0].spec.axis, Vec3::UnitX());
+  }
   EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.y_axis = Vec3(1, 0, 0); }).find("parallel"), std::string::npos);
   EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.section.b1 = 0; }).find("b1 = 0 m"), std::string::npos);
   EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.material.nu = 0.5; }).find("nu = 0.5"), std::string::npos);
@@ -140,7 +155,7 @@ TEST(ModelValidation, RejectsBadBeamsAndModels) {
   Model ramp;
   ramp.AddTaperedBeam(TaperedBeamSpec{});
   ramp.AddGravity({Vec3(0, -9.81, 0), TimeFunction::Ramp(1.0, 1.0)});
-  EXPECT_NE(ErrorOf([&] { ramp.Validate(); }).find("t1 > t0"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ramp.Validate(); }).find("t1 = 1 s: must be > t0 = 1 s"), std::string::npos);
 }
 
 TEST(TimeFunctions, ConstantAndRamp) {

@@ -217,6 +217,7 @@ TEST(StaticsFailure, OneLoadStepWithATinyIterationLimitFailsCleanly) {
   const Tip tip = SolveCantilever(Beam(8, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 1000.0), settings);
   EXPECT_FALSE(tip.result.report.ok());
   EXPECT_EQ(tip.result.report.flag, "KIN_MAXITER_REACHED");
+  EXPECT_EQ(tip.result.report.status, SolveReport::Status::kNoConvergence);
   EXPECT_NE(tip.result.report.message.find("did not converge beyond load factor"), std::string::npos)
       << tip.result.report.message;
   EXPECT_EQ(tip.result.load_factor, 0.0);
@@ -230,6 +231,7 @@ TEST(StaticsFailure, StepBoundStopsAtTheLastConvergedLoadFactor) {
   const Tip tip = SolveCantilever(Beam(4, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 10.0), settings);
   EXPECT_FALSE(tip.result.report.ok());
   EXPECT_EQ(tip.result.report.flag, "MAX_STEPS");
+  EXPECT_EQ(tip.result.report.status, SolveReport::Status::kStepLimit);
   EXPECT_NE(tip.result.report.message.find("max_steps = 4"), std::string::npos) << tip.result.report.message;
   // Four accepted steps of 0.1 (a small moment needs no bisection), to round-off of the sum.
   constexpr double kLoadFactorRoundOff = 1e-12;
@@ -244,6 +246,7 @@ TEST(StaticsFailure, WallTimeBoundStopsBeforeTheNextLoadStep) {
   const Tip tip = SolveCantilever(Beam(4, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 10.0), settings);
   EXPECT_FALSE(tip.result.report.ok());
   EXPECT_EQ(tip.result.report.flag, "MAX_SECONDS");
+  EXPECT_EQ(tip.result.report.status, SolveReport::Status::kTimeLimit);
   EXPECT_NE(tip.result.report.message.find("max_seconds = 1e-09 s"), std::string::npos) << tip.result.report.message;
   EXPECT_EQ(tip.result.load_factor, 0.0);
 }
@@ -254,6 +257,7 @@ TEST(StaticsFailure, InvertedElementIsNamedWithKinsolsFlag) {
   const Tip tip = SolveCantilever(Beam(2, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 1e9));
   EXPECT_FALSE(tip.result.report.ok());
   EXPECT_EQ(tip.result.report.flag, "KIN_REPTD_SYSFUNC_ERR");
+  EXPECT_EQ(tip.result.report.status, SolveReport::Status::kEvaluationFailed);
   EXPECT_NE(tip.result.report.message.find("inverted element"), std::string::npos) << tip.result.report.message;
   EXPECT_TRUE(tip.result.q.allFinite());
 }
