@@ -29,7 +29,12 @@ add_library(ancfdae_engine
   dynamics/ida_integrator.cpp
   dynamics/generalized_alpha.cpp
   modal/modal.cpp
-  io/model_file.cpp
+  analysis/analysis.cpp
+  io/json_reader.cpp
+  io/model_kinds.cpp
+  io/model_reader.cpp
+  io/model_writer.cpp
+  io/model_builder.cpp
   io/vtk_writer.cpp
 )
 add_library(ancfdae::engine ALIAS ancfdae_engine)

@@ -65,7 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     const ancf::BuiltModel built = ancf::BuildModel(file);
     const ancf::Assembly assembly(built.model);
-    if (file.analysis.type == ancf::AnalysisEntry::Type::kDynamic) {
+    if (file.analysis.type == ancf::AnalysisType::kDynamic) {
       ancf::DynamicSettings dynamic = file.analysis.dynamic;
       ancf::Validate(dynamic, built.model.num_dofs());
     }

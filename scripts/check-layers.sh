@@ -16,9 +16,10 @@ declare -A layer=(
   [constraints]=3
   [engine/assembly]=4 [engine/sundials]=4
   [engine/statics]=5 [engine/dynamics]=5 [engine/modal]=5
-  [engine/io]=6
-  [scenarios/common]=7
-  [scenarios]=8
+  [engine/analysis]=6
+  [engine/io]=7
+  [scenarios/common]=8
+  [scenarios]=9
 )
 
 # The folder of a path: its longest prefix that is a layer folder.

@@ -1,8 +1,10 @@
 // Model files (docs/model-format.md): a JSON description of a multibody system (materials,
-// tapered-beam bodies, joints and supports, loads, one analysis, outputs), read with strict
-// validation, built into an ancf::Model plus the analysis settings, and written back. Every
-// error is a std::invalid_argument whose message starts with the JSON path of the offending
-// value ("bodies[1].section.a1: -0.01 m, must be > 0").
+// tapered-beam bodies, joints and supports, loads, one analysis, outputs). This header is the
+// description as data and the four jobs on it, each in its own file: reading with strict checks
+// (model_reader.cpp), writing (model_writer.cpp), building an ancf::Model (model_builder.cpp),
+// and the kinds of joints, loads, probes and analyses, each registered once
+// (model_kinds.hpp). Every error is a std::invalid_argument whose message starts with the JSON
+// path of the offending value ("bodies[1].section.a1: a1 = -0.01 m: must be > 0 ...").
 #pragma once
 
 #include <array>
@@ -11,11 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/dynamics/generalized_alpha.hpp"
-#include "engine/dynamics/ida_integrator.hpp"
-#include "engine/modal/modal.hpp"
+#include "engine/analysis/analysis.hpp"
 #include "engine/model/model.hpp"
-#include "engine/statics/statics.hpp"
 
 namespace ancf {
 
@@ -52,7 +51,8 @@ struct BodyEntry {
   std::string material;
 };
 
-// One joint or support; the kind is a Constraint::kind() name. Which fields apply:
+// One joint or support; kind is a registered joint kind (model_kinds.hpp), which decides the
+// fields that apply:
 //   clamp, torsion-lock         node (to ground)
 //   spherical                   node, point (default: the node's reference position)
 //   roller                      node, fixed components, point (default as spherical)
@@ -63,44 +63,33 @@ struct JointEntry {
   std::string kind;
   std::string name;  // optional, unique; used by reaction probes
   NodeRef node;
-  NodeRef other;                              // node-spherical, weld
+  NodeRef other;                                   // node-spherical, weld
   bool has_point = false;
-  Vec3 point = Vec3::Zero();                  // [m]
+  Vec3 point = Vec3::Zero();                       // [m]
   std::array<bool, 3> fixed{false, false, false};  // roller: x, y, z fixed
-  Vec3 axis = Vec3::UnitZ();                  // revolute [-], nonzero
-  int component = 0;                          // prescribed: 0..11 in [r, r_x, r_y, r_z] order
+  Vec3 axis = Vec3::UnitZ();                       // revolute [-], nonzero
+  int component = 0;                               // prescribed: 0..11 in [r, r_x, r_y, r_z] order
   bool has_value = false;
-  double value = 0.0;                         // prescribed q0 [m or -]
-  double amplitude = 0.0;                     // prescribed A [m or -]
-  TimeFunction function;                      // prescribed f(t)
+  double value = 0.0;                              // prescribed q0 [m or -]
+  double amplitude = 0.0;                          // prescribed A [m or -]
+  TimeFunction function;                           // prescribed f(t)
 };
 
+// One load; kind is a registered load kind: gravity (value g [m/s^2]), force (node, value [N]),
+// moment (node, value [N m]), each scaled by its time function.
 struct LoadEntry {
-  enum class Type { kGravity, kForce, kMoment };
-  Type type = Type::kGravity;
-  NodeRef node;               // force, moment
-  Vec3 value = Vec3::Zero();  // g [m/s^2], force [N] or moment [N m]
+  std::string kind = "gravity";
+  NodeRef node;
+  Vec3 value = Vec3::Zero();
   TimeFunction function;
 };
 
-struct AnalysisEntry {
-  enum class Type { kStatic, kDynamic, kModal };
-  Type type = Type::kStatic;
-  StaticSettings statics;  // static, and the prestress of a prestressed modal analysis
-  // dynamic: "ida", "generalized-alpha", "newmark" or "hht" (alpha.scheme follows it).
-  std::string integrator = "ida";
-  DynamicSettings dynamic;
-  IdaSettings ida;
-  GeneralizedAlphaSettings alpha;
-  ModalSettings modal;
-  bool prestress = false;  // modal about the static equilibrium under the loads (settings: statics)
-};
-
+// One output probe; kind is a registered probe kind (position, displacement, rotation,
+// velocity: of a node; reaction: of a named joint; energy).
 struct ProbeEntry {
-  enum class Type { kPosition, kDisplacement, kRotation, kVelocity, kReaction, kEnergy };
-  Type type = Type::kPosition;
-  std::string name;   // column prefix; default derived from type and target
-  NodeRef node;       // position, displacement, rotation, velocity
+  std::string kind = "position";
+  std::string name;   // column prefix; default derived from kind and target
+  NodeRef node;       // node probes
   std::string joint;  // reaction: the joint's name
 };
 
@@ -117,14 +106,12 @@ struct ModelFile {
   std::vector<BodyEntry> bodies;
   std::vector<JointEntry> joints;
   std::vector<LoadEntry> loads;
-  AnalysisEntry analysis;
+  Analysis analysis;
   OutputEntry outputs;
 };
 
 // Probe name as used for CSV columns and summary keys (its name, or one derived from it).
 std::string ProbeName(const ProbeEntry& probe, int index);
-// "position", "displacement", ... as in the file.
-std::string ToString(ProbeEntry::Type type);
 
 // Read and check a model description. Throws std::invalid_argument "<path>: <problem>".
 ModelFile ReadModelFile(const nlohmann::json& json);
@@ -139,7 +126,7 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& file);
 void SaveModelFile(const ModelFile& file, const std::string& path);
 
 // Checks that need the whole description: names unique and resolvable, node indices in range,
-// probes valid for the analysis, settings in range. Throws as ReadModelFile.
+// probes valid for the analysis, the analysis' settings in range. Throws as ReadModelFile.
 void ValidateModelFile(const ModelFile& file);
 
 // The model of a description with the global node of every NodeRef resolved.

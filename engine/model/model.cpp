@@ -31,9 +31,13 @@ Vec3 Direction(const Vec3& v, const std::string& where, const std::string& key) 
   return v.normalized();
 }
 
-}  // namespace
+// The spec with unit directions and its section's y axis; InvalidParameter on a bad value.
+struct CheckedSpec {
+  TaperedBeamSpec spec;
+  Vec3 y;
+};
 
-int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
+CheckedSpec Check(const TaperedBeamSpec& spec_in) {
   TaperedBeamSpec spec = spec_in;
   const std::string where = "beam '" + spec.name + "' ";
   if (spec.elements < 1 || spec.elements > kMaxElementsPerBeam) {
@@ -42,7 +46,7 @@ int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
   }
   RequireParameter(spec.length > 0.0, "length", spec.length, "m", "> 0");
   if (!spec.start.allFinite()) throw InvalidParameter("start", where + "start = " + FormatVector(spec.start) + " m: must be finite");
-  // Section frame: the axis, y made perpendicular to it, z = axis x y.
+  // Section frame: the axis, y made perpendicular to it.
   spec.axis = Direction(spec.axis, where, "axis");
   spec.y_axis = Direction(spec.y_axis, where, "y_axis");
   Vec3 y = spec.y_axis - spec.y_axis.dot(spec.axis) * spec.axis;
@@ -50,11 +54,19 @@ int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
     throw InvalidParameter("y_axis", where + "y_axis = " + FormatVector(spec_in.y_axis) + " is parallel to axis = " +
                                          FormatVector(spec_in.axis) + ": must not be");
   }
-  y.normalize();
-  const Vec3 z = spec.axis.cross(y);
   WithinObject("section", [&]() { ancf::Validate(spec.section); });
   ancf::Validate(spec.material);
   ancf::Validate(spec.quadrature);
+  return {spec, y.normalized()};
+}
+
+}  // namespace
+
+void Validate(const TaperedBeamSpec& spec) { Check(spec); }
+
+int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
+  const auto [spec, y] = Check(spec_in);
+  const Vec3 z = spec.axis.cross(y);
 
   Body body;
   body.name = spec.name;

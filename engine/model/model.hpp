@@ -38,6 +38,9 @@ struct TaperedBeamSpec {
   Formulation formulation = Formulation::kContinuum;
 };
 
+// Throws InvalidParameter naming the first bad field of spec (as Model::AddTaperedBeam).
+void Validate(const TaperedBeamSpec& spec);
+
 struct Body {
   std::string name;
   TaperedBeamSpec spec;

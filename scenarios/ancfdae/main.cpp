@@ -16,9 +16,10 @@
 
 #include "engine/assembly/assembly.hpp"
 #include "engine/assembly/constraint_rank.hpp"
+#include "engine/analysis/analysis.hpp"
 #include "engine/io/model_file.hpp"
+#include "engine/io/model_kinds.hpp"
 #include "engine/io/vtk_writer.hpp"
-#include "engine/model/dofs.hpp"
 #include "engine/model/kinematics.hpp"
 #include "scenarios/common/cli.hpp"
 
@@ -57,9 +58,9 @@ ancf::BuiltModel Build(const ancf::ModelFile& file, const std::string& path) {
 // reference at t0, or at the static load time), prefixed by the path: bad input for both
 // `validate` and `run`, found before any solver starts.
 void CheckConstraints(const ancf::ModelFile& file, const ancf::Assembly& assembly, const std::string& path) {
-  const ancf::AnalysisEntry& a = file.analysis;
-  const ancf::Instant at = a.type == ancf::AnalysisEntry::Type::kDynamic ? ancf::Instant{a.dynamic.t0, 1.0}
-                                                                        : ancf::Instant{a.statics.time, 0.0};
+  const ancf::Analysis& a = file.analysis;
+  const ancf::Instant at = a.type == ancf::AnalysisType::kDynamic ? ancf::Instant{a.dynamic.t0, 1.0}
+                                                                  : ancf::Instant{a.statics.time, 0.0};
   try {
     ancf::CheckConstraintRank(assembly, at, assembly.model().reference());
   } catch (const std::invalid_argument& e) {
@@ -77,7 +78,7 @@ struct Bounds {
   int max_iterations = 0;
 
   // Into the analysis: statics (static, and the prestress of modal) or the integrator.
-  void Apply(ancf::AnalysisEntry& a) const {
+  void Apply(ancf::Analysis& a) const {
     if (max_steps > 0) {
       a.statics.max_steps = max_steps;
       a.dynamic.max_steps = max_steps;
@@ -94,111 +95,50 @@ struct Bounds {
   }
 };
 
-// The configuration the probes read: coordinates, velocities, multipliers and the instant.
-struct Snapshot {
-  double t = 0.0;  // time or load factor, the first CSV column
-  const Eigen::VectorXd* q = nullptr;
-  const Eigen::VectorXd* v = nullptr;  // null outside dynamics
-  const Eigen::VectorXd* lambda = nullptr;
-  ancf::Instant at;
-  double kinetic = 0.0;  // [J]
-};
-
-// The CSV probes of a model file: column names and the values of one snapshot.
-class Probes {
- public:
-  Probes(const ancf::ModelFile& file, const ancf::BuiltModel& built, const ancf::Assembly& assembly)
-      : file_(file), built_(built), assembly_(assembly) {}
-
-  std::vector<std::string> Columns(int p) const {
-    const ancf::ProbeEntry& probe = file_.outputs.probes[static_cast<std::size_t>(p)];
-    const std::string name = ancf::ProbeName(probe, p);
-    std::vector<std::string> suffixes;
-    if (probe.type == ancf::ProbeEntry::Type::kEnergy) {
-      suffixes = {"kinetic", "potential", "elastic", "total"};
-    } else if (probe.type == ancf::ProbeEntry::Type::kReaction) {
-      const int c = built_.probe_constraint[static_cast<std::size_t>(p)];
-      for (int i = 0; i < built_.model.constraints()[static_cast<std::size_t>(c)]->size(); ++i) {
-        suffixes.push_back(std::to_string(i));
-      }
-    } else {
-      suffixes = {"x", "y", "z"};
-    }
-    std::vector<std::string> columns;
-    for (const std::string& s : suffixes) columns.push_back(name + "_" + s);
-    return columns;
-  }
-
-  std::vector<double> Values(int p, const Snapshot& s) const {
-    const ancf::ProbeEntry& probe = file_.outputs.probes[static_cast<std::size_t>(p)];
-    const int node = built_.probe_node[static_cast<std::size_t>(p)];
-    const Eigen::VectorXd& q0 = built_.model.reference();
-    ancf::Vec3 v = ancf::Vec3::Zero();
-    switch (probe.type) {
-      case ancf::ProbeEntry::Type::kPosition: v = ancf::NodePosition(*s.q, node); break;
-      case ancf::ProbeEntry::Type::kDisplacement: v = ancf::NodePosition(*s.q, node) - ancf::NodePosition(q0, node); break;
-      case ancf::ProbeEntry::Type::kRotation: v = ancf::NodeRotation(*s.q, q0, node); break;
-      case ancf::ProbeEntry::Type::kVelocity: v = s.v->segment<3>(ancf::NodeDof(node, ancf::kPosition)); break;
-      case ancf::ProbeEntry::Type::kReaction: {
-        const int c = built_.probe_constraint[static_cast<std::size_t>(p)];
-        const int size = built_.model.constraints()[static_cast<std::size_t>(c)]->size();
-        const Eigen::VectorXd lambda = s.lambda->segment(assembly_.constraint_offset(c), size);
-        return std::vector<double>(lambda.data(), lambda.data() + lambda.size());
-      }
-      case ancf::ProbeEntry::Type::kEnergy: {
-        const double potential = assembly_.GravityPotential(s.at, *s.q);
-        const double elastic = assembly_.StrainEnergy(*s.q);
-        return {s.kinetic, potential, elastic, s.kinetic + potential + elastic};
-      }
-    }
-    return {v.x(), v.y(), v.z()};
-  }
-
-  int size() const { return static_cast<int>(file_.outputs.probes.size()); }
-
- private:
-  const ancf::ModelFile& file_;
-  const ancf::BuiltModel& built_;
-  const ancf::Assembly& assembly_;
-};
-
-// CSV of the probes (one row per snapshot, flushed) and their last values for the summary.
+// CSV of the probes (one row per snapshot, flushed) and their last values for the summary;
+// columns and values come from the probe kinds (engine/io/model_kinds.hpp).
 class ProbeOutput {
  public:
-  ProbeOutput(const Probes& probes, const std::filesystem::path& path, const std::string& first_column)
-      : probes_(probes) {
-    if (probes.size() == 0) return;
+  ProbeOutput(const ancf::ModelFile& file, const ancf::BuiltModel& built, const ancf::Assembly& assembly,
+              const std::filesystem::path& path, const std::string& first_column)
+      : file_(file), built_(built), assembly_(assembly) {
+    if (size() == 0) return;
     csv_.open(path);
     if (!csv_) throw std::invalid_argument(path.string() + ": cannot open the file for writing");
     csv_ << first_column;
-    for (int p = 0; p < probes.size(); ++p) {
-      for (const std::string& c : probes.Columns(p)) csv_ << "," << c;
+    for (int p = 0; p < size(); ++p) {
+      for (const std::string& c : ancf::ProbeColumns(file_, Context(p))) csv_ << "," << c;
     }
     csv_ << "\n" << std::setprecision(17);
   }
 
-  void Write(const Snapshot& s) {
-    if (probes_.size() == 0) return;
+  void Write(const ancf::ProbeSnapshot& s) {
+    if (size() == 0) return;
     csv_ << s.t;
     last_.clear();
-    for (int p = 0; p < probes_.size(); ++p) {
-      last_.push_back(probes_.Values(p, s));
+    for (int p = 0; p < size(); ++p) {
+      last_.push_back(ancf::ProbeValues(file_, Context(p), s));
       for (double value : last_.back()) csv_ << "," << value;
     }
     csv_ << "\n" << std::flush;
   }
 
   // {name: [values]} of the last snapshot written.
-  json Last(const ancf::ModelFile& file) const {
+  json Last() const {
     json j = json::object();
     for (std::size_t p = 0; p < last_.size(); ++p) {
-      j[ancf::ProbeName(file.outputs.probes[p], static_cast<int>(p))] = last_[p];
+      j[ancf::ProbeName(file_.outputs.probes[p], static_cast<int>(p))] = last_[p];
     }
     return j;
   }
 
  private:
-  const Probes& probes_;
+  int size() const { return static_cast<int>(file_.outputs.probes.size()); }
+  ancf::ProbeContext Context(int p) const { return {built_, assembly_, p}; }
+
+  const ancf::ModelFile& file_;
+  const ancf::BuiltModel& built_;
+  const ancf::Assembly& assembly_;
   std::ofstream csv_;
   std::vector<std::vector<double>> last_;
 };
@@ -231,8 +171,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
   // The summary's path before any work: a bad one is bad input, not a lost run.
   const std::string summary_path = (dir / file.outputs.summary).string();
   ancf::cli::CheckWritable(summary_path, "outputs.summary");
-  const Probes probes(file, built, assembly);
-  const ancf::AnalysisEntry& a = file.analysis;
+  const ancf::Analysis& a = file.analysis;
 
   json j;
   j["model"] = path;
@@ -241,94 +180,86 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
   j["nodes"] = model.num_nodes();
   j["dofs"] = model.num_dofs();
   j["constraints"] = model.constraints().size();
-  bool ok = true;
-  if (a.type == ancf::AnalysisEntry::Type::kStatic) {
-    // Statics: one probe row at the last converged load factor.
-    j["analysis"] = "static";
-    ProbeOutput out(probes, dir / file.outputs.csv, "load_factor");
-    const ancf::StaticResult r = ancf::SolveStatics(assembly, a.statics);
-    const Snapshot s{r.load_factor, &r.q, nullptr, &r.lambda, {a.statics.time, r.load_factor}, 0.0};
-    out.Write(s);
-    // ParaView: the reference (load factor 0) and the solution.
-    if (!file.outputs.vtk.empty()) {
-      ancf::VtkSeries vtk(model, dir / file.outputs.vtk, "static");
-      vtk.Write(0.0, model.reference(), Eigen::VectorXd());
-      vtk.Write(r.load_factor, r.q, Eigen::VectorXd());
+  j["analysis"] = std::string(ancf::ToString(a.type));
+  // One probe row per dynamic sample, streamed; one at the end of statics and modal analyses.
+  ProbeOutput out(file, built, assembly, dir / file.outputs.csv,
+                  a.type == ancf::AnalysisType::kDynamic ? "t" : "load_factor");
+  std::unique_ptr<ancf::VtkSeries> vtk;
+  if (!file.outputs.vtk.empty() && a.type == ancf::AnalysisType::kDynamic) {
+    vtk = std::make_unique<ancf::VtkSeries>(model, dir / file.outputs.vtk, "dynamic");
+  }
+  const ancf::DynamicSettings& dyn = a.dynamic;
+  auto on_sample = [&](const ancf::Sample& sample) {
+    out.Write({sample.t, &sample.q, &sample.v, &sample.lambda, {sample.t, 1.0}, sample.kinetic});
+    if (vtk) vtk->Write(sample.t, sample.q, sample.v);
+    if (verbosity.progress()) {
+      std::cerr << "\rancfdae: " << std::fixed << std::setprecision(1)
+                << 100.0 * (sample.t - dyn.t0) / (dyn.t_end - dyn.t0) << " %  t = " << std::setprecision(4)
+                << sample.t << " s   " << std::defaultfloat << std::flush;
     }
-    ok = r.report.ok();
-    j["report"] = ReportJson(r.report);
-    j["load_factor"] = r.load_factor;
-    j["load_steps"] = r.steps.size();
-    j["newton_iterations"] = r.report.iterations;
-    j["probes"] = out.Last(file);
-    std::cout << "ancfdae: static, " << (ok ? "converged" : "failed: " + r.report.message) << ", load factor "
-              << r.load_factor << ", " << r.report.iterations << " Newton iterations in " << r.steps.size()
+  };
+  const ancf::AnalysisResult r = ancf::RunAnalysis(assembly, a, on_sample);
+  const bool ok = r.report().ok();
+  if (a.type == ancf::AnalysisType::kStatic) {
+    // Statics: the probes at the last converged load factor; ParaView: the reference (load
+    // factor 0) and the solution.
+    const ancf::StaticResult& s = r.statics;
+    out.Write({s.load_factor, &s.q, nullptr, &s.lambda, {a.statics.time, s.load_factor}, 0.0});
+    if (!file.outputs.vtk.empty()) {
+      ancf::VtkSeries series(model, dir / file.outputs.vtk, "static");
+      series.Write(0.0, model.reference(), Eigen::VectorXd());
+      series.Write(s.load_factor, s.q, Eigen::VectorXd());
+    }
+    j["report"] = ReportJson(s.report);
+    j["load_factor"] = s.load_factor;
+    j["load_steps"] = s.steps.size();
+    j["newton_iterations"] = s.report.iterations;
+    j["probes"] = out.Last();
+    std::cout << "ancfdae: static, " << (ok ? "converged" : "failed: " + s.report.message) << ", load factor "
+              << s.load_factor << ", " << s.report.iterations << " Newton iterations in " << s.steps.size()
               << " load steps\n";
-  } else if (a.type == ancf::AnalysisEntry::Type::kDynamic) {
-    // Dynamics: one probe row per output sample, streamed.
-    j["analysis"] = "dynamic";
-    j["integrator"] = a.integrator;
-    ancf::DynamicSettings dyn = a.dynamic;
-    ancf::Validate(dyn, model.num_dofs());
-    ProbeOutput out(probes, dir / file.outputs.csv, "t");
-    std::unique_ptr<ancf::VtkSeries> vtk;
-    if (!file.outputs.vtk.empty()) vtk = std::make_unique<ancf::VtkSeries>(model, dir / file.outputs.vtk, "dynamic");
-    auto on_sample = [&](const ancf::Sample& sample) {
-      out.Write({sample.t, &sample.q, &sample.v, &sample.lambda, {sample.t, 1.0}, sample.kinetic});
-      if (vtk) vtk->Write(sample.t, sample.q, sample.v);
-      if (verbosity.progress()) {
-        std::cerr << "\rancfdae: " << std::fixed << std::setprecision(1)
-                  << 100.0 * (sample.t - dyn.t0) / (dyn.t_end - dyn.t0) << " %  t = " << std::setprecision(4)
-                  << sample.t << " s   " << std::defaultfloat << std::flush;
-      }
-    };
-    const ancf::Trajectory traj = a.integrator == "ida" ? ancf::IntegrateIda(assembly, dyn, a.ida, on_sample)
-                                                        : ancf::IntegrateGeneralizedAlpha(assembly, dyn, a.alpha, on_sample);
+  } else if (a.type == ancf::AnalysisType::kDynamic) {
     if (verbosity.progress()) std::cerr << "\r" << std::string(50, ' ') << "\r" << std::flush;
-    ok = traj.report.ok();
+    const ancf::Trajectory& traj = r.trajectory;
+    j["integrator"] = std::string(ancf::ToString(a.integrator));
     j["report"] = ReportJson(traj.report);
     j["t_reached"] = traj.t_reached;
     j["samples"] = traj.samples.size();
     j["stats"] = ancf::cli::StatsJson(traj.stats);
     j["final_time"] = traj.samples.empty() ? 0.0 : traj.samples.back().t;
-    j["probes"] = out.Last(file);
-    std::cout << "ancfdae: dynamic (" << a.integrator << "), " << (ok ? "success" : "failed: " + traj.report.message)
-              << ", t = " << j["final_time"].get<double>() << " s, " << traj.stats.steps << " steps, "
-              << traj.stats.newton_iterations << " Newton iterations\n";
+    j["probes"] = out.Last();
+    std::cout << "ancfdae: dynamic (" << ancf::ToString(a.integrator) << "), "
+              << (ok ? "success" : "failed: " + traj.report.message) << ", t = " << j["final_time"].get<double>()
+              << " s, " << traj.stats.steps << " steps, " << traj.stats.newton_iterations << " Newton iterations\n";
   } else {
-    // Modes about the reference, or about the static equilibrium under the loads (prestress).
-    j["analysis"] = "modal";
-    ProbeOutput out(probes, dir / file.outputs.csv, "load_factor");
-    Eigen::VectorXd q = model.reference(), lambda = Eigen::VectorXd::Zero(assembly.num_lambda());
-    double load_factor = 0.0;
+    // Modes about the reference, or about the static equilibrium under the loads (prestress);
+    // the probes at that configuration.
+    const Eigen::VectorXd q = a.prestress ? r.statics.q : model.reference();
+    const Eigen::VectorXd lambda = a.prestress ? r.statics.lambda : Eigen::VectorXd::Zero(assembly.num_lambda());
+    const double load_factor = a.prestress ? r.statics.load_factor : 0.0;
     if (a.prestress) {
-      const ancf::StaticResult r = ancf::SolveStatics(assembly, a.statics);
-      ok = r.report.ok();
-      j["prestress"] = ReportJson(r.report);
-      j["prestress"]["load_factor"] = r.load_factor;
-      q = r.q;
-      lambda = r.lambda;
-      load_factor = r.load_factor;
-      std::cout << "ancfdae: prestress " << (ok ? "converged" : "failed: " + r.report.message) << ", "
-                << r.report.iterations << " Newton iterations\n";
+      j["prestress"] = ReportJson(r.statics.report);
+      j["prestress"]["load_factor"] = r.statics.load_factor;
+      std::cout << "ancfdae: prestress " << (r.statics.report.ok() ? "converged" : "failed: " + r.statics.report.message)
+                << ", " << r.statics.report.iterations << " Newton iterations\n";
     }
     out.Write({load_factor, &q, nullptr, &lambda, {a.statics.time, load_factor}, 0.0});
-    j["probes"] = out.Last(file);
-    if (ok) {
-      const ancf::ModalResult r = ancf::ComputeModes(assembly, q, lambda, a.modal);
-      ok = r.report.ok();
-      if (!file.outputs.vtk.empty()) ancf::WriteModeShapes(model, r, dir / file.outputs.vtk, "modal");
-      j["report"] = ReportJson(r.report);
+    j["probes"] = out.Last();
+    if (!a.prestress || r.statics.report.ok()) {
+      const ancf::ModalResult& m = r.modes;
+      if (!file.outputs.vtk.empty()) ancf::WriteModeShapes(model, m, dir / file.outputs.vtk, "modal");
+      j["report"] = ReportJson(m.report);
       j["modes"] = json::array();
-      std::cout << "ancfdae: modal (" << r.report.message << ")\n  index  kind          f [Hz]\n";
-      for (const ancf::Mode& m : r.modes) {
-        j["modes"].push_back({{"index", m.index}, {"kind", std::string(ancf::ToString(m.kind))}, {"frequency_hz", m.frequency_hz},
-                              {"omega_rad_s", m.omega_rad_s},
-                              {"energy_split", {{"axial", m.energy_split.axial}, {"bending_y", m.energy_split.bending_y},
-                                                {"bending_z", m.energy_split.bending_z},
-                                                {"torsion", m.energy_split.torsion}}}});
-        std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << ancf::ToString(m.kind) << std::right
-                  << std::setw(12) << std::setprecision(6) << m.frequency_hz << "\n";
+      std::cout << "ancfdae: modal (" << m.report.message << ")\n  index  kind          f [Hz]\n";
+      for (const ancf::Mode& mode : m.modes) {
+        j["modes"].push_back({{"index", mode.index}, {"kind", std::string(ancf::ToString(mode.kind))},
+                              {"frequency_hz", mode.frequency_hz}, {"omega_rad_s", mode.omega_rad_s},
+                              {"energy_split", {{"axial", mode.energy_split.axial},
+                                                {"bending_y", mode.energy_split.bending_y},
+                                                {"bending_z", mode.energy_split.bending_z},
+                                                {"torsion", mode.energy_split.torsion}}}});
+        std::cout << std::setw(7) << mode.index << "  " << std::left << std::setw(10) << ancf::ToString(mode.kind)
+                  << std::right << std::setw(12) << std::setprecision(6) << mode.frequency_hz << "\n";
       }
     } else {
       j["report"] = j["prestress"];

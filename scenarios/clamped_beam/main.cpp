@@ -1,6 +1,8 @@
 // clamped_beam: a tapered beam clamped at x = 0 (all coordinates of node 0 fixed) and loaded at
 // x = L by a follower moment, a dead force and/or gravity, solved by KINSOL statics for each
-// requested number of elements; compares the tip with beam theory (the paper's Fig. 1).
+// requested number of elements; compares the tip with beam theory (the paper's Fig. 1). Each run
+// is a model file built from the options (--dump-model writes the first), which the engine
+// builds and runs.
 
 #include <chrono>
 #include <cmath>
@@ -8,18 +10,17 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "constraints/clamp.hpp"
+#include "engine/analysis/analysis.hpp"
 #include "engine/assembly/assembly.hpp"
 #include "engine/io/model_file.hpp"
 #include "engine/io/vtk_writer.hpp"
 #include "engine/model/kinematics.hpp"
-#include "engine/model/model.hpp"
-#include "engine/statics/statics.hpp"
 #include "engine/theory/beam_theory.hpp"
 #include "scenarios/common/cli.hpp"
 
@@ -38,6 +39,10 @@ struct Options {
   bool has_moment = false, has_force = false, has_gravity = false;
   ancf::StaticSettings statics;
   std::string json_path, csv_path, dump_path, vtk_dir;
+  // The load options, to tell whether they were given.
+  CLI::Option* moment_option = nullptr;
+  CLI::Option* force_option = nullptr;
+  CLI::Option* gravity_option = nullptr;
 };
 
 struct Reference {
@@ -46,7 +51,7 @@ struct Reference {
   Vec3 tip_rotation = Vec3::Zero();
 };
 
-struct Run {
+struct MeshRun {
   int elements = 0, dofs = 0;
   Vec3 tip_position, tip_displacement, tip_rotation;
   long newton_iterations = 0;
@@ -76,19 +81,41 @@ Reference ComputeReference(const Options& o) {
   return ref;
 }
 
-Run Solve(const Options& o, int elements, const Reference& ref, const ancf::StaticSettings& settings) {
-  const auto start = std::chrono::steady_clock::now();
-  ancf::Model model;
+// The cantilever of one run as a model file: the clamp, the tip loads, the static settings, and
+// probes of the tip (position, displacement, rotation) and of the clamp's reaction.
+ancf::ModelFile ModelOf(const Options& o, int elements, const ancf::StaticSettings& settings) {
+  ancf::ModelFile f;
+  f.title = "clamped_beam: tapered cantilever, " + std::to_string(elements) + " elements";
   ancf::TaperedBeamSpec spec = o.beam;
   spec.elements = elements;
-  const int body = model.AddTaperedBeam(spec);
-  const int root = model.bodies()[body].nodes.front(), tip = model.bodies()[body].nodes.back();
-  model.AddConstraint(ancf::MakeClamp(root, model.node_reference(root)));
-  if (o.has_moment) model.AddNodalMoment({tip, o.moment, {}});
-  if (o.has_force) model.AddNodalForce({tip, o.force, {}});
-  if (o.has_gravity) model.AddGravity({o.gravity, {}});
+  f.materials.push_back({"material", spec.material});
+  f.bodies.push_back({spec, "material"});
+  ancf::JointEntry clamp;
+  clamp.kind = "clamp";
+  clamp.name = "root";
+  clamp.node = ancf::NodeRef::Start(spec.name);
+  f.joints.push_back(clamp);
+  const ancf::NodeRef tip = ancf::NodeRef::End(spec.name);
+  if (o.has_moment) f.loads.push_back({"moment", tip, o.moment, {}});
+  if (o.has_force) f.loads.push_back({"force", tip, o.force, {}});
+  if (o.has_gravity) f.loads.push_back({"gravity", ancf::NodeRef::Ground(), o.gravity, {}});
+  f.analysis.type = ancf::AnalysisType::kStatic;
+  f.analysis.statics = settings;
+  f.outputs.probes = {{"position", "tip", tip, ""},
+                      {"displacement", "tip_displacement", tip, ""},
+                      {"rotation", "tip_rotation", tip, ""},
+                      {"reaction", "root_reaction", ancf::NodeRef::Ground(), "root"}};
+  return f;
+}
+
+MeshRun Solve(const Options& o, int elements, const Reference& ref, const ancf::StaticSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  const ancf::ModelFile file = ModelOf(o, elements, settings);
+  const ancf::BuiltModel built = ancf::BuildModel(file);
+  const ancf::Model& model = built.model;
+  const int tip = ancf::ResolveNode(model, ancf::NodeRef::End(o.beam.name), "tip");
   const ancf::Assembly assembly(model);
-  const ancf::StaticResult result = ancf::SolveStatics(assembly, settings);
+  const ancf::StaticResult result = ancf::RunAnalysis(assembly, file.analysis).statics;
   if (o.verbosity.verbose) {
     std::cerr << "clamped_beam: " << elements << " elements: " << result.report.message << "\n";
     for (const ancf::LoadStep& step : result.steps) {
@@ -96,7 +123,7 @@ Run Solve(const Options& o, int elements, const Reference& ref, const ancf::Stat
                 << step.residual_norm << "\n";
     }
   }
-  Run run;
+  MeshRun run;
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.elements = elements;
   run.dofs = model.num_dofs();
@@ -126,34 +153,7 @@ Run Solve(const Options& o, int elements, const Reference& ref, const ancf::Stat
   return run;
 }
 
-// The model of the first run as a model file: the clamp, the tip loads, the static settings, and
-// probes of the tip (position, displacement, rotation) and of the clamp's reaction.
-ancf::ModelFile DumpModel(const Options& o) {
-  ancf::ModelFile f;
-  f.title = "clamped_beam: tapered cantilever, " + std::to_string(o.elements.front()) + " elements";
-  ancf::TaperedBeamSpec spec = o.beam;
-  spec.elements = o.elements.front();
-  f.materials.push_back({"material", spec.material});
-  f.bodies.push_back({spec, "material"});
-  ancf::JointEntry clamp;
-  clamp.kind = "clamp";
-  clamp.name = "root";
-  clamp.node = ancf::NodeRef::Start(spec.name);
-  f.joints.push_back(clamp);
-  const ancf::NodeRef tip = ancf::NodeRef::End(spec.name);
-  if (o.has_moment) f.loads.push_back({ancf::LoadEntry::Type::kMoment, tip, o.moment, {}});
-  if (o.has_force) f.loads.push_back({ancf::LoadEntry::Type::kForce, tip, o.force, {}});
-  if (o.has_gravity) f.loads.push_back({ancf::LoadEntry::Type::kGravity, ancf::NodeRef::Ground(), o.gravity, {}});
-  f.analysis.type = ancf::AnalysisEntry::Type::kStatic;
-  f.analysis.statics = o.statics;
-  f.outputs.probes = {{ancf::ProbeEntry::Type::kPosition, "tip", tip, ""},
-                      {ancf::ProbeEntry::Type::kDisplacement, "tip_displacement", tip, ""},
-                      {ancf::ProbeEntry::Type::kRotation, "tip_rotation", tip, ""},
-                      {ancf::ProbeEntry::Type::kReaction, "root_reaction", ancf::NodeRef::Ground(), "root"}};
-  return f;
-}
-
-void PrintTable(const Options& o, const Reference& ref, const std::vector<Run>& runs) {
+void PrintTable(const Options& o, const Reference& ref, const std::vector<MeshRun>& runs) {
   std::cout << "clamped_beam: taper " << ancf::ToString(o.beam.taper) << ", L = " << o.beam.length << " m, section "
             << o.beam.section.a0 << " x " << o.beam.section.b0 << " -> " << o.beam.section.a1 << " x "
             << o.beam.section.b1 << " m, E = " << o.beam.material.E << " Pa, nu = " << o.beam.material.nu << "\n";
@@ -163,7 +163,7 @@ void PrintTable(const Options& o, const Reference& ref, const std::vector<Run>& 
   std::cout << std::setw(8) << "elements" << std::setw(7) << "DOFs" << std::setw(14) << "ux [m]" << std::setw(14)
             << "uy [m]" << std::setw(14) << "uz [m]" << std::setw(12) << "rot [rad]" << std::setw(12) << "rel. error"
             << std::setw(8) << "Newton" << std::setw(10) << "time [s]" << "  status\n";
-  for (const Run& r : runs) {
+  for (const MeshRun& r : runs) {
     // Relative error to 3 digits, "-" without a reference.
     std::ostringstream relative;
     if (std::isfinite(r.relative_error)) {
@@ -182,8 +182,8 @@ void PrintTable(const Options& o, const Reference& ref, const std::vector<Run>& 
 
 // The summary; status "running" while runs are still to come (the file is rewritten after each
 // run), then "success" or "failed" with the reason and flag of the first failure.
-nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<Run>& runs, const std::string& status,
-                      const ancf::SolveReport& failure) {
+nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<MeshRun>& runs, const std::string& status,
+                      const std::optional<ancf::SolveReport>& failure) {
   nlohmann::json j;
   j["scenario"] = "clamped_beam";
   j["input"] = {{"taper", std::string(ancf::ToString(o.beam.taper))},
@@ -206,7 +206,7 @@ nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<
                     {"tip_displacement", Values(ref.tip_displacement)},
                     {"tip_rotation", Values(ref.tip_rotation)}};
   j["runs"] = nlohmann::json::array();
-  for (const Run& r : runs) {
+  for (const MeshRun& r : runs) {
     nlohmann::json run = {{"elements", r.elements},
                           {"dofs", r.dofs},
                           {"tip_position", Values(r.tip_position)},
@@ -224,8 +224,8 @@ nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<
   }
   j["runs_requested"] = o.elements.size();
   j["status"] = status;
-  j["reason"] = status == "failed" ? nlohmann::json(failure.message) : nlohmann::json();
-  j["flag"] = status == "failed" ? nlohmann::json(failure.flag) : nlohmann::json();
+  j["reason"] = status == "failed" && failure ? nlohmann::json(failure->message) : nlohmann::json();
+  j["flag"] = status == "failed" && failure ? nlohmann::json(failure->flag) : nlohmann::json();
   return j;
 }
 
@@ -241,7 +241,7 @@ class CsvOutput {
          << std::setprecision(17) << std::flush;
   }
 
-  void Write(const Run& r) {
+  void Write(const MeshRun& r) {
     if (!out_.is_open()) return;
     out_ << r.elements << "," << r.dofs << "," << r.tip_position.x() << "," << r.tip_position.y() << ","
          << r.tip_position.z() << "," << r.tip_displacement.x() << "," << r.tip_displacement.y() << ","
@@ -256,12 +256,8 @@ class CsvOutput {
   std::ofstream out_;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"Tapered cantilever under tip loads: KINSOL statics against beam theory", "clamped_beam"};
-  ancf::cli::Configure(app);
-  Options o;
+// The options, with the tip loads' presence recorded by Run.
+void AddOptions(CLI::App& app, Options& o) {
   o.beam.name = "beam";
   o.beam.material.nu = 0.0;
   ancf::cli::AddTaper(app, o.beam.taper);
@@ -273,9 +269,9 @@ int main(int argc, char** argv) {
   ancf::cli::AddSection(app, o.beam.section);
   ancf::cli::AddMaterial(app, o.beam.material, false);
   ancf::cli::AddQuadrature(app, o.beam.quadrature);
-  CLI::Option* moment = ancf::cli::AddVector3(app, "--moment", o.moment, "N m", "follower moment at the tip");
-  CLI::Option* force = ancf::cli::AddVector3(app, "--force", o.force, "N", "dead force at the tip");
-  CLI::Option* gravity = ancf::cli::AddVector3(app, "--gravity", o.gravity, "m/s2", "gravitational acceleration");
+  o.moment_option = ancf::cli::AddVector3(app, "--moment", o.moment, "N m", "follower moment at the tip");
+  o.force_option = ancf::cli::AddVector3(app, "--force", o.force, "N", "dead force at the tip");
+  o.gravity_option = ancf::cli::AddVector3(app, "--gravity", o.gravity, "m/s2", "gravitational acceleration");
   app.add_option("--load-steps", o.statics.load_steps, "[-] load increments (default 10)");
   ancf::cli::AddMaxIterations(app, o.statics.max_iterations, "per load step");
   ancf::cli::AddMaxSteps(app, o.statics.max_steps, "load-step attempts per run, bisections included");
@@ -288,62 +284,77 @@ int main(int argc, char** argv) {
                  "clamped_beam_<N>.pvd (N elements)")->type_name("DIR");
   app.add_option("--dump-model", o.dump_path, "also write the model of the first --elements count as a model file")
       ->type_name("FILE");
-  moment->description("[N m] follower moment at the tip as x,y,z (default 0,0,1000 when no load is given)");
+  o.moment_option->description("[N m] follower moment at the tip as x,y,z (default 0,0,1000 when no load is given)");
+}
 
-  return ancf::cli::Run(app, argc, argv, [&]() {
-    o.has_moment = moment->count() > 0;
-    o.has_force = force->count() > 0;
-    o.has_gravity = gravity->count() > 0;
-    if (!o.has_moment && !o.has_force && !o.has_gravity) {
-      o.moment = Vec3(0.0, 0.0, 1000.0);
-      o.has_moment = true;
-    }
-    if (o.elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
-    ancf::Validate(o.statics);
-    // Output paths before any work: a bad one is bad input, not a lost run.
-    ancf::cli::CheckWritable(o.json_path, "--json");
-    ancf::cli::CheckWritable(o.dump_path, "--dump-model");
-    CsvOutput csv(o.csv_path);
-    if (!o.dump_path.empty()) ancf::SaveModelFile(DumpModel(o), o.dump_path);
-    const Reference ref = ComputeReference(o);
-    // Runs; the CSV row and the JSON file after each, so that an interrupted invocation keeps
-    // the runs done. The wall-time limit is shared: each run gets what is left of it.
-    const bool progress = o.verbosity.progress();
-    const auto start = std::chrono::steady_clock::now();
-    std::vector<Run> runs;
-    ancf::SolveReport failure;
-    for (int n : o.elements) {
-      ancf::StaticSettings settings = o.statics;
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (std::isfinite(o.statics.max_seconds) && elapsed >= o.statics.max_seconds) {
-        if (failure.flag.empty()) {
-          failure.flag = "MAX_SECONDS";
-          failure.message = "wall-time limit max_seconds = " + ancf::FormatNumber(o.statics.max_seconds) +
-                            " s reached after " + std::to_string(runs.size()) + " of " +
-                            std::to_string(o.elements.size()) + " runs";
-        }
-        break;
+int Run(Options& o) {
+  o.has_moment = o.moment_option->count() > 0;
+  o.has_force = o.force_option->count() > 0;
+  o.has_gravity = o.gravity_option->count() > 0;
+  if (!o.has_moment && !o.has_force && !o.has_gravity) {
+    o.moment = Vec3(0.0, 0.0, 1000.0);
+    o.has_moment = true;
+  }
+  if (o.elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
+  for (int n : o.elements) {
+    ancf::TaperedBeamSpec spec = o.beam;
+    spec.elements = n;
+    ancf::Validate(spec);
+  }
+  ancf::Validate(o.statics);
+  // Output paths before any work: a bad one is bad input, not a lost run.
+  ancf::cli::CheckWritable(o.json_path, "--json");
+  ancf::cli::CheckWritable(o.dump_path, "--dump-model");
+  CsvOutput csv(o.csv_path);
+  if (!o.dump_path.empty()) ancf::SaveModelFile(ModelOf(o, o.elements.front(), o.statics), o.dump_path);
+  const Reference ref = ComputeReference(o);
+  // Runs; the CSV row and the JSON file after each, so that an interrupted invocation keeps
+  // the runs done. The wall-time limit is shared: each run gets what is left of it.
+  const bool progress = o.verbosity.progress();
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<MeshRun> runs;
+  std::optional<ancf::SolveReport> failure;  // the first failure
+  for (int n : o.elements) {
+    ancf::StaticSettings settings = o.statics;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (std::isfinite(o.statics.max_seconds) && elapsed >= o.statics.max_seconds) {
+      if (!failure) {
+        failure = ancf::SolveReport{};
+        failure->status = ancf::SolveReport::Status::kTimeLimit;
+        failure->flag = "MAX_SECONDS";
+        failure->message = "wall-time limit max_seconds = " + ancf::FormatNumber(o.statics.max_seconds) +
+                           " s reached after " + std::to_string(runs.size()) + " of " +
+                           std::to_string(o.elements.size()) + " runs";
       }
-      settings.max_seconds = o.statics.max_seconds - elapsed;
-      runs.push_back(Solve(o, n, ref, settings));
-      if (!runs.back().report.ok() && failure.flag.empty()) {
-        failure = runs.back().report;
-        failure.message = std::to_string(n) + " elements: " + failure.message;
-      }
-      csv.Write(runs.back());
-      if (!o.json_path.empty() && o.json_path != "-" && runs.size() < o.elements.size()) {
-        ancf::cli::WriteJson(ToJson(o, ref, runs, "running", failure), o.json_path);
-      }
-      if (progress) std::cerr << "\rclamped_beam: " << runs.size() << "/" << o.elements.size() << " runs" << std::flush;
+      break;
     }
-    if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
-    const bool ok = failure.flag.empty();
-    if (o.json_path != "-") {
-      PrintTable(o, ref, runs);
-      if (!ok) std::cout << "failed: " << failure.message << " (" << failure.flag << ")\n";
+    settings.max_seconds = o.statics.max_seconds - elapsed;
+    runs.push_back(Solve(o, n, ref, settings));
+    if (!runs.back().report.ok() && !failure) {
+      failure = runs.back().report;
+      failure->message = std::to_string(n) + " elements: " + failure->message;
     }
-    if (!o.json_path.empty()) ancf::cli::WriteJson(ToJson(o, ref, runs, ok ? "success" : "failed", failure), o.json_path);
-    if (!ok) return ancf::cli::kExitSolverFailure;
-    return ancf::cli::kExitSuccess;
-  });
+    csv.Write(runs.back());
+    if (!o.json_path.empty() && o.json_path != "-" && runs.size() < o.elements.size()) {
+      ancf::cli::WriteJson(ToJson(o, ref, runs, "running", failure), o.json_path);
+    }
+    if (progress) std::cerr << "\rclamped_beam: " << runs.size() << "/" << o.elements.size() << " runs" << std::flush;
+  }
+  if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
+  if (o.json_path != "-") {
+    PrintTable(o, ref, runs);
+    if (failure) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
+  }
+  if (!o.json_path.empty()) ancf::cli::WriteJson(ToJson(o, ref, runs, failure ? "failed" : "success", failure), o.json_path);
+  return failure ? ancf::cli::kExitSolverFailure : ancf::cli::kExitSuccess;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Tapered cantilever under tip loads: KINSOL statics against beam theory", "clamped_beam"};
+  ancf::cli::Configure(app);
+  Options o;
+  AddOptions(app, o);
+  return ancf::cli::Run(app, argc, argv, [&]() { return Run(o); });
 }

@@ -1,6 +1,7 @@
 // modal: natural frequencies of a tapered beam under a choice of supports, for one or more
 // meshes, and the reproduction of the paper's Table 1 (simply supported tapered beam) after one
-// common scale factor.
+// common scale factor. Each run is a model file built from the options (--dump-model writes the
+// first), which the engine builds and runs.
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -8,17 +9,16 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "constraints/all.hpp"
+#include "engine/analysis/analysis.hpp"
 #include "engine/assembly/assembly.hpp"
 #include "engine/io/model_file.hpp"
 #include "engine/io/vtk_writer.hpp"
-#include "engine/modal/modal.hpp"
-#include "engine/model/model.hpp"
 #include "scenarios/common/cli.hpp"
 
 namespace {
@@ -37,29 +37,10 @@ const PaperColumn kPaper[] = {
     {"II", 10, {0.4773, 2.1559, 2.7631, 4.8877, 8.8414, 8.1150}},
 };
 
-struct Run {
+struct MeshRun {
   int elements;
   ancf::ModalResult result;
 };
-
-// Supports by name (DESIGN §4 for simply): the beam runs along +x from node 0 to the tip.
-void AddSupports(ancf::Model& model, const std::string& supports) {
-  const int root = 0, tip = model.num_nodes() - 1;
-  if (supports == "simply") {
-    model.AddConstraint(ancf::MakeSphericalToGround(root, model.reference().segment<3>(0)));
-    model.AddConstraint(ancf::MakeTorsionLock(root, model.node_reference(root)));
-    model.AddConstraint(ancf::MakeRoller(tip, std::array<bool, 3>{false, true, true},
-                                                       model.reference().segment<3>(12 * tip)));
-  } else if (supports == "clamped-free") {
-    model.AddConstraint(ancf::MakeClamp(root, model.node_reference(root)));
-  } else if (supports == "clamped-clamped") {
-    model.AddConstraint(ancf::MakeClamp(root, model.node_reference(root)));
-    model.AddConstraint(ancf::MakeClamp(tip, model.node_reference(tip)));
-  } else if (supports != "free-free") {
-    throw std::invalid_argument("--supports = '" + supports +
-                                "': must be one of simply, clamped-free, clamped-clamped, free-free");
-  }
-}
 
 std::vector<double> OursForColumn(const ancf::ModalResult& r, std::size_t rows) {
   const ancf::ModeFamilies f = ancf::GroupModes(r);
@@ -76,9 +57,11 @@ std::vector<double> OursForColumn(const ancf::ModalResult& r, std::size_t rows) 
   return out;
 }
 
-// The model of the first run as a model file: the supports of AddSupports and the modal settings.
-ancf::ModelFile DumpModel(const ancf::TaperedBeamSpec& beam, int elements, const std::string& supports,
-                          const ancf::ModalSettings& settings) {
+// One run as a model file: the beam along +x with the supports by name (simply: the paper's
+// Table 1, pinned with a torsion lock at the start, y and z held at the end) and the modal
+// settings.
+ancf::ModelFile ModelOf(const ancf::TaperedBeamSpec& beam, int elements, const std::string& supports,
+                        const ancf::ModalSettings& settings) {
   ancf::ModelFile f;
   f.title = "modal: tapered beam, " + std::to_string(elements) + " elements, supports " + supports;
   ancf::TaperedBeamSpec spec = beam;
@@ -106,9 +89,228 @@ ancf::ModelFile DumpModel(const ancf::TaperedBeamSpec& beam, int elements, const
     throw std::invalid_argument("--supports = '" + supports +
                                 "': must be one of simply, clamped-free, clamped-clamped, free-free");
   }
-  f.analysis.type = ancf::AnalysisEntry::Type::kModal;
+  f.analysis.type = ancf::AnalysisType::kModal;
   f.analysis.modal = settings;
   return f;
+}
+
+struct Options {
+  ancf::TaperedBeamSpec beam;
+  std::vector<int> elements{1, 10};
+  std::string supports = "simply", solver = "auto", json_path, csv_path, dump_path, vtk_dir;
+  ancf::ModalSettings settings;
+  bool compare_paper = false;
+  double max_seconds = std::numeric_limits<double>::infinity();
+  ancf::cli::Verbosity verbosity;
+};
+
+void AddOptions(CLI::App& app, Options& o) {
+  o.beam.name = "beam";
+  ancf::cli::AddTaper(app, o.beam.taper);
+  ancf::cli::AddFormulation(app, o.beam.formulation);
+  app.add_option("--elements", o.elements, "[-] numbers of elements, one run each (default 1,10)")
+      ->delimiter(',')
+      ->type_name("N[,N...]");
+  ancf::cli::AddNumber(app, "--length", o.beam.length, "m", "beam length");
+  ancf::cli::AddSection(app, o.beam.section);
+  ancf::cli::AddMaterial(app, o.beam.material, false);
+  ancf::cli::AddQuadrature(app, o.beam.quadrature);
+  app.add_option("--supports", o.supports, "simply, clamped-free, clamped-clamped or free-free (default simply)")
+      ->type_name("NAME");
+  app.add_option("--modes", o.settings.modes, "[-] number of lowest modes (default 12)")->type_name("K");
+  app.add_option("--solver", o.solver, "eigen solver: auto, dense or sparse (default auto)")->type_name("NAME");
+  ancf::cli::AddMaxIterations(app, o.settings.max_iterations, "")
+      ->description("[-] iterations (restarts) of the sparse shift-invert Lanczos solver (default " +
+                    std::to_string(o.settings.max_iterations) + ")");
+  ancf::cli::AddMaxSeconds(app, o.max_seconds)
+      ->description("[s] wall-time limit of all runs together, checked before each run (default none)");
+  app.add_flag("--compare-paper", o.compare_paper, "compare with the paper's Table 1 (default when the geometry is the paper's)");
+  app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
+  app.add_option("--csv", o.csv_path, "CSV file, one row per mode")->type_name("FILE");
+  ancf::cli::AddVerbosity(app, o.verbosity);
+  app.add_option("--vtk", o.vtk_dir, "ParaView output folder: modal_<N>_mode<k>.vtu per mode (N elements)")
+      ->type_name("DIR");
+  app.add_option("--dump-model", o.dump_path, "also write the model of the first --elements count as a model file")
+      ->type_name("FILE");
+}
+
+int Run(Options& o) {
+  // The options by name, as the steps below use them.
+  const ancf::TaperedBeamSpec& beam = o.beam;
+  const std::vector<int>& elements = o.elements;
+  const std::string &supports = o.supports, &json_path = o.json_path, &csv_path = o.csv_path;
+  const std::string &dump_path = o.dump_path, &vtk_dir = o.vtk_dir;
+  ancf::ModalSettings& settings = o.settings;
+  const double max_seconds = o.max_seconds;
+  bool compare_paper = o.compare_paper;
+  if (settings.modes < 1) throw std::invalid_argument("--modes = " + std::to_string(settings.modes) + ": must be >= 1");
+  settings.solver = ancf::ParseModalSolver(o.solver, "--solver");
+  if (elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
+  // Every run's beam and the supports' name before any work.
+  for (int n : elements) {
+    ancf::TaperedBeamSpec spec = beam;
+    spec.elements = n;
+    ancf::Validate(spec);
+  }
+  ancf::Validate(settings);
+  ModelOf(beam, elements.front(), supports, settings);
+  // Output paths before any work: a bad one is bad input, not a lost run.
+  ancf::cli::CheckWritable(json_path, "--json");
+  ancf::cli::CheckWritable(csv_path, "--csv");
+  ancf::cli::CheckWritable(dump_path, "--dump-model");
+  if (!dump_path.empty()) ancf::SaveModelFile(ModelOf(beam, elements.front(), supports, settings), dump_path);
+  // The paper's geometry and material: compare by default.
+  const ancf::Section& s = beam.section;
+  const bool paper_geometry = beam.length == 1.0 && s.a0 == 0.01 && s.b0 == 0.01 && s.a1 == 0.03 && s.b1 == 0.03 &&
+                              beam.material.E == 2.1e11 && beam.material.nu == 0.3 && beam.material.rho == 7850.0 &&
+                              supports == "simply" && beam.formulation == ancf::Formulation::kContinuum;
+  compare_paper = compare_paper || paper_geometry;
+
+  std::vector<MeshRun> runs;
+  std::optional<ancf::SolveReport> failure;  // the first failure
+  const auto start = std::chrono::steady_clock::now();
+  for (int n : elements) {
+    // Wall-time limit before each run (an eigen solve in progress is not interrupted).
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed > max_seconds) {
+      failure = ancf::SolveReport{};
+      failure->status = ancf::SolveReport::Status::kTimeLimit;
+      failure->flag = "MAX_SECONDS";
+      failure->message = "wall-time limit max_seconds = " + ancf::FormatNumber(max_seconds) + " s reached after " +
+                         std::to_string(runs.size()) + " of " + std::to_string(elements.size()) + " runs";
+      break;
+    }
+    const ancf::ModelFile file = ModelOf(beam, n, supports, settings);
+    const ancf::BuiltModel built = ancf::BuildModel(file);
+    const ancf::Model& model = built.model;
+    const ancf::Assembly assembly(model);
+    runs.push_back({n, ancf::RunAnalysis(assembly, file.analysis).modes});
+    if (!runs.back().result.report.ok() && !failure) {
+      failure = runs.back().result.report;
+      failure->message = std::to_string(n) + " elements: " + failure->message;
+    }
+    if (o.verbosity.verbose) std::cerr << "modal: " << n << " elements: " << runs.back().result.report.message << "\n";
+    if (!vtk_dir.empty()) ancf::WriteModeShapes(model, runs.back().result, vtk_dir, "modal_" + std::to_string(n));
+  }
+
+  // Paper comparison: ANCF I columns for taper I, ANCF II for II and II-consistent; one
+  // scale factor over all compared entries (least squares on the logarithms).
+  const std::string model_column = beam.taper == ancf::Taper::kI ? "I" : "II";
+  struct Row {
+    std::string mode;
+    int elements;
+    double ours, paper;
+  };
+  std::vector<Row> rows;
+  double scale = std::nan("");
+  if (compare_paper) {
+    for (const MeshRun& run : runs) {
+      for (const PaperColumn& col : kPaper) {
+        if (col.model != model_column || col.elements != run.elements || !run.result.report.ok()) continue;
+        const std::vector<double> ours = OursForColumn(run.result, col.values.size());
+        for (std::size_t i = 0; i < col.values.size(); ++i) {
+          const int name = col.values.size() == 6 ? static_cast<int>(i) : (i == 3 ? 5 : static_cast<int>(i));
+          rows.push_back({kRowNames[name], run.elements, ours[i], col.values[i]});
+        }
+      }
+    }
+    double log_sum = 0.0;
+    int count = 0;
+    for (const Row& r : rows) {
+      if (std::isfinite(r.ours)) {
+        log_sum += std::log(r.paper / r.ours);
+        ++count;
+      }
+    }
+    if (count > 0) scale = std::exp(log_sum / count);
+  }
+
+  // Output: table per run, the comparison, JSON, CSV.
+  nlohmann::json j;
+  j["scenario"] = "modal";
+  j["input"] = {{"taper", std::string(ancf::ToString(beam.taper))},
+                {"formulation", std::string(ancf::ToString(beam.formulation))}, {"elements", elements},
+                {"length", beam.length}, {"a0", s.a0}, {"a1", s.a1}, {"b0", s.b0}, {"b1", s.b1},
+                {"E", beam.material.E}, {"nu", beam.material.nu}, {"rho", beam.material.rho},
+                {"supports", supports}, {"modes", settings.modes}, {"solver", o.solver},
+                {"max_iterations", settings.max_iterations},
+                {"max_seconds", std::isfinite(max_seconds) ? nlohmann::json(max_seconds) : nlohmann::json()}};
+  j["runs"] = nlohmann::json::array();
+  const bool human = json_path != "-";
+  bool all_ok = !failure;
+  for (const MeshRun& run : runs) {
+    nlohmann::json modes = nlohmann::json::array();
+    if (human) {
+      std::cout << "modal: " << run.elements << " elements, taper " << ancf::ToString(beam.taper) << ", supports "
+                << supports << " (" << run.result.report.message << ")\n"
+                << "  index  kind          f [Hz]\n";
+    }
+    all_ok = all_ok && run.result.report.ok();
+    for (const ancf::Mode& m : run.result.modes) {
+      modes.push_back({{"index", m.index}, {"kind", std::string(ancf::ToString(m.kind))}, {"frequency_hz", m.frequency_hz},
+                       {"omega_rad_s", m.omega_rad_s},
+                       {"energy_split", {{"axial", m.energy_split.axial}, {"bending_y", m.energy_split.bending_y},
+                                         {"bending_z", m.energy_split.bending_z}, {"torsion", m.energy_split.torsion}}}});
+      if (human) {
+        std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << ancf::ToString(m.kind) << std::right
+                  << std::setw(12) << std::setprecision(6) << m.frequency_hz << "\n";
+      }
+    }
+    nlohmann::json jrun = {{"elements", run.elements}, {"taper", std::string(ancf::ToString(beam.taper))},
+                           {"status", run.result.report.ok() ? "success" : "failed"},
+                           {"flag", run.result.report.flag}, {"modes", modes}};
+    if (!run.result.report.ok()) jrun["message"] = run.result.report.message;
+    j["runs"].push_back(jrun);
+  }
+  if (compare_paper) {
+    // Values that could not be computed (no run with a paper column, a family missing from the
+    // modes found) print as "-" and are null in the JSON: never "nan".
+    const auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    nlohmann::json jrows = nlohmann::json::array();
+    if (human && !std::isfinite(scale)) {
+      std::cout << "paper Table 1, ANCF " << model_column
+                << " columns: no comparable modes (the paper has 1 and 10 elements)\n";
+    } else if (human) {
+      std::cout << "paper Table 1, ANCF " << model_column << " columns, one scale factor s = " << std::setprecision(7)
+                << scale << " (paper ~ s * f[Hz]):\n"
+                << "  mode           elements   ours [Hz]   s * ours     paper   rel. diff\n";
+    }
+    for (const Row& r : rows) {
+      const double diff = scale * r.ours / r.paper - 1.0;
+      jrows.push_back({{"mode", r.mode}, {"elements", r.elements}, {"frequency_hz", value(r.ours)},
+                       {"scaled", value(scale * r.ours)}, {"paper", r.paper}, {"relative_difference", value(diff)}});
+      if (human) {
+        std::ostringstream ours, scaled, rel;
+        ours << std::setprecision(6) << r.ours;
+        scaled << std::setprecision(6) << scale * r.ours;
+        rel << std::setprecision(2) << diff;
+        std::cout << "  " << std::left << std::setw(15) << r.mode << std::right << std::setw(8) << r.elements
+                  << std::setw(12) << (std::isfinite(r.ours) ? ours.str() : "-") << std::setw(11)
+                  << (std::isfinite(scale * r.ours) ? scaled.str() : "-") << std::setw(10) << r.paper
+                  << std::setw(12) << (std::isfinite(diff) ? rel.str() : "-") << "\n";
+      }
+    }
+    j["paper_comparison"] = {{"scale", value(scale)}, {"rows", jrows}};
+  }
+  j["status"] = all_ok ? "success" : "failed";
+  j["reason"] = all_ok ? nlohmann::json() : nlohmann::json(failure->message);
+  j["flag"] = all_ok ? nlohmann::json() : nlohmann::json(failure->flag);
+  if (human && !all_ok) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
+  if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);
+  if (!csv_path.empty()) {
+    std::ofstream csv(csv_path);
+    if (!csv) throw std::invalid_argument("--csv " + csv_path + ": cannot open the file for writing");
+    csv << "elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion\n"
+        << std::setprecision(17);
+    for (const MeshRun& run : runs) {
+      for (const ancf::Mode& m : run.result.modes) {
+        csv << run.elements << "," << ancf::ToString(beam.taper) << "," << m.index << "," << ancf::ToString(m.kind) << ","
+            << m.frequency_hz << "," << m.omega_rad_s << "," << m.energy_split.axial << "," << m.energy_split.bending_y
+            << "," << m.energy_split.bending_z << "," << m.energy_split.torsion << "\n";
+      }
+    }
+  }
+  return all_ok ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
 }
 
 }  // namespace
@@ -116,211 +318,7 @@ ancf::ModelFile DumpModel(const ancf::TaperedBeamSpec& beam, int elements, const
 int main(int argc, char** argv) {
   CLI::App app{"Natural frequencies of a tapered beam; the paper's Table 1", "modal"};
   ancf::cli::Configure(app);
-  ancf::TaperedBeamSpec beam;
-  beam.name = "beam";
-  std::vector<int> elements{1, 10};
-  std::string supports = "simply", solver = "auto", json_path, csv_path, dump_path, vtk_dir;
-  ancf::ModalSettings settings;
-  bool compare_paper = false;
-
-  ancf::cli::AddTaper(app, beam.taper);
-  ancf::cli::AddFormulation(app, beam.formulation);
-  app.add_option("--elements", elements, "[-] numbers of elements, one run each (default 1,10)")
-      ->delimiter(',')
-      ->type_name("N[,N...]");
-  ancf::cli::AddNumber(app, "--length", beam.length, "m", "beam length");
-  ancf::cli::AddSection(app, beam.section);
-  ancf::cli::AddMaterial(app, beam.material, false);
-  ancf::cli::AddQuadrature(app, beam.quadrature);
-  app.add_option("--supports", supports, "simply, clamped-free, clamped-clamped or free-free (default simply)")
-      ->type_name("NAME");
-  app.add_option("--modes", settings.modes, "[-] number of lowest modes (default 12)")->type_name("K");
-  app.add_option("--solver", solver, "eigen solver: auto, dense or sparse (default auto)")->type_name("NAME");
-  ancf::cli::AddMaxIterations(app, settings.max_iterations, "")
-      ->description("[-] iterations (restarts) of the sparse shift-invert Lanczos solver (default " +
-                    std::to_string(settings.max_iterations) + ")");
-  double max_seconds = std::numeric_limits<double>::infinity();
-  ancf::cli::AddMaxSeconds(app, max_seconds)
-      ->description("[s] wall-time limit of all runs together, checked before each run (default none)");
-  app.add_flag("--compare-paper", compare_paper, "compare with the paper's Table 1 (default when the geometry is the paper's)");
-  app.add_option("--json", json_path, "JSON results file, - for stdout")->type_name("FILE|-");
-  app.add_option("--csv", csv_path, "CSV file, one row per mode")->type_name("FILE");
-  ancf::cli::Verbosity verbosity;
-  ancf::cli::AddVerbosity(app, verbosity);
-  app.add_option("--vtk", vtk_dir, "ParaView output folder: modal_<N>_mode<k>.vtu per mode (N elements)")
-      ->type_name("DIR");
-  app.add_option("--dump-model", dump_path, "also write the model of the first --elements count as a model file")
-      ->type_name("FILE");
-
-  return ancf::cli::Run(app, argc, argv, [&]() {
-    if (settings.modes < 1) throw std::invalid_argument("--modes = " + std::to_string(settings.modes) + ": must be >= 1");
-    if (solver == "auto") {
-      settings.solver = ancf::ModalSettings::Solver::kAuto;
-    } else if (solver == "dense") {
-      settings.solver = ancf::ModalSettings::Solver::kDense;
-    } else if (solver == "sparse") {
-      settings.solver = ancf::ModalSettings::Solver::kSparse;
-    } else {
-      throw std::invalid_argument("--solver = '" + solver + "': must be one of auto, dense, sparse");
-    }
-    if (elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
-    // Output paths before any work: a bad one is bad input, not a lost run.
-    ancf::cli::CheckWritable(json_path, "--json");
-    ancf::cli::CheckWritable(csv_path, "--csv");
-    ancf::cli::CheckWritable(dump_path, "--dump-model");
-    if (!dump_path.empty()) ancf::SaveModelFile(DumpModel(beam, elements.front(), supports, settings), dump_path);
-    // The paper's geometry and material: compare by default.
-    const ancf::Section& s = beam.section;
-    const bool paper_geometry = beam.length == 1.0 && s.a0 == 0.01 && s.b0 == 0.01 && s.a1 == 0.03 && s.b1 == 0.03 &&
-                                beam.material.E == 2.1e11 && beam.material.nu == 0.3 && beam.material.rho == 7850.0 &&
-                                supports == "simply" && beam.formulation == ancf::Formulation::kContinuum;
-    compare_paper = compare_paper || paper_geometry;
-
-    std::vector<Run> runs;
-    ancf::SolveReport failure;
-    const auto start = std::chrono::steady_clock::now();
-    for (int n : elements) {
-      // Wall-time limit before each run (an eigen solve in progress is not interrupted).
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (elapsed > max_seconds) {
-        failure.flag = "MAX_SECONDS";
-        failure.message = "wall-time limit max_seconds = " + ancf::FormatNumber(max_seconds) + " s reached after " +
-                          std::to_string(runs.size()) + " of " + std::to_string(elements.size()) + " runs";
-        break;
-      }
-      ancf::Model model;
-      ancf::TaperedBeamSpec spec = beam;
-      spec.elements = n;
-      model.AddTaperedBeam(spec);
-      AddSupports(model, supports);
-      const ancf::Assembly assembly(model);
-      runs.push_back({n, ancf::ComputeModes(assembly, model.reference(),
-                                             Eigen::VectorXd::Zero(assembly.num_lambda()), settings)});
-      if (!runs.back().result.report.ok() && failure.flag.empty()) {
-        failure = runs.back().result.report;
-        failure.message = std::to_string(n) + " elements: " + failure.message;
-      }
-      if (verbosity.verbose) std::cerr << "modal: " << n << " elements: " << runs.back().result.report.message << "\n";
-      if (!vtk_dir.empty()) ancf::WriteModeShapes(model, runs.back().result, vtk_dir, "modal_" + std::to_string(n));
-    }
-
-    // Paper comparison: ANCF I columns for taper I, ANCF II for II and II-consistent; one
-    // scale factor over all compared entries (least squares on the logarithms).
-    const std::string model_column = beam.taper == ancf::Taper::kI ? "I" : "II";
-    struct Row {
-      std::string mode;
-      int elements;
-      double ours, paper;
-    };
-    std::vector<Row> rows;
-    double scale = std::nan("");
-    if (compare_paper) {
-      for (const Run& run : runs) {
-        for (const PaperColumn& col : kPaper) {
-          if (col.model != model_column || col.elements != run.elements || !run.result.report.ok()) continue;
-          const std::vector<double> ours = OursForColumn(run.result, col.values.size());
-          for (std::size_t i = 0; i < col.values.size(); ++i) {
-            const int name = col.values.size() == 6 ? static_cast<int>(i) : (i == 3 ? 5 : static_cast<int>(i));
-            rows.push_back({kRowNames[name], run.elements, ours[i], col.values[i]});
-          }
-        }
-      }
-      double log_sum = 0.0;
-      int count = 0;
-      for (const Row& r : rows) {
-        if (std::isfinite(r.ours)) {
-          log_sum += std::log(r.paper / r.ours);
-          ++count;
-        }
-      }
-      if (count > 0) scale = std::exp(log_sum / count);
-    }
-
-    // Output: table per run, the comparison, JSON, CSV.
-    nlohmann::json j;
-    j["scenario"] = "modal";
-    j["input"] = {{"taper", std::string(ancf::ToString(beam.taper))},
-                  {"formulation", std::string(ancf::ToString(beam.formulation))}, {"elements", elements},
-                  {"length", beam.length}, {"a0", s.a0}, {"a1", s.a1}, {"b0", s.b0}, {"b1", s.b1},
-                  {"E", beam.material.E}, {"nu", beam.material.nu}, {"rho", beam.material.rho},
-                  {"supports", supports}, {"modes", settings.modes}, {"solver", solver},
-                  {"max_iterations", settings.max_iterations},
-                  {"max_seconds", std::isfinite(max_seconds) ? nlohmann::json(max_seconds) : nlohmann::json()}};
-    j["runs"] = nlohmann::json::array();
-    const bool human = json_path != "-";
-    bool all_ok = failure.flag.empty();
-    for (const Run& run : runs) {
-      nlohmann::json modes = nlohmann::json::array();
-      if (human) {
-        std::cout << "modal: " << run.elements << " elements, taper " << ancf::ToString(beam.taper) << ", supports "
-                  << supports << " (" << run.result.report.message << ")\n"
-                  << "  index  kind          f [Hz]\n";
-      }
-      all_ok = all_ok && run.result.report.ok();
-      for (const ancf::Mode& m : run.result.modes) {
-        modes.push_back({{"index", m.index}, {"kind", std::string(ancf::ToString(m.kind))}, {"frequency_hz", m.frequency_hz},
-                         {"omega_rad_s", m.omega_rad_s},
-                         {"energy_split", {{"axial", m.energy_split.axial}, {"bending_y", m.energy_split.bending_y},
-                                           {"bending_z", m.energy_split.bending_z}, {"torsion", m.energy_split.torsion}}}});
-        if (human) {
-          std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << ancf::ToString(m.kind) << std::right
-                    << std::setw(12) << std::setprecision(6) << m.frequency_hz << "\n";
-        }
-      }
-      nlohmann::json jrun = {{"elements", run.elements}, {"taper", std::string(ancf::ToString(beam.taper))},
-                             {"status", run.result.report.ok() ? "success" : "failed"},
-                             {"flag", run.result.report.flag}, {"modes", modes}};
-      if (!run.result.report.ok()) jrun["message"] = run.result.report.message;
-      j["runs"].push_back(jrun);
-    }
-    if (compare_paper) {
-      // Values that could not be computed (no run with a paper column, a family missing from the
-      // modes found) print as "-" and are null in the JSON: never "nan".
-      const auto value = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-      nlohmann::json jrows = nlohmann::json::array();
-      if (human && !std::isfinite(scale)) {
-        std::cout << "paper Table 1, ANCF " << model_column
-                  << " columns: no comparable modes (the paper has 1 and 10 elements)\n";
-      } else if (human) {
-        std::cout << "paper Table 1, ANCF " << model_column << " columns, one scale factor s = " << std::setprecision(7)
-                  << scale << " (paper ~ s * f[Hz]):\n"
-                  << "  mode           elements   ours [Hz]   s * ours     paper   rel. diff\n";
-      }
-      for (const Row& r : rows) {
-        const double diff = scale * r.ours / r.paper - 1.0;
-        jrows.push_back({{"mode", r.mode}, {"elements", r.elements}, {"frequency_hz", value(r.ours)},
-                         {"scaled", value(scale * r.ours)}, {"paper", r.paper}, {"relative_difference", value(diff)}});
-        if (human) {
-          std::ostringstream ours, scaled, rel;
-          ours << std::setprecision(6) << r.ours;
-          scaled << std::setprecision(6) << scale * r.ours;
-          rel << std::setprecision(2) << diff;
-          std::cout << "  " << std::left << std::setw(15) << r.mode << std::right << std::setw(8) << r.elements
-                    << std::setw(12) << (std::isfinite(r.ours) ? ours.str() : "-") << std::setw(11)
-                    << (std::isfinite(scale * r.ours) ? scaled.str() : "-") << std::setw(10) << r.paper
-                    << std::setw(12) << (std::isfinite(diff) ? rel.str() : "-") << "\n";
-        }
-      }
-      j["paper_comparison"] = {{"scale", value(scale)}, {"rows", jrows}};
-    }
-    j["status"] = all_ok ? "success" : "failed";
-    j["reason"] = all_ok ? nlohmann::json() : nlohmann::json(failure.message);
-    j["flag"] = all_ok ? nlohmann::json() : nlohmann::json(failure.flag);
-    if (human && !all_ok) std::cout << "failed: " << failure.message << " (" << failure.flag << ")\n";
-    if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);
-    if (!csv_path.empty()) {
-      std::ofstream csv(csv_path);
-      if (!csv) throw std::invalid_argument("--csv " + csv_path + ": cannot open the file for writing");
-      csv << "elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion\n"
-          << std::setprecision(17);
-      for (const Run& run : runs) {
-        for (const ancf::Mode& m : run.result.modes) {
-          csv << run.elements << "," << ancf::ToString(beam.taper) << "," << m.index << "," << ancf::ToString(m.kind) << ","
-              << m.frequency_hz << "," << m.omega_rad_s << "," << m.energy_split.axial << "," << m.energy_split.bending_y
-              << "," << m.energy_split.bending_z << "," << m.energy_split.torsion << "\n";
-        }
-      }
-    }
-    return all_ok ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
-  });
+  Options o;
+  AddOptions(app, o);
+  return ancf::cli::Run(app, argc, argv, [&]() { return Run(o); });
 }

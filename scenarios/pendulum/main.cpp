@@ -1,6 +1,7 @@
 // pendulum: the paper's dynamic example, a tapered beam pinned at x = 0 (the a0 end) by a
 // spherical joint to ground, released from rest lying along +x under gravity; integrated by
-// IDA (GGL index 2) or the built-in generalized-alpha / Newmark / HHT stepper.
+// IDA (GGL index 2) or the built-in generalized-alpha / Newmark / HHT stepper. The options
+// become a model file (written by --dump-model), which the engine builds and runs.
 
 #include <chrono>
 #include <cmath>
@@ -13,14 +14,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "constraints/spherical_to_ground.hpp"
+#include "engine/analysis/analysis.hpp"
 #include "engine/assembly/assembly.hpp"
-#include "engine/dynamics/generalized_alpha.hpp"
-#include "engine/dynamics/ida_integrator.hpp"
 #include "engine/io/model_file.hpp"
 #include "engine/io/vtk_writer.hpp"
 #include "engine/model/kinematics.hpp"
-#include "engine/model/model.hpp"
 #include "scenarios/common/cli.hpp"
 
 namespace {
@@ -36,32 +34,230 @@ double ChordAngle(const Vec3& pin, const Vec3& tip) {
   return a < -0.5 * std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
 }
 
-// The pendulum as a model file: the pin, gravity, the integrator settings, and probes of the tip
-// (position, velocity), the energies and the pin's reaction.
-ancf::ModelFile DumpModel(const ancf::TaperedBeamSpec& beam, const Vec3& gravity, const std::string& integrator,
-                          const ancf::DynamicSettings& dyn, const ancf::IdaSettings& ida,
-                          const ancf::GeneralizedAlphaSettings& alpha) {
+struct Options {
+  ancf::TaperedBeamSpec beam;
+  Vec3 gravity = Vec3(0.0, -9.81, 0.0);
+  ancf::Analysis analysis;
+  std::string integrator = "ida", linear_solver = "auto", newton;
+  double atol = std::nan("");
+  int max_iterations = 0;  // 0: the integrator's default
+  std::string csv_path, json_path, dump_path, vtk_dir;
+  ancf::cli::Verbosity verbosity;
+
+  Options() {
+    beam.name = "pendulum";
+    beam.elements = 4;
+    analysis.type = ancf::AnalysisType::kDynamic;
+    analysis.dynamic.t_end = 2.0;
+    analysis.dynamic.output_dt = 0.01;
+    newton = std::string(ancf::ToString(analysis.alpha.newton));
+  }
+};
+
+void AddOptions(CLI::App& app, Options& o) {
+  ancf::Analysis& a = o.analysis;
+  app.add_option("--integrator", o.integrator, "ida, generalized-alpha, newmark or hht (default ida)")->type_name("NAME");
+  ancf::cli::AddTaper(app, o.beam.taper);
+  ancf::cli::AddFormulation(app, o.beam.formulation);
+  app.add_option("--elements", o.beam.elements, "[-] number of elements (default 4)")->type_name("N");
+  ancf::cli::AddNumber(app, "--length", o.beam.length, "m", "beam length");
+  ancf::cli::AddSection(app, o.beam.section);
+  ancf::cli::AddMaterial(app, o.beam.material, true);
+  ancf::cli::AddQuadrature(app, o.beam.quadrature);
+  ancf::cli::AddVector3(app, "--gravity", o.gravity, "m/s2", "gravitational acceleration");
+  ancf::cli::AddNumber(app, "--t-end", a.dynamic.t_end, "s", "end time");
+  ancf::cli::AddNumber(app, "--output-dt", a.dynamic.output_dt, "s", "output interval");
+  ancf::cli::AddNumber(app, "--dt", a.alpha.dt, "s", "step of the built-in stepper");
+  ancf::cli::AddNumber(app, "--rtol", a.ida.rtol, "", "IDA relative tolerance");
+  ancf::cli::AddNumber(app, "--atol", o.atol, "", "IDA absolute tolerance for every variable (default derived per class)");
+  ancf::cli::AddNumber(app, "--min-step", a.ida.min_step, "s",
+                       "IDA's smallest step: below it the run fails instead of crawling (0 = none)");
+  app.add_option("--max-order", a.ida.max_order, "[-] IDA maximum BDF order 1-5 (default 2)");
+  app.add_option("--linear-solver", o.linear_solver, "IDA linear solver: auto, dense or klu (default auto)")
+      ->type_name("NAME");
+  ancf::cli::AddNumber(app, "--rho-inf", a.alpha.rho_inf, "", "generalized-alpha spectral radius at infinity");
+  ancf::cli::AddNumber(app, "--alpha", a.alpha.alpha, "", "HHT alpha in [-1/3, 0]");
+  ancf::cli::AddMaxIterations(app, o.max_iterations, "per step")
+      ->description("[-] Newton iterations per step (default " + std::to_string(a.alpha.max_iterations) +
+                    " for the built-in stepper, " + std::to_string(a.ida.max_iterations) + " for IDA)");
+  app.add_option("--newton", o.newton,
+                 "built-in stepper's Newton matrix: full (every iteration), per-step (first iteration of each step) "
+                 "or reuse (across steps while it converges fast) (default " + o.newton + ")")
+      ->type_name("NAME");
+  ancf::cli::AddMaxSteps(app, a.dynamic.max_steps, "time steps over the run");
+  ancf::cli::AddMaxSeconds(app, a.dynamic.max_seconds);
+  app.add_option("--csv", o.csv_path, "CSV time series (one row per output time)")->type_name("FILE");
+  app.add_option("--json", o.json_path, "JSON summary, - for stdout")->type_name("FILE|-");
+  ancf::cli::AddVerbosity(app, o.verbosity);
+  app.add_option("--vtk", o.vtk_dir, "ParaView output folder: pendulum_<k>.vtu per output time and pendulum.pvd")
+      ->type_name("DIR");
+  app.add_option("--dump-model", o.dump_path, "also write the model and its settings as a model file")->type_name("FILE");
+}
+
+// The names given on the command line into the analysis, checked by the engine.
+void Resolve(Options& o) {
+  ancf::Analysis& a = o.analysis;
+  a.integrator = ancf::ParseIntegrator(o.integrator, "--integrator");
+  a.alpha.scheme = ancf::SchemeOf(a.integrator);
+  a.alpha.newton = ancf::ParseNewtonUpdate(o.newton, "--newton");
+  a.ida.linear_solver = ancf::ParseIdaLinearSolver(o.linear_solver, "--linear-solver");
+  a.ida.atol = o.atol;
+  if (o.max_iterations > 0) (a.integrator == ancf::Integrator::kIda ? a.ida.max_iterations : a.alpha.max_iterations) = o.max_iterations;
+  if (a.integrator != ancf::Integrator::kIda && a.alpha.dt > a.dynamic.t_end) {
+    throw std::invalid_argument("--dt = " + ancf::FormatNumber(a.alpha.dt) + " s: must not exceed --t-end = " +
+                                ancf::FormatNumber(a.dynamic.t_end) + " s");
+  }
+  ancf::Validate(o.beam);
+  ancf::Validate(a);
+}
+
+// The pendulum as a model file: the beam pinned at its start, gravity, the analysis, and probes
+// of the tip (position, velocity), the energies and the pin's reaction for `ancfdae run`.
+ancf::ModelFile ModelOf(const Options& o) {
   ancf::ModelFile f;
   f.title = "pendulum: tapered beam pinned at x = 0, released horizontal under gravity";
-  f.materials.push_back({"material", beam.material});
-  f.bodies.push_back({beam, "material"});
+  f.materials.push_back({"material", o.beam.material});
+  f.bodies.push_back({o.beam, "material"});
   ancf::JointEntry pin;
   pin.kind = "spherical";
   pin.name = "pin";
-  pin.node = ancf::NodeRef::Start(beam.name);
+  pin.node = ancf::NodeRef::Start(o.beam.name);
   f.joints.push_back(pin);
-  f.loads.push_back({ancf::LoadEntry::Type::kGravity, ancf::NodeRef::Ground(), gravity, {}});
-  f.analysis.type = ancf::AnalysisEntry::Type::kDynamic;
-  f.analysis.integrator = integrator;
-  f.analysis.dynamic = dyn;
-  f.analysis.ida = ida;
-  f.analysis.alpha = alpha;
-  const ancf::NodeRef tip = ancf::NodeRef::End(beam.name);
-  f.outputs.probes = {{ancf::ProbeEntry::Type::kPosition, "tip", tip, ""},
-                      {ancf::ProbeEntry::Type::kVelocity, "tip_velocity", tip, ""},
-                      {ancf::ProbeEntry::Type::kEnergy, "energy", ancf::NodeRef::Ground(), ""},
-                      {ancf::ProbeEntry::Type::kReaction, "pin_reaction", ancf::NodeRef::Ground(), "pin"}};
+  f.loads.push_back({"gravity", ancf::NodeRef::Ground(), o.gravity, {}});
+  f.analysis = o.analysis;
+  const ancf::NodeRef tip = ancf::NodeRef::End(o.beam.name);
+  f.outputs.probes = {{"position", "tip", tip, ""},
+                      {"velocity", "tip_velocity", tip, ""},
+                      {"energy", "energy", ancf::NodeRef::Ground(), ""},
+                      {"reaction", "pin_reaction", ancf::NodeRef::Ground(), "pin"}};
   return f;
+}
+
+int Run(Options& o) {
+  Resolve(o);
+  // Output paths before any work: a bad one is bad input, not a lost run.
+  ancf::cli::CheckWritable(o.json_path, "--json");
+  ancf::cli::CheckWritable(o.dump_path, "--dump-model");
+  const ancf::ModelFile file = ModelOf(o);
+  if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
+
+  // The model: the beam along +x from the origin, pinned at its start.
+  const ancf::BuiltModel built = ancf::BuildModel(file);
+  const ancf::Model& model = built.model;
+  const int pin = ancf::ResolveNode(model, ancf::NodeRef::Start(o.beam.name), "pin");
+  const int tip = ancf::ResolveNode(model, ancf::NodeRef::End(o.beam.name), "tip");
+  const ancf::Assembly assembly(model);
+  const ancf::DynamicSettings& dyn = o.analysis.dynamic;
+
+  // Energy scale m |g| d with d the distance from the pin to the centre of mass.
+  const Vec3 pin_position = ancf::NodePosition(model.reference(), pin);
+  const double mgd =
+      model.mass() * o.gravity.norm() * (ancf::CenterOfMass(model, model.reference()) - pin_position).norm();
+
+  std::ofstream csv;
+  if (!o.csv_path.empty()) {
+    csv.open(o.csv_path);
+    if (!csv) throw std::invalid_argument("--csv " + o.csv_path + ": cannot open the file for writing");
+    csv << "t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n" << std::setprecision(17);
+  }
+  const bool progress = o.verbosity.progress();
+  const auto start = std::chrono::steady_clock::now();
+  double e0 = std::nan(""), drift = 0.0, phi_max = 0.0, phi_dot_max = 0.0;
+  // Each sample: CSV row (flushed), energy drift, constraint violations, progress.
+  std::unique_ptr<ancf::VtkSeries> vtk;
+  if (!o.vtk_dir.empty()) vtk = std::make_unique<ancf::VtkSeries>(model, o.vtk_dir, "pendulum");
+  auto on_sample = [&](const ancf::Sample& s) {
+    if (vtk) vtk->Write(s.t, s.q, s.v);
+    const Vec3 tip_position = ancf::NodePosition(s.q, tip);
+    if (std::isnan(e0)) e0 = s.total;
+    drift = std::max(drift, std::abs(s.total - e0));
+    phi_max = std::max(phi_max, s.phi_max);
+    phi_dot_max = std::max(phi_dot_max, s.phi_dot_max);
+    if (csv.is_open()) {
+      csv << s.t << "," << tip_position.x() << "," << tip_position.y() << "," << tip_position.z() << ","
+          << ChordAngle(ancf::NodePosition(s.q, pin), tip_position) << "," << s.kinetic << "," << s.potential << ","
+          << s.elastic << "," << s.total << "," << s.phi_max << "," << s.phi_dot_max << "\n"
+          << std::flush;
+    }
+    if (progress) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double fraction = (s.t - dyn.t0) / (dyn.t_end - dyn.t0);
+      std::fprintf(stderr, "\rpendulum: %5.1f %%  t = %.4f s  elapsed %.1f s  ETA %.1f s   ", 100.0 * fraction, s.t,
+                   elapsed, fraction > 0 ? elapsed * (1.0 / fraction - 1.0) : 0.0);
+    }
+  };
+  const ancf::Trajectory traj = ancf::RunAnalysis(assembly, file.analysis, on_sample).trajectory;
+  if (progress) std::fprintf(stderr, "\r%70s\r", "");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (o.verbosity.verbose) {
+    const ancf::IntegratorStats& st = traj.stats;
+    std::fprintf(stderr,
+                 "pendulum: %ld steps, %ld residual evaluations, %ld Jacobian evaluations, %ld Newton iterations, "
+                 "%ld error-test failures, %ld convergence failures, last step %g s, last order %d; %s\n",
+                 st.steps, st.residual_evaluations, st.jacobian_evaluations, st.newton_iterations,
+                 st.error_test_failures, st.convergence_failures, st.last_step, st.last_order,
+                 traj.report.message.c_str());
+  }
+  const ancf::Sample& last = traj.samples.back();
+  const Vec3 tip_final = ancf::NodePosition(last.q, tip);
+  const bool ida = o.analysis.integrator == ancf::Integrator::kIda;
+  const std::string name(ancf::ToString(o.analysis.integrator));
+
+  // The summary.
+  const ancf::TaperedBeamSpec& beam = o.beam;
+  nlohmann::json j;
+  j["scenario"] = "pendulum";
+  j["input"] = {{"integrator", name},
+                {"taper", std::string(ancf::ToString(beam.taper))},
+                {"formulation", std::string(ancf::ToString(beam.formulation))},
+                {"elements", beam.elements},
+                {"length", beam.length},
+                {"a0", beam.section.a0}, {"a1", beam.section.a1}, {"b0", beam.section.b0}, {"b1", beam.section.b1},
+                {"E", beam.material.E}, {"nu", beam.material.nu}, {"rho", beam.material.rho},
+                {"damping", beam.material.damping},
+                {"gravity", Values(o.gravity)},
+                {"t_end", dyn.t_end},
+                {"output_dt", dyn.output_dt},
+                {"max_steps", dyn.max_steps},
+                {"max_seconds", std::isfinite(dyn.max_seconds) ? nlohmann::json(dyn.max_seconds) : nlohmann::json()}};
+  const ancf::Analysis& a = o.analysis;
+  if (ida) {
+    j["input"]["rtol"] = a.ida.rtol;
+    j["input"]["atol"] = std::isfinite(o.atol) ? nlohmann::json(o.atol) : nlohmann::json();
+    j["input"]["max_order"] = a.ida.max_order;
+    j["input"]["max_iterations"] = a.ida.max_iterations;
+    j["input"]["min_step"] = a.ida.min_step;
+  } else {
+    j["input"]["dt"] = a.alpha.dt;
+    j["input"]["rho_inf"] = a.alpha.rho_inf;
+    j["input"]["alpha"] = a.alpha.alpha;
+    j["input"]["max_iterations"] = a.alpha.max_iterations;
+  }
+  j["stats"] = ancf::cli::StatsJson(traj.stats);
+  j["stats"]["wall_seconds"] = wall;
+  j["final"] = {{"t", last.t}, {"tip_position", Values(tip_final)}};
+  j["energy_drift_relative"] = mgd > 0.0 ? drift / mgd : 0.0;
+  j["max_constraint_violation"] = {{"position", phi_max}, {"velocity", phi_dot_max}};
+  j["t_reached"] = traj.t_reached;
+  j["status"] = traj.report.ok() ? "success" : "failed";
+  j["reason"] = traj.report.ok() ? nlohmann::json() : nlohmann::json(traj.report.message);
+  j["message"] = traj.report.message;
+  j["flag"] = traj.report.flag;
+  if (!o.json_path.empty()) ancf::cli::WriteJson(j, o.json_path);
+  if (o.json_path != "-") {
+    std::cout << "pendulum: " << name << ", " << beam.elements << " elements, taper " << ancf::ToString(beam.taper)
+              << ", E = " << beam.material.E << " Pa\n"
+              << "  status: " << j["status"].get<std::string>() << " (" << traj.report.message << ")\n"
+              << "  steps " << traj.stats.steps << ", Newton iterations " << traj.stats.newton_iterations
+              << ", wall time " << std::setprecision(3) << wall << " s\n"
+              << "  energy drift " << std::setprecision(3) << j["energy_drift_relative"].get<double>()
+              << " of m g d = " << mgd << " J\n"
+              << "  max |Phi| " << phi_max << " m, max |Phi_q v| " << phi_dot_max << " m/s\n"
+              << "  tip at t = " << last.t << " s: (" << std::setprecision(6) << tip_final.x() << ", "
+              << tip_final.y() << ", " << tip_final.z() << ") m, chord angle "
+              << ChordAngle(ancf::NodePosition(last.q, pin), tip_final) << " rad\n";
+  }
+  return traj.report.ok() ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
 }
 
 }  // namespace
@@ -69,215 +265,7 @@ ancf::ModelFile DumpModel(const ancf::TaperedBeamSpec& beam, const Vec3& gravity
 int main(int argc, char** argv) {
   CLI::App app{"Tapered pendulum under gravity: IDA or generalized-alpha", "pendulum"};
   ancf::cli::Configure(app);
-
-  std::string integrator = "ida";
-  ancf::TaperedBeamSpec beam;
-  beam.name = "pendulum";
-  beam.elements = 4;
-  ancf::Vec3 gravity(0.0, -9.81, 0.0);
-  ancf::DynamicSettings dyn;
-  dyn.t_end = 2.0;
-  dyn.output_dt = 0.01;
-  ancf::IdaSettings ida;
-  ancf::GeneralizedAlphaSettings alpha;
-  double atol = std::nan("");
-  std::string linear_solver = "auto";
-  std::string csv_path, json_path, dump_path, vtk_dir;
-  ancf::cli::Verbosity verbosity;
-
-  app.add_option("--integrator", integrator, "ida, generalized-alpha, newmark or hht (default ida)")
-      ->type_name("NAME");
-  ancf::cli::AddTaper(app, beam.taper);
-  ancf::cli::AddFormulation(app, beam.formulation);
-  app.add_option("--elements", beam.elements, "[-] number of elements (default 4)")->type_name("N");
-  ancf::cli::AddNumber(app, "--length", beam.length, "m", "beam length");
-  ancf::cli::AddSection(app, beam.section);
-  ancf::cli::AddMaterial(app, beam.material, true);
-  ancf::cli::AddQuadrature(app, beam.quadrature);
-  ancf::cli::AddVector3(app, "--gravity", gravity, "m/s2", "gravitational acceleration");
-  ancf::cli::AddNumber(app, "--t-end", dyn.t_end, "s", "end time");
-  ancf::cli::AddNumber(app, "--output-dt", dyn.output_dt, "s", "output interval");
-  ancf::cli::AddNumber(app, "--dt", alpha.dt, "s", "step of the built-in stepper");
-  ancf::cli::AddNumber(app, "--rtol", ida.rtol, "", "IDA relative tolerance");
-  ancf::cli::AddNumber(app, "--atol", atol, "", "IDA absolute tolerance for every variable (default derived per class)");
-  ancf::cli::AddNumber(app, "--min-step", ida.min_step, "s",
-                       "IDA's smallest step: below it the run fails instead of crawling (0 = none)");
-  app.add_option("--max-order", ida.max_order, "[-] IDA maximum BDF order 1-5 (default 2)");
-  app.add_option("--linear-solver", linear_solver, "IDA linear solver: auto, dense or klu (default auto)")
-      ->type_name("NAME");
-  ancf::cli::AddNumber(app, "--rho-inf", alpha.rho_inf, "", "generalized-alpha spectral radius at infinity");
-  ancf::cli::AddNumber(app, "--alpha", alpha.alpha, "", "HHT alpha in [-1/3, 0]");
-  int max_iterations = 0;  // 0: the integrator's default
-  ancf::cli::AddMaxIterations(app, max_iterations, "per step")
-      ->description("[-] Newton iterations per step (default " + std::to_string(alpha.max_iterations) +
-                    " for the built-in stepper, " + std::to_string(ida.max_iterations) + " for IDA)");
-  std::string newton(ancf::ToString(alpha.newton));
-  app.add_option("--newton", newton,
-                 "built-in stepper's Newton matrix: full (every iteration), per-step (first iteration of each step) "
-                 "or reuse (across steps while it converges fast) (default " + newton + ")")
-      ->type_name("NAME");
-  ancf::cli::AddMaxSteps(app, dyn.max_steps, "time steps over the run");
-  ancf::cli::AddMaxSeconds(app, dyn.max_seconds);
-  app.add_option("--csv", csv_path, "CSV time series (one row per output time)")->type_name("FILE");
-  app.add_option("--json", json_path, "JSON summary, - for stdout")->type_name("FILE|-");
-  ancf::cli::AddVerbosity(app, verbosity);
-  app.add_option("--vtk", vtk_dir, "ParaView output folder: pendulum_<k>.vtu per output time and pendulum.pvd")
-      ->type_name("DIR");
-  app.add_option("--dump-model", dump_path, "also write the model and its settings as a model file")->type_name("FILE");
-
-  return ancf::cli::Run(app, argc, argv, [&]() {
-    // Integrator choice.
-    const bool use_ida = integrator == "ida";
-    if (!use_ida && integrator != "generalized-alpha" && integrator != "newmark" && integrator != "hht") {
-      throw std::invalid_argument("--integrator = '" + integrator + "': must be one of ida, generalized-alpha, newmark, hht");
-    }
-    if (!use_ida) alpha.scheme = ancf::ParseAlphaScheme(integrator);
-    try {
-      alpha.newton = ancf::ParseNewtonUpdate(newton);
-    } catch (const std::invalid_argument&) {
-      throw std::invalid_argument("--newton = '" + newton + "': must be one of full, per-step, reuse");
-    }
-    if (max_iterations > 0) (use_ida ? ida.max_iterations : alpha.max_iterations) = max_iterations;
-    ida.atol = atol;
-    if (linear_solver == "auto") {
-      ida.linear_solver = ancf::IdaSettings::LinearSolver::kAuto;
-    } else if (linear_solver == "dense") {
-      ida.linear_solver = ancf::IdaSettings::LinearSolver::kDense;
-    } else if (linear_solver == "klu") {
-      ida.linear_solver = ancf::IdaSettings::LinearSolver::kKlu;
-    } else {
-      throw std::invalid_argument("--linear-solver = '" + linear_solver + "': must be one of auto, dense, klu");
-    }
-    if (use_ida) {
-      ancf::Validate(ida);
-    } else {
-      ancf::Validate(alpha);
-      if (alpha.dt > dyn.t_end) {
-        throw std::invalid_argument("--dt = " + ancf::FormatNumber(alpha.dt) + " s: must not exceed --t-end = " +
-                                    ancf::FormatNumber(dyn.t_end) + " s");
-      }
-    }
-
-    // Output paths before any work: a bad one is bad input, not a lost run.
-    ancf::cli::CheckWritable(json_path, "--json");
-    ancf::cli::CheckWritable(dump_path, "--dump-model");
-    if (!dump_path.empty()) ancf::SaveModelFile(DumpModel(beam, gravity, integrator, dyn, ida, alpha), dump_path);
-
-    // Model: the beam along +x from the origin, pinned at its start.
-    ancf::Model model;
-    const int body = model.AddTaperedBeam(beam);
-    const int pin = model.bodies()[body].nodes.front(), tip = model.bodies()[body].nodes.back();
-    model.AddConstraint(ancf::MakeSphericalToGround(pin, ancf::NodePosition(model.reference(), pin)));
-    model.AddGravity({gravity, {}});
-    const ancf::Assembly assembly(model);
-    ancf::Validate(dyn, model.num_dofs());
-
-    // Energy scale m |g| d with d the distance from the pin to the centre of mass.
-    const Vec3 pin_position = ancf::NodePosition(model.reference(), pin);
-    const double mgd =
-        model.mass() * gravity.norm() * (ancf::CenterOfMass(model, model.reference()) - pin_position).norm();
-
-    std::ofstream csv;
-    if (!csv_path.empty()) {
-      csv.open(csv_path);
-      if (!csv) throw std::invalid_argument("--csv " + csv_path + ": cannot open the file for writing");
-      csv << "t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n"
-          << std::setprecision(17);
-    }
-    const bool progress = verbosity.progress();
-    const auto start = std::chrono::steady_clock::now();
-    double e0 = std::nan(""), drift = 0.0, phi_max = 0.0, phi_dot_max = 0.0;
-    // Each sample: CSV row (flushed), energy drift, constraint violations, progress.
-    std::unique_ptr<ancf::VtkSeries> vtk;
-    if (!vtk_dir.empty()) vtk = std::make_unique<ancf::VtkSeries>(model, vtk_dir, "pendulum");
-    auto on_sample = [&](const ancf::Sample& s) {
-      if (vtk) vtk->Write(s.t, s.q, s.v);
-      const Vec3 tip_position = ancf::NodePosition(s.q, tip);
-      if (std::isnan(e0)) e0 = s.total;
-      drift = std::max(drift, std::abs(s.total - e0));
-      phi_max = std::max(phi_max, s.phi_max);
-      phi_dot_max = std::max(phi_dot_max, s.phi_dot_max);
-      if (csv.is_open()) {
-        csv << s.t << "," << tip_position.x() << "," << tip_position.y() << "," << tip_position.z() << ","
-            << ChordAngle(ancf::NodePosition(s.q, pin), tip_position) << "," << s.kinetic << "," << s.potential << ","
-            << s.elastic << "," << s.total << "," << s.phi_max << "," << s.phi_dot_max << "\n"
-            << std::flush;
-      }
-      if (progress) {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const double fraction = (s.t - dyn.t0) / (dyn.t_end - dyn.t0);
-        std::fprintf(stderr, "\rpendulum: %5.1f %%  t = %.4f s  elapsed %.1f s  ETA %.1f s   ", 100.0 * fraction, s.t,
-                     elapsed, fraction > 0 ? elapsed * (1.0 / fraction - 1.0) : 0.0);
-      }
-    };
-    const ancf::Trajectory traj = use_ida ? ancf::IntegrateIda(assembly, dyn, ida, on_sample)
-                                          : ancf::IntegrateGeneralizedAlpha(assembly, dyn, alpha, on_sample);
-    if (progress) std::fprintf(stderr, "\r%70s\r", "");
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (verbosity.verbose) {
-      const ancf::IntegratorStats& st = traj.stats;
-      std::fprintf(stderr,
-                   "pendulum: %ld steps, %ld residual evaluations, %ld Jacobian evaluations, %ld Newton iterations, "
-                   "%ld error-test failures, %ld convergence failures, last step %g s, last order %d; %s\n",
-                   st.steps, st.residual_evaluations, st.jacobian_evaluations, st.newton_iterations,
-                   st.error_test_failures, st.convergence_failures, st.last_step, st.last_order,
-                   traj.report.message.c_str());
-    }
-    const ancf::Sample& last = traj.samples.back();
-    const Vec3 tip_final = ancf::NodePosition(last.q, tip);
-    const std::string name = use_ida ? "ida" : std::string(ancf::ToString(alpha.scheme));
-
-    nlohmann::json j;
-    j["scenario"] = "pendulum";
-    j["input"] = {{"integrator", name},
-                  {"taper", std::string(ancf::ToString(beam.taper))},
-                  {"formulation", std::string(ancf::ToString(beam.formulation))},
-                  {"elements", beam.elements},
-                  {"length", beam.length},
-                  {"a0", beam.section.a0}, {"a1", beam.section.a1}, {"b0", beam.section.b0}, {"b1", beam.section.b1},
-                  {"E", beam.material.E}, {"nu", beam.material.nu}, {"rho", beam.material.rho},
-                  {"damping", beam.material.damping},
-                  {"gravity", Values(gravity)},
-                  {"t_end", dyn.t_end},
-                  {"output_dt", dyn.output_dt},
-                  {"max_steps", dyn.max_steps},
-                  {"max_seconds", std::isfinite(dyn.max_seconds) ? nlohmann::json(dyn.max_seconds) : nlohmann::json()}};
-    if (use_ida) {
-      j["input"]["rtol"] = ida.rtol;
-      j["input"]["atol"] = std::isfinite(atol) ? nlohmann::json(atol) : nlohmann::json();
-      j["input"]["max_order"] = ida.max_order;
-      j["input"]["max_iterations"] = ida.max_iterations;
-      j["input"]["min_step"] = ida.min_step;
-    } else {
-      j["input"]["dt"] = alpha.dt;
-      j["input"]["rho_inf"] = alpha.rho_inf;
-      j["input"]["alpha"] = alpha.alpha;
-      j["input"]["max_iterations"] = alpha.max_iterations;
-    }
-    j["stats"] = ancf::cli::StatsJson(traj.stats);
-    j["stats"]["wall_seconds"] = wall;
-    j["final"] = {{"t", last.t}, {"tip_position", Values(tip_final)}};
-    j["energy_drift_relative"] = mgd > 0.0 ? drift / mgd : 0.0;
-    j["max_constraint_violation"] = {{"position", phi_max}, {"velocity", phi_dot_max}};
-    j["t_reached"] = traj.t_reached;
-    j["status"] = traj.report.ok() ? "success" : "failed";
-    j["reason"] = traj.report.ok() ? nlohmann::json() : nlohmann::json(traj.report.message);
-    j["message"] = traj.report.message;
-    j["flag"] = traj.report.flag;
-    if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);
-    if (json_path != "-") {
-      std::cout << "pendulum: " << name << ", " << beam.elements << " elements, taper " << ancf::ToString(beam.taper)
-                << ", E = " << beam.material.E << " Pa\n"
-                << "  status: " << j["status"].get<std::string>() << " (" << traj.report.message << ")\n"
-                << "  steps " << traj.stats.steps << ", Newton iterations " << traj.stats.newton_iterations
-                << ", wall time " << std::setprecision(3) << wall << " s\n"
-                << "  energy drift " << std::setprecision(3) << j["energy_drift_relative"].get<double>()
-                << " of m g d = " << mgd << " J\n"
-                << "  max |Phi| " << phi_max << " m, max |Phi_q v| " << phi_dot_max << " m/s\n"
-                << "  tip at t = " << last.t << " s: (" << std::setprecision(6) << tip_final.x() << ", "
-                << tip_final.y() << ", " << tip_final.z() << ") m, chord angle "
-                << ChordAngle(ancf::NodePosition(last.q, pin), tip_final) << " rad\n";
-    }
-    return traj.report.ok() ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
-  });
+  Options o;
+  AddOptions(app, o);
+  return ancf::cli::Run(app, argc, argv, [&]() { return Run(o); });
 }

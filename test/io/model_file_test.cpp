@@ -73,22 +73,22 @@ ModelFile EverythingFile() {
   prescribed.amplitude = 1e-3;
   prescribed.function = TimeFunction::Ramp(0.1, 0.3);
   f.joints = {clamp, spherical, roller, lock, revolute, node_spherical, weld, prescribed};
-  f.loads = {{LoadEntry::Type::kGravity, NodeRef::Ground(), Vec3(0.0, -9.81, 0.0), {}},
-             {LoadEntry::Type::kForce, NodeRef::End("b"), Vec3(1.0, 2.0, 3.0), TimeFunction::Ramp(0.0, 0.5)},
-             {LoadEntry::Type::kMoment, NodeRef::Index("b", 1), Vec3(0.0, 0.0, 4.5), {}}};
-  f.analysis.type = AnalysisEntry::Type::kDynamic;
-  f.analysis.integrator = "hht";
+  f.loads = {{"gravity", NodeRef::Ground(), Vec3(0.0, -9.81, 0.0), {}},
+             {"force", NodeRef::End("b"), Vec3(1.0, 2.0, 3.0), TimeFunction::Ramp(0.0, 0.5)},
+             {"moment", NodeRef::Index("b", 1), Vec3(0.0, 0.0, 4.5), {}}};
+  f.analysis.type = AnalysisType::kDynamic;
+  f.analysis.integrator = Integrator::kHht;
   f.analysis.alpha.scheme = AlphaScheme::kHht;
   f.analysis.alpha.alpha = -0.2;
   f.analysis.dynamic.t_end = 0.25;
   f.analysis.dynamic.output_dt = 0.05;
   f.outputs.summary = "s.json";
-  f.outputs.probes = {{ProbeEntry::Type::kPosition, "", NodeRef::End("b"), ""},
-                      {ProbeEntry::Type::kDisplacement, "d", NodeRef::Index("a", 2), ""},
-                      {ProbeEntry::Type::kRotation, "", NodeRef::End("a"), ""},
-                      {ProbeEntry::Type::kVelocity, "v", NodeRef::End("b"), ""},
-                      {ProbeEntry::Type::kReaction, "", NodeRef::Ground(), "root"},
-                      {ProbeEntry::Type::kEnergy, "", NodeRef::Ground(), ""}};
+  f.outputs.probes = {{"position", "", NodeRef::End("b"), ""},
+                      {"displacement", "d", NodeRef::Index("a", 2), ""},
+                      {"rotation", "", NodeRef::End("a"), ""},
+                      {"velocity", "v", NodeRef::End("b"), ""},
+                      {"reaction", "", NodeRef::Ground(), "root"},
+                      {"energy", "", NodeRef::Ground(), ""}};
   return f;
 }
 
@@ -139,11 +139,11 @@ TEST(ModelFile, WriteThenReadGivesTheSameModel) {
 TEST(ModelFile, EveryAnalysisTypeRoundTrips) {
   ModelFile f = EverythingFile();
   f.outputs.probes.erase(f.outputs.probes.begin() + 3);  // velocity: dynamics only
-  f.analysis = AnalysisEntry{};
-  f.analysis.type = AnalysisEntry::Type::kStatic;
+  f.analysis = Analysis{};
+  f.analysis.type = AnalysisType::kStatic;
   f.analysis.statics.load_steps = 7;
   EXPECT_EQ(WriteModelFile(ReadModelFile(WriteModelFile(f))), WriteModelFile(f));
-  f.analysis.type = AnalysisEntry::Type::kModal;
+  f.analysis.type = AnalysisType::kModal;
   f.analysis.prestress = true;
   f.analysis.modal.modes = 5;
   f.analysis.modal.solver = ModalSettings::Solver::kDense;
@@ -152,7 +152,7 @@ TEST(ModelFile, EveryAnalysisTypeRoundTrips) {
   EXPECT_EQ(modal.analysis.statics.load_steps, 7);
   EXPECT_EQ(modal.analysis.modal.modes, 5);
   f = EverythingFile();
-  f.analysis.integrator = "ida";
+  f.analysis.integrator = Integrator::kIda;
   f.analysis.ida.atol = 1e-9;
   f.analysis.ida.linear_solver = IdaSettings::LinearSolver::kKlu;
   const ModelFile ida = ReadModelFile(WriteModelFile(f));
@@ -160,7 +160,7 @@ TEST(ModelFile, EveryAnalysisTypeRoundTrips) {
   EXPECT_EQ(ida.analysis.ida.linear_solver, IdaSettings::LinearSolver::kKlu);
   EXPECT_TRUE(std::isnan(ida.analysis.ida.atol_position));
   f = EverythingFile();
-  f.analysis.integrator = "hht";
+  f.analysis.integrator = Integrator::kHht;
   f.analysis.alpha.newton = NewtonUpdate::kReuse;
   EXPECT_EQ(ReadModelFile(WriteModelFile(f)).analysis.alpha.newton, NewtonUpdate::kReuse);
 }
@@ -201,7 +201,7 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
       {"wrong type", [](json& j) { j["bodies"][0]["length"] = "1"; },
        "bodies[0].length: \"1\" is a string, expected a number [m]"},
       {"negative side", [](json& j) { j["bodies"][0]["section"]["a1"] = -0.01; },
-       "bodies[0].section.a1: -0.01 m, must be > 0"},
+       "bodies[0].section.a1: a1 = -0.01 m: must be > 0"},
       {"unknown taper", [](json& j) { j["bodies"][0]["taper"] = "III"; },
        "bodies[0].taper: 'III', expected one of: I, II, II-consistent"},
       {"unknown integrator", [](json& j) { j["analysis"] = {{"type", "dynamic"}, {"integrator", "rk4"}, {"t_end", 1}, {"output_dt", 0.1}}; },
@@ -216,19 +216,19 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
        "joints[0].node: 'beam', expected \"BODY:INDEX\""},
       {"unknown material", [](json& j) { j["bodies"][0]["material"] = "stel"; },
        "bodies[0].material: 'stel': no material of that name (materials: steel)"},
-      {"zero elements", [](json& j) { j["bodies"][0]["elements"] = 0; }, "bodies[0].elements: 0, must be in [1, 100000]"},
+      {"zero elements", [](json& j) { j["bodies"][0]["elements"] = 0; }, "bodies[0].elements: beam 'beam' elements = 0: must be in [1, 100000]"},
       {"fractional elements", [](json& j) { j["bodies"][0]["elements"] = 2.5; },
        "bodies[0].elements: 2.5 is a number, expected an integer"},
-      {"negative E", [](json& j) { j["materials"][0]["E"] = -1; }, "materials[0].E: -1 Pa, must be > 0"},
-      {"nu too large", [](json& j) { j["materials"][0]["nu"] = 0.5; }, "materials[0].nu: 0.5, must be in [0, 0.5)"},
+      {"negative E", [](json& j) { j["materials"][0]["E"] = -1; }, "materials[0].E: E = -1 Pa: must be > 0"},
+      {"nu too large", [](json& j) { j["materials"][0]["nu"] = 0.5; }, "materials[0].nu: nu = 0.5: must be in [0, 0.5)"},
       {"unknown analysis", [](json& j) { j["analysis"]["type"] = "transient"; },
        "analysis.type: 'transient', expected one of: static, dynamic, modal"},
       {"missing analysis", [](json& j) { j.erase("analysis"); }, "(top level): missing key 'analysis'"},
       {"ramp backwards", [](json& j) { j["loads"][0]["function"] = {{"type", "ramp"}, {"t0", 1}, {"t1", 0}}; },
-       "loads[0].function.t1: 0 s, must be > t0 = 1 s"},
-      {"static settings", [](json& j) { j["analysis"]["load_steps"] = 0; }, "analysis: load_steps = 0: must be >= 1"},
+       "loads[0].function.t1: t1 = 0 s: must be > t0 = 1 s"},
+      {"static settings", [](json& j) { j["analysis"]["load_steps"] = 0; }, "analysis.load_steps: load_steps = 0: must be >= 1"},
       {"ida settings", [](json& j) { j["analysis"] = {{"type", "dynamic"}, {"integrator", "ida"}, {"t_end", 1}, {"output_dt", 0.1}, {"rtol", 2}}; },
-       "analysis: rtol = 2: must be in (0, 1)"},
+       "analysis.rtol: rtol = 2: must be in (0, 1)"},
       {"setting of the other integrator", [](json& j) { j["analysis"] = {{"type", "dynamic"}, {"integrator", "ida"}, {"t_end", 1}, {"output_dt", 0.1}, {"dt", 0.01}}; },
        "analysis.dt: unknown key (expected one of:"},
       {"ground load", [](json& j) { j["loads"][0]["node"] = "ground"; },
@@ -242,13 +242,13 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
       {"reaction of an unknown joint", [](json& j) { j["outputs"]["probes"][0] = {{"type", "reaction"}, {"joint", "tip"}}; },
        "outputs.probes[0].joint: 'tip': no joint of that name"},
       {"parallel y axis", [](json& j) { j["bodies"][0]["y_axis"] = {2, 0, 0}; },
-       "bodies[0].y_axis: (2,0,0), must be nonzero and not parallel to axis (1,0,0)"},
-      {"quadrature", [](json& j) { j["bodies"][0]["quadrature"] = {7, 2, 2}; }, "bodies[0].quadrature[0]: 7, must be in [1, 6]"},
+       "bodies[0].y_axis: beam 'beam' y_axis = (2,0,0) is parallel to axis = (1,0,0): must not be"},
+      {"quadrature", [](json& j) { j["bodies"][0]["quadrature"] = {7, 2, 2}; }, "bodies[0].quadrature[0]: quadrature nx = 7 points: must be in [1, 6]"},
       {"vector length", [](json& j) { j["loads"][0]["force"] = {1, 2}; },
        "loads[0].force: [1,2] is an array, expected an array of 3 numbers [N]"},
       {"version", [](json& j) { j["version"] = 2; }, "version: 2, expected 1"},
       {"prescribed component", [](json& j) { j["joints"][0] = {{"type", "prescribed"}, {"node", "beam:1"}, {"component", 12}, {"amplitude", 0}}; },
-       "joints[0].component: 12, must be in [0, 11]"},
+       "joints[0]: prescribed motion component = 12: must be in 0..11"},
       {"revolute axis not along a gradient", [](json& j) { j["joints"][0] = {{"type", "revolute"}, {"node", "beam:0"}, {"axis", {1, 1, 0}}}; },
        "joints[0]: "},
       {"duplicate constraint", [](json& j) { j["joints"].push_back({{"type", "clamp"}, {"node", "beam:0"}}); },

@@ -1,0 +1,91 @@
+// Validation and dispatch of an analysis (see analysis.hpp).
+#include "engine/analysis/analysis.hpp"
+
+#include "engine/base/errors.hpp"
+#include "engine/base/format.hpp"
+
+namespace ancf {
+
+AlphaScheme SchemeOf(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::kNewmark:
+      return AlphaScheme::kNewmark;
+    case Integrator::kHht:
+      return AlphaScheme::kHht;
+    case Integrator::kGeneralizedAlpha:
+    case Integrator::kIda:
+      break;
+  }
+  return AlphaScheme::kGeneralizedAlpha;
+}
+
+void Validate(const Analysis& a) {
+  switch (a.type) {
+    case AnalysisType::kStatic:
+      Validate(a.statics);
+      return;
+    case AnalysisType::kDynamic:
+      Validate(a.dynamic, 0);
+      if (a.integrator == Integrator::kIda) {
+        Validate(a.ida);
+      } else {
+        Validate(a.alpha);
+        RequireParameter(a.alpha.dt <= a.dynamic.t_end - a.dynamic.t0, "dt", a.alpha.dt, "s",
+                         "<= t_end - t0 = " + FormatNumber(a.dynamic.t_end - a.dynamic.t0) + " s");
+      }
+      return;
+    case AnalysisType::kModal:
+      Validate(a.modal);
+      if (a.prestress) WithinObject("prestress", [&]() { Validate(a.statics); });
+      return;
+  }
+}
+
+const SolveReport& AnalysisResult::report() const {
+  switch (type) {
+    case AnalysisType::kStatic:
+      return statics.report;
+    case AnalysisType::kDynamic:
+      return trajectory.report;
+    case AnalysisType::kModal:
+      break;
+  }
+  return prestress && !statics.report.ok() ? statics.report : modes.report;
+}
+
+AnalysisResult RunAnalysis(const Assembly& assembly, const Analysis& a, const SampleCallback& on_sample) {
+  Validate(a);
+  AnalysisResult result;
+  result.type = a.type;
+  result.prestress = a.type == AnalysisType::kModal && a.prestress;
+  const Model& model = assembly.model();
+  switch (a.type) {
+    case AnalysisType::kStatic:
+      result.statics = SolveStatics(assembly, a.statics);
+      break;
+    case AnalysisType::kDynamic:
+      if (a.integrator == Integrator::kIda) {
+        result.trajectory = IntegrateIda(assembly, a.dynamic, a.ida, on_sample);
+      } else {
+        GeneralizedAlphaSettings alpha = a.alpha;
+        alpha.scheme = SchemeOf(a.integrator);
+        result.trajectory = IntegrateGeneralizedAlpha(assembly, a.dynamic, alpha, on_sample);
+      }
+      break;
+    case AnalysisType::kModal: {
+      // About the reference, or about the static equilibrium under the loads.
+      Eigen::VectorXd q = model.reference(), lambda = Eigen::VectorXd::Zero(assembly.num_lambda());
+      if (a.prestress) {
+        result.statics = SolveStatics(assembly, a.statics);
+        if (!result.statics.report.ok()) break;
+        q = result.statics.q;
+        lambda = result.statics.lambda;
+      }
+      result.modes = ComputeModes(assembly, q, lambda, a.modal);
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace ancf

@@ -1,0 +1,323 @@
+// Model files, reading: strict JSON (every key known, every value typed) with the kinds from
+// their registry (model_kinds.hpp); then ValidateModelFile: the checks that need the whole
+// description (names, references) and the values' ranges, by the engine's Validate functions
+// with the JSON path put in front.
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/base/names.hpp"
+#include "engine/io/json_reader.hpp"
+#include "engine/io/model_file.hpp"
+#include "engine/io/model_kinds.hpp"
+
+namespace ancf {
+namespace {
+
+using json_io::Child;
+using json_io::Fail;
+using json_io::FailType;
+using json_io::Item;
+using json_io::json;
+using json_io::ObjectReader;
+using json_io::PeekChoice;
+using json_io::Prefixed;
+
+NodeRef ReadNode(const ObjectReader& r, std::string_view key, bool allow_ground, std::optional<NodeRef> fallback = {}) {
+  if (!r.Has(key) && fallback) return *fallback;
+  NodeRef ref = ParseNodeRef(r.String(key), r.Path(key));
+  if (ref.is_ground() && !allow_ground) Fail(r.Path(key), "'ground' is not allowed here, expected a body node");
+  return ref;
+}
+
+MaterialEntry ReadMaterial(const json& j, const std::string& path) {
+  const ObjectReader r(j, path, {"name", "E", "nu", "rho", "damping"});
+  MaterialEntry m;
+  m.name = r.String("name");
+  if (m.name.empty()) Fail(r.Path("name"), "empty, expected a name");
+  m.material.E = r.Number("E", "Pa");
+  m.material.nu = r.Number("nu", "-");
+  m.material.rho = r.Number("rho", "kg/m3");
+  m.material.damping = r.Number("damping", "s", 0.0);
+  return m;
+}
+
+BodyEntry ReadBody(const json& j, const std::string& path) {
+  const ObjectReader r(j, path, {"name", "material", "start", "axis", "y_axis", "length", "elements", "section", "taper",
+                                 "formulation", "quadrature"});
+  BodyEntry b;
+  TaperedBeamSpec& s = b.spec;
+  s.name = r.String("name");
+  b.material = r.String("material");
+  s.start = r.Vector("start", "m", Vec3::Zero());
+  s.axis = r.Vector("axis", "-", Vec3::UnitX());
+  s.y_axis = r.Vector("y_axis", "-", Vec3::UnitY());
+  s.length = r.Number("length", "m");
+  s.elements = r.Integer("elements");
+  // Section sides at the start (a0, b0) and the end (a1, b1).
+  const ObjectReader sec(r.Required("section", "an object {a0, a1, b0, b1} [m]"), r.Path("section"),
+                         {"a0", "a1", "b0", "b1"});
+  s.section = Section{sec.Number("a0", "m"), sec.Number("a1", "m"), sec.Number("b0", "m"), sec.Number("b1", "m")};
+  s.taper = ParseTaper(r.Choice("taper", NamesOf(kTaperNames), "II"));
+  s.formulation = ParseFormulation(r.Choice("formulation", NamesOf(kFormulationNames), "continuum"));
+  // Gauss points per direction: an array of 3 integers.
+  if (r.Has("quadrature")) {
+    const json& q = r.Required("quadrature", "");
+    const std::string expected = "an array of 3 integers nx, ny, nz";
+    if (!q.is_array() || q.size() != 3) FailType(r.Path("quadrature"), q, expected);
+    std::array<int, 3> n{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!q[i].is_number_integer()) FailType(Item(r.Path("quadrature"), i), q[i], "an integer");
+      const long long v = q[i].get<long long>();
+      if (v < -2147483647LL || v > 2147483647LL) FailType(Item(r.Path("quadrature"), i), q[i], "an integer of at most 9 digits");
+      n[i] = static_cast<int>(v);
+    }
+    s.quadrature = Quadrature{n[0], n[1], n[2]};
+  }
+  return b;
+}
+
+JointEntry ReadJoint(const json& j, const std::string& path) {
+  const JointKind& kind = *FindKind(JointKinds(), PeekChoice(j, path, "type", KindNames(JointKinds())));
+  std::vector<std::string_view> keys = {"type", "name", "node", "to"};
+  keys.insert(keys.end(), kind.keys.begin(), kind.keys.end());
+  const ObjectReader r(j, path, keys);
+  JointEntry e;
+  e.kind = std::string(kind.name);
+  e.name = r.String("name", std::string());
+  e.node = ReadNode(r, "node", false);
+  // "to": a second body node, or ground.
+  if (kind.two_nodes) {
+    e.other = ReadNode(r, "to", true);
+    if (e.other.is_ground()) {
+      Fail(r.Path("to"), "'ground': a " + e.kind + " joint connects two body nodes (use " + std::string(kind.ground_kind) +
+                             " for ground)");
+    }
+  } else {
+    e.other = ReadNode(r, "to", true, NodeRef::Ground());
+    if (!e.other.is_ground()) Fail(r.Path("to"), "'" + e.other.ToString() + "', a " + e.kind + " joint attaches to 'ground'");
+  }
+  kind.read(r, e);
+  return e;
+}
+
+LoadEntry ReadLoad(const json& j, const std::string& path) {
+  const LoadKind& kind = *FindKind(LoadKinds(), PeekChoice(j, path, "type", KindNames(LoadKinds())));
+  std::vector<std::string_view> keys = {"type", kind.value_key, "function"};
+  if (kind.on_node) keys.push_back("node");
+  const ObjectReader r(j, path, keys);
+  LoadEntry l;
+  l.kind = std::string(kind.name);
+  if (kind.on_node) l.node = ReadNode(r, "node", false);
+  l.value = r.Vector(kind.value_key, kind.value_unit);
+  l.function = ReadTimeFunction(r, "function");
+  return l;
+}
+
+Analysis ReadAnalysis(const json& j, const std::string& path) {
+  const std::string type = PeekChoice(j, path, "type", KindNames(AnalysisKinds()));
+  return FindKind(AnalysisKinds(), type)->read(j, path);
+}
+
+ProbeEntry ReadProbe(const json& j, const std::string& path) {
+  const ProbeKind& kind = *FindKind(ProbeKinds(), PeekChoice(j, path, "type", KindNames(ProbeKinds())));
+  std::vector<std::string_view> keys = {"type", "name"};
+  if (kind.target == ProbeKind::Target::kNode) keys.push_back("node");
+  if (kind.target == ProbeKind::Target::kJoint) keys.push_back("joint");
+  const ObjectReader r(j, path, keys);
+  ProbeEntry p;
+  p.kind = std::string(kind.name);
+  p.name = r.String("name", std::string());
+  if (kind.target == ProbeKind::Target::kNode) p.node = ReadNode(r, "node", false);
+  if (kind.target == ProbeKind::Target::kJoint) p.joint = r.String("joint");
+  return p;
+}
+
+OutputEntry ReadOutputs(const json& j, const std::string& path) {
+  const ObjectReader r(j, path, {"summary", "csv", "vtk", "probes"});
+  OutputEntry o;
+  o.summary = r.String("summary", o.summary);
+  o.csv = r.String("csv", o.csv);
+  o.vtk = r.String("vtk", o.vtk);
+  if (o.summary.empty()) Fail(r.Path("summary"), "empty, expected a file name");
+  if (o.csv.empty()) Fail(r.Path("csv"), "empty, expected a file name");
+  const json& probes = r.Array("probes", false, "an array of probes");
+  for (std::size_t i = 0; i < probes.size(); ++i) o.probes.push_back(ReadProbe(probes[i], Item(r.Path("probes"), i)));
+  return o;
+}
+
+const BodyEntry* FindBody(const ModelFile& f, const std::string& name) {
+  for (const BodyEntry& b : f.bodies) {
+    if (b.spec.name == name) return &b;
+  }
+  return nullptr;
+}
+
+// A NodeRef names an existing body and a node index within it.
+void CheckNodeRef(const ModelFile& f, const NodeRef& ref, const std::string& path) {
+  if (ref.is_ground()) return;
+  const BodyEntry* body = FindBody(f, ref.body);
+  if (body == nullptr) {
+    std::vector<std::string_view> names;
+    for (const BodyEntry& b : f.bodies) names.push_back(b.spec.name);
+    Fail(path, std::string("'") + ref.ToString() + "': no body named '" + ref.body + "' (bodies: " + JoinNames(names) + ")");
+  }
+  if (ref.where == NodeRef::Where::kIndex && (ref.index < 0 || ref.index > body->spec.elements)) {
+    Fail(path, std::string("'") + ref.ToString() + "': node index " + std::to_string(ref.index) + " out of range (body '" + ref.body +
+                   "' has nodes 0.." + std::to_string(body->spec.elements) + ")");
+  }
+}
+
+}  // namespace
+
+std::string NodeRef::ToString() const {
+  switch (where) {
+    case Where::kGround: return "ground";
+    case Where::kStart: return body + ":start";
+    case Where::kEnd: return body + ":end";
+    case Where::kIndex: return body + ":" + std::to_string(index);
+  }
+  return "ground";
+}
+
+NodeRef ParseNodeRef(const std::string& text, const std::string& path) {
+  if (text == "ground") return NodeRef::Ground();
+  const std::size_t colon = text.rfind(':');
+  const std::string expected = "', expected \"BODY:INDEX\", \"BODY:start\", \"BODY:end\" or \"ground\"";
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) Fail(path, "'" + text + expected);
+  const std::string body = text.substr(0, colon), where = text.substr(colon + 1);
+  if (where == "start") return NodeRef::Start(body);
+  if (where == "end") return NodeRef::End(body);
+  if (where.size() > 9 || !std::all_of(where.begin(), where.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    Fail(path, "'" + text + expected);
+  }
+  return NodeRef::Index(body, std::stoi(where));
+}
+
+std::string ProbeName(const ProbeEntry& probe, int index) {
+  if (!probe.name.empty()) return probe.name;
+  // The kind, then its target ("position_beam_end", "reaction_pin", "energy_2").
+  std::string name = probe.kind;
+  const ProbeKind* kind = FindKind(ProbeKinds(), probe.kind);
+  const ProbeKind::Target target = kind ? kind->target : ProbeKind::Target::kNone;
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "_" + std::string.
+  if (target == ProbeKind::Target::kJoint) {
+    name += '_';
+    name += probe.joint;
+  } else if (target == ProbeKind::Target::kNode) {
+    std::string node = probe.node.ToString();
+    std::replace(node.begin(), node.end(), ':', '_');
+    name += '_';
+    name += node;
+  } else if (index > 0) {
+    name += '_';
+    name += std::to_string(index);
+  }
+  return name;
+}
+
+ModelFile ReadModelFile(const json& j) {
+  const ObjectReader top(j, "", {"version", "title", "materials", "bodies", "joints", "loads", "analysis", "outputs"});
+  ModelFile f;
+  if (top.Has("version")) {
+    const int version = top.Integer("version");
+    if (version != kModelFileVersion) Fail("version", std::to_string(version) + ", expected " + std::to_string(kModelFileVersion));
+  }
+  f.title = top.String("title", std::string());
+  const json& materials = top.Array("materials", true, "an array of materials");
+  for (std::size_t i = 0; i < materials.size(); ++i) f.materials.push_back(ReadMaterial(materials[i], Item("materials", i)));
+  const json& bodies = top.Array("bodies", true, "an array of bodies");
+  for (std::size_t i = 0; i < bodies.size(); ++i) f.bodies.push_back(ReadBody(bodies[i], Item("bodies", i)));
+  const json& joints = top.Array("joints", false, "an array of joints");
+  for (std::size_t i = 0; i < joints.size(); ++i) f.joints.push_back(ReadJoint(joints[i], Item("joints", i)));
+  const json& loads = top.Array("loads", false, "an array of loads");
+  for (std::size_t i = 0; i < loads.size(); ++i) f.loads.push_back(ReadLoad(loads[i], Item("loads", i)));
+  f.analysis = ReadAnalysis(top.Required("analysis", "an object with \"type\": static, dynamic or modal"), "analysis");
+  if (top.Has("outputs")) f.outputs = ReadOutputs(top.Required("outputs", ""), "outputs");
+  ValidateModelFile(f);
+  return f;
+}
+
+ModelFile ReadModelFileText(const std::string& text) { return ReadModelFile(json_io::ParseText(text)); }
+
+ModelFile LoadModelFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open the file for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ReadModelFileText(text.str());
+}
+
+void ValidateModelFile(const ModelFile& f) {
+  // Materials and bodies: unique names, known kinds, existing materials, valid values.
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < f.materials.size(); ++i) {
+    if (!names.insert(f.materials[i].name).second) {
+      Fail(Item("materials", i) + ".name", "'" + f.materials[i].name + "' is used twice");
+    }
+    Prefixed(Item("materials", i), [&]() { Validate(f.materials[i].material); });
+  }
+  if (f.bodies.empty()) Fail("bodies", "[], expected at least one body");
+  names.clear();
+  for (std::size_t i = 0; i < f.bodies.size(); ++i) {
+    const BodyEntry& b = f.bodies[i];
+    const std::string path = Item("bodies", i);
+    const std::string& name = b.spec.name;
+    if (name.empty() || name == "ground" || name.find(':') != std::string::npos) {
+      Fail(path + ".name", "'" + name + "', expected a nonempty name without ':' other than 'ground'");
+    }
+    if (!names.insert(name).second) Fail(path + ".name", "'" + name + "' is used twice");
+    const bool known = std::any_of(f.materials.begin(), f.materials.end(),
+                                   [&](const MaterialEntry& m) { return m.name == b.material; });
+    if (!known) {
+      std::vector<std::string_view> materials;
+      for (const MaterialEntry& m : f.materials) materials.push_back(m.name);
+      Fail(path + ".material", "'" + b.material + "': no material of that name (materials: " + JoinNames(materials) + ")");
+    }
+    Prefixed(path, [&]() { Validate(b.spec); });
+  }
+  // Joints: known kinds, unique names, nodes that exist.
+  names.clear();
+  for (std::size_t i = 0; i < f.joints.size(); ++i) {
+    const JointEntry& jt = f.joints[i];
+    const std::string path = Item("joints", i);
+    if (FindKind(JointKinds(), jt.kind) == nullptr) {
+      Fail(path + ".type", "'" + jt.kind + "', expected one of: " + JoinNames(KindNames(JointKinds())));
+    }
+    if (!jt.name.empty() && !names.insert(jt.name).second) Fail(path + ".name", "'" + jt.name + "' is used twice");
+    if (jt.node.is_ground()) Fail(path + ".node", "'ground' is not allowed here, expected a body node");
+    CheckNodeRef(f, jt.node, path + ".node");
+    CheckNodeRef(f, jt.other, path + ".to");
+  }
+  // Loads: known kinds on existing nodes.
+  for (std::size_t i = 0; i < f.loads.size(); ++i) {
+    const LoadKind* kind = FindKind(LoadKinds(), f.loads[i].kind);
+    if (kind == nullptr) {
+      Fail(Item("loads", i) + ".type", "'" + f.loads[i].kind + "', expected one of: " + JoinNames(KindNames(LoadKinds())));
+    }
+    if (kind->on_node) CheckNodeRef(f, f.loads[i].node, Item("loads", i) + ".node");
+  }
+  // The analysis' settings.
+  Prefixed("analysis", [&]() { Validate(f.analysis); });
+  // Probes: known kinds, existing nodes and joints, velocities only in dynamics, unique names.
+  std::set<std::string> probe_names;
+  for (std::size_t i = 0; i < f.outputs.probes.size(); ++i) {
+    const ProbeEntry& p = f.outputs.probes[i];
+    const std::string path = Item("outputs.probes", i);
+    const ProbeKind* kind = FindKind(ProbeKinds(), p.kind);
+    if (kind == nullptr) Fail(path + ".type", "'" + p.kind + "', expected one of: " + JoinNames(KindNames(ProbeKinds())));
+    if (kind->target == ProbeKind::Target::kJoint && !names.contains(p.joint)) {
+      Fail(path + ".joint", "'" + p.joint + "': no joint of that name (give the joint a \"name\")");
+    }
+    if (kind->target == ProbeKind::Target::kNode) CheckNodeRef(f, p.node, path + ".node");
+    if (kind->dynamic_only && f.analysis.type != AnalysisType::kDynamic) {
+      Fail(path + ".type", "'" + p.kind + "' needs a dynamic analysis");
+    }
+    const std::string name = ProbeName(p, static_cast<int>(i));
+    if (!probe_names.insert(name).second) Fail(path + ".name", "'" + name + "' is used twice");
+  }
+}
+
+}  // namespace ancf

@@ -1,0 +1,94 @@
+// Model files, writing: the inverse of the reader (keys in the order of docs/model-format.md),
+// each kind through its registry entry (model_kinds.hpp).
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "engine/io/json_reader.hpp"
+#include "engine/io/model_file.hpp"
+#include "engine/io/model_kinds.hpp"
+
+namespace ancf {
+
+using json_io::ojson;
+using json_io::Values;
+
+nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
+  ojson j;
+  j["version"] = kModelFileVersion;
+  if (!f.title.empty()) j["title"] = f.title;
+  j["materials"] = ojson::array();
+  for (const MaterialEntry& m : f.materials) {
+    j["materials"].push_back({{"name", m.name},
+                              {"E", m.material.E},
+                              {"nu", m.material.nu},
+                              {"rho", m.material.rho},
+                              {"damping", m.material.damping}});
+  }
+  j["bodies"] = ojson::array();
+  for (const BodyEntry& b : f.bodies) {
+    const TaperedBeamSpec& s = b.spec;
+    j["bodies"].push_back({{"name", s.name},
+                           {"material", b.material},
+                           {"start", Values(s.start)},
+                           {"axis", Values(s.axis)},
+                           {"y_axis", Values(s.y_axis)},
+                           {"length", s.length},
+                           {"elements", s.elements},
+                           {"section", {{"a0", s.section.a0}, {"a1", s.section.a1}, {"b0", s.section.b0}, {"b1", s.section.b1}}},
+                           {"taper", std::string(ToString(s.taper))},
+                           {"formulation", std::string(ToString(s.formulation))},
+                           {"quadrature", {s.quadrature.nx, s.quadrature.ny, s.quadrature.nz}}});
+  }
+  j["joints"] = ojson::array();
+  for (const JointEntry& e : f.joints) {
+    ojson jt = {{"type", e.kind}, {"node", e.node.ToString()}, {"to", e.other.ToString()}};
+    if (!e.name.empty()) jt["name"] = e.name;
+    if (const JointKind* kind = FindKind(JointKinds(), e.kind)) kind->write(e, jt);
+    j["joints"].push_back(jt);
+  }
+  j["loads"] = ojson::array();
+  for (const LoadEntry& l : f.loads) {
+    const LoadKind* kind = FindKind(LoadKinds(), l.kind);
+    ojson jl = {{"type", l.kind}};
+    if (kind && kind->on_node) jl["node"] = l.node.ToString();
+    jl[std::string(kind ? kind->value_key : "value")] = Values(l.value);
+    if (l.function.kind != TimeFunction::Kind::kConstant) jl["function"] = WriteTimeFunction(l.function);
+    j["loads"].push_back(jl);
+  }
+  // Analysis: the settings of its type only; NaN (derived) and infinite (no limit) are omitted.
+  ojson ja = {{"type", std::string(ToString(f.analysis.type))}};
+  for (const AnalysisKind& kind : AnalysisKinds()) {
+    if (kind.type == f.analysis.type) kind.write(f.analysis, ja);
+  }
+  j["analysis"] = ja;
+  ojson jo = {{"summary", f.outputs.summary}, {"csv", f.outputs.csv}, {"probes", ojson::array()}};
+  if (!f.outputs.vtk.empty()) jo["vtk"] = f.outputs.vtk;
+  for (const ProbeEntry& p : f.outputs.probes) {
+    ojson jp = {{"type", p.kind}};
+    if (!p.name.empty()) jp["name"] = p.name;
+    const ProbeKind* kind = FindKind(ProbeKinds(), p.kind);
+    if (kind && kind->target == ProbeKind::Target::kJoint) jp["joint"] = p.joint;
+    if (kind && kind->target == ProbeKind::Target::kNode) jp["node"] = p.node.ToString();
+    jo["probes"].push_back(jp);
+  }
+  j["outputs"] = jo;
+  return j;
+}
+
+void SaveModelFile(const ModelFile& file, const std::string& path) {
+  // Next to the target, then renamed into place: an interrupted write never leaves a truncated file.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::invalid_argument(path + ": cannot open the file for writing");
+    out << WriteModelFile(file).dump(2) << "\n";
+    out.flush();
+    if (!out) throw std::invalid_argument(path + ": write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::invalid_argument(path + ": cannot rename the temporary file: " + ec.message());
+}
+
+}  // namespace ancf
