@@ -19,8 +19,7 @@ ancf::BeamElement PaperElement(ancf::Taper taper, ancf::Formulation formulation 
   }
   ancf::Material material;
   material.damping = damping;
-  return ancf::BeamElement(e0, ancf::Section{0.01, 0.03, 0.01, 0.03}, material, taper, ancf::Quadrature{},
-                           formulation);
+  return ancf::BeamElement(e0, ancf::Section{0.01, 0.03, 0.01, 0.03}, material, taper, ancf::Quadrature{}, formulation);
 }
 
 Vec24 DeformedState(const ancf::BeamElement& el) {

@@ -127,8 +127,8 @@ void BM_StaticNewton(benchmark::State& state) {
   const ancf::Assembly& a = *s.assembly;
   const int n = a.num_q(), m = a.num_lambda();
   const std::size_t before = HeapBytes();
-  const ancf::BlockSystem kkt(n + m, {{&a.qq_pattern(), 0, 0, false}, {&a.g_pattern(), n, 0, false},
-                                      {&a.g_pattern(), 0, n, true}});
+  const ancf::BlockSystem kkt(
+      n + m, {{&a.qq_pattern(), 0, 0, false}, {&a.g_pattern(), n, 0, false}, {&a.g_pattern(), 0, n, true}});
   std::vector<double> gvals(static_cast<std::size_t>(a.g_pattern().nnz()));
   std::vector<double> values(static_cast<std::size_t>(kkt.pattern().nnz()));
   Eigen::VectorXd Q(n), rhs(n + m);
@@ -202,12 +202,12 @@ void Sizes(benchmark::internal::Benchmark* b) {
 
 // Every one-thread run first: once an OpenMP team has run, later one-thread runs in the same
 // process were measured up to 40 % slower on this machine kind.
-#define ANCF_SCALING_BENCHMARKS(threads)                                                                    \
-  BENCHMARK(BM_Forces)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond);                            \
-  BENCHMARK(BM_Tangent)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond);                           \
-  BENCHMARK(BM_TangentKernels)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond);                    \
-  BENCHMARK(BM_StaticNewton)->Apply(Sizes<threads>)->Unit(benchmark::kMillisecond);                      \
-  BENCHMARK(BM_IdaJacobian)->Apply(Sizes<threads>)->Unit(benchmark::kMillisecond);                       \
+#define ANCF_SCALING_BENCHMARKS(threads)                                              \
+  BENCHMARK(BM_Forces)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond);         \
+  BENCHMARK(BM_Tangent)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond);        \
+  BENCHMARK(BM_TangentKernels)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond); \
+  BENCHMARK(BM_StaticNewton)->Apply(Sizes<threads>)->Unit(benchmark::kMillisecond);   \
+  BENCHMARK(BM_IdaJacobian)->Apply(Sizes<threads>)->Unit(benchmark::kMillisecond);    \
   BENCHMARK(BM_AlphaStep)->Apply(Sizes<threads>)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond)
 
 ANCF_SCALING_BENCHMARKS(1);

@@ -57,9 +57,9 @@ std::unique_ptr<Constraint> MakeNodeEquality(std::string kind, std::string descr
   const int offset_a = node_a < node_b ? 0 : count, offset_b = node_a < node_b ? count : 0;
   A.block(0, offset_a, count, count).setIdentity();
   A.block(0, offset_b, count, count) = -Eigen::MatrixXd::Identity(count, count);
-  return std::make_unique<LinearConstraint>(std::move(kind), std::move(description),
-                                            NodePairDofs(node_a, node_b, first, count), std::vector<int>{node_a, node_b},
-                                            std::move(A), Eigen::VectorXd::Zero(count));
+  return std::make_unique<LinearConstraint>(
+      std::move(kind), std::move(description), NodePairDofs(node_a, node_b, first, count),
+      std::vector<int>{node_a, node_b}, std::move(A), Eigen::VectorXd::Zero(count));
 }
 
 }  // namespace ancf

@@ -20,8 +20,8 @@ std::string UnitOf(int component) { return component < kSlopeX ? "m" : "(dimensi
 // Throw "prescribed motion <name> = <value> <unit>: must be finite" unless value is finite.
 void RequireFiniteValue(const char* name, double value, int component) {
   if (std::isfinite(value)) return;
-  throw std::invalid_argument(std::string(kOwner) + " " + name + " = " + FormatNumber(value) + " " +
-                              UnitOf(component) + ": must be finite");
+  throw std::invalid_argument(std::string(kOwner) + " " + name + " = " + FormatNumber(value) + " " + UnitOf(component) +
+                              ": must be finite");
 }
 
 }  // namespace
@@ -41,14 +41,14 @@ std::unique_ptr<Constraint> MakePrescribedMotion(int node, int component, double
     throw std::invalid_argument(std::string(kOwner) + " time function f: " + e.what());
   }
   const char* vector_names[] = {"r", "r_x", "r_y", "r_z"};
-  std::string description = "prescribed motion of node " + std::to_string(node) + " coordinate " +
-                            std::to_string(component) + " (";
+  std::string description =
+      "prescribed motion of node " + std::to_string(node) + " coordinate " + std::to_string(component) + " (";
   description += "xyz"[component % 3];
   description += std::string(" of ") + vector_names[component / 3] + "): " + FormatNumber(q0) + " + " +
                  FormatNumber(amplitude) + " " + UnitOf(component) + " x " + f.Describe();
-  return std::make_unique<LinearConstraint>("prescribed", description, std::vector<int>{NodeDof(node, component)},
-                                            std::vector<int>{node}, Eigen::MatrixXd::Ones(1, 1),
-                                            Eigen::VectorXd::Constant(1, q0), Eigen::VectorXd::Constant(1, amplitude), f);
+  return std::make_unique<LinearConstraint>(
+      "prescribed", description, std::vector<int>{NodeDof(node, component)}, std::vector<int>{node},
+      Eigen::MatrixXd::Ones(1, 1), Eigen::VectorXd::Constant(1, q0), Eigen::VectorXd::Constant(1, amplitude), f);
 }
 
 }  // namespace ancf

@@ -30,9 +30,10 @@ int AxialGradient(const NodeVector& q0, const Vec3& n, const Vec3& axis) {
     const double length = r_k.norm();
     if (length > 0.0 && r_k.cross(n).norm() <= kRevoluteParallelTolerance * length) return offset;
   }
-  throw std::invalid_argument(std::string(kOwner) + " axis n = " + FormatVector(axis) +
-                              " (dimensionless): no gradient r_x, r_y, r_z of q0 is parallel to it within relative tolerance " +
-                              FormatNumber(kRevoluteParallelTolerance));
+  throw std::invalid_argument(
+      std::string(kOwner) + " axis n = " + FormatVector(axis) +
+      " (dimensionless): no gradient r_x, r_y, r_z of q0 is parallel to it within relative tolerance " +
+      FormatNumber(kRevoluteParallelTolerance));
 }
 
 // A unit vector perpendicular to the unit n: the coordinate axis least aligned with n, with its
@@ -64,11 +65,11 @@ std::unique_ptr<Constraint> MakeRevoluteToGround(int node, const NodeVector& q0,
   Eigen::VectorXd c = Eigen::VectorXd::Zero(5);
   c.head<3>() = point;
   const char* gradient_names[] = {"r_x", "r_y", "r_z"};
-  return std::make_unique<LinearConstraint>(
-      "revolute",
-      "revolute joint at node " + std::to_string(node) + " to ground point " + FormatVector(point) + " m about axis " +
-          FormatVector(n) + " (" + gradient_names[(gradient - kSlopeX) / 3] + " kept parallel)",
-      std::move(dofs), std::vector<int>{node}, std::move(A), std::move(c));
+  return std::make_unique<LinearConstraint>("revolute",
+                                            "revolute joint at node " + std::to_string(node) + " to ground point " +
+                                                FormatVector(point) + " m about axis " + FormatVector(n) + " (" +
+                                                gradient_names[(gradient - kSlopeX) / 3] + " kept parallel)",
+                                            std::move(dofs), std::vector<int>{node}, std::move(A), std::move(c));
 }
 
 }  // namespace ancf

@@ -26,7 +26,8 @@ std::unique_ptr<Constraint> MakeRoller(int node, std::array<bool, 3> fixed, cons
   RequireFinite("roller", "point p", point, "m");
   const auto n = static_cast<Eigen::Index>(dofs.size());
   return std::make_unique<LinearConstraint>(
-      "roller", "roller at node " + std::to_string(node) + " fixing " + names + " at point " + FormatVector(point) + " m",
+      "roller",
+      "roller at node " + std::to_string(node) + " fixing " + names + " at point " + FormatVector(point) + " m",
       std::move(dofs), std::vector<int>{node}, Eigen::MatrixXd::Identity(n, n),
       Eigen::Map<const Eigen::VectorXd>(targets.data(), n));
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate the README figures under docs/figures/ from fresh scenario runs (needs
+# Regenerate the figures under docs/figures/ from fresh scenario runs (needs
 # python3-matplotlib, used through Debian's /usr/bin/python3; scripts/install-deps.sh installs it).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Install the Debian 12 packages that ancfdae's build, tests and benchmarks need (clang,
 # libclang-rt-14-dev and llvm: the sanitizer build, libFuzzer, and llvm-symbolizer for readable
-# sanitizer reports). Idempotent: installs only what is missing (after apt-get update) and prints
-# what it installs. Run as root (or with sudo available).
+# sanitizer reports; clang-format: the format check). Idempotent: installs only what is missing
+# (after apt-get update) and prints what it installs. Run as root (or with sudo available).
 set -euo pipefail
 
 packages=(
   g++ cmake ninja-build
-  clang libclang-rt-14-dev llvm
+  clang libclang-rt-14-dev llvm clang-format
   libsundials-dev libsuitesparse-dev libeigen3-dev
   libcli11-dev nlohmann-json3-dev libspectra-dev
   libgtest-dev libbenchmark-dev

@@ -3,14 +3,14 @@
 # executables included; CI runs it from scripts/test.sh. Any sanitizer report fails the run: the
 # build does not recover (-fno-sanitize-recover=all), and every report is also written to
 # build-asan/sanitizer-reports/, which must stay empty (a report in an executable that a test
-# expects to fail would otherwise pass unnoticed). No test is skipped (README "Sanitizers and
-# fuzzing": measured times).
+# expects to fail would otherwise pass unnoticed). No test is skipped (docs/reliability.md,
+# section 6: measured times).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build="$root/build-asan"
 "$root/scripts/install-deps.sh"
 # clang, Debug (assertions on: no NDEBUG) at -O1 without -g: the cheapest configuration measured
-# (README); add -gline-tables-only to CMAKE_CXX_FLAGS_DEBUG for line numbers in reports.
+# (docs/reliability.md, section 6); add -gline-tables-only to CMAKE_CXX_FLAGS_DEBUG for line numbers in reports.
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DANCFDAE_SANITIZE=ON -DANCFDAE_BUILD_BENCH=OFF -DANCFDAE_WERROR=ON >/dev/null
 start=$SECONDS

@@ -45,3 +45,9 @@ add_subdirectory(constraints)
 gtest_discover_tests(ancfdae_tests DISCOVERY_TIMEOUT 60)
 # The include graph points down the layers (scripts/check-layers.sh).
 add_test(NAME include_layers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh)
+# The sources follow .clang-format (scripts/check-format.sh); clang-format is one of the Debian
+# packages scripts/install-deps.sh installs.
+find_program(ANCFDAE_CLANG_FORMAT clang-format)
+if(ANCFDAE_CLANG_FORMAT)
+  add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+endif()

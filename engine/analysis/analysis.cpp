@@ -8,22 +8,17 @@ namespace ancf {
 
 AlphaScheme SchemeOf(Integrator integrator) {
   switch (integrator) {
-    case Integrator::kNewmark:
-      return AlphaScheme::kNewmark;
-    case Integrator::kHht:
-      return AlphaScheme::kHht;
+    case Integrator::kNewmark: return AlphaScheme::kNewmark;
+    case Integrator::kHht: return AlphaScheme::kHht;
     case Integrator::kGeneralizedAlpha:
-    case Integrator::kIda:
-      break;
+    case Integrator::kIda: break;
   }
   return AlphaScheme::kGeneralizedAlpha;
 }
 
 void Validate(const Analysis& a) {
   switch (a.type) {
-    case AnalysisType::kStatic:
-      Validate(a.statics);
-      return;
+    case AnalysisType::kStatic: Validate(a.statics); return;
     case AnalysisType::kDynamic:
       Validate(a.dynamic, 0);
       if (a.integrator == Integrator::kIda) {
@@ -43,12 +38,9 @@ void Validate(const Analysis& a) {
 
 const SolveReport& AnalysisResult::report() const {
   switch (type) {
-    case AnalysisType::kStatic:
-      return statics.report;
-    case AnalysisType::kDynamic:
-      return trajectory.report;
-    case AnalysisType::kModal:
-      break;
+    case AnalysisType::kStatic: return statics.report;
+    case AnalysisType::kDynamic: return trajectory.report;
+    case AnalysisType::kModal: break;
   }
   return prestress && !statics.report.ok() ? statics.report : modes.report;
 }
@@ -60,9 +52,7 @@ AnalysisResult RunAnalysis(const Assembly& assembly, const Analysis& a, const Sa
   result.prestress = a.type == AnalysisType::kModal && a.prestress;
   const Model& model = assembly.model();
   switch (a.type) {
-    case AnalysisType::kStatic:
-      result.statics = SolveStatics(assembly, a.statics);
-      break;
+    case AnalysisType::kStatic: result.statics = SolveStatics(assembly, a.statics); break;
     case AnalysisType::kDynamic:
       if (a.integrator == Integrator::kIda) {
         result.trajectory = IntegrateIda(assembly, a.dynamic, a.ida, on_sample);

@@ -22,10 +22,11 @@ inline std::string_view ToString(AnalysisType type) { return NameOf(kAnalysisTyp
 
 // The integrator of a dynamic analysis: IDA, or a scheme of the built-in stepper.
 enum class Integrator { kIda, kGeneralizedAlpha, kNewmark, kHht };
-inline constexpr std::array<Named<Integrator>, 4> kIntegratorNames{{{Integrator::kIda, "ida"},
-                                                                    {Integrator::kGeneralizedAlpha, "generalized-alpha"},
-                                                                    {Integrator::kNewmark, "newmark"},
-                                                                    {Integrator::kHht, "hht"}}};
+inline constexpr std::array<Named<Integrator>, 4> kIntegratorNames{
+    {{Integrator::kIda, "ida"},
+     {Integrator::kGeneralizedAlpha, "generalized-alpha"},
+     {Integrator::kNewmark, "newmark"},
+     {Integrator::kHht, "hht"}}};
 inline std::string_view ToString(Integrator integrator) { return NameOf(kIntegratorNames, integrator); }
 // Throws InvalidParameter(key) naming the value and the choices.
 inline Integrator ParseIntegrator(std::string_view name, std::string_view key = "integrator") {
@@ -55,8 +56,8 @@ struct AnalysisResult {
   AnalysisType type = AnalysisType::kStatic;
   bool prestress = false;  // a modal analysis about a static equilibrium
   StaticResult statics;    // static; the prestress of a prestressed modal analysis
-  Trajectory trajectory;  // dynamic
-  ModalResult modes;      // modal (not computed when the prestress failed)
+  Trajectory trajectory;   // dynamic
+  ModalResult modes;       // modal (not computed when the prestress failed)
   // The report that decides the outcome: the analysis', or the failed prestress'.
   const SolveReport& report() const;
 };

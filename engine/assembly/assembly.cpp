@@ -130,7 +130,8 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
   for (const NodalMoment& load : model_.moments()) {
     std::array<Index, 81> slots;
     for (int j = 0; j < 9; ++j) {
-      for (int i = 0; i < 9; ++i) slots[9 * j + i] = qq_.Find(NodeDof(load.node, kSlopeX + i), NodeDof(load.node, kSlopeX + j));
+      for (int i = 0; i < 9; ++i)
+        slots[9 * j + i] = qq_.Find(NodeDof(load.node, kSlopeX + i), NodeDof(load.node, kSlopeX + j));
     }
     moment_slots_.push_back(slots);
   }
@@ -261,8 +262,8 @@ bool Assembly::CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eig
   return ok && inverted == 0 && Q.allFinite();
 }
 
-bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK,
-                          double wC, double wM, const BlockValues& kvals) const {
+bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC,
+                          double wM, const BlockValues& kvals) const {
   // Elements: wK df/dq + wC df/dv (f_int + f_damp = -Q_int).
   // Elements whose contribution is zero for these weights (wK = 0 on an undamped element) are
   // skipped, scatter included. A non-finite element block (any NaN or Inf makes its sum
@@ -284,7 +285,8 @@ bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eig
   if (wM != 0.0) {
     for (Index c = 0; c < qq_.cols; ++c) {
       double* column = kvals.column(c);
-      for (Index k = qq_.colptr[c]; k < qq_.colptr[c + 1]; ++k) column[k] += wM * mass_values_[static_cast<std::size_t>(k)];
+      for (Index k = qq_.colptr[c]; k < qq_.colptr[c + 1]; ++k)
+        column[k] += wM * mass_values_[static_cast<std::size_t>(k)];
     }
   }
   // Load stiffness of follower moments: -dQ/dq.
@@ -309,7 +311,8 @@ bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eig
 void Assembly::AssignMass(double wM, const BlockValues& kvals) const {
   for (Index c = 0; c < qq_.cols; ++c) {
     double* column = kvals.column(c);
-    for (Index k = qq_.colptr[c]; k < qq_.colptr[c + 1]; ++k) column[k] = wM * mass_values_[static_cast<std::size_t>(k)];
+    for (Index k = qq_.colptr[c]; k < qq_.colptr[c + 1]; ++k)
+      column[k] = wM * mass_values_[static_cast<std::size_t>(k)];
   }
 }
 
@@ -336,7 +339,8 @@ void Assembly::AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q,
 void Assembly::CalcPhi(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> phi) const {
   const auto& constraints = model_.constraints();
   for (std::size_t c = 0; c < constraints.size(); ++c) {
-    constraints[c]->CalcPhi(GatherConstraint(*constraints[c], q), at, phi.segment(constraint_offset_[c], constraints[c]->size()));
+    constraints[c]->CalcPhi(GatherConstraint(*constraints[c], q), at,
+                            phi.segment(constraint_offset_[c], constraints[c]->size()));
   }
 }
 
@@ -415,7 +419,8 @@ double Assembly::GravityPotential(const Instant& at, const Eigen::VectorXd& q) c
     const Vec3 g = at.scale * load.f.Value(at.t) * load.g;
     for (const ModelElement& e : model_.elements()) {
       const Vec8& shape = e.element.gravity_shape();
-      for (int k = 0; k < kShapeFunctions; ++k) V -= shape(k) * g.dot(q.segment<3>(NodeDof(e.nodes[k / 4], 3 * (k % 4))));
+      for (int k = 0; k < kShapeFunctions; ++k)
+        V -= shape(k) * g.dot(q.segment<3>(NodeDof(e.nodes[k / 4], 3 * (k % 4))));
     }
   }
   return V;

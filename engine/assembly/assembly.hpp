@@ -1,4 +1,4 @@
-// Assembly of a validated model into fixed sparse patterns (DESIGN §1.2, §1.3): the DOF map
+// Assembly of a validated model into fixed sparse patterns (docs/theory.md §6.1–6.3): the DOF map
 // (12 coordinates per node), the coordinate pattern qq (element blocks, nodal blocks, Hessian
 // blocks of nonlinear constraints) and the constraint-Jacobian pattern G (m x n), with
 // precomputed slot indices so that every evaluation scatters into preallocated values.
@@ -12,8 +12,8 @@
 
 #include <Eigen/Core>
 
-#include "engine/model/constraint.hpp"
 #include "engine/linalg/pattern.hpp"
+#include "engine/model/constraint.hpp"
 #include "engine/model/model.hpp"
 
 namespace ancf {
@@ -91,8 +91,10 @@ class Assembly {
   // Coordinates, equations and blocks of one constraint, on the stack (no member scratch: the
   // const methods are safe to call from several threads at once).
   using ConstraintVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxConstraintDofs, 1>;
-  using ConstraintRows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintEquations, kMaxConstraintDofs>;
-  using ConstraintSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintDofs, kMaxConstraintDofs>;
+  using ConstraintRows =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintEquations, kMaxConstraintDofs>;
+  using ConstraintSquare =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintDofs, kMaxConstraintDofs>;
   // x = q[dofs()] of a constraint.
   static ConstraintVector GatherConstraint(const Constraint& c, const Eigen::VectorXd& q);
   void ScatterElement(int element, const Mat24& H, const BlockValues& kvals) const;
@@ -113,9 +115,9 @@ class Assembly {
   // Slot of the first row of node block a in local column j of each element: node a's 12 rows are
   // consecutive in every column of the pattern, so local entry (12 a + i, j) is at base + i.
   std::vector<std::array<Index, 2 * kElementDofs>> element_slots_;  // [a * 24 + j]
-  std::vector<std::vector<Index>> constraint_g_slots_;     // column-major local order
-  std::vector<std::vector<Index>> constraint_h_slots_;     // nonlinear constraints only
-  std::vector<std::array<Index, 81>> moment_slots_;        // slope block of each loaded node
+  std::vector<std::vector<Index>> constraint_g_slots_;              // column-major local order
+  std::vector<std::vector<Index>> constraint_h_slots_;              // nonlinear constraints only
+  std::vector<std::array<Index, 81>> moment_slots_;                 // slope block of each loaded node
 };
 
 }  // namespace ancf

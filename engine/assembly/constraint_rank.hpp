@@ -1,6 +1,6 @@
 // Detection of redundant or conflicting constraints: Phi_q must have full row rank at the
 // configuration where an analysis starts, otherwise the multipliers are not unique and the
-// KKT matrices are singular (notes/solvers.md §1.4).
+// KKT matrices are singular (docs/theory.md §5.3).
 #pragma once
 
 #include <Eigen/Core>

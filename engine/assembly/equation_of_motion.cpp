@@ -31,8 +31,9 @@ void EquationOfMotion::CalcForceResidual(const Eigen::VectorXd& lambda, Eigen::R
   if (m_ > 0) f.noalias() += G().transpose() * lambda;
 }
 
-void EquationOfMotion::CalcResidual(double wM, const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::VectorXd& lambda,
-                                    Eigen::Ref<Eigen::VectorXd> r, double wH, const Eigen::VectorXd* f_h) {
+void EquationOfMotion::CalcResidual(double wM, const Eigen::Ref<const Eigen::VectorXd>& a,
+                                    const Eigen::VectorXd& lambda, Eigen::Ref<Eigen::VectorXd> r, double wH,
+                                    const Eigen::VectorXd* f_h) {
   // Inertia and forces, the weighted earlier force residual, then the constraint forces.
   if (wM != 0.0) {
     assembly_.MultiplyMass(a, Ma_);

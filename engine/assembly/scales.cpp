@@ -26,7 +26,8 @@ ReferenceScales Scales(const Assembly& assembly, const Instant& loads) {
   // Axial stiffness: the largest E A at either end of an element.
   for (const ModelElement& e : model.elements()) {
     const Section& sec = e.element.section();
-    s.axial_stiffness = std::max(s.axial_stiffness, e.element.material().E * std::max(sec.a0 * sec.b0, sec.a1 * sec.b1));
+    s.axial_stiffness =
+        std::max(s.axial_stiffness, e.element.material().E * std::max(sec.a0 * sec.b0, sec.a1 * sec.b1));
   }
   return s;
 }

@@ -1,4 +1,4 @@
-// Threads of the element loops (DESIGN §1.2, issue #8). The elements are cut into chunks of up
+// Threads of the element loops (docs/theory.md §6.3). The elements are cut into chunks of up
 // to kChunkElements consecutive elements, and the element loops of the assembly run over colour
 // classes of chunks that share no node: within a class every chunk writes its own entries of the
 // force vector and of the matrix values, each chunk in element order on one thread, and classes

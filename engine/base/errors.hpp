@@ -15,7 +15,8 @@ namespace ancf {
 
 class InvalidParameter : public std::invalid_argument {
  public:
-  InvalidParameter(std::string key, const std::string& message) : std::invalid_argument(message), key_(std::move(key)) {}
+  InvalidParameter(std::string key, const std::string& message)
+      : std::invalid_argument(message), key_(std::move(key)) {}
   const std::string& key() const { return key_; }
 
  private:

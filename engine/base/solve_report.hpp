@@ -22,8 +22,8 @@ struct SolveReport {
     kTimeLimit,         // max_seconds of wall time reached
     kInterrupted,       // stopped from outside
   };
-  Status status = Status::kNoConvergence;  // until the solver reports otherwise
-  long iterations = 0;                                             // Newton iterations in all
+  Status status = Status::kNoConvergence;                           // until the solver reports otherwise
+  long iterations = 0;                                              // Newton iterations in all
   double residual_norm = std::numeric_limits<double>::quiet_NaN();  // max-norm, unscaled
   std::string message;  // the reason in words when failed; a short summary otherwise
   std::string flag;     // the solver's own return-flag name (KIN_SUCCESS, IDA_CONV_FAIL, ...)

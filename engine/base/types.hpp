@@ -1,4 +1,4 @@
-// Fixed-size Eigen types shared by the element kernels (DESIGN §2: 12 coordinates per node,
+// Fixed-size Eigen types shared by the element kernels (docs/theory.md §1.2: 12 coordinates per node,
 // element coordinates e = [node A (12), node B (12)], component 3k+i of shape function k, axis i).
 #pragma once
 

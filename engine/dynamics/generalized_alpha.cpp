@@ -1,6 +1,6 @@
 // Constant-step Newmark / HHT / generalized-alpha integration of the index-3 DAE
 //   M qdd - Q(t, q, v) + Phi_q^T lambda = 0,   Phi(q, t) = 0
-// (DESIGN §3.8, notes/solvers.md §3). All three schemes share the Newmark formulas for an
+// (docs/theory.md §8). All three schemes share the Newmark formulas for an
 // acceleration-like variable a,
 //   q_{n+1} = q_n + h v_n + h^2 [(1/2 - beta) a_n + beta a_{n+1}],
 //   v_{n+1} = v_n + h [(1 - gamma) a_n + gamma a_{n+1}],
@@ -17,8 +17,8 @@
 // matrix [S_t G^T; G 0], S_t = w_M beta' M + gamma' C_t + K_t + (G^T lambda)_q, is used with the
 // equilibrium rows scaled by s = beta h^2 and the multiplier unknown dlambda~ = s dlambda
 // (Bottasso, Bauchau & Cardona, SIAM J. Sci. Comput. 29 (2007) 397-414), so s S_t = O(1).
-#include "engine/base/errors.hpp"
 #include "engine/dynamics/generalized_alpha.hpp"
+#include "engine/base/errors.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -32,8 +32,8 @@
 
 #include "engine/assembly/equation_of_motion.hpp"
 #include "engine/assembly/scales.hpp"
-#include "engine/dynamics/initial_conditions.hpp"
 #include "engine/base/format.hpp"
+#include "engine/dynamics/initial_conditions.hpp"
 #include "engine/linalg/kkt_system.hpp"
 #include "engine/model/dofs.hpp"
 
@@ -41,7 +41,7 @@ namespace ancf {
 namespace {
 
 // Consecutive successful steps after which a halved nominal step is doubled again (Chrono's
-// HHT stepper uses 5, notes/solvers.md §3.3).
+// HHT stepper uses 5, docs/theory.md §8.6).
 constexpr int kStepsBeforeDoubling = 5;
 // Contraction rate of a kept Newton matrix above which it is formed again [-]: within the
 // range IDA uses for its own Jacobian refresh; not tuned further (reuse is not the default,
@@ -54,11 +54,11 @@ constexpr double kLandingFraction = 1e-6;
 
 // The constants of one scheme (step-size independent).
 struct Coefficients {
-  double beta = 0.25;       // Newmark beta of the a-variable [-]
-  double gamma = 0.5;       // Newmark gamma of the a-variable [-]
-  double alpha_m = 0.0;     // generalized-alpha weight of a_n [-]
-  double alpha_f = 0.0;     // generalized-alpha weight of qdd_n [-]
-  double mass_weight = 1.0;  // w_M: factor of M qdd_{n+1} in the equilibrium [-]
+  double beta = 0.25;           // Newmark beta of the a-variable [-]
+  double gamma = 0.5;           // Newmark gamma of the a-variable [-]
+  double alpha_m = 0.0;         // generalized-alpha weight of a_n [-]
+  double alpha_f = 0.0;         // generalized-alpha weight of qdd_n [-]
+  double mass_weight = 1.0;     // w_M: factor of M qdd_{n+1} in the equilibrium [-]
   double history_weight = 0.0;  // w_H: factor of [Phi_q^T lambda - Q]_n in the equilibrium [-]
 };
 
@@ -116,9 +116,20 @@ struct Workspace {
         m(assembly.num_lambda()),
         eom(assembly),
         kkt(assembly.qq_pattern(), assembly.g_pattern()),
-        q_n(n), v_n(n), qdd_n(n), a_n(n), lambda_n(m), history_n(n),
-        q(n), v(n), qdd(n), a(n), lambda(m), history(n),
-        r(n + m), dx(n + m),
+        q_n(n),
+        v_n(n),
+        qdd_n(n),
+        a_n(n),
+        lambda_n(m),
+        history_n(n),
+        q(n),
+        v(n),
+        qdd(n),
+        a(n),
+        lambda(m),
+        history(n),
+        r(n + m),
+        dx(n + m),
         atol_q(n),
         atol_lambda(m) {}
 };
@@ -199,8 +210,8 @@ StepResult TryStep(const Coefficients& c, const GeneralizedAlphaSettings& settin
       result.failure = StepFailure::kNonFinite;
       return result;
     }
-    const bool form = !modified || !ws.matrix_valid || ws.matrix_h != h ||
-                      (settings.newton == NewtonUpdate::kPerStep && k == 1);
+    const bool form =
+        !modified || !ws.matrix_valid || ws.matrix_h != h || (settings.newton == NewtonUpdate::kPerStep && k == 1);
     if (form) {
       // KKT matrix [s S_t, G^T; G, 0]: the scaled coordinate block s S_t (the constraint
       // Hessian included) added straight into its block, then the numerical factorization.
@@ -298,8 +309,7 @@ struct Failure {
 };
 
 // The failure of a step.
-Failure DescribeFailure(AlphaScheme scheme, const StepResult& step, double t_new, double h,
-                                                    int halvings) {
+Failure DescribeFailure(AlphaScheme scheme, const StepResult& step, double t_new, double h, int halvings) {
   // Where: " at t = ... s (step ... s[ after N halvings])", without round-off digits.
   std::string where(" at t = ");
   where += Rounded(t_new, 12);
@@ -329,12 +339,11 @@ Failure DescribeFailure(AlphaScheme scheme, const StepResult& step, double t_new
       message += " step failed" + where + ": singular iteration matrix" + iteration;
       return {SolveReport::Status::kSingular, message, "SINGULAR"};
     case StepFailure::kNoConvergence:
-    case StepFailure::kNone:
-      break;
+    case StepFailure::kNone: break;
   }
   message += " Newton iteration did not converge" + where + ": WRMS increment " + Rounded(step.increment_norm) +
-             " after " + std::to_string(step.iterations) + " iterations (max residual " +
-             Rounded(step.residual_norm) + ")";
+             " after " + std::to_string(step.iterations) + " iterations (max residual " + Rounded(step.residual_norm) +
+             ")";
   return {SolveReport::Status::kNoConvergence, message, "NEWTON_FAIL"};
 }
 
@@ -354,7 +363,8 @@ void Validate(const GeneralizedAlphaSettings& s) {
   const auto require = [](bool ok, const char* what, const char* key, double value, const char* unit,
                           const char* requirement) {
     if (ok && std::isfinite(value)) return;
-    throw InvalidParameter(key, std::string(what) + key + " = " + FormatNumber(value) + unit + ": must be " + requirement);
+    throw InvalidParameter(key,
+                           std::string(what) + key + " = " + FormatNumber(value) + unit + ": must be " + requirement);
   };
   require(s.dt > 0.0, "time step ", "dt", s.dt, " s", "finite and > 0");
   require(s.rho_inf >= 0.0 && s.rho_inf <= 1.0, "spectral radius ", "rho_inf", s.rho_inf, "", "in [0, 1]");
@@ -409,7 +419,6 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   }
   ws.eom.CalcForceResidual(ws.lambda_n, ws.history_n);
 
-
   // Time loop: steps of dt, shortened to land on every output time.
   double t = dyn.t0;
   double last_residual = 0.0;
@@ -422,13 +431,12 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   for (double t_out : output_times) {
     while (t < t_out) {
       // Wall-time and step-count bounds.
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
       if (elapsed > dyn.max_seconds) {
         Fail(trajectory, t,
              {SolveReport::Status::kTimeLimit,
-              "wall-time limit max_seconds = " + FormatNumber(dyn.max_seconds) + " s reached at t = " +
-                  FormatNumber(t) + " s after " + std::to_string(stats.steps) + " steps",
+              "wall-time limit max_seconds = " + FormatNumber(dyn.max_seconds) +
+                  " s reached at t = " + FormatNumber(t) + " s after " + std::to_string(stats.steps) + " steps",
               "MAX_SECONDS"});
         return trajectory;
       }

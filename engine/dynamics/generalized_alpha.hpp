@@ -1,5 +1,5 @@
-// Built-in constant-step integrator of the Newmark family for the index-3 DAE (DESIGN §3.8,
-// notes/solvers.md §3): M qdd + f(q, v) - Q + Phi_q^T lambda = 0, Phi(q, t) = 0.
+// Built-in constant-step integrator of the Newmark family for the index-3 DAE (docs/theory.md
+// §8): M qdd + f(q, v) - Q + Phi_q^T lambda = 0, Phi(q, t) = 0.
 //   newmark            beta, gamma (default 1/4, 1/2: the trapezoidal rule, the paper's choice)
 //   hht                alpha in [-1/3, 0], gamma = (1 - 2 alpha)/2, beta = (1 - alpha)^2/4
 //   generalized-alpha  Arnold & Bruls 2007 (Algorithm 1) with spectral radius rho_inf in [0, 1]
@@ -36,7 +36,9 @@ inline NewtonUpdate ParseNewtonUpdate(std::string_view name, std::string_view ke
 }
 
 inline constexpr std::array<Named<AlphaScheme>, 3> kAlphaSchemeNames{
-    {{AlphaScheme::kNewmark, "newmark"}, {AlphaScheme::kHht, "hht"}, {AlphaScheme::kGeneralizedAlpha, "generalized-alpha"}}};
+    {{AlphaScheme::kNewmark, "newmark"},
+     {AlphaScheme::kHht, "hht"},
+     {AlphaScheme::kGeneralizedAlpha, "generalized-alpha"}}};
 inline std::string_view ToString(AlphaScheme scheme) { return NameOf(kAlphaSchemeNames, scheme); }
 // Throws InvalidParameter(key) naming the value and the choices.
 inline AlphaScheme ParseAlphaScheme(std::string_view name, std::string_view key = "scheme") {
@@ -45,15 +47,16 @@ inline AlphaScheme ParseAlphaScheme(std::string_view name, std::string_view key 
 
 struct GeneralizedAlphaSettings {
   AlphaScheme scheme = AlphaScheme::kGeneralizedAlpha;
-  double dt = 1e-3;         // constant step h [s]
-  double rho_inf = 0.8;     // generalized-alpha spectral radius at infinity [-], in [0, 1]
-  double alpha = -0.1;      // HHT alpha [-], in [-1/3, 0]
-  double beta = 0.25;       // Newmark beta [-]
-  double gamma = 0.5;       // Newmark gamma [-]
+  double dt = 1e-3;      // constant step h [s]
+  double rho_inf = 0.8;  // generalized-alpha spectral radius at infinity [-], in [0, 1]
+  double alpha = -0.1;   // HHT alpha [-], in [-1/3, 0]
+  double beta = 0.25;    // Newmark beta [-]
+  double gamma = 0.5;    // Newmark gamma [-]
   // Newton convergence: weighted RMS norm of the increments <= 1, with weights
   // 1 / (rtol |q_i| + atol_q_i) for the coordinates (atol_q = rtol * L_ref on positions [m],
   // rtol on slopes [-]) and 1 / (rtol |lambda_i| + atol_lambda) for the multipliers
-  // (atol_lambda = rtol * F_ref [N], F_ref = total weight m |g| or 1 N).
+  // (atol_lambda = rtol * F_ref [N]; L_ref, F_ref the model's reference scales,
+  // docs/theory.md §6.5).
   double rtol = 1e-6;
   int max_iterations = 10;  // Newton iterations per step
   NewtonUpdate newton = NewtonUpdate::kPerStep;

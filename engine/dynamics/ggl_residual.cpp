@@ -33,16 +33,16 @@ GglSystem::GglSystem(const Assembly& assembly)
       hessian_(HessianPattern(assembly)),
       system_(2 * n_ + 2 * m_,
               {
-                  {&identity_, 0, 0, false},                          // cj I
-                  {&identity_, 0, n_, false},                         // -I
-                  {&assembly.g_pattern(), 0, 2 * n_ + m_, true},      // G^T (mu)
-                  {&assembly.qq_pattern(), n_, 0, false},             // K_t + (G^T lambda)_q
-                  {&assembly.qq_pattern(), n_, n_, false},            // cj M + C_t
-                  {&assembly.g_pattern(), n_, 2 * n_, true},          // G^T (lambda)
-                  {&assembly.g_pattern(), 2 * n_, 0, false},          // G
-                  {&assembly.g_pattern(), 2 * n_ + m_, 0, false},     // (G v)_q
-                  {&assembly.g_pattern(), 2 * n_ + m_, n_, false},    // G
-                  {&hessian_, 0, 0, false},                           // (G^T mu)_q
+                  {&identity_, 0, 0, false},                        // cj I
+                  {&identity_, 0, n_, false},                       // -I
+                  {&assembly.g_pattern(), 0, 2 * n_ + m_, true},    // G^T (mu)
+                  {&assembly.qq_pattern(), n_, 0, false},           // K_t + (G^T lambda)_q
+                  {&assembly.qq_pattern(), n_, n_, false},          // cj M + C_t
+                  {&assembly.g_pattern(), n_, 2 * n_, true},        // G^T (lambda)
+                  {&assembly.g_pattern(), 2 * n_, 0, false},        // G
+                  {&assembly.g_pattern(), 2 * n_ + m_, 0, false},   // (G v)_q
+                  {&assembly.g_pattern(), 2 * n_ + m_, n_, false},  // G
+                  {&hessian_, 0, 0, false},                         // (G^T mu)_q
               }),
       q_(n_),
       v_(n_),
@@ -104,7 +104,8 @@ bool GglSystem::Jacobian(double t, double cj, const Eigen::Ref<const Eigen::Vect
     // AddConstraintHessian writes only the hessian_ slots of the coordinate pattern.
     for (Index slot : hessian_slots_) kvals_[static_cast<std::size_t>(slot)] = 0.0;
     assembly().AddConstraintHessian(at, q_, mu_, 1.0, kvals_);
-    for (std::size_t k = 0; k < hessian_slots_.size(); ++k) hvals_[k] = kvals_[static_cast<std::size_t>(hessian_slots_[k])];
+    for (std::size_t k = 0; k < hessian_slots_.size(); ++k)
+      hvals_[k] = kvals_[static_cast<std::size_t>(hessian_slots_[k])];
     system_.Scatter(kQqHessian, 1.0, hvals_, values);
   }
   // Row block F_v: dF_v/dq = K_t + (G^T lambda)_q and dF_v/dv + cj dF_v/dv' = C_t + cj M (the

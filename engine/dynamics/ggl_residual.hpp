@@ -1,5 +1,5 @@
-// The stabilized index-2 (Gear-Gupta-Leimkuhler) residual DAE handed to IDA (DESIGN §3.6,
-// notes/solvers.md §1.1), y = [q, v, lambda, mu]:
+// The stabilized index-2 (Gear-Gupta-Leimkuhler) residual DAE handed to IDA (docs/theory.md
+// §7.1-7.2), y = [q, v, lambda, mu]:
 //   F_q   = q' - v + G^T mu
 //   F_v   = M v' - Q(t, q, v) + G^T lambda
 //   F_lam = Phi(q, t)

@@ -1,6 +1,6 @@
 // IDA adapter (see ida_integrator.hpp).
-#include "engine/base/errors.hpp"
 #include "engine/dynamics/ida_integrator.hpp"
+#include "engine/base/errors.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -17,9 +17,9 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "engine/assembly/scales.hpp"
+#include "engine/base/format.hpp"
 #include "engine/dynamics/ggl_residual.hpp"
 #include "engine/dynamics/initial_conditions.hpp"
-#include "engine/base/format.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/sundials/sundials.hpp"
 
@@ -44,7 +44,7 @@ struct IdaProblem {
   explicit IdaProblem(const Assembly& a) : ggl(a), values(static_cast<std::size_t>(ggl.pattern().nnz())) {}
 };
 
-// The callbacks never throw (DESIGN §1.5): anything unexpected is fatal (-1) for IDA.
+// The callbacks never throw (docs/reliability.md, section 5): anything unexpected is fatal (-1) for IDA.
 int ResidualCallback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   try {
     auto* p = static_cast<IdaProblem*>(data);
@@ -66,7 +66,8 @@ int JacobianCallback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector, N_Vect
   if (p->dense) {
     // Dense: J was zeroed by IDA; copy the CSC entries.
     for (Index c = 0; c < pattern.cols; ++c) {
-      for (Index k = pattern.colptr[c]; k < pattern.colptr[c + 1]; ++k) SM_ELEMENT_D(J, pattern.rowind[k], c) = p->values[k];
+      for (Index k = pattern.colptr[c]; k < pattern.colptr[c + 1]; ++k)
+        SM_ELEMENT_D(J, pattern.rowind[k], c) = p->values[k];
     }
   } else {
     // Sparse: IDA zeroed the pattern arrays too; rewrite them, then the values.
@@ -94,22 +95,17 @@ std::string FlagName(int flag) {
 // The reason of a failed IDASolve in words (what our callbacks and settings make it mean).
 std::string Describe(int flag) {
   switch (flag) {
-    case IDA_ERR_FAIL:
-      return "the local error test failed repeatedly (or with the minimum step)";
-    case IDA_CONV_FAIL:
-      return "the Newton iteration failed to converge repeatedly (or with the minimum step)";
-    case IDA_TOO_MUCH_ACC:
-      return "the requested accuracy is below what the arithmetic can deliver";
+    case IDA_ERR_FAIL: return "the local error test failed repeatedly (or with the minimum step)";
+    case IDA_CONV_FAIL: return "the Newton iteration failed to converge repeatedly (or with the minimum step)";
+    case IDA_TOO_MUCH_ACC: return "the requested accuracy is below what the arithmetic can deliver";
     case IDA_LSETUP_FAIL:
     case IDA_LSOLVE_FAIL:
       return "the linear solver failed (singular iteration matrix: redundant constraints or a degenerate element)";
     case IDA_REP_RES_ERR:
     case IDA_FIRST_RES_FAIL:
       return "the forces could not be evaluated (non-finite value or inverted element, det F <= 0)";
-    case IDA_RES_FAIL:
-      return "the residual failed unrecoverably";
-    default:
-      return "IDA could not continue";
+    case IDA_RES_FAIL: return "the residual failed unrecoverably";
+    default: return "IDA could not continue";
   }
 }
 
@@ -117,14 +113,11 @@ std::string Describe(int flag) {
 SolveReport::Status StatusOf(int flag) {
   switch (flag) {
     case IDA_LSETUP_FAIL:
-    case IDA_LSOLVE_FAIL:
-      return SolveReport::Status::kSingular;
+    case IDA_LSOLVE_FAIL: return SolveReport::Status::kSingular;
     case IDA_REP_RES_ERR:
     case IDA_FIRST_RES_FAIL:
-    case IDA_RES_FAIL:
-      return SolveReport::Status::kEvaluationFailed;
-    default:
-      return SolveReport::Status::kNoConvergence;
+    case IDA_RES_FAIL: return SolveReport::Status::kEvaluationFailed;
+    default: return SolveReport::Status::kNoConvergence;
   }
 }
 
@@ -147,8 +140,10 @@ double ValueOr(double value, double fallback) { return std::isfinite(value) ? va
 void Validate(const IdaSettings& s) {
   RequireParameter(s.rtol > 0.0 && s.rtol < 1.0, "rtol", s.rtol, "", "in (0, 1)");
   // Absolute tolerances: NaN means derived.
-  const std::pair<const char*, double> atols[] = {{"atol_position", s.atol_position}, {"atol_slope", s.atol_slope},
-                                                  {"atol_velocity", s.atol_velocity}, {"atol_multiplier", s.atol_multiplier},
+  const std::pair<const char*, double> atols[] = {{"atol_position", s.atol_position},
+                                                  {"atol_slope", s.atol_slope},
+                                                  {"atol_velocity", s.atol_velocity},
+                                                  {"atol_multiplier", s.atol_multiplier},
                                                   {"atol", s.atol}};
   for (const auto& [key, atol] : atols) {
     if (!std::isnan(atol)) RequireParameter(atol > 0.0, key, atol, "", "> 0");
@@ -317,7 +312,8 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   traj.report.iterations = nni;
   double t_fail = t;
   IDAGetCurrentTime(ida.get(), &t_fail);
-  const std::string where = " at t = " + FormatNumber(t_fail) + " s (last output t = " + FormatNumber(traj.t_reached) + " s)";
+  const std::string where =
+      " at t = " + FormatNumber(t_fail) + " s (last output t = " + FormatNumber(traj.t_reached) + " s)";
   if (problem.out_of_time) {
     traj.report.status = SolveReport::Status::kTimeLimit;
     traj.report.flag = "MAX_SECONDS";
@@ -326,8 +322,8 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   } else if (flag == IDA_TOO_MUCH_WORK) {
     traj.report.status = SolveReport::Status::kStepLimit;
     traj.report.flag = FlagName(flag);
-    traj.report.message = "IDA failed" + where + " (" + traj.report.flag + "): step limit max_steps = " +
-                          std::to_string(dyn.max_steps) + " reached before t_end";
+    traj.report.message = "IDA failed" + where + " (" + traj.report.flag +
+                          "): step limit max_steps = " + std::to_string(dyn.max_steps) + " reached before t_end";
   } else if (flag < 0) {
     traj.report.status = StatusOf(flag);
     traj.report.flag = FlagName(flag);

@@ -1,5 +1,5 @@
-// SUNDIALS IDA (variable-order, variable-step BDF) on the GGL index-2 residual (DESIGN §3.6,
-// notes/solvers.md §1-2): IDASetId (1 for q, v; 0 for lambda, mu), IDASetSuppressAlg, vector
+// SUNDIALS IDA (variable-order, variable-step BDF) on the GGL index-2 residual (docs/theory.md
+// §7): IDASetId (1 for q, v; 0 for lambda, mu), IDASetSuppressAlg, vector
 // absolute tolerances per variable class, consistent initial values computed by the engine,
 // dense LU for small systems and KLU with the analytic CSC Jacobian for large ones.
 #pragma once
@@ -14,10 +14,10 @@ namespace ancf {
 
 struct IdaSettings {
   double rtol = 1e-6;  // relative tolerance [-]
-  // Absolute tolerances; NaN = derived (notes/solvers.md §1.3): positions rtol L_ref [m], slopes
-  // rtol [-], velocities rtol V_ref [m/s] (V_ref = sqrt(|g| L_ref), or L_ref / 1 s without
-  // gravity; slope rates rtol V_ref / L_ref [1/s]), multipliers rtol F_ref [N] (F_ref = m |g|,
-  // or 1 N), mu as positions. The defaults are not tiny on purpose: lambda and mu enter IDA's
+  // Absolute tolerances; NaN = derived from the model's reference scales L_ref, V_ref, F_ref
+  // (Scales, docs/theory.md §6.5): positions rtol L_ref [m], slopes rtol [-], velocities rtol
+  // V_ref [m/s], slope rates rtol V_ref / L_ref [1/s], multipliers rtol F_ref [N], mu as
+  // positions. The defaults are not tiny on purpose: lambda and mu enter IDA's
   // Newton test even when suppressed from the error test.
   double atol_position = std::numeric_limits<double>::quiet_NaN();
   double atol_slope = std::numeric_limits<double>::quiet_NaN();
@@ -29,23 +29,23 @@ struct IdaSettings {
   // Smallest step IDA may take [s], 0 = none (IDASetMinStep): a run whose error test or Newton
   // iteration would need a smaller step fails (IDA_ERR_FAIL, IDA_CONV_FAIL) instead of crawling.
   double min_step = 0.0;
-  int max_order = 2;      // BDF order limit, 1..5 (2 = A-stable; see README for the measurements)
+  int max_order = 2;  // BDF order limit, 1..5 (2 = A-stable; docs/performance.md, section 5.2)
   // Newton iterations per step (IDASetMaxNonlinIters) [-], >= 1; default 4, IDA's own. The
   // steps of the whole run are bounded by DynamicSettings::max_steps.
   int max_iterations = 4;
   // IDASetDeltaCjLSetup: Jacobian reuse while cj changes by less than this fraction; 0 refactors
-  // whenever cj changes (notes/solvers.md §1.3: far fewer convergence failures on GGL).
+  // whenever cj changes (docs/theory.md §7.3: far fewer convergence failures on GGL).
   double delta_cj = 0.0;
   enum class LinearSolver { kAuto, kDense, kKlu };
   LinearSolver linear_solver = LinearSolver::kAuto;
-  int dense_threshold = 120;  // kAuto: dense LU up to this many unknowns (2 n + 2 m), KLU above
+  int dense_threshold = 120;       // kAuto: dense LU up to this many unknowns (2 n + 2 m), KLU above
   bool output_every_step = false;  // also sample at every internal step
   // Keep the rates of the slope coordinates in IDA's local error test. Off by default (they get
   // id = 0, like the algebraic variables; their accuracy follows from the slopes, which stay in
   // the test, through q' = v): a beam released from rest vibrates, and resolving the slope rates
-  // of those vibrations to rtol costs 10x the steps. Measured on the steel pendulum (4 elements,
-  // 0.5 s, rtol 1e-6): 60869 steps with them, 5216 without, chord angle within 4e-4 rad of
-  // the rigid pendulum either way; README "Dynamics" has the full table.
+  // of those vibrations to rtol costs far more steps. Measured on the steel pendulum (4
+  // elements, 0.5 s, rtol 1e-6): 60737 steps with them, 1585 without, tips 5e-4 m apart at
+  // 0.5 s; docs/performance.md, section 5.2 has the IDA settings table.
   bool slope_rate_error_test = false;
 };
 

@@ -25,7 +25,8 @@ SparseMatrix ConstraintJacobian(const Assembly& assembly, const Instant& at, con
 Eigen::VectorXd MinimumNormCorrection(const SparseMatrix& G, const Eigen::VectorXd& r) {
   const SparseMatrix GGt = G * G.transpose();
   Eigen::SimplicialLDLT<SparseMatrix> ldlt(GGt);
-  if (ldlt.info() != Eigen::Success) throw std::invalid_argument("initial conditions: G G^T is singular (redundant constraints)");
+  if (ldlt.info() != Eigen::Success)
+    throw std::invalid_argument("initial conditions: G G^T is singular (redundant constraints)");
   return G.transpose() * ldlt.solve(r);
 }
 
@@ -81,7 +82,8 @@ State ConsistentState(const Assembly& assembly, double t0, const Eigen::VectorXd
     s.v -= MinimumNormCorrection(G, G * s.v + phi_t);
   }
   if (!SolveAccelerations(assembly, t0, s.q, s.v, s.a, s.lambda)) {
-    throw std::invalid_argument("initial conditions: the KKT matrix [M G^T; G 0] is singular or the forces are not finite");
+    throw std::invalid_argument(
+        "initial conditions: the KKT matrix [M G^T; G 0] is singular or the forces are not finite");
   }
   return s;
 }

@@ -1,6 +1,6 @@
 // Samples, output times and validation of dynamic settings.
-#include "engine/base/errors.hpp"
 #include "engine/dynamics/trajectory.hpp"
+#include "engine/base/errors.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-// What every dynamic analysis produces (DESIGN §1.2): the state {t, q, v, a, lambda}, output
+// What every dynamic analysis produces (docs/library.md, section 2): the state {t, q, v, a, lambda}, output
 // samples with energies and constraint violations, integrator statistics and the report. Both
 // integrators (IDA and generalized-alpha) fill the same Trajectory.
 #pragma once
@@ -56,11 +56,11 @@ using SampleCallback = std::function<void(const Sample&)>;
 
 // Common settings of a dynamic analysis.
 struct DynamicSettings {
-  double t0 = 0.0;        // [s]
-  double t_end = 1.0;     // [s], > t0
+  double t0 = 0.0;          // [s]
+  double t_end = 1.0;       // [s], > t0
   double output_dt = 0.01;  // spacing of the output samples [s], > 0
-  Eigen::VectorXd q0;     // initial coordinates (empty: the model's reference)
-  Eigen::VectorXd v0;     // initial velocities (empty: at rest)
+  Eigen::VectorXd q0;       // initial coordinates (empty: the model's reference)
+  Eigen::VectorXd v0;       // initial velocities (empty: at rest)
   // Bounds of the run, both enforced by both integrators: the wall time [s] (checked between
   // steps, default none) and the number of time steps over the whole run [-] (default 1e7).
   // Reaching either ends the run as a failure (flags MAX_SECONDS; MAX_STEPS, IDA_TOO_MUCH_WORK

@@ -40,9 +40,13 @@ BeamElement::Law BeamElement::MakeLaw(double lambda, const Mat3& m) {
   return law;
 }
 
-BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material& material,
-                         Taper taper, const Quadrature& quadrature, Formulation formulation)
-    : e0_(e0), section_(section), material_(material), taper_(taper), quadrature_(quadrature),
+BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material& material, Taper taper,
+                         const Quadrature& quadrature, Formulation formulation)
+    : e0_(e0),
+      section_(section),
+      material_(material),
+      taper_(taper),
+      quadrature_(quadrature),
       formulation_(formulation) {
   Validate(section_);
   Validate(material_);
@@ -145,7 +149,8 @@ bool BeamElement::IsTranslationOf(const Vec24& e0) const {
       return false;
     }
   }
-  return ((e0.segment<3>(12) - e0.segment<3>(0)) - (e0_.segment<3>(12) - e0_.segment<3>(0))).cwiseAbs().maxCoeff() <= tol;
+  return ((e0.segment<3>(12) - e0.segment<3>(0)) - (e0_.segment<3>(12) - e0_.segment<3>(0))).cwiseAbs().maxCoeff() <=
+         tol;
 }
 
 BeamElement BeamElement::Translated(const Vec24& e0) const {
@@ -251,7 +256,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
   // holds F_ia at the P points): F = D X^T with one fixed-size product, the metric, strain and
   // w S by array operations, and the force f^T = D^T (F w S) with one more product.
   // The law S = Lambda tr(E) I + 2 M o E (M symmetric; isotropic: Lambda = lambda, M = mu).
-  // Tangent (DESIGN §3.3), for coordinates (k, i), (l, j) (node-major 3k + i):
+  // Tangent (docs/theory.md §3.3), for coordinates (k, i), (l, j) (node-major 3k + i):
   //   K = Lambda sum_g w g_ik g_jl + sum_ab M_ab sum_g w (h^a_jk h^b_il + D_ak D_al F_ib F_jb)
   //       + delta_ij sum_g w (D S D^T)_kl,
   // with g = F D^T (3 x 8) and h^a_jk = F_ja D_ak. The h terms are Gram matrices: with
@@ -284,9 +289,9 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
   Eigen::Matrix<double, 8, 3> ft = Eigen::Matrix<double, 8, 3>::Zero();  // force: ft(k, i) = f(3k + i)
   Mat24 gram_l, gram_m;                 // lower triangles: Gamma(g); sum_r sigma_r Gamma(h_r)
   Mat24 gram_x, gram_mx;                // damping, full: sum w G^T Gd; sum_r sigma_r Hd_r^T H_r
-  Eigen::Matrix<double, 36, 6> dd_ff;  // (k <= l, i <= j): sum_g w sum_ab M_ab D_ak D_al F_ib F_jb
+  Eigen::Matrix<double, 36, 6> dd_ff;   // (k <= l, i <= j): sum_g w sum_ab M_ab D_ak D_al F_ib F_jb
   Eigen::Matrix<double, 36, 9> dd_ffx;  // (k <= l, 3 i + j): the same with (F, Fd)
-  Mat8 geometric;                      // sum_g w D S D^T
+  Mat8 geometric;                       // sum_g w D S D^T
   if (H) {
     gram_l.setZero();
     if (!kIsotropic) gram_m.setZero();
@@ -339,8 +344,8 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
       BlockArray Ed[6];  // dE/dt = sym(F^T Fd)
       for (int a = 0; a < 3; ++a) {
         for (int c = a; c < 3; ++c) {
-          Ed[kSym[a][c]] = 0.5 * (F[0][a] * Fd[0][c] + F[1][a] * Fd[1][c] + F[2][a] * Fd[2][c] +
-                                  Fd[0][a] * F[0][c] + Fd[1][a] * F[1][c] + Fd[2][a] * F[2][c]);
+          Ed[kSym[a][c]] = 0.5 * (F[0][a] * Fd[0][c] + F[1][a] * Fd[1][c] + F[2][a] * Fd[2][c] + Fd[0][a] * F[0][c] +
+                                  Fd[1][a] * F[1][c] + Fd[2][a] * F[2][c]);
         }
       }
       // The same law for dE/dt, times alpha (written out as above: through a shared helper the
@@ -368,7 +373,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
     if (!H) continue;
     const BlockArray sqrt_w = b.w.sqrt();
     // Column 3k + i of the Gram factor of (u, X): sqrt(w) sum_a u_a X_ia D_ak at the points.
-    const auto gram_factor = [&](const BlockArray (&X)[3][3], double u0, double u1, double u2, Gram& G) {
+    const auto gram_factor = [&](const BlockArray(&X)[3][3], double u0, double u1, double u2, Gram& G) {
       for (int k = 0; k < kShapeFunctions; ++k) {
         for (int i = 0; i < 3; ++i) {
           G.col(3 * k + i) =
@@ -427,7 +432,8 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
       Eigen::Matrix<double, 3 * P, 6> ff;
       for (int a = 0; a < 3; ++a) {
         for (int k = 0; k < kShapeFunctions; ++k) {
-          for (int l = k; l < kShapeFunctions; ++l) dd.col(PairIndex(k, l)).segment<P>(a * P) = (Dc(a, k) * Dc(a, l)).matrix();
+          for (int l = k; l < kShapeFunctions; ++l)
+            dd.col(PairIndex(k, l)).segment<P>(a * P) = (Dc(a, k) * Dc(a, l)).matrix();
         }
         const double m0 = law.m(a, 0), m1 = law.m(a, 1), m2 = law.m(a, 2);
         for (int i = 0; i < 3; ++i) {
@@ -525,8 +531,9 @@ StrainStress BeamElement::CalcStrainStress(const Vec24& e, double xi, double eta
   const Mat3 F = AsNodalVectors(e) * geo.D;
   StrainStress out;
   out.strain = 0.5 * (F.transpose() * F - geo.C0);
-  out.stress = formulation_ == Formulation::kEnhanced ? Mat3(law_full_.Stress(out.strain) + law_axis_.Stress(out.strain))
-                                                      : law_iso_.Stress(out.strain);
+  out.stress = formulation_ == Formulation::kEnhanced
+                   ? Mat3(law_full_.Stress(out.strain) + law_axis_.Stress(out.strain))
+                   : law_iso_.Stress(out.strain);
   return out;
 }
 

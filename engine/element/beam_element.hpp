@@ -1,10 +1,10 @@
 // The fully parameterized 3-D ANCF beam element on a linearly tapered section, one kernel for
-// the three taper variants of DESIGN §3.2 (Orzechowski & Fraczek; Shabana & Yakoub 2001).
+// the three taper variants of docs/theory.md §3.2 (Orzechowski & Fraczek; Shabana & Yakoub 2001).
 //   Deformation gradient F = sum_k e_k D_k^T at each Gauss point, Green-Lagrange
 //   E = (F^T F - C0) / 2 with C0 = F0^T F0 of the reference, St. Venant-Kirchhoff
 //   S = lambda tr(E) I + 2 mu E, strain energy U = int S:E/2 dV, internal force
 //   f = dU/de = int F S D^T dV, tangent K = df/de = int (D S D^T) (x) I3 dV + material part
-//   w [lambda g_ik g_jl + mu ((F F^T)_ij (D D^T)_kl + g_il g_jk)] with g = F D^T (DESIGN §3.3).
+//   w [lambda g_ik g_jl + mu ((F F^T)_ij (D D^T)_kl + g_il g_jk)] with g = F D^T (docs/theory.md §3.3).
 //   Kelvin-Voigt damping adds S_d = alpha C : dE/dt to S.
 // The elastic kernel works on blocks of Gauss points in structure-of-arrays form (F at a block
 // with one fixed-size product, stress by array operations, the force with one more product, the
@@ -12,16 +12,16 @@
 // enhanced one (Formulation::kEnhanced) replaces the isotropic law by the Voigt split D0 (full
 // rule) + Dv (beam axis) of material.hpp, both of the form S = Lambda tr(E) I + 2 M o E, and
 // Kelvin-Voigt damping (S += alpha S(dE/dt)) in both.
-// Mass M = (int rho s s^T dV) (x) I3 and gravity (int rho s dV) (x) g (DESIGN §3.4).
+// Mass M = (int rho s s^T dV) (x) I3 and gravity (int rho s dV) (x) g (docs/theory.md §4.1-4.2).
 #pragma once
 
 #include <memory>
 #include <vector>
 
+#include "engine/base/types.hpp"
 #include "engine/element/material.hpp"
 #include "engine/element/quadrature.hpp"
 #include "engine/element/shape_functions.hpp"
-#include "engine/base/types.hpp"
 
 namespace ancf {
 
@@ -64,10 +64,10 @@ class BeamElement {
   Taper taper() const { return taper_; }
   Formulation formulation() const { return formulation_; }
   const Quadrature& quadrature() const { return quadrature_; }
-  double length() const { return length_; }          // [m]
-  double mass() const { return total_mass_; }  // [kg]
-  const Mat8& mass_block() const { return mass_block_; }          // int rho s s^T dV [kg, kg m, ...]
-  const Vec8& gravity_shape() const { return gravity_shape_; }    // int rho s dV
+  double length() const { return length_; }                     // [m]
+  double mass() const { return total_mass_; }                   // [kg]
+  const Mat8& mass_block() const { return mass_block_; }        // int rho s s^T dV [kg, kg m, ...]
+  const Vec8& gravity_shape() const { return gravity_shape_; }  // int rho s dV
 
   // M = mass_block (x) I3 [kg-based units], 24 x 24.
   void CalcMass(Mat24& M) const;
@@ -84,7 +84,7 @@ class BeamElement {
   // the smallest det F over the Gauss points, computed on the way (<= 0: the element has
   // inverted).
   double CalcForce(const Vec24& e, const Vec24& v, Vec24& f) const;
-  // H += wK * d(f + f_d)/de + wC * d(f_d)/dv (DESIGN §1.3 with Q = -f - f_d).
+  // H += wK * d(f + f_d)/de + wC * d(f_d)/dv (docs/theory.md §6.2 with Q = -f - f_d).
   void AddTangent(const Vec24& e, const Vec24& v, double wK, double wC, Mat24& H) const;
   // Whether AddTangent with these weights adds anything: wK != 0, or wC != 0 with damping.
   bool HasTangent(double wK, double wC) const { return wK != 0.0 || (wC != 0.0 && material_.damping > 0.0); }
@@ -95,7 +95,7 @@ class BeamElement {
 
  private:
   // kBlockPoints Gauss points: d(a * kBlockPoints + g, k) = dN_k/dX_a at point g (the
-  // gradients D_g of DESIGN §3.3 with respect to the reference, or the published model-II
+  // gradients D_g of docs/theory.md §3.1 with respect to the reference, or the published model-II
   // derivatives), w = weight x det J0 [m^3] (0 for padding), c0 = the reference metric
   // F0^T F0 as [C11, C22, C33, C23, C13, C12].
   struct PointBlock {

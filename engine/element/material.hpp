@@ -1,6 +1,6 @@
 // Section (linear taper of a rectangular cross section) and St. Venant-Kirchhoff material with
-// optional Kelvin-Voigt damping (DESIGN §3.1, §3.3). Validation messages name the parameter,
-// its value and its unit (DESIGN §1.5).
+// optional Kelvin-Voigt damping (docs/theory.md §2.1, §3.3, §3.5). Validation messages name the
+// parameter, its value and its unit (docs/reliability.md, section 2).
 #pragma once
 
 #include <array>

@@ -153,7 +153,8 @@ std::string ObjectReader::Choice(std::string_view key, const std::vector<std::st
   const json& v = Required(key, expected);
   if (!v.is_string()) FailType(Path(key), v, expected);
   const std::string s = v.get<std::string>();
-  if (std::find(choices.begin(), choices.end(), s) == choices.end()) Fail(Path(key), "'" + s + "', expected " + expected);
+  if (std::find(choices.begin(), choices.end(), s) == choices.end())
+    Fail(Path(key), "'" + s + "', expected " + expected);
   return s;
 }
 

@@ -32,10 +32,12 @@ int ResolveNode(const Model& model, const NodeRef& ref, const std::string& path)
   for (const Body& body : model.bodies()) {
     if (body.name != ref.body) continue;
     const int count = static_cast<int>(body.nodes.size());
-    const int index = ref.where == NodeRef::Where::kStart ? 0 : ref.where == NodeRef::Where::kEnd ? count - 1 : ref.index;
+    const int index = ref.where == NodeRef::Where::kStart ? 0
+                      : ref.where == NodeRef::Where::kEnd ? count - 1
+                                                          : ref.index;
     if (index < 0 || index >= count) {
-      Fail(path, std::string("'") + ref.ToString() + "': node index " + std::to_string(index) + " out of range (body '" + ref.body +
-                     "' has nodes 0.." + std::to_string(count - 1) + ")");
+      Fail(path, std::string("'") + ref.ToString() + "': node index " + std::to_string(index) +
+                     " out of range (body '" + ref.body + "' has nodes 0.." + std::to_string(count - 1) + ")");
     }
     return body.nodes[static_cast<std::size_t>(index)];
   }
@@ -67,7 +69,8 @@ BuiltModel BuildModel(const ModelFile& f) {
   // Loads in file order.
   for (std::size_t i = 0; i < f.loads.size(); ++i) {
     const LoadEntry& l = f.loads[i];
-    Prefixed(Item("loads", i), [&]() { FindKind(LoadKinds(), l.kind)->build(l, GlobalNode(f, first_node, l.node), model); });
+    Prefixed(Item("loads", i),
+             [&]() { FindKind(LoadKinds(), l.kind)->build(l, GlobalNode(f, first_node, l.node), model); });
   }
   Prefixed("model", [&]() { model.Validate(); });
   // Probe targets.

@@ -63,16 +63,16 @@ struct JointEntry {
   std::string kind;
   std::string name;  // optional, unique; used by reaction probes
   NodeRef node;
-  NodeRef other;                                   // node-spherical, weld
+  NodeRef other;  // node-spherical, weld
   bool has_point = false;
   Vec3 point = Vec3::Zero();                       // [m]
   std::array<bool, 3> fixed{false, false, false};  // roller: x, y, z fixed
   Vec3 axis = Vec3::UnitZ();                       // revolute [-], nonzero
   int component = 0;                               // prescribed: 0..11 in [r, r_x, r_y, r_z] order
   bool has_value = false;
-  double value = 0.0;                              // prescribed q0 [m or -]
-  double amplitude = 0.0;                          // prescribed A [m or -]
-  TimeFunction function;                           // prescribed f(t)
+  double value = 0.0;      // prescribed q0 [m or -]
+  double amplitude = 0.0;  // prescribed A [m or -]
+  TimeFunction function;   // prescribed f(t)
 };
 
 // One load; kind is a registered load kind: gravity (value g [m/s^2]), force (node, value [N]),

@@ -23,9 +23,14 @@ using json_io::Values;
 // ---- Time functions ----
 
 const std::vector<TimeFunctionKind> kTimeFunctions = {
-    {"constant", TimeFunction::Kind::kConstant, {}, [](const ObjectReader&) { return TimeFunction::Constant(); },
+    {"constant",
+     TimeFunction::Kind::kConstant,
+     {},
+     [](const ObjectReader&) { return TimeFunction::Constant(); },
      [](const TimeFunction&, ojson&) {}},
-    {"ramp", TimeFunction::Kind::kRamp, {"t0", "t1"},
+    {"ramp",
+     TimeFunction::Kind::kRamp,
+     {"t0", "t1"},
      [](const ObjectReader& r) { return TimeFunction::Ramp(r.Number("t0", "s"), r.Number("t1", "s")); },
      [](const TimeFunction& f, ojson& j) {
        j["t0"] = f.t0;
@@ -54,11 +59,24 @@ void ReadNothing(const ObjectReader&, JointEntry&) {}
 void WriteNothing(const JointEntry&, ojson&) {}
 
 const std::vector<JointKind> kJoints = {
-    {"clamp", {}, false, "", ReadNothing, WriteNothing,
+    {"clamp",
+     {},
+     false,
+     "",
+     ReadNothing,
+     WriteNothing,
      [](const JointEntry&, const JointContext& c) { return MakeClamp(c.node, c.model.node_reference(c.node)); }},
-    {"spherical", {"point"}, false, "", ReadPoint, WritePoint,
+    {"spherical",
+     {"point"},
+     false,
+     "",
+     ReadPoint,
+     WritePoint,
      [](const JointEntry& e, const JointContext& c) { return MakeSphericalToGround(c.node, PointOf(e, c)); }},
-    {"roller", {"fix", "point"}, false, "",
+    {"roller",
+     {"fix", "point"},
+     false,
+     "",
      [](const ObjectReader& r, JointEntry& e) {
        // The fixed components: a list of "x", "y", "z", each at most once.
        const json& fix = r.Array("fix", true, "an array of fixed components among \"x\", \"y\", \"z\"");
@@ -81,9 +99,17 @@ const std::vector<JointKind> kJoints = {
        }
      },
      [](const JointEntry& e, const JointContext& c) { return MakeRoller(c.node, e.fixed, PointOf(e, c)); }},
-    {"torsion-lock", {}, false, "", ReadNothing, WriteNothing,
+    {"torsion-lock",
+     {},
+     false,
+     "",
+     ReadNothing,
+     WriteNothing,
      [](const JointEntry&, const JointContext& c) { return MakeTorsionLock(c.node, c.model.node_reference(c.node)); }},
-    {"revolute", {"axis", "point"}, false, "",
+    {"revolute",
+     {"axis", "point"},
+     false,
+     "",
      [](const ObjectReader& r, JointEntry& e) {
        e.axis = r.Vector("axis", "-");
        ReadPoint(r, e);
@@ -95,11 +121,24 @@ const std::vector<JointKind> kJoints = {
      [](const JointEntry& e, const JointContext& c) {
        return MakeRevoluteToGround(c.node, c.model.node_reference(c.node), PointOf(e, c), e.axis);
      }},
-    {"node-spherical", {}, true, "spherical", ReadNothing, WriteNothing,
+    {"node-spherical",
+     {},
+     true,
+     "spherical",
+     ReadNothing,
+     WriteNothing,
      [](const JointEntry&, const JointContext& c) { return MakeNodeSpherical(c.node, c.other); }},
-    {"weld", {}, true, "clamp", ReadNothing, WriteNothing,
+    {"weld",
+     {},
+     true,
+     "clamp",
+     ReadNothing,
+     WriteNothing,
      [](const JointEntry&, const JointContext& c) { return MakeNodeWeld(c.node, c.other); }},
-    {"prescribed", {"component", "value", "amplitude", "function"}, false, "",
+    {"prescribed",
+     {"component", "value", "amplitude", "function"},
+     false,
+     "",
      [](const ObjectReader& r, JointEntry& e) {
        e.component = r.Integer("component");
        if (r.Has("value")) {
@@ -127,11 +166,17 @@ const std::vector<JointKind> kJoints = {
 
 const std::vector<LoadKind> kLoads = {
     {"gravity", "g", "m/s2", false,
-     [](const LoadEntry& e, int, Model& model) { model.AddGravity({e.value, e.function}); }},
+     [](const LoadEntry& e, int, Model& model) {
+       model.AddGravity({e.value, e.function});
+     }},
     {"force", "force", "N", true,
-     [](const LoadEntry& e, int node, Model& model) { model.AddNodalForce({node, e.value, e.function}); }},
+     [](const LoadEntry& e, int node, Model& model) {
+       model.AddNodalForce({node, e.value, e.function});
+     }},
     {"moment", "moment", "N m", true,
-     [](const LoadEntry& e, int node, Model& model) { model.AddNodalMoment({node, e.value, e.function}); }},
+     [](const LoadEntry& e, int node, Model& model) {
+       model.AddNodalMoment({node, e.value, e.function});
+     }},
 };
 
 // ---- Probes ----
@@ -173,7 +218,9 @@ const std::vector<ProbeKind> kProbes = {
        return std::vector<double>(lambda.data(), lambda.data() + lambda.size());
      }},
     {"energy", ProbeKind::Target::kNone, false,
-     [](const ProbeContext&) { return std::vector<std::string>{"kinetic", "potential", "elastic", "total"}; },
+     [](const ProbeContext&) {
+       return std::vector<std::string>{"kinetic", "potential", "elastic", "total"};
+     },
      [](const ProbeContext& c, const ProbeSnapshot& s) {
        const double potential = c.assembly.GravityPotential(s.at, *s.q);
        const double elastic = c.assembly.StrainEnergy(*s.q);
@@ -183,8 +230,8 @@ const std::vector<ProbeKind> kProbes = {
 
 // ---- Analyses ----
 
-const std::vector<std::string_view> kStaticKeys = {"load_steps", "min_step_fraction", "max_iterations", "max_steps",
-                                                   "max_seconds", "tolerance",        "time",           "line_search"};
+const std::vector<std::string_view> kStaticKeys = {"load_steps",  "min_step_fraction", "max_iterations", "max_steps",
+                                                   "max_seconds", "tolerance",         "time",           "line_search"};
 
 StaticSettings ReadStaticSettings(const ObjectReader& r) {
   StaticSettings s;
@@ -225,12 +272,12 @@ Analysis ReadDynamic(const json& j, const std::string& path) {
   // The integrator decides which settings are allowed.
   a.integrator = ParseIntegrator(json_io::PeekChoice(j, path, "integrator", NamesOf(kIntegratorNames)));
   const bool ida = a.integrator == Integrator::kIda;
-  std::vector<std::string_view> keys = {"type", "integrator", "t0", "t_end", "output_dt", "max_seconds", "max_steps",
-                                        "rtol", "max_iterations"};
+  std::vector<std::string_view> keys = {"type",        "integrator", "t0",   "t_end",         "output_dt",
+                                        "max_seconds", "max_steps",  "rtol", "max_iterations"};
   if (ida) {
     keys.insert(keys.end(), {"atol", "atol_position", "atol_slope", "atol_velocity", "atol_multiplier", "max_step",
-                             "min_step", "max_order", "delta_cj", "linear_solver", "dense_threshold", "output_every_step",
-                             "slope_rate_error_test"});
+                             "min_step", "max_order", "delta_cj", "linear_solver", "dense_threshold",
+                             "output_every_step", "slope_rate_error_test"});
   } else {
     keys.insert(keys.end(), {"dt", "rho_inf", "alpha", "beta", "gamma", "newton", "halve_on_failure", "max_halvings"});
   }
@@ -277,8 +324,9 @@ Analysis ReadDynamic(const json& j, const std::string& path) {
 }
 
 Analysis ReadModal(const json& j, const std::string& path) {
-  const ObjectReader r(j, path, {"type", "modes", "solver", "dense_max_dofs", "shift", "tolerance", "max_iterations",
-                                 "rigid_threshold", "prestress"});
+  const ObjectReader r(j, path,
+                       {"type", "modes", "solver", "dense_max_dofs", "shift", "tolerance", "max_iterations",
+                        "rigid_threshold", "prestress"});
   Analysis a;
   a.type = AnalysisType::kModal;
   ModalSettings& m = a.modal;
@@ -356,7 +404,8 @@ void WriteModal(const Analysis& a, ojson& j) {
 }
 
 const std::vector<AnalysisKind> kAnalyses = {
-    {"static", AnalysisType::kStatic, ReadStatic, [](const Analysis& a, ojson& j) { WriteStaticSettings(a.statics, j); }},
+    {"static", AnalysisType::kStatic, ReadStatic,
+     [](const Analysis& a, ojson& j) { WriteStaticSettings(a.statics, j); }},
     {"dynamic", AnalysisType::kDynamic, ReadDynamic, WriteDynamic},
     {"modal", AnalysisType::kModal, ReadModal, WriteModal},
 };
@@ -367,7 +416,8 @@ TimeFunction ReadTimeFunction(const ObjectReader& parent, std::string_view key) 
   if (!parent.Has(key)) return TimeFunction::Constant();
   const std::string path = parent.Path(key);
   const json& j = parent.Required(key, "a time function");
-  if (!j.is_object()) FailType(path, j, "an object {\"type\": \"constant\"} or {\"type\": \"ramp\", \"t0\": s, \"t1\": s}");
+  if (!j.is_object())
+    FailType(path, j, "an object {\"type\": \"constant\"} or {\"type\": \"ramp\", \"t0\": s, \"t1\": s}");
   const TimeFunctionKind& kind =
       *FindKind(kTimeFunctions, json_io::PeekChoice(j, path, "type", KindNames(kTimeFunctions)));
   std::vector<std::string_view> keys = {"type"};

@@ -45,8 +45,9 @@ MaterialEntry ReadMaterial(const json& j, const std::string& path) {
 }
 
 BodyEntry ReadBody(const json& j, const std::string& path) {
-  const ObjectReader r(j, path, {"name", "material", "start", "axis", "y_axis", "length", "elements", "section", "taper",
-                                 "formulation", "quadrature"});
+  const ObjectReader r(j, path,
+                       {"name", "material", "start", "axis", "y_axis", "length", "elements", "section", "taper",
+                        "formulation", "quadrature"});
   BodyEntry b;
   TaperedBeamSpec& s = b.spec;
   s.name = r.String("name");
@@ -71,7 +72,8 @@ BodyEntry ReadBody(const json& j, const std::string& path) {
     for (std::size_t i = 0; i < 3; ++i) {
       if (!q[i].is_number_integer()) FailType(Item(r.Path("quadrature"), i), q[i], "an integer");
       const long long v = q[i].get<long long>();
-      if (v < -2147483647LL || v > 2147483647LL) FailType(Item(r.Path("quadrature"), i), q[i], "an integer of at most 9 digits");
+      if (v < -2147483647LL || v > 2147483647LL)
+        FailType(Item(r.Path("quadrature"), i), q[i], "an integer of at most 9 digits");
       n[i] = static_cast<int>(v);
     }
     s.quadrature = Quadrature{n[0], n[1], n[2]};
@@ -92,12 +94,13 @@ JointEntry ReadJoint(const json& j, const std::string& path) {
   if (kind.two_nodes) {
     e.other = ReadNode(r, "to", true);
     if (e.other.is_ground()) {
-      Fail(r.Path("to"), "'ground': a " + e.kind + " joint connects two body nodes (use " + std::string(kind.ground_kind) +
-                             " for ground)");
+      Fail(r.Path("to"), "'ground': a " + e.kind + " joint connects two body nodes (use " +
+                             std::string(kind.ground_kind) + " for ground)");
     }
   } else {
     e.other = ReadNode(r, "to", true, NodeRef::Ground());
-    if (!e.other.is_ground()) Fail(r.Path("to"), "'" + e.other.ToString() + "', a " + e.kind + " joint attaches to 'ground'");
+    if (!e.other.is_ground())
+      Fail(r.Path("to"), "'" + e.other.ToString() + "', a " + e.kind + " joint attaches to 'ground'");
   }
   kind.read(r, e);
   return e;
@@ -162,11 +165,12 @@ void CheckNodeRef(const ModelFile& f, const NodeRef& ref, const std::string& pat
   if (body == nullptr) {
     std::vector<std::string_view> names;
     for (const BodyEntry& b : f.bodies) names.push_back(b.spec.name);
-    Fail(path, std::string("'") + ref.ToString() + "': no body named '" + ref.body + "' (bodies: " + JoinNames(names) + ")");
+    Fail(path,
+         std::string("'") + ref.ToString() + "': no body named '" + ref.body + "' (bodies: " + JoinNames(names) + ")");
   }
   if (ref.where == NodeRef::Where::kIndex && (ref.index < 0 || ref.index > body->spec.elements)) {
-    Fail(path, std::string("'") + ref.ToString() + "': node index " + std::to_string(ref.index) + " out of range (body '" + ref.body +
-                   "' has nodes 0.." + std::to_string(body->spec.elements) + ")");
+    Fail(path, std::string("'") + ref.ToString() + "': node index " + std::to_string(ref.index) +
+                   " out of range (body '" + ref.body + "' has nodes 0.." + std::to_string(body->spec.elements) + ")");
   }
 }
 
@@ -223,11 +227,13 @@ ModelFile ReadModelFile(const json& j) {
   ModelFile f;
   if (top.Has("version")) {
     const int version = top.Integer("version");
-    if (version != kModelFileVersion) Fail("version", std::to_string(version) + ", expected " + std::to_string(kModelFileVersion));
+    if (version != kModelFileVersion)
+      Fail("version", std::to_string(version) + ", expected " + std::to_string(kModelFileVersion));
   }
   f.title = top.String("title", std::string());
   const json& materials = top.Array("materials", true, "an array of materials");
-  for (std::size_t i = 0; i < materials.size(); ++i) f.materials.push_back(ReadMaterial(materials[i], Item("materials", i)));
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    f.materials.push_back(ReadMaterial(materials[i], Item("materials", i)));
   const json& bodies = top.Array("bodies", true, "an array of bodies");
   for (std::size_t i = 0; i < bodies.size(); ++i) f.bodies.push_back(ReadBody(bodies[i], Item("bodies", i)));
   const json& joints = top.Array("joints", false, "an array of joints");
@@ -274,7 +280,8 @@ void ValidateModelFile(const ModelFile& f) {
     if (!known) {
       std::vector<std::string_view> materials;
       for (const MaterialEntry& m : f.materials) materials.push_back(m.name);
-      Fail(path + ".material", "'" + b.material + "': no material of that name (materials: " + JoinNames(materials) + ")");
+      Fail(path + ".material",
+           "'" + b.material + "': no material of that name (materials: " + JoinNames(materials) + ")");
     }
     Prefixed(path, [&]() { Validate(b.spec); });
   }
@@ -295,7 +302,8 @@ void ValidateModelFile(const ModelFile& f) {
   for (std::size_t i = 0; i < f.loads.size(); ++i) {
     const LoadKind* kind = FindKind(LoadKinds(), f.loads[i].kind);
     if (kind == nullptr) {
-      Fail(Item("loads", i) + ".type", "'" + f.loads[i].kind + "', expected one of: " + JoinNames(KindNames(LoadKinds())));
+      Fail(Item("loads", i) + ".type",
+           "'" + f.loads[i].kind + "', expected one of: " + JoinNames(KindNames(LoadKinds())));
     }
     if (kind->on_node) CheckNodeRef(f, f.loads[i].node, Item("loads", i) + ".node");
   }
@@ -307,7 +315,8 @@ void ValidateModelFile(const ModelFile& f) {
     const ProbeEntry& p = f.outputs.probes[i];
     const std::string path = Item("outputs.probes", i);
     const ProbeKind* kind = FindKind(ProbeKinds(), p.kind);
-    if (kind == nullptr) Fail(path + ".type", "'" + p.kind + "', expected one of: " + JoinNames(KindNames(ProbeKinds())));
+    if (kind == nullptr)
+      Fail(path + ".type", "'" + p.kind + "', expected one of: " + JoinNames(KindNames(ProbeKinds())));
     if (kind->target == ProbeKind::Target::kJoint && !names.contains(p.joint)) {
       Fail(path + ".joint", "'" + p.joint + "': no joint of that name (give the joint a \"name\")");
     }

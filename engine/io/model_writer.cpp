@@ -28,17 +28,18 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
   j["bodies"] = ojson::array();
   for (const BodyEntry& b : f.bodies) {
     const TaperedBeamSpec& s = b.spec;
-    j["bodies"].push_back({{"name", s.name},
-                           {"material", b.material},
-                           {"start", Values(s.start)},
-                           {"axis", Values(s.axis)},
-                           {"y_axis", Values(s.y_axis)},
-                           {"length", s.length},
-                           {"elements", s.elements},
-                           {"section", {{"a0", s.section.a0}, {"a1", s.section.a1}, {"b0", s.section.b0}, {"b1", s.section.b1}}},
-                           {"taper", std::string(ToString(s.taper))},
-                           {"formulation", std::string(ToString(s.formulation))},
-                           {"quadrature", {s.quadrature.nx, s.quadrature.ny, s.quadrature.nz}}});
+    j["bodies"].push_back(
+        {{"name", s.name},
+         {"material", b.material},
+         {"start", Values(s.start)},
+         {"axis", Values(s.axis)},
+         {"y_axis", Values(s.y_axis)},
+         {"length", s.length},
+         {"elements", s.elements},
+         {"section", {{"a0", s.section.a0}, {"a1", s.section.a1}, {"b0", s.section.b0}, {"b1", s.section.b1}}},
+         {"taper", std::string(ToString(s.taper))},
+         {"formulation", std::string(ToString(s.formulation))},
+         {"quadrature", {s.quadrature.nx, s.quadrature.ny, s.quadrature.nz}}});
   }
   j["joints"] = ojson::array();
   for (const JointEntry& e : f.joints) {

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "engine/element/shape_functions.hpp"
 #include "engine/base/format.hpp"
+#include "engine/element/shape_functions.hpp"
 #include "engine/modal/modal.hpp"
 #include "engine/model/dofs.hpp"
 
@@ -67,8 +67,8 @@ void WriteVtu(const Model& model, const std::filesystem::path& path, const Eigen
   std::ostringstream out;
   out << std::setprecision(12);
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-      << "  <UnstructuredGrid>\n" << field_data
-      << "    <Piece NumberOfPoints=\"" << points.size() << "\" NumberOfCells=\"" << cells << "\">\n"
+      << "  <UnstructuredGrid>\n"
+      << field_data << "    <Piece NumberOfPoints=\"" << points.size() << "\" NumberOfCells=\"" << cells << "\">\n"
       << "      <PointData Vectors=\"displacement\">\n";
   WriteVectors(out, "displacement", disp);
   if (v) WriteVectors(out, "velocity", vel);
@@ -123,8 +123,10 @@ VtkSeries::VtkSeries(const Model& model, const std::filesystem::path& dir, const
 
 void VtkSeries::Write(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   const std::string file = name_ + "_" + std::to_string(times_.size()) + ".vtu";
-  const std::string field = "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"time\" NumberOfTuples=\"1\" "
-                            "format=\"ascii\">" + FormatNumber(t) + "</DataArray>\n    </FieldData>\n";
+  const std::string field =
+      "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"time\" NumberOfTuples=\"1\" "
+      "format=\"ascii\">" +
+      FormatNumber(t) + "</DataArray>\n    </FieldData>\n";
   WriteVtu(model_, dir_ / file, q, q - model_.reference(), v.size() ? &v : nullptr, field);
   times_.push_back(t);
   WritePvd();
@@ -152,8 +154,10 @@ void WriteModeShapes(const Model& model, const ModalResult& modes, const std::fi
                      const std::string& name) {
   EnsureFolder(dir);
   for (const Mode& m : modes.modes) {
-    const std::string field = "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"frequency_hz\" NumberOfTuples=\"1\" "
-                              "format=\"ascii\">" + FormatNumber(m.frequency_hz) + "</DataArray>\n    </FieldData>\n";
+    const std::string field =
+        "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"frequency_hz\" NumberOfTuples=\"1\" "
+        "format=\"ascii\">" +
+        FormatNumber(m.frequency_hz) + "</DataArray>\n    </FieldData>\n";
     WriteVtu(model, dir / (name + "_mode" + std::to_string(m.index) + ".vtu"), model.reference(), m.shape, nullptr,
              field);
   }

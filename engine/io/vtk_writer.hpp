@@ -1,5 +1,5 @@
 // ParaView output (VTK XML): each beam as its deformed volume, hexahedra between slices of each
-// element; a slice at xi carries the four section corners r(xi, +-1/2, +-1/2) = S e (DESIGN §3.1).
+// element; a slice at xi carries the four section corners r(xi, +-1/2, +-1/2) = S e (docs/theory.md §2.2).
 // Point data: displacement [m] (and velocity [m/s] when given); cell data: von Mises stress of
 // the second Piola-Kirchhoff stress at the cell centre on the axis [Pa]. A time series is one
 // .vtu per output time plus a .pvd collection, rewritten after every frame so that an

@@ -35,7 +35,8 @@ bool KktSystem::Refactor() { return Klu().Refactor(values_); }
 
 bool KktSystem::Solve(Eigen::Ref<Eigen::VectorXd> rhs) const { return klu_ && klu_->Solve(rhs); }
 
-bool KktSystem::SolveScaled(double s, const Eigen::Ref<const Eigen::VectorXd>& r, Eigen::Ref<Eigen::VectorXd> dx) const {
+bool KktSystem::SolveScaled(double s, const Eigen::Ref<const Eigen::VectorXd>& r,
+                            Eigen::Ref<Eigen::VectorXd> dx) const {
   dx.head(n_) = -s * r.head(n_);
   dx.tail(m_) = -r.tail(m_);
   if (!Solve(dx)) return false;

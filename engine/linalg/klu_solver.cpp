@@ -68,7 +68,9 @@ class KluImpl final : public KluSolver::Impl {
   using Int = typename Api::Int;
 
   explicit KluImpl(const CscPattern& p)
-      : n_(static_cast<Int>(p.rows)), colptr_(p.colptr.begin(), p.colptr.end()), rowind_(p.rowind.begin(), p.rowind.end()) {
+      : n_(static_cast<Int>(p.rows)),
+        colptr_(p.colptr.begin(), p.colptr.end()),
+        rowind_(p.rowind.begin(), p.rowind.end()) {
     Api::Defaults(&common_);
     symbolic_ = Api::Analyze(n_, colptr_.data(), rowind_.data(), &common_);
     if (!symbolic_) throw std::runtime_error("KLU analysis of the sparse pattern failed");
@@ -90,10 +92,10 @@ class KluImpl final : public KluSolver::Impl {
   bool Refactor(double* values) override {
     // Same pivots as the last Factor; a failure or a poor pivot (rcond below eps^(2/3), the test
     // SUNDIALS' KLU interface uses) falls back to a fresh factorization with pivoting.
-    const bool ok = Api::Refactor(colptr_.data(), rowind_.data(), values, symbolic_, numeric_, &common_) == 1 &&
-                    common_.status == KLU_OK && Api::Rcond(symbolic_, numeric_, &common_) == 1 &&
-                    common_.rcond >= std::cbrt(std::numeric_limits<double>::epsilon() *
-                                               std::numeric_limits<double>::epsilon());
+    const bool ok =
+        Api::Refactor(colptr_.data(), rowind_.data(), values, symbolic_, numeric_, &common_) == 1 &&
+        common_.status == KLU_OK && Api::Rcond(symbolic_, numeric_, &common_) == 1 &&
+        common_.rcond >= std::cbrt(std::numeric_limits<double>::epsilon() * std::numeric_limits<double>::epsilon());
     if (ok) return true;
     factored = false;
     return Factor(values);

@@ -72,7 +72,8 @@ BlockSystem::BlockSystem(Index size, const std::vector<Placement>& blocks) {
   }
   for (const Placement& b : blocks) {
     for (Index c = 0; c < b.pattern->cols; ++c) {
-      for (Index k = b.pattern->colptr[c]; k < b.pattern->colptr[c + 1]; ++k) entries.push_back(placed(b, b.pattern->rowind[k], c));
+      for (Index k = b.pattern->colptr[c]; k < b.pattern->colptr[c + 1]; ++k)
+        entries.push_back(placed(b, b.pattern->rowind[k], c));
     }
   }
   pattern_ = MakePattern(size, size, std::move(entries));
@@ -94,7 +95,8 @@ BlockSystem::BlockSystem(Index size, const std::vector<Placement>& blocks) {
         } else if (slot - k != shift[static_cast<std::size_t>(c)]) {
           by_column = false;
         }
-        if (!runs.empty() && runs.back().entry + runs.back().length == k && runs.back().slot + runs.back().length == slot) {
+        if (!runs.empty() && runs.back().entry + runs.back().length == k &&
+            runs.back().slot + runs.back().length == slot) {
           ++runs.back().length;
         } else {
           runs.push_back({k, slot, 1});
@@ -111,7 +113,8 @@ BlockValues BlockSystem::Placed(int block, std::span<double> values) const {
   if (b >= shifts_.size() || shifts_[b].empty()) {
     throw std::logic_error("BlockSystem::Placed: block " + std::to_string(block) + " is not placed column by column");
   }
-  if (static_cast<Index>(values.size()) != pattern_.nnz()) throw std::logic_error("BlockSystem::Placed: wrong values size");
+  if (static_cast<Index>(values.size()) != pattern_.nnz())
+    throw std::logic_error("BlockSystem::Placed: wrong values size");
   return BlockValues(values, shifts_[b]);
 }
 

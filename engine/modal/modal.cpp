@@ -2,21 +2,21 @@
 #include "engine/modal/modal.hpp"
 
 #include <algorithm>
-#include <span>
-#include <utility>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
+#include <span>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Spectra/SymGEigsShiftSolver.h>
 
-#include "engine/base/format.hpp"
 #include "engine/assembly/equation_of_motion.hpp"
 #include "engine/base/errors.hpp"
+#include "engine/base/format.hpp"
 #include "engine/linalg/kkt_system.hpp"
 #include "engine/model/dofs.hpp"
 
@@ -89,7 +89,8 @@ class ConstrainedShiftInvert {
     kkt_.AddToH(-sigma, mass_);
     kkt_.AddConstraintJacobian(g_);
     if (!kkt_.Factor()) {
-      throw std::runtime_error("K - sigma M is singular on the constraint null space at sigma = " + FormatNumber(sigma));
+      throw std::runtime_error("K - sigma M is singular on the constraint null space at sigma = " +
+                               FormatNumber(sigma));
     }
   }
   void perform_op(const double* x, double* y) const {
@@ -137,7 +138,8 @@ ModeFamilies GroupModes(const ModalResult& result, double pair_tolerance) {
   ModeFamilies f;
   for (const Mode& m : result.modes) {
     if (m.kind == ModeKind::kBendingY || m.kind == ModeKind::kBendingZ) {
-      if (f.bending.empty() || m.frequency_hz > f.bending.back() * (1.0 + pair_tolerance)) f.bending.push_back(m.frequency_hz);
+      if (f.bending.empty() || m.frequency_hz > f.bending.back() * (1.0 + pair_tolerance))
+        f.bending.push_back(m.frequency_hz);
     } else if (m.kind == ModeKind::kTorsion) {
       f.torsion.push_back(m.frequency_hz);
     } else if (m.kind == ModeKind::kAxial) {
@@ -198,7 +200,8 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     T = T * scale.asDiagonal();
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(Kr, Mr);
     if (eig.info() != Eigen::Success) {
-      result.report.message = "generalized eigenproblem failed (mass matrix not positive definite on the constraint null space)";
+      result.report.message =
+          "generalized eigenproblem failed (mass matrix not positive definite on the constraint null space)";
       result.report.status = SolveReport::Status::kNoConvergence;
       result.report.flag = "EIGEN_FAIL";
       return result;
@@ -214,36 +217,36 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     // (square sections), which single-vector Lanczos needs round-off or asymmetry to find.
     // A singular K - sigma M (Spectra factors in its constructor) is a reported failure.
     try {
-    ConstrainedShiftInvert op(assembly, k, g);
-    MassProduct bop(assembly);
-    const int nev = std::min(settings.modes, n - m - 1);
-    const int ncv = std::min(n - m, std::max(3 * nev + 1, 30));
-    Spectra::SymGEigsShiftSolver<ConstrainedShiftInvert, MassProduct, Spectra::GEigsMode::ShiftInvert> solver(
-        op, bop, nev, ncv, settings.shift);
-    std::mt19937 rng(12345);
-    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-    Eigen::VectorXd start(n), mapped(n);
-    for (int i = 0; i < n; ++i) start(i) = uniform(rng);
-    const Eigen::VectorXd m_start = M * start;
-    op.perform_op(m_start.data(), mapped.data());
-    solver.init(mapped.data());
-    solver.compute(Spectra::SortRule::LargestMagn, settings.max_iterations, settings.tolerance,
-                   Spectra::SortRule::SmallestAlge);
-    if (solver.info() != Spectra::CompInfo::Successful) {
-      result.report.message = "shift-invert Lanczos did not converge in " + std::to_string(settings.max_iterations) +
-                              " iterations (" + std::to_string(nev) + " modes requested)";
-      result.report.status = SolveReport::Status::kNoConvergence;
-      result.report.flag = "SPECTRA_NOT_CONVERGING";
-      return result;
-    }
-    eigenvalues = solver.eigenvalues();
-    vectors = solver.eigenvectors();
-    // The rigid test needs the spectrum's scale: the largest diagonal ratio K_ii / M_ii bounds it.
-    for (Index c = 0; c < p.cols; ++c) {
-      const Index d = p.Find(c, c);
-      largest = std::max(largest, k[d] / assembly.mass_values()[d]);
-    }
-    null_dimension = n - m;
+      ConstrainedShiftInvert op(assembly, k, g);
+      MassProduct bop(assembly);
+      const int nev = std::min(settings.modes, n - m - 1);
+      const int ncv = std::min(n - m, std::max(3 * nev + 1, 30));
+      Spectra::SymGEigsShiftSolver<ConstrainedShiftInvert, MassProduct, Spectra::GEigsMode::ShiftInvert> solver(
+          op, bop, nev, ncv, settings.shift);
+      std::mt19937 rng(12345);
+      std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+      Eigen::VectorXd start(n), mapped(n);
+      for (int i = 0; i < n; ++i) start(i) = uniform(rng);
+      const Eigen::VectorXd m_start = M * start;
+      op.perform_op(m_start.data(), mapped.data());
+      solver.init(mapped.data());
+      solver.compute(Spectra::SortRule::LargestMagn, settings.max_iterations, settings.tolerance,
+                     Spectra::SortRule::SmallestAlge);
+      if (solver.info() != Spectra::CompInfo::Successful) {
+        result.report.message = "shift-invert Lanczos did not converge in " + std::to_string(settings.max_iterations) +
+                                " iterations (" + std::to_string(nev) + " modes requested)";
+        result.report.status = SolveReport::Status::kNoConvergence;
+        result.report.flag = "SPECTRA_NOT_CONVERGING";
+        return result;
+      }
+      eigenvalues = solver.eigenvalues();
+      vectors = solver.eigenvectors();
+      // The rigid test needs the spectrum's scale: the largest diagonal ratio K_ii / M_ii bounds it.
+      for (Index c = 0; c < p.cols; ++c) {
+        const Index d = p.Find(c, c);
+        largest = std::max(largest, k[d] / assembly.mass_values()[d]);
+      }
+      null_dimension = n - m;
     } catch (const std::runtime_error& e) {
       result.report.message = std::string("shift-invert Lanczos: ") + e.what();
       result.report.status = SolveReport::Status::kSingular;

@@ -1,4 +1,4 @@
-// Modal analysis (DESIGN §3.9): linearize a model about a configuration q (the reference, or a
+// Modal analysis (docs/theory.md §10): linearize a model about a configuration q (the reference, or a
 // static equilibrium with its multipliers lambda for prestressed modes): K = tangent with load
 // stiffness and the constraint Hessian, M the mass; T a null-space basis of Phi_q; solve
 // T^T K T phi = omega^2 T^T M T phi: dense (Eigen's generalized self-adjoint solver) for small
@@ -66,7 +66,9 @@ struct ModalSettings {
 };
 
 inline constexpr std::array<Named<ModalSettings::Solver>, 3> kModalSolverNames{
-    {{ModalSettings::Solver::kAuto, "auto"}, {ModalSettings::Solver::kDense, "dense"}, {ModalSettings::Solver::kSparse, "sparse"}}};
+    {{ModalSettings::Solver::kAuto, "auto"},
+     {ModalSettings::Solver::kDense, "dense"},
+     {ModalSettings::Solver::kSparse, "sparse"}}};
 inline std::string_view ToString(ModalSettings::Solver solver) { return NameOf(kModalSolverNames, solver); }
 // Throws InvalidParameter(key) naming the value and the choices.
 inline ModalSettings::Solver ParseModalSolver(std::string_view name, std::string_view key = "solver") {

@@ -32,7 +32,8 @@ Vec3 CenterOfMass(const Model& model, const Eigen::VectorXd& q) {
   Vec3 first_moment = Vec3::Zero();
   for (const ModelElement& e : model.elements()) {
     const Vec8& shape = e.element.gravity_shape();
-    for (int k = 0; k < kShapeFunctions; ++k) first_moment += shape(k) * q.segment<3>(NodeDof(e.nodes[k / 4], 3 * (k % 4)));
+    for (int k = 0; k < kShapeFunctions; ++k)
+      first_moment += shape(k) * q.segment<3>(NodeDof(e.nodes[k / 4], 3 * (k % 4)));
   }
   return first_moment / model.mass();
 }

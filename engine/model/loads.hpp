@@ -1,4 +1,4 @@
-// External loads of a model (DESIGN §3.4), each scaled by a time function:
+// External loads of a model (docs/theory.md §4), each scaled by a time function:
 //   gravity       Q_g = sum_e (int rho s dV) (x) g,
 //   nodal force   dead force on the position coordinates of a node,
 //   nodal moment  follower moment M on the slope coordinates through the virtual rotation of the

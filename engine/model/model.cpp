@@ -45,14 +45,15 @@ CheckedSpec Check(const TaperedBeamSpec& spec_in) {
                                            std::to_string(kMaxElementsPerBeam) + "]");
   }
   RequireParameter(spec.length > 0.0, "length", spec.length, "m", "> 0");
-  if (!spec.start.allFinite()) throw InvalidParameter("start", where + "start = " + FormatVector(spec.start) + " m: must be finite");
+  if (!spec.start.allFinite())
+    throw InvalidParameter("start", where + "start = " + FormatVector(spec.start) + " m: must be finite");
   // Section frame: the axis, y made perpendicular to it.
   spec.axis = Direction(spec.axis, where, "axis");
   spec.y_axis = Direction(spec.y_axis, where, "y_axis");
   Vec3 y = spec.y_axis - spec.y_axis.dot(spec.axis) * spec.axis;
   if (y.norm() < kParallelLimit) {
-    throw InvalidParameter("y_axis", where + "y_axis = " + FormatVector(spec_in.y_axis) + " is parallel to axis = " +
-                                         FormatVector(spec_in.axis) + ": must not be");
+    throw InvalidParameter("y_axis", where + "y_axis = " + FormatVector(spec_in.y_axis) +
+                                         " is parallel to axis = " + FormatVector(spec_in.axis) + ": must not be");
   }
   WithinObject("section", [&]() { ancf::Validate(spec.section); });
   ancf::Validate(spec.material);
@@ -101,11 +102,11 @@ int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
     // straight beam) share the Gauss-point data of the first one (memory and cache traffic).
     const bool same_as_previous =
         i > 0 && elements_.back().element.section() == local && elements_.back().element.IsTranslationOf(e0);
-    elements_.push_back(ModelElement{same_as_previous
-                                         ? elements_.back().element.Translated(e0)
-                                         : BeamElement(e0, local, spec.material, spec.taper, spec.quadrature,
-                                                       spec.formulation),
-                                     static_cast<int>(bodies_.size()), {first + i, first + i + 1}});
+    elements_.push_back(ModelElement{
+        same_as_previous ? elements_.back().element.Translated(e0)
+                         : BeamElement(e0, local, spec.material, spec.taper, spec.quadrature, spec.formulation),
+        static_cast<int>(bodies_.size()),
+        {first + i, first + i + 1}});
   }
   bodies_.push_back(std::move(body));
   return static_cast<int>(bodies_.size()) - 1;
@@ -138,7 +139,8 @@ void Model::Validate() const {
     const std::string what = "constraint " + std::to_string(c) + " (" + con.Describe() + ")";
     for (int node : con.nodes()) check_node(node, what);
     for (int dof : con.dofs()) {
-      if (dof < 0 || dof >= num_dofs()) throw std::invalid_argument(what + ": coordinate " + std::to_string(dof) + " does not exist");
+      if (dof < 0 || dof >= num_dofs())
+        throw std::invalid_argument(what + ": coordinate " + std::to_string(dof) + " does not exist");
     }
     for (std::size_t d = 0; d < c; ++d) {
       const Constraint& other = *constraints_[d];
@@ -146,7 +148,8 @@ void Model::Validate() const {
       std::sort(a.begin(), a.end());
       std::sort(b.begin(), b.end());
       if (other.kind() == con.kind() && a == b) {
-        throw std::invalid_argument(what + " duplicates constraint " + std::to_string(d) + " (" + other.Describe() + ")");
+        throw std::invalid_argument(what + " duplicates constraint " + std::to_string(d) + " (" + other.Describe() +
+                                    ")");
       }
     }
   }
@@ -158,7 +161,8 @@ void Model::Validate() const {
   for (std::size_t i = 0; i < forces_.size(); ++i) {
     const std::string what = "nodal force " + std::to_string(i);
     check_node(forces_[i].node, what);
-    if (!forces_[i].force.allFinite()) throw std::invalid_argument(what + " = " + FormatVector(forces_[i].force) + " N: must be finite");
+    if (!forces_[i].force.allFinite())
+      throw std::invalid_argument(what + " = " + FormatVector(forces_[i].force) + " N: must be finite");
     ancf::Validate(forces_[i].f);
   }
   for (std::size_t i = 0; i < moments_.size(); ++i) {

@@ -1,4 +1,4 @@
-// The multibody model (DESIGN §1.2): nodes with 12 coordinates, bodies meshed with tapered ANCF
+// The multibody model (docs/library.md, section 3): nodes with 12 coordinates, bodies meshed with tapered ANCF
 // beam elements sharing nodes, constraints, and loads. Built by Add* calls, then checked once by
 // Validate(); analyses read it as const.
 #pragma once
@@ -10,8 +10,8 @@
 
 #include <Eigen/Core>
 
-#include "engine/model/constraint.hpp"
 #include "engine/element/beam_element.hpp"
+#include "engine/model/constraint.hpp"
 #include "engine/model/loads.hpp"
 
 namespace ancf {
@@ -26,10 +26,10 @@ using Vec12 = Eigen::Matrix<double, 12, 1>;
 // to the frame (axis, y, z).
 struct TaperedBeamSpec {
   std::string name = "beam";
-  Vec3 start = Vec3::Zero();      // [m]
-  Vec3 axis = Vec3::UnitX();      // direction [-], nonzero
-  Vec3 y_axis = Vec3::UnitY();    // direction [-], not parallel to axis
-  double length = 1.0;            // [m]
+  Vec3 start = Vec3::Zero();    // [m]
+  Vec3 axis = Vec3::UnitX();    // direction [-], nonzero
+  Vec3 y_axis = Vec3::UnitY();  // direction [-], not parallel to axis
+  double length = 1.0;          // [m]
   int elements = 1;
   Section section{0.01, 0.03, 0.01, 0.03};  // sides at start (a0, b0) and end (a1, b1) [m]
   Material material;

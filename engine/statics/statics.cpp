@@ -1,6 +1,6 @@
-// KINSOL + KLU statics with load stepping and bisection (see statics.hpp; notes/solvers.md §2.8).
-#include "engine/base/errors.hpp"
+// KINSOL + KLU statics with load stepping and bisection (see statics.hpp; docs/theory.md §9).
 #include "engine/statics/statics.hpp"
+#include "engine/base/errors.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -76,7 +76,7 @@ struct StaticProblem {
   }
 };
 
-// The callbacks never throw (DESIGN §1.5): anything unexpected is fatal (-1) for KINSOL.
+// The callbacks never throw (docs/reliability.md, section 5): anything unexpected is fatal (-1) for KINSOL.
 int ResidualCallback(N_Vector u, N_Vector fval, void* data) {
   try {
     auto* p = static_cast<StaticProblem*>(data);
@@ -114,8 +114,7 @@ void ErrorHandler(int, const char* module, const char* function, char* msg, void
 // What a failed KINSol means here, in words.
 std::string Describe(int flag) {
   switch (flag) {
-    case KIN_MAXITER_REACHED:
-      return "Newton did not converge within max_iterations";
+    case KIN_MAXITER_REACHED: return "Newton did not converge within max_iterations";
     case KIN_FIRST_SYSFUNC_ERR:
     case KIN_REPTD_SYSFUNC_ERR:
       return "the forces could not be evaluated (non-finite value or inverted element, det F <= 0)";
@@ -124,12 +123,9 @@ std::string Describe(int flag) {
     case KIN_LINSOLV_NO_RECOVERY:
       return "the tangent is singular (an unsupported rigid motion or a degenerate element)";
     case KIN_LINESEARCH_NONCONV:
-    case KIN_LINESEARCH_BCFAIL:
-      return "the line search could not reduce the residual";
-    case KIN_MXNEWT_5X_EXCEEDED:
-      return "five Newton steps in a row exceeded the maximum step length";
-    default:
-      return "KINSOL could not continue";
+    case KIN_LINESEARCH_BCFAIL: return "the line search could not reduce the residual";
+    case KIN_MXNEWT_5X_EXCEEDED: return "five Newton steps in a row exceeded the maximum step length";
+    default: return "KINSOL could not continue";
   }
 }
 
@@ -137,14 +133,11 @@ std::string Describe(int flag) {
 SolveReport::Status StatusOf(int flag) {
   switch (flag) {
     case KIN_FIRST_SYSFUNC_ERR:
-    case KIN_REPTD_SYSFUNC_ERR:
-      return SolveReport::Status::kEvaluationFailed;
+    case KIN_REPTD_SYSFUNC_ERR: return SolveReport::Status::kEvaluationFailed;
     case KIN_LSETUP_FAIL:
     case KIN_LSOLVE_FAIL:
-    case KIN_LINSOLV_NO_RECOVERY:
-      return SolveReport::Status::kSingular;
-    default:
-      return SolveReport::Status::kNoConvergence;
+    case KIN_LINSOLV_NO_RECOVERY: return SolveReport::Status::kSingular;
+    default: return SolveReport::Status::kNoConvergence;
   }
 }
 
@@ -156,8 +149,8 @@ void Check(int flag, const char* call) {
 
 void Validate(const StaticSettings& s) {
   RequireCount(s.load_steps >= 1, "load_steps", s.load_steps, ">= 1");
-  RequireParameter(s.min_step_fraction > 0.0 && s.min_step_fraction <= 1.0, "min_step_fraction", s.min_step_fraction, "",
-                   "in (0, 1]");
+  RequireParameter(s.min_step_fraction > 0.0 && s.min_step_fraction <= 1.0, "min_step_fraction", s.min_step_fraction,
+                   "", "in (0, 1]");
   RequireCount(s.max_iterations >= 1, "max_iterations", s.max_iterations, ">= 1");
   RequireParameter(s.tolerance > 0.0 && s.tolerance < 1.0, "tolerance", s.tolerance, "", "in (0, 1)");
   RequireParameter(true, "time", s.time, "s", "finite");
@@ -172,7 +165,9 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
   const int n = assembly.num_q(), m = assembly.num_lambda();
   StaticProblem problem(assembly, settings.time);
   const Eigen::VectorXd q0 = q_start ? *q_start : model.reference();
-  if (q0.size() != n) throw std::invalid_argument("statics: start vector has " + std::to_string(q0.size()) + " entries, expected " + std::to_string(n));
+  if (q0.size() != n)
+    throw std::invalid_argument("statics: start vector has " + std::to_string(q0.size()) + " entries, expected " +
+                                std::to_string(n));
   CheckConstraintRank(assembly, problem.at, q0);
 
   // Reference scales: length L, force F_ref = max(F, kMinReferenceForce EA) with the loads at
@@ -228,11 +223,11 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
       const bool steps = attempts >= settings.max_steps;
       result.report.status = steps ? SolveReport::Status::kStepLimit : SolveReport::Status::kTimeLimit;
       result.report.flag = steps ? "MAX_STEPS" : "MAX_SECONDS";
-      result.report.message = "statics stopped at load factor " + FormatNumber(s) + ": " +
-                              (steps ? "step limit max_steps = " + std::to_string(settings.max_steps) +
-                                           " load-step attempts reached"
-                                     : "wall-time limit max_seconds = " + FormatNumber(settings.max_seconds) +
-                                           " s reached after " + std::to_string(attempts) + " load-step attempts");
+      result.report.message =
+          "statics stopped at load factor " + FormatNumber(s) + ": " +
+          (steps ? "step limit max_steps = " + std::to_string(settings.max_steps) + " load-step attempts reached"
+                 : "wall-time limit max_seconds = " + FormatNumber(settings.max_seconds) + " s reached after " +
+                       std::to_string(attempts) + " load-step attempts");
       break;
     }
     ++attempts;
@@ -240,8 +235,8 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
     const double target = (1.0 - (s + ds) <= 1e-12) ? 1.0 : s + ds;
     problem.at.scale = target;
     problem.last_error.clear();
-    const int flag = KINSol(kin.get(), u.get(), settings.line_search ? KIN_LINESEARCH : KIN_NONE, u_scale.get(),
-                            f_scale.get());
+    const int flag =
+        KINSol(kin.get(), u.get(), settings.line_search ? KIN_LINESEARCH : KIN_NONE, u_scale.get(), f_scale.get());
     long iters = 0;
     double fnorm = 0.0;
     Check(KINGetNumNonlinSolvIters(kin.get(), &iters), "KINGetNumNonlinSolvIters");

@@ -1,4 +1,4 @@
-// Static equilibrium (DESIGN §3.7): unknowns u = [q, lambda],
+// Static equilibrium (docs/theory.md §9): unknowns u = [q, lambda],
 //   R_q   = f_int(q) - s Q_ext(q, t) + Phi_q^T lambda = 0,
 //   R_lam = Phi(q, t; s) = 0,
 // solved by KINSOL (Newton, exact Jacobian every iteration, KLU) with the
@@ -20,9 +20,9 @@
 namespace ancf {
 
 struct StaticSettings {
-  int load_steps = 10;                 // equal load increments to s = 1, >= 1
+  int load_steps = 10;                      // equal load increments to s = 1, >= 1
   double min_step_fraction = 1.0 / 1024.0;  // smallest increment of s after bisection, in (0, 1]
-  int max_iterations = 50;             // Newton iterations per load step, >= 1
+  int max_iterations = 50;                  // Newton iterations per load step, >= 1
   // Bounds of the whole solve: load-step attempts (KINSOL solves, the failed and bisected ones
   // included) [-], >= 1, default 10000; wall time [s], > 0, default none (checked before each
   // attempt). Reaching either ends the solve as a failure (flags MAX_STEPS, MAX_SECONDS) at the
@@ -30,12 +30,12 @@ struct StaticSettings {
   long max_steps = 10000;
   double max_seconds = std::numeric_limits<double>::infinity();
   // Relative tolerance on the scaled residual max-norm: |R_q|_inf <= tolerance * F_ref (F_ref
-  // the largest external load component, at least 1e-4 of the largest element E A) and
+  // the model's reference force, at least 1e-4 of the largest element E A; docs/theory.md §6.5) and
   // |Phi|_inf <= tolerance (m); KINSOL's fnormtol. Default 1e-10. A Newton iteration whose
   // scaled step falls below 1e-12 (round-off) is accepted when the scaled residual is below
   // 1e3 tolerance.
   double tolerance = 1e-10;
-  double time = 0.0;                   // time at which the load functions are evaluated [s]
+  double time = 0.0;  // time at which the load functions are evaluated [s]
   // KINSOL's backtracking line search on the scaled residual norm. Off by default: the slope
   // rows of ANCF elements are orders of magnitude stiffer than bending, so a good Newton step
   // often raises the residual norm and the line search stalls; load stepping with bisection is
@@ -47,9 +47,9 @@ struct StaticSettings {
 void Validate(const StaticSettings& settings);
 
 struct LoadStep {
-  double load_factor = 0.0;     // s reached by this step
-  long iterations = 0;          // Newton iterations of the step
-  double residual_norm = 0.0;   // unscaled max-norm of [R_q, R_lam] at the end of the step
+  double load_factor = 0.0;    // s reached by this step
+  long iterations = 0;         // Newton iterations of the step
+  double residual_norm = 0.0;  // unscaled max-norm of [R_q, R_lam] at the end of the step
 };
 
 struct StaticResult {

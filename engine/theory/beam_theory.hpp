@@ -1,6 +1,6 @@
 // Closed-form and quadrature references of beam theory for a straight cantilever along +x,
 // clamped at x = 0, with a linearly tapered rectangular section (a along y, b along z), loaded
-// at x = L by a force F and a moment M (DESIGN §4). Used to validate the element.
+// at x = L by a force F and a moment M (docs/theory.md §11). Used to validate the element.
 //   Bending (Euler-Bernoulli): M_z(x) = M_z + F_y (L - x), u_y(L) = int (L - x) M_z(x) / (E I_z),
 //   theta_z(L) = int M_z(x) / (E I_z); about y likewise with M_y(x) = M_y - F_z (L - x),
 //   u_z(L) = -int (L - x) M_y(x) / (E I_y); I_z = b a^3 / 12, I_y = a b^3 / 12.
@@ -10,8 +10,8 @@
 //   (int cos theta ds - L, int sin theta ds).
 #pragma once
 
-#include "engine/element/material.hpp"
 #include "engine/base/types.hpp"
+#include "engine/element/material.hpp"
 
 namespace ancf {
 

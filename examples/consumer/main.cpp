@@ -24,6 +24,7 @@ int main() {
     return 3;
   }
   const ancf::Vec3 r = ancf::NodePosition(result.q, tip);
-  std::printf("tip at (%.9f, %.9f, %.9f) m after %ld Newton iterations\n", r.x(), r.y(), r.z(), result.report.iterations);
+  std::printf("tip at (%.9f, %.9f, %.9f) m after %ld Newton iterations\n", r.x(), r.y(), r.z(),
+              result.report.iterations);
   return 0;
 }

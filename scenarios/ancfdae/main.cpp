@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/analysis/analysis.hpp"
 #include "engine/assembly/assembly.hpp"
 #include "engine/assembly/constraint_rank.hpp"
-#include "engine/analysis/analysis.hpp"
 #include "engine/io/model_file.hpp"
 #include "engine/io/model_kinds.hpp"
 #include "engine/io/vtk_writer.hpp"
@@ -59,8 +59,8 @@ ancf::BuiltModel Build(const ancf::ModelFile& file, const std::string& path) {
 // `validate` and `run`, found before any solver starts.
 void CheckConstraints(const ancf::ModelFile& file, const ancf::Assembly& assembly, const std::string& path) {
   const ancf::Analysis& a = file.analysis;
-  const ancf::Instant at = a.type == ancf::AnalysisType::kDynamic ? ancf::Instant{a.dynamic.t0, 1.0}
-                                                                  : ancf::Instant{a.statics.time, 0.0};
+  const ancf::Instant at =
+      a.type == ancf::AnalysisType::kDynamic ? ancf::Instant{a.dynamic.t0, 1.0} : ancf::Instant{a.statics.time, 0.0};
   try {
     ancf::CheckConstraintRank(assembly, at, assembly.model().reference());
   } catch (const std::invalid_argument& e) {
@@ -144,7 +144,9 @@ class ProbeOutput {
 };
 
 json ReportJson(const ancf::SolveReport& r) {
-  return {{"status", r.ok() ? "success" : "failed"}, {"message", r.message}, {"flag", r.flag},
+  return {{"status", r.ok() ? "success" : "failed"},
+          {"message", r.message},
+          {"flag", r.flag},
           {"iterations", r.iterations}};
 }
 
@@ -194,8 +196,8 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
     if (vtk) vtk->Write(sample.t, sample.q, sample.v);
     if (verbosity.progress()) {
       std::cerr << "\rancfdae: " << std::fixed << std::setprecision(1)
-                << 100.0 * (sample.t - dyn.t0) / (dyn.t_end - dyn.t0) << " %  t = " << std::setprecision(4)
-                << sample.t << " s   " << std::defaultfloat << std::flush;
+                << 100.0 * (sample.t - dyn.t0) / (dyn.t_end - dyn.t0) << " %  t = " << std::setprecision(4) << sample.t
+                << " s   " << std::defaultfloat << std::flush;
     }
   };
   const ancf::AnalysisResult r = ancf::RunAnalysis(assembly, a, on_sample);
@@ -240,8 +242,9 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
     if (a.prestress) {
       j["prestress"] = ReportJson(r.statics.report);
       j["prestress"]["load_factor"] = r.statics.load_factor;
-      std::cout << "ancfdae: prestress " << (r.statics.report.ok() ? "converged" : "failed: " + r.statics.report.message)
-                << ", " << r.statics.report.iterations << " Newton iterations\n";
+      std::cout << "ancfdae: prestress "
+                << (r.statics.report.ok() ? "converged" : "failed: " + r.statics.report.message) << ", "
+                << r.statics.report.iterations << " Newton iterations\n";
     }
     out.Write({load_factor, &q, nullptr, &lambda, {a.statics.time, load_factor}, 0.0});
     j["probes"] = out.Last();
@@ -252,12 +255,15 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
       j["modes"] = json::array();
       std::cout << "ancfdae: modal (" << m.report.message << ")\n  index  kind          f [Hz]\n";
       for (const ancf::Mode& mode : m.modes) {
-        j["modes"].push_back({{"index", mode.index}, {"kind", std::string(ancf::ToString(mode.kind))},
-                              {"frequency_hz", mode.frequency_hz}, {"omega_rad_s", mode.omega_rad_s},
-                              {"energy_split", {{"axial", mode.energy_split.axial},
-                                                {"bending_y", mode.energy_split.bending_y},
-                                                {"bending_z", mode.energy_split.bending_z},
-                                                {"torsion", mode.energy_split.torsion}}}});
+        j["modes"].push_back({{"index", mode.index},
+                              {"kind", std::string(ancf::ToString(mode.kind))},
+                              {"frequency_hz", mode.frequency_hz},
+                              {"omega_rad_s", mode.omega_rad_s},
+                              {"energy_split",
+                               {{"axial", mode.energy_split.axial},
+                                {"bending_y", mode.energy_split.bending_y},
+                                {"bending_z", mode.energy_split.bending_z},
+                                {"torsion", mode.energy_split.torsion}}}});
         std::cout << std::setw(7) << mode.index << "  " << std::left << std::setw(10) << ancf::ToString(mode.kind)
                   << std::right << std::setw(12) << std::setprecision(6) << mode.frequency_hz << "\n";
       }
@@ -296,20 +302,24 @@ int main(int argc, char** argv) {
   ancf::cli::Configure(app);
   app.require_subcommand(1);
   std::string run_path, validate_path, out_dir = ".";
-  CLI::App* run = app.add_subcommand("run", "run the model's analysis; write its JSON summary and CSV probes into --out");
+  CLI::App* run =
+      app.add_subcommand("run", "run the model's analysis; write its JSON summary and CSV probes into --out");
   run->add_option("MODEL", run_path, "model file")->required()->type_name("MODEL.json");
   run->add_option("--out", out_dir, "output folder, created when missing (default .)")->type_name("DIR");
   ancf::cli::Verbosity verbosity;
   ancf::cli::AddVerbosity(*run, verbosity);
   Bounds bounds;
-  ancf::cli::AddMaxSteps(*run, bounds.max_steps, "steps: time steps (dynamic) or load-step attempts (static, prestress)")
-      ->description("[-] at most this many time steps (dynamic) or load-step attempts (static, prestress); "
-                    "overrides the file's max_steps (default the file's)");
+  ancf::cli::AddMaxSteps(*run, bounds.max_steps,
+                         "steps: time steps (dynamic) or load-step attempts (static, prestress)")
+      ->description(
+          "[-] at most this many time steps (dynamic) or load-step attempts (static, prestress); "
+          "overrides the file's max_steps (default the file's)");
   ancf::cli::AddMaxSeconds(*run, bounds.max_seconds)
       ->description("[s] wall-time limit of the analysis; overrides the file's max_seconds (default the file's)");
   ancf::cli::AddMaxIterations(*run, bounds.max_iterations, "")
-      ->description("[-] Newton iterations per step or load step; overrides the file's max_iterations (default "
-                    "the file's)");
+      ->description(
+          "[-] Newton iterations per step or load step; overrides the file's max_iterations (default "
+          "the file's)");
   CLI::App* validate = app.add_subcommand("validate", "read, check and build the model without running it");
   validate->add_option("MODEL", validate_path, "model file")->required()->type_name("MODEL.json");
   return ancf::cli::Run(app, argc, argv, [&]() {

@@ -11,8 +11,8 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -162,7 +162,8 @@ void PrintTable(const Options& o, const Reference& ref, const std::vector<MeshRu
             << ", " << ref.tip_rotation.y() << ", " << ref.tip_rotation.z() << ") rad\n";
   std::cout << std::setw(8) << "elements" << std::setw(7) << "DOFs" << std::setw(14) << "ux [m]" << std::setw(14)
             << "uy [m]" << std::setw(14) << "uz [m]" << std::setw(12) << "rot [rad]" << std::setw(12) << "rel. error"
-            << std::setw(8) << "Newton" << std::setw(10) << "time [s]" << "  status\n";
+            << std::setw(8) << "Newton" << std::setw(10) << "time [s]"
+            << "  status\n";
   for (const MeshRun& r : runs) {
     // Relative error to 3 digits, "-" without a reference.
     std::ostringstream relative;
@@ -174,34 +175,37 @@ void PrintTable(const Options& o, const Reference& ref, const std::vector<MeshRu
     std::cout << std::setw(8) << r.elements << std::setw(7) << r.dofs << std::setw(14) << std::setprecision(6)
               << r.tip_displacement.x() << std::setw(14) << r.tip_displacement.y() << std::setw(14)
               << r.tip_displacement.z() << std::setw(12) << r.tip_rotation.norm() << std::setw(12) << relative.str()
-              << std::setw(8) << r.newton_iterations << std::setw(10)
-              << std::setprecision(3) << r.seconds << "  " << (r.report.ok() ? "converged" : "failed: " + r.report.message)
-              << "\n";
+              << std::setw(8) << r.newton_iterations << std::setw(10) << std::setprecision(3) << r.seconds << "  "
+              << (r.report.ok() ? "converged" : "failed: " + r.report.message) << "\n";
   }
 }
 
 // The summary; status "running" while runs are still to come (the file is rewritten after each
 // run), then "success" or "failed" with the reason and flag of the first failure.
-nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<MeshRun>& runs, const std::string& status,
-                      const std::optional<ancf::SolveReport>& failure) {
+nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<MeshRun>& runs,
+                      const std::string& status, const std::optional<ancf::SolveReport>& failure) {
   nlohmann::json j;
   j["scenario"] = "clamped_beam";
-  j["input"] = {{"taper", std::string(ancf::ToString(o.beam.taper))},
-                {"formulation", std::string(ancf::ToString(o.beam.formulation))},
-                {"elements", o.elements},
-                {"length", o.beam.length},
-                {"a0", o.beam.section.a0}, {"a1", o.beam.section.a1},
-                {"b0", o.beam.section.b0}, {"b1", o.beam.section.b1},
-                {"E", o.beam.material.E}, {"nu", o.beam.material.nu}, {"rho", o.beam.material.rho},
-                {"moment", Values(o.has_moment ? o.moment : Vec3::Zero())},
-                {"force", Values(o.has_force ? o.force : Vec3::Zero())},
-                {"gravity", Values(o.has_gravity ? o.gravity : Vec3::Zero())},
-                {"load_steps", o.statics.load_steps},
-                {"max_iterations", o.statics.max_iterations},
-                {"max_steps", o.statics.max_steps},
-                {"max_seconds", std::isfinite(o.statics.max_seconds) ? nlohmann::json(o.statics.max_seconds)
-                                                                      : nlohmann::json()},
-                {"quadrature", {o.beam.quadrature.nx, o.beam.quadrature.ny, o.beam.quadrature.nz}}};
+  j["input"] = {
+      {"taper", std::string(ancf::ToString(o.beam.taper))},
+      {"formulation", std::string(ancf::ToString(o.beam.formulation))},
+      {"elements", o.elements},
+      {"length", o.beam.length},
+      {"a0", o.beam.section.a0},
+      {"a1", o.beam.section.a1},
+      {"b0", o.beam.section.b0},
+      {"b1", o.beam.section.b1},
+      {"E", o.beam.material.E},
+      {"nu", o.beam.material.nu},
+      {"rho", o.beam.material.rho},
+      {"moment", Values(o.has_moment ? o.moment : Vec3::Zero())},
+      {"force", Values(o.has_force ? o.force : Vec3::Zero())},
+      {"gravity", Values(o.has_gravity ? o.gravity : Vec3::Zero())},
+      {"load_steps", o.statics.load_steps},
+      {"max_iterations", o.statics.max_iterations},
+      {"max_steps", o.statics.max_steps},
+      {"max_seconds", std::isfinite(o.statics.max_seconds) ? nlohmann::json(o.statics.max_seconds) : nlohmann::json()},
+      {"quadrature", {o.beam.quadrature.nx, o.beam.quadrature.ny, o.beam.quadrature.nz}}};
   j["reference"] = {{"model", ref.model},
                     {"tip_displacement", Values(ref.tip_displacement)},
                     {"tip_rotation", Values(ref.tip_rotation)}};
@@ -280,8 +284,10 @@ void AddOptions(CLI::App& app, Options& o) {
   app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", o.csv_path, "CSV results file, one row per run")->type_name("FILE");
   ancf::cli::AddVerbosity(app, o.verbosity);
-  app.add_option("--vtk", o.vtk_dir, "ParaView output folder: the reference and the solution of each run, "
-                 "clamped_beam_<N>.pvd (N elements)")->type_name("DIR");
+  app.add_option("--vtk", o.vtk_dir,
+                 "ParaView output folder: the reference and the solution of each run, "
+                 "clamped_beam_<N>.pvd (N elements)")
+      ->type_name("DIR");
   app.add_option("--dump-model", o.dump_path, "also write the model of the first --elements count as a model file")
       ->type_name("FILE");
   o.moment_option->description("[N m] follower moment at the tip as x,y,z (default 0,0,1000 when no load is given)");
@@ -345,7 +351,8 @@ int Run(Options& o) {
     PrintTable(o, ref, runs);
     if (failure) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
   }
-  if (!o.json_path.empty()) ancf::cli::WriteJson(ToJson(o, ref, runs, failure ? "failed" : "success", failure), o.json_path);
+  if (!o.json_path.empty())
+    ancf::cli::WriteJson(ToJson(o, ref, runs, failure ? "failed" : "success", failure), o.json_path);
   return failure ? ancf::cli::kExitSolverFailure : ancf::cli::kExitSuccess;
 }
 

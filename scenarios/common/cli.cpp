@@ -83,8 +83,7 @@ CLI::Option* AddVector3(CLI::App& app, const std::string& name, Vec3& value, con
       name,
       [&value, name](const std::vector<double>& v) {
         if (v.size() != 3) {
-          throw CLI::ValidationError(name, "expected 3 comma-separated numbers x,y,z, got " +
-                                               std::to_string(v.size()));
+          throw CLI::ValidationError(name, "expected 3 comma-separated numbers x,y,z, got " + std::to_string(v.size()));
         }
         value = Vec3(v[0], v[1], v[2]);
       },
@@ -123,14 +122,14 @@ void AddMaterial(CLI::App& app, Material& material, bool with_damping) {
 }
 
 CLI::Option* AddQuadrature(CLI::App& app, Quadrature& quadrature) {
-  const std::string shown = std::to_string(quadrature.nx) + "," + std::to_string(quadrature.ny) + "," +
-                            std::to_string(quadrature.nz);
+  const std::string shown =
+      std::to_string(quadrature.nx) + "," + std::to_string(quadrature.ny) + "," + std::to_string(quadrature.nz);
   CLI::Option* option = app.add_option_function<std::vector<int>>(
       "--quadrature",
       [&quadrature](const std::vector<int>& n) {
         if (n.size() != 3) {
-          throw CLI::ValidationError("--quadrature", "expected 3 comma-separated counts nx,ny,nz, got " +
-                                                         std::to_string(n.size()));
+          throw CLI::ValidationError("--quadrature",
+                                     "expected 3 comma-separated counts nx,ny,nz, got " + std::to_string(n.size()));
         }
         quadrature = Quadrature{n[0], n[1], n[2]};
         Validate(quadrature);

@@ -1,4 +1,4 @@
-// The shared command-line vocabulary of every executable (DESIGN §1.6): option names, units in
+// The shared command-line vocabulary of every executable (docs/scenarios.md, section 1): option names, units in
 // the help text, vector syntax "x,y,z", exit codes (0 success, 2 bad input, 3 solver failure),
 // and JSON output to a file (written atomically) or to stdout ("-").
 #pragma once
@@ -9,12 +9,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "engine/base/format.hpp"
+#include "engine/base/types.hpp"
+#include "engine/dynamics/trajectory.hpp"
 #include "engine/element/material.hpp"
 #include "engine/element/quadrature.hpp"
 #include "engine/element/shape_functions.hpp"
-#include "engine/dynamics/trajectory.hpp"
-#include "engine/base/types.hpp"
-#include "engine/base/format.hpp"
 
 namespace ancf::cli {
 
@@ -56,7 +56,7 @@ struct Verbosity {
 };
 void AddVerbosity(CLI::App& app, Verbosity& verbosity);
 
-// The bounds of every solver run, one vocabulary for all executables (README "Reliability"):
+// The bounds of every solver run, one vocabulary for all executables (docs/reliability.md, section 3):
 // --max-steps N (>= 1), --max-seconds s (> 0, default none), --max-iterations N (>= 1). text says
 // what is counted; the defaults shown are those of value. A bound reached ends the run as a
 // solver failure (exit 3) with its results so far.

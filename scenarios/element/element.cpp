@@ -22,7 +22,8 @@ std::vector<double> Values(const Vec24& v) { return {v.begin(), v.end()}; }
 // "INDEX=DELTA" with INDEX in 0..23 and a finite DELTA.
 std::pair<int, double> ParsePerturbation(const std::string& text) {
   const std::size_t eq = text.find('=');
-  const std::string bad = "--perturb " + text + ": expected INDEX=DELTA with INDEX in 0..23 and DELTA in m (or - for slopes)";
+  const std::string bad =
+      "--perturb " + text + ": expected INDEX=DELTA with INDEX in 0..23 and DELTA in m (or - for slopes)";
   if (eq == std::string::npos) throw std::invalid_argument(bad);
   int index = -1;
   double delta = 0.0;
@@ -60,7 +61,8 @@ void AddOptions(CLI::App& app, Options& o) {
   cli::AddMaterial(app, o.material, true);
   cli::AddQuadrature(app, o.quadrature);
   cli::AddVector3(app, "--gravity", o.gravity, "m/s2", "gravitational acceleration");
-  app.add_option("--perturb", o.perturb, "[m or -] INDEX=DELTA: add DELTA to reference coordinate INDEX (0-23); repeatable");
+  app.add_option("--perturb", o.perturb,
+                 "[m or -] INDEX=DELTA: add DELTA to reference coordinate INDEX (0-23); repeatable");
   app.add_option("--json", o.json_path, "output file, - for stdout (default -)")->type_name("FILE|-");
   app.add_option("--vtk", o.vtk_dir, "ParaView output folder: element_0.vtu (reference), element_1.vtu (perturbed)")
       ->type_name("DIR");
@@ -113,8 +115,13 @@ Result Compute(const Options& o) {
   out["input"] = {{"taper", std::string(ToString(o.taper))},
                   {"formulation", std::string(ToString(o.formulation))},
                   {"length", o.length},
-                  {"a0", o.section.a0}, {"a1", o.section.a1}, {"b0", o.section.b0}, {"b1", o.section.b1},
-                  {"E", o.material.E}, {"nu", o.material.nu}, {"rho", o.material.rho},
+                  {"a0", o.section.a0},
+                  {"a1", o.section.a1},
+                  {"b0", o.section.b0},
+                  {"b1", o.section.b1},
+                  {"E", o.material.E},
+                  {"nu", o.material.nu},
+                  {"rho", o.material.rho},
                   {"damping", o.material.damping},
                   {"quadrature", {o.quadrature.nx, o.quadrature.ny, o.quadrature.nz}},
                   {"gravity", {o.gravity.x(), o.gravity.y(), o.gravity.z()}},

@@ -13,16 +13,16 @@
 
 namespace ancf::element_cli {
 
-// Every option of `element` with its default (README "The `element` executable").
+// Every option of `element` with its default (docs/scenarios.md, section 5).
 struct Options {
   Taper taper = Taper::kII;
   Formulation formulation = Formulation::kContinuum;
-  double length = 1.0;                         // [m]
-  Section section{0.01, 0.03, 0.01, 0.03};     // [m]
+  double length = 1.0;                      // [m]
+  Section section{0.01, 0.03, 0.01, 0.03};  // [m]
   Material material;
   Quadrature quadrature;
-  Vec3 gravity = Vec3(0.0, -9.81, 0.0);        // [m/s^2]
-  std::vector<std::string> perturb;            // "INDEX=DELTA" each
+  Vec3 gravity = Vec3(0.0, -9.81, 0.0);  // [m/s^2]
+  std::vector<std::string> perturb;      // "INDEX=DELTA" each
   std::string json_path = "-";
   std::string vtk_dir;
   cli::Verbosity verbosity;

@@ -124,7 +124,8 @@ void AddOptions(CLI::App& app, Options& o) {
                     std::to_string(o.settings.max_iterations) + ")");
   ancf::cli::AddMaxSeconds(app, o.max_seconds)
       ->description("[s] wall-time limit of all runs together, checked before each run (default none)");
-  app.add_flag("--compare-paper", o.compare_paper, "compare with the paper's Table 1 (default when the geometry is the paper's)");
+  app.add_flag("--compare-paper", o.compare_paper,
+               "compare with the paper's Table 1 (default when the geometry is the paper's)");
   app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", o.csv_path, "CSV file, one row per mode")->type_name("FILE");
   ancf::cli::AddVerbosity(app, o.verbosity);
@@ -229,10 +230,19 @@ int Run(Options& o) {
   nlohmann::json j;
   j["scenario"] = "modal";
   j["input"] = {{"taper", std::string(ancf::ToString(beam.taper))},
-                {"formulation", std::string(ancf::ToString(beam.formulation))}, {"elements", elements},
-                {"length", beam.length}, {"a0", s.a0}, {"a1", s.a1}, {"b0", s.b0}, {"b1", s.b1},
-                {"E", beam.material.E}, {"nu", beam.material.nu}, {"rho", beam.material.rho},
-                {"supports", supports}, {"modes", settings.modes}, {"solver", o.solver},
+                {"formulation", std::string(ancf::ToString(beam.formulation))},
+                {"elements", elements},
+                {"length", beam.length},
+                {"a0", s.a0},
+                {"a1", s.a1},
+                {"b0", s.b0},
+                {"b1", s.b1},
+                {"E", beam.material.E},
+                {"nu", beam.material.nu},
+                {"rho", beam.material.rho},
+                {"supports", supports},
+                {"modes", settings.modes},
+                {"solver", o.solver},
                 {"max_iterations", settings.max_iterations},
                 {"max_seconds", std::isfinite(max_seconds) ? nlohmann::json(max_seconds) : nlohmann::json()}};
   j["runs"] = nlohmann::json::array();
@@ -247,18 +257,25 @@ int Run(Options& o) {
     }
     all_ok = all_ok && run.result.report.ok();
     for (const ancf::Mode& m : run.result.modes) {
-      modes.push_back({{"index", m.index}, {"kind", std::string(ancf::ToString(m.kind))}, {"frequency_hz", m.frequency_hz},
+      modes.push_back({{"index", m.index},
+                       {"kind", std::string(ancf::ToString(m.kind))},
+                       {"frequency_hz", m.frequency_hz},
                        {"omega_rad_s", m.omega_rad_s},
-                       {"energy_split", {{"axial", m.energy_split.axial}, {"bending_y", m.energy_split.bending_y},
-                                         {"bending_z", m.energy_split.bending_z}, {"torsion", m.energy_split.torsion}}}});
+                       {"energy_split",
+                        {{"axial", m.energy_split.axial},
+                         {"bending_y", m.energy_split.bending_y},
+                         {"bending_z", m.energy_split.bending_z},
+                         {"torsion", m.energy_split.torsion}}}});
       if (human) {
-        std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << ancf::ToString(m.kind) << std::right
-                  << std::setw(12) << std::setprecision(6) << m.frequency_hz << "\n";
+        std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << ancf::ToString(m.kind)
+                  << std::right << std::setw(12) << std::setprecision(6) << m.frequency_hz << "\n";
       }
     }
-    nlohmann::json jrun = {{"elements", run.elements}, {"taper", std::string(ancf::ToString(beam.taper))},
+    nlohmann::json jrun = {{"elements", run.elements},
+                           {"taper", std::string(ancf::ToString(beam.taper))},
                            {"status", run.result.report.ok() ? "success" : "failed"},
-                           {"flag", run.result.report.flag}, {"modes", modes}};
+                           {"flag", run.result.report.flag},
+                           {"modes", modes}};
     if (!run.result.report.ok()) jrun["message"] = run.result.report.message;
     j["runs"].push_back(jrun);
   }
@@ -277,8 +294,12 @@ int Run(Options& o) {
     }
     for (const Row& r : rows) {
       const double diff = scale * r.ours / r.paper - 1.0;
-      jrows.push_back({{"mode", r.mode}, {"elements", r.elements}, {"frequency_hz", value(r.ours)},
-                       {"scaled", value(scale * r.ours)}, {"paper", r.paper}, {"relative_difference", value(diff)}});
+      jrows.push_back({{"mode", r.mode},
+                       {"elements", r.elements},
+                       {"frequency_hz", value(r.ours)},
+                       {"scaled", value(scale * r.ours)},
+                       {"paper", r.paper},
+                       {"relative_difference", value(diff)}});
       if (human) {
         std::ostringstream ours, scaled, rel;
         ours << std::setprecision(6) << r.ours;
@@ -286,8 +307,8 @@ int Run(Options& o) {
         rel << std::setprecision(2) << diff;
         std::cout << "  " << std::left << std::setw(15) << r.mode << std::right << std::setw(8) << r.elements
                   << std::setw(12) << (std::isfinite(r.ours) ? ours.str() : "-") << std::setw(11)
-                  << (std::isfinite(scale * r.ours) ? scaled.str() : "-") << std::setw(10) << r.paper
-                  << std::setw(12) << (std::isfinite(diff) ? rel.str() : "-") << "\n";
+                  << (std::isfinite(scale * r.ours) ? scaled.str() : "-") << std::setw(10) << r.paper << std::setw(12)
+                  << (std::isfinite(diff) ? rel.str() : "-") << "\n";
       }
     }
     j["paper_comparison"] = {{"scale", value(scale)}, {"rows", jrows}};
@@ -304,9 +325,9 @@ int Run(Options& o) {
         << std::setprecision(17);
     for (const MeshRun& run : runs) {
       for (const ancf::Mode& m : run.result.modes) {
-        csv << run.elements << "," << ancf::ToString(beam.taper) << "," << m.index << "," << ancf::ToString(m.kind) << ","
-            << m.frequency_hz << "," << m.omega_rad_s << "," << m.energy_split.axial << "," << m.energy_split.bending_y
-            << "," << m.energy_split.bending_z << "," << m.energy_split.torsion << "\n";
+        csv << run.elements << "," << ancf::ToString(beam.taper) << "," << m.index << "," << ancf::ToString(m.kind)
+            << "," << m.frequency_hz << "," << m.omega_rad_s << "," << m.energy_split.axial << ","
+            << m.energy_split.bending_y << "," << m.energy_split.bending_z << "," << m.energy_split.torsion << "\n";
       }
     }
   }

@@ -56,7 +56,8 @@ struct Options {
 
 void AddOptions(CLI::App& app, Options& o) {
   ancf::Analysis& a = o.analysis;
-  app.add_option("--integrator", o.integrator, "ida, generalized-alpha, newmark or hht (default ida)")->type_name("NAME");
+  app.add_option("--integrator", o.integrator, "ida, generalized-alpha, newmark or hht (default ida)")
+      ->type_name("NAME");
   ancf::cli::AddTaper(app, o.beam.taper);
   ancf::cli::AddFormulation(app, o.beam.formulation);
   app.add_option("--elements", o.beam.elements, "[-] number of elements (default 4)")->type_name("N");
@@ -69,7 +70,8 @@ void AddOptions(CLI::App& app, Options& o) {
   ancf::cli::AddNumber(app, "--output-dt", a.dynamic.output_dt, "s", "output interval");
   ancf::cli::AddNumber(app, "--dt", a.alpha.dt, "s", "step of the built-in stepper");
   ancf::cli::AddNumber(app, "--rtol", a.ida.rtol, "", "IDA relative tolerance");
-  ancf::cli::AddNumber(app, "--atol", o.atol, "", "IDA absolute tolerance for every variable (default derived per class)");
+  ancf::cli::AddNumber(app, "--atol", o.atol, "",
+                       "IDA absolute tolerance for every variable (default derived per class)");
   ancf::cli::AddNumber(app, "--min-step", a.ida.min_step, "s",
                        "IDA's smallest step: below it the run fails instead of crawling (0 = none)");
   app.add_option("--max-order", a.ida.max_order, "[-] IDA maximum BDF order 1-5 (default 2)");
@@ -82,7 +84,8 @@ void AddOptions(CLI::App& app, Options& o) {
                     " for the built-in stepper, " + std::to_string(a.ida.max_iterations) + " for IDA)");
   app.add_option("--newton", o.newton,
                  "built-in stepper's Newton matrix: full (every iteration), per-step (first iteration of each step) "
-                 "or reuse (across steps while it converges fast) (default " + o.newton + ")")
+                 "or reuse (across steps while it converges fast) (default " +
+                     o.newton + ")")
       ->type_name("NAME");
   ancf::cli::AddMaxSteps(app, a.dynamic.max_steps, "time steps over the run");
   ancf::cli::AddMaxSeconds(app, a.dynamic.max_seconds);
@@ -91,7 +94,8 @@ void AddOptions(CLI::App& app, Options& o) {
   ancf::cli::AddVerbosity(app, o.verbosity);
   app.add_option("--vtk", o.vtk_dir, "ParaView output folder: pendulum_<k>.vtu per output time and pendulum.pvd")
       ->type_name("DIR");
-  app.add_option("--dump-model", o.dump_path, "also write the model and its settings as a model file")->type_name("FILE");
+  app.add_option("--dump-model", o.dump_path, "also write the model and its settings as a model file")
+      ->type_name("FILE");
 }
 
 // The names given on the command line into the analysis, checked by the engine.
@@ -102,10 +106,11 @@ void Resolve(Options& o) {
   a.alpha.newton = ancf::ParseNewtonUpdate(o.newton, "--newton");
   a.ida.linear_solver = ancf::ParseIdaLinearSolver(o.linear_solver, "--linear-solver");
   a.ida.atol = o.atol;
-  if (o.max_iterations > 0) (a.integrator == ancf::Integrator::kIda ? a.ida.max_iterations : a.alpha.max_iterations) = o.max_iterations;
+  if (o.max_iterations > 0)
+    (a.integrator == ancf::Integrator::kIda ? a.ida.max_iterations : a.alpha.max_iterations) = o.max_iterations;
   if (a.integrator != ancf::Integrator::kIda && a.alpha.dt > a.dynamic.t_end) {
-    throw std::invalid_argument("--dt = " + ancf::FormatNumber(a.alpha.dt) + " s: must not exceed --t-end = " +
-                                ancf::FormatNumber(a.dynamic.t_end) + " s");
+    throw std::invalid_argument("--dt = " + ancf::FormatNumber(a.alpha.dt) +
+                                " s: must not exceed --t-end = " + ancf::FormatNumber(a.dynamic.t_end) + " s");
   }
   ancf::Validate(o.beam);
   ancf::Validate(a);
@@ -158,7 +163,8 @@ int Run(Options& o) {
   if (!o.csv_path.empty()) {
     csv.open(o.csv_path);
     if (!csv) throw std::invalid_argument("--csv " + o.csv_path + ": cannot open the file for writing");
-    csv << "t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n" << std::setprecision(17);
+    csv << "t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n"
+        << std::setprecision(17);
   }
   const bool progress = o.verbosity.progress();
   const auto start = std::chrono::steady_clock::now();
@@ -212,8 +218,13 @@ int Run(Options& o) {
                 {"formulation", std::string(ancf::ToString(beam.formulation))},
                 {"elements", beam.elements},
                 {"length", beam.length},
-                {"a0", beam.section.a0}, {"a1", beam.section.a1}, {"b0", beam.section.b0}, {"b1", beam.section.b1},
-                {"E", beam.material.E}, {"nu", beam.material.nu}, {"rho", beam.material.rho},
+                {"a0", beam.section.a0},
+                {"a1", beam.section.a1},
+                {"b0", beam.section.b0},
+                {"b1", beam.section.b1},
+                {"E", beam.material.E},
+                {"nu", beam.material.nu},
+                {"rho", beam.material.rho},
                 {"damping", beam.material.damping},
                 {"gravity", Values(o.gravity)},
                 {"t_end", dyn.t_end},
@@ -253,9 +264,9 @@ int Run(Options& o) {
               << "  energy drift " << std::setprecision(3) << j["energy_drift_relative"].get<double>()
               << " of m g d = " << mgd << " J\n"
               << "  max |Phi| " << phi_max << " m, max |Phi_q v| " << phi_dot_max << " m/s\n"
-              << "  tip at t = " << last.t << " s: (" << std::setprecision(6) << tip_final.x() << ", "
-              << tip_final.y() << ", " << tip_final.z() << ") m, chord angle "
-              << ChordAngle(ancf::NodePosition(last.q, pin), tip_final) << " rad\n";
+              << "  tip at t = " << last.t << " s: (" << std::setprecision(6) << tip_final.x() << ", " << tip_final.y()
+              << ", " << tip_final.z() << ") m, chord angle " << ChordAngle(ancf::NodePosition(last.q, pin), tip_final)
+              << " rad\n";
   }
   return traj.report.ok() ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
 }

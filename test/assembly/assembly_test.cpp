@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <vector>
 #include <memory>
 #include <random>
+#include <stdexcept>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -51,9 +51,7 @@ Model TwoBeamModel(double damping) {
   return model;
 }
 
-Eigen::MatrixXd Dense(const CscPattern& p, std::span<const double> values) {
-  return Eigen::MatrixXd(View(p, values));
-}
+Eigen::MatrixXd Dense(const CscPattern& p, std::span<const double> values) { return Eigen::MatrixXd(View(p, values)); }
 
 TEST(Assembly, TangentMatchesFiniteDifferencesOfForces) {
   const Model model = TwoBeamModel(1e-3);

@@ -158,7 +158,8 @@ TEST(EquationOfMotion, TangentMatchesFiniteDifferencesOfTheResidual) {
   assembly.AddTangent(at, s.q, s.v, wK, wC, wM, without);
   const int tip = NodeDof(3, 0);
   const double lambda_d = s.lambda(assembly.constraint_offset(1));
-  EXPECT_NEAR(H(tip, tip) - Dense(assembly.qq_pattern(), without)(tip, tip), wK * lambda_d, kRelRoundoff * H.cwiseAbs().maxCoeff());
+  EXPECT_NEAR(H(tip, tip) - Dense(assembly.qq_pattern(), without)(tip, tip), wK * lambda_d,
+              kRelRoundoff * H.cwiseAbs().maxCoeff());
 }
 
 TEST(EquationOfMotion, SetTangentAssignsEveryEntry) {
@@ -212,7 +213,7 @@ TEST(ReferenceScales, LengthVelocityForceAndStiffnessOfTheModel) {
   {
     const Assembly assembly(model);
     const ReferenceScales s = Scales(assembly);
-    EXPECT_EQ(s.length, 1.0);   // the longest body
+    EXPECT_EQ(s.length, 1.0);    // the longest body
     EXPECT_EQ(s.velocity, 1.0);  // L / (1 s) without gravity
     EXPECT_EQ(s.force, 1.0);     // 1 N without loads
     EXPECT_NEAR(s.axial_stiffness, spec.material.E * 0.03 * 0.03, kRelRoundoff * spec.material.E * 9e-4);

@@ -138,7 +138,7 @@ struct ConstraintCase {
   Eigen::VectorXd q_inconsistent;  // Phi != 0 here
   Eigen::VectorXd v_consistent;    // Phi_q v + Phi_t = 0 at q_consistent
   Instant at;
-  bool rheonomic = false;          // false: Phi_t = 0 and, if linear, gamma = 0 are required
+  bool rheonomic = false;  // false: Phi_t = 0 and, if linear, gamma = 0 are required
 };
 
 // dofs() sorted, unique, each inside the 12 coordinates of one of nodes(); size() > 0.
@@ -150,9 +150,8 @@ inline void CheckDofs(const Constraint& c) {
   EXPECT_TRUE(std::is_sorted(dofs.begin(), dofs.end()));
   EXPECT_EQ(std::adjacent_find(dofs.begin(), dofs.end()), dofs.end()) << "repeated dof";
   for (int dof : dofs) {
-    const bool owned = std::any_of(c.nodes().begin(), c.nodes().end(), [dof](int node) {
-      return dof >= NodeDof(node, 0) && dof < NodeDof(node + 1, 0);
-    });
+    const bool owned = std::any_of(c.nodes().begin(), c.nodes().end(),
+                                   [dof](int node) { return dof >= NodeDof(node, 0) && dof < NodeDof(node + 1, 0); });
     EXPECT_TRUE(owned) << "dof " << dof << " outside the constraint's nodes";
     EXPECT_LT(dof, kNodeDofs * kTestNodes);
   }
@@ -212,9 +211,9 @@ inline void CheckGamma(const Constraint& c, const Eigen::VectorXd& q, const Eige
   ASSERT_TRUE(gamma.allFinite()) << "CalcGamma left entries unset";
   const double h = kFdTimeStep;
   const Eigen::VectorXd q_next = q + h * v + 0.5 * h * h * a, q_prev = q - h * v + 0.5 * h * h * a;
-  const Eigen::VectorXd d2 = (EvalPhi(c, q_next, {at.t + h, at.scale}) - 2.0 * EvalPhi(c, q, at) +
-                              EvalPhi(c, q_prev, {at.t - h, at.scale})) /
-                             (h * h);
+  const Eigen::VectorXd d2 =
+      (EvalPhi(c, q_next, {at.t + h, at.scale}) - 2.0 * EvalPhi(c, q, at) + EvalPhi(c, q_prev, {at.t - h, at.scale})) /
+      (h * h);
   const Eigen::VectorXd expected = EvalJacobian(c, q, at) * Gather(c, a) - gamma;
   const double scale = std::max(1.0, MaxAbs(q) + MaxAbs(v) + MaxAbs(a));
   EXPECT_LE(MaxAbs(d2 - expected), kFd2RelTolerance * scale) << "d2Phi/dt2 " << d2.transpose();

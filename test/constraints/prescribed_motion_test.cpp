@@ -32,7 +32,8 @@ TEST(PrescribedMotion, PassesGenericChecksForRampAndConstant) {
   const Instant instants[] = {{0.7, 0.6}, {1.5, 1.0}, {0.3, 1.0}};
   const TimeFunction functions[] = {kRamp, kRamp, TimeFunction::Constant()};
   for (int i = 0; i < 3; ++i) {
-    const std::unique_ptr<Constraint> motion_owner = MakePrescribedMotion(kNode, kComponent, kQ0, kAmplitude, functions[i]);
+    const std::unique_ptr<Constraint> motion_owner =
+        MakePrescribedMotion(kNode, kComponent, kQ0, kAmplitude, functions[i]);
     const Constraint& motion = *motion_owner;
     const Instant at = instants[i];
     test::ConstraintCase k;

@@ -59,7 +59,8 @@ TEST(RevoluteToGround, SelectsTheGradientParallelToTheAxis) {
   for (int i = 0; i < 3; ++i) {
     // Either orientation of the axis, any length.
     for (double sign : {1.0, -1.0}) {
-      const std::unique_ptr<Constraint> joint_owner = MakeRevoluteToGround(kNode, TurnedReference(R0), kPoint, sign * 3.0 * R0.col(i));
+      const std::unique_ptr<Constraint> joint_owner =
+          MakeRevoluteToGround(kNode, TurnedReference(R0), kPoint, sign * 3.0 * R0.col(i));
       const Constraint& joint = *joint_owner;
       EXPECT_EQ(joint.kind(), "revolute");
       EXPECT_NE(joint.Describe().find("node 1"), std::string::npos) << joint.Describe();
@@ -126,9 +127,9 @@ TEST(RevoluteToGround, RejectsInvalidArguments) {
   // Not parallel to any gradient: diagonal, and tilted by 1e-6 rad (far above the 1e-9 tolerance).
   test::ExpectInvalid([&] { MakeRevoluteToGround(0, q0, kPoint, Vec3(1.0, 1.0, 0.0)); }, "axis n");
   test::ExpectInvalid([&] { MakeRevoluteToGround(0, q0, kPoint, Vec3(0.0, 1e-6, 1.0)); }, "axis n");
-  test::ExpectInvalid([&] { MakeRevoluteToGround(0, q0, Vec3(0.0, 0.0, -std::numeric_limits<double>::infinity()),
-                                             Vec3::UnitZ()); },
-                      "point p");
+  test::ExpectInvalid(
+      [&] { MakeRevoluteToGround(0, q0, Vec3(0.0, 0.0, -std::numeric_limits<double>::infinity()), Vec3::UnitZ()); },
+      "point p");
   NodeVector bad = q0;
   bad(10) = nan;
   test::ExpectInvalid([&] { MakeRevoluteToGround(0, bad, kPoint, Vec3::UnitX()); }, "q0");

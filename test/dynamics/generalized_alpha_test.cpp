@@ -1,8 +1,7 @@
-// Generalized-alpha / HHT / Newmark stepper on the paper's pendulum (DESIGN §4): the tapered steel
-// beam pinned (spherical joint) at its 10 mm end, released horizontally under gravity. The stiff
-// beam against the rigid physical pendulum (reference/README.md), second-order convergence,
-// energy behaviour of the schemes, constraint satisfaction, failure reports, output bookkeeping
-// and validation of the settings.
+// Generalized-alpha / HHT / Newmark stepper on the paper's pendulum (docs/validation.md, section 1.3): the tapered
+// steel beam pinned (spherical joint) at its 10 mm end, released horizontally under gravity. The stiff beam against the
+// rigid physical pendulum (docs/validation.md, section 1), second-order convergence, energy behaviour of the schemes,
+// constraint satisfaction, failure reports, output bookkeeping and validation of the settings.
 #include "engine/dynamics/generalized_alpha.hpp"
 
 #include <algorithm>
@@ -85,7 +84,8 @@ double VerticalTime(const Trajectory& trajectory, int last_node) {
 // max_k |E_total(t_k) - E_total(t0)| over the samples [J].
 double EnergyDrift(const Trajectory& trajectory) {
   double drift = 0.0;
-  for (const Sample& s : trajectory.samples) drift = std::max(drift, std::abs(s.total - trajectory.samples.front().total));
+  for (const Sample& s : trajectory.samples)
+    drift = std::max(drift, std::abs(s.total - trajectory.samples.front().total));
   return drift;
 }
 
@@ -100,7 +100,7 @@ bool Contains(const std::string& text, const std::string& part) { return text.fi
 
 TEST(GeneralizedAlphaPendulum, StiffBeamFollowsTheRigidPendulum) {
   // Accuracy demanded of the stiff ANCF pendulum: 1e-3 rad on the angle and 1e-3 s on the time of
-  // the vertical (the ANCF beam itself is within 3e-5 rad of the rigid body, reference/README.md,
+  // the vertical (the ANCF beam itself is within 3e-5 rad of the rigid body, docs/validation.md, section 1,
   // and the integration error at dt = 5e-4 s is of order 1e-5 rad; measured 2.3e-6 rad, 5e-7 s).
   constexpr double kAngleTolerance = 1e-3;  // absolute [rad]
   constexpr double kTimeTolerance = 1e-3;   // absolute [s]
@@ -345,7 +345,8 @@ TEST(GeneralizedAlphaFailure, HopelessFirstStepEndsFailedWithTheReason) {
   EXPECT_FALSE(tr.report.ok());
   EXPECT_EQ(tr.report.flag, "NEWTON_FAIL");
   EXPECT_EQ(tr.report.status, SolveReport::Status::kNoConvergence);
-  EXPECT_TRUE(Contains(tr.report.message, "generalized-alpha Newton iteration did not converge at t = 0.2 s (step 0.2 s)"))
+  EXPECT_TRUE(
+      Contains(tr.report.message, "generalized-alpha Newton iteration did not converge at t = 0.2 s (step 0.2 s)"))
       << tr.report.message;
   EXPECT_TRUE(Contains(tr.report.message, "WRMS increment")) << tr.report.message;
   EXPECT_TRUE(Contains(tr.report.message, "after 2 iterations")) << tr.report.message;
@@ -365,8 +366,7 @@ TEST(GeneralizedAlphaFailure, LateFailureKeepsTheSamplesSoFar) {
   settings.max_iterations = 6;
   settings.newton = NewtonUpdate::kFull;
   std::vector<double> streamed;
-  const Trajectory tr =
-      Swing(kSteelE, 4, Span(1.0, 0.02), settings, [&](const Sample& s) { streamed.push_back(s.t); });
+  const Trajectory tr = Swing(kSteelE, 4, Span(1.0, 0.02), settings, [&](const Sample& s) { streamed.push_back(s.t); });
   EXPECT_FALSE(tr.report.ok());
   EXPECT_EQ(tr.report.flag, "NEWTON_FAIL");
   EXPECT_EQ(tr.report.status, SolveReport::Status::kNoConvergence);

@@ -31,7 +31,8 @@ double TimeToVertical(const Trajectory& traj, int tip) {
   for (std::size_t i = 1; i < traj.samples.size(); ++i) {
     const double a0 = ChordAngle(traj.samples[i - 1], tip), a1 = ChordAngle(traj.samples[i], tip);
     if (a0 < std::numbers::pi / 2 && a1 >= std::numbers::pi / 2) {
-      return traj.samples[i - 1].t + (std::numbers::pi / 2 - a0) / (a1 - a0) * (traj.samples[i].t - traj.samples[i - 1].t);
+      return traj.samples[i - 1].t +
+             (std::numbers::pi / 2 - a0) / (a1 - a0) * (traj.samples[i].t - traj.samples[i - 1].t);
     }
   }
   return std::nan("");
@@ -40,7 +41,7 @@ double TimeToVertical(const Trajectory& traj, int tip) {
 TEST(IdaPendulum, SteelBeamFollowsTheRigidPendulum) {
   // The issue asks for E = 2.1e13 at rtol 1e-8; with BDF that run needs more than 10^6 steps
   // (the released beam's vibrations are resolved), so IDA is checked on the steel beam, which
-  // the reference README says follows the rigid pendulum to 6e-5 rad, and the stiff beam is
+  // the reference (docs/validation.md, section 1.3) says follows the rigid pendulum to 6e-5 rad, and the stiff beam is
   // covered by the generalized-alpha tests.
   const Model model = Pendulum(2.1e11, 4);
   const Assembly assembly(model);

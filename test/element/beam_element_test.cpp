@@ -68,7 +68,7 @@ TEST(BeamElementMass, TotalMassIsRhoTimesTaperedVolumeForAllVariants) {
     Vec24 u = Vec24::Zero();
     u(1) = u(13) = 1.0;
     EXPECT_NEAR(u.dot(M * u), kSteel.rho * volume, kRelRoundoff * kSteel.rho * volume) << ToString(taper);
-    EXPECT_NEAR(el.mass(), 3.401666666666667, 1e-12) << "DESIGN §4: m = 3.40167 kg";
+    EXPECT_NEAR(el.mass(), 3.401666666666667, 1e-12) << "docs/validation.md 1.3: m = 3.40167 kg";
     // Symmetric positive definite.
     EXPECT_LT(MaxAbs(M - M.transpose()), kRelRoundoff * MaxAbs(M));
     Eigen::LLT<Mat24> llt(M);
@@ -110,27 +110,27 @@ TEST(BeamElementForce, VanishesInTheReferenceAndUnderRigidMotion) {
   std::mt19937 rng(5);
   const Section s = test::PaperSection();
   for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
-  for (Taper taper : test::kAllTapers) {
-    const Vec24 e0 = test::StraightReference(1.0);
-    const BeamElement el(e0, s, kSteel, taper, Quadrature{}, formulation);
-    // Bound scaled by E V / l: the force scale of a unit strain.
-    const double bound = 1e-12 * kSteel.E * el.mass() / kSteel.rho / el.length();
-    Vec24 f;
-    el.CalcInternalForce(e0, f);
-    EXPECT_LT(f.cwiseAbs().maxCoeff(), bound) << ToString(taper);
-    EXPECT_LT(std::abs(el.StrainEnergy(e0)), bound * 1e-3) << ToString(taper);
-    for (int trial = 0; trial < 5; ++trial) {
-      const Vec24 e = test::RigidMotion(e0, test::RandomRotation(rng), Vec3(1.0, -2.0, 0.5));
-      el.CalcInternalForce(e, f);
-      EXPECT_LT(f.cwiseAbs().maxCoeff(), bound) << ToString(taper) << " trial " << trial;
-      EXPECT_LT(std::abs(el.StrainEnergy(e)), bound * 1e-3);
+    for (Taper taper : test::kAllTapers) {
+      const Vec24 e0 = test::StraightReference(1.0);
+      const BeamElement el(e0, s, kSteel, taper, Quadrature{}, formulation);
+      // Bound scaled by E V / l: the force scale of a unit strain.
+      const double bound = 1e-12 * kSteel.E * el.mass() / kSteel.rho / el.length();
+      Vec24 f;
+      el.CalcInternalForce(e0, f);
+      EXPECT_LT(f.cwiseAbs().maxCoeff(), bound) << ToString(taper);
+      EXPECT_LT(std::abs(el.StrainEnergy(e0)), bound * 1e-3) << ToString(taper);
+      for (int trial = 0; trial < 5; ++trial) {
+        const Vec24 e = test::RigidMotion(e0, test::RandomRotation(rng), Vec3(1.0, -2.0, 0.5));
+        el.CalcInternalForce(e, f);
+        EXPECT_LT(f.cwiseAbs().maxCoeff(), bound) << ToString(taper) << " trial " << trial;
+        EXPECT_LT(std::abs(el.StrainEnergy(e)), bound * 1e-3);
+      }
+      // A rotated, translated reference is stress-free too.
+      const BeamElement rotated(test::StraightReference(1.0, Vec3(1, 2, 3), test::RandomRotation(rng)), s, kSteel,
+                                taper);
+      rotated.CalcInternalForce(rotated.reference(), f);
+      EXPECT_LT(f.cwiseAbs().maxCoeff(), bound) << ToString(taper);
     }
-    // A rotated, translated reference is stress-free too.
-    const BeamElement rotated(test::StraightReference(1.0, Vec3(1, 2, 3), test::RandomRotation(rng)), s, kSteel,
-                              taper);
-    rotated.CalcInternalForce(rotated.reference(), f);
-    EXPECT_LT(f.cwiseAbs().maxCoeff(), bound) << ToString(taper);
-  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -139,30 +139,30 @@ TEST(BeamElementForce, VanishesInTheReferenceAndUnderRigidMotion) {
 TEST(BeamElementDerivatives, ForceIsGradientOfEnergyAndStiffnessIsJacobianOfForce) {
   std::mt19937 rng(9);
   for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
-  for (Taper taper : test::kAllTapers) {
-    const Vec24 e0 = test::StraightReference(0.8, Vec3(0.1, 0.2, 0.3), test::RandomRotation(rng));
-    const BeamElement el(e0, test::PaperSection(), kSteel, taper, Quadrature{4, 3, 2}, formulation);
-    const Vec24 e = test::Perturbed(e0, 0.05, rng);
-    Vec24 f;
-    Mat24 K;
-    el.CalcInternalForce(e, f);
-    el.CalcStiffness(e, K);
-    Vec24 f_fd;
-    Mat24 K_fd;
-    for (int j = 0; j < kElementDofs; ++j) {
-      Vec24 ep = e, em = e;
-      ep(j) += kFdStep;
-      em(j) -= kFdStep;
-      f_fd(j) = (el.StrainEnergy(ep) - el.StrainEnergy(em)) / (2 * kFdStep);
-      Vec24 fp, fm;
-      el.CalcInternalForce(ep, fp);
-      el.CalcInternalForce(em, fm);
-      K_fd.col(j) = (fp - fm) / (2 * kFdStep);
+    for (Taper taper : test::kAllTapers) {
+      const Vec24 e0 = test::StraightReference(0.8, Vec3(0.1, 0.2, 0.3), test::RandomRotation(rng));
+      const BeamElement el(e0, test::PaperSection(), kSteel, taper, Quadrature{4, 3, 2}, formulation);
+      const Vec24 e = test::Perturbed(e0, 0.05, rng);
+      Vec24 f;
+      Mat24 K;
+      el.CalcInternalForce(e, f);
+      el.CalcStiffness(e, K);
+      Vec24 f_fd;
+      Mat24 K_fd;
+      for (int j = 0; j < kElementDofs; ++j) {
+        Vec24 ep = e, em = e;
+        ep(j) += kFdStep;
+        em(j) -= kFdStep;
+        f_fd(j) = (el.StrainEnergy(ep) - el.StrainEnergy(em)) / (2 * kFdStep);
+        Vec24 fp, fm;
+        el.CalcInternalForce(ep, fp);
+        el.CalcInternalForce(em, fm);
+        K_fd.col(j) = (fp - fm) / (2 * kFdStep);
+      }
+      EXPECT_LT((f_fd - f).cwiseAbs().maxCoeff(), kFdRelTolerance * f.cwiseAbs().maxCoeff()) << ToString(taper);
+      EXPECT_LT(MaxAbs(K_fd - K), kFdRelTolerance * MaxAbs(K)) << ToString(taper);
+      EXPECT_LT(MaxAbs(K - K.transpose()), kRelRoundoff * MaxAbs(K)) << ToString(taper);
     }
-    EXPECT_LT((f_fd - f).cwiseAbs().maxCoeff(), kFdRelTolerance * f.cwiseAbs().maxCoeff()) << ToString(taper);
-    EXPECT_LT(MaxAbs(K_fd - K), kFdRelTolerance * MaxAbs(K)) << ToString(taper);
-    EXPECT_LT(MaxAbs(K - K.transpose()), kRelRoundoff * MaxAbs(K)) << ToString(taper);
-  }
 }
 
 TEST(BeamElementDerivatives, DampingForceAndMatricesMatchFiniteDifferences) {
@@ -170,39 +170,39 @@ TEST(BeamElementDerivatives, DampingForceAndMatricesMatchFiniteDifferences) {
   Material damped = kSteel;
   damped.damping = 2e-3;
   for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
-  for (Taper taper : test::kAllTapers) {
-    const Vec24 e0 = test::StraightReference(1.0);
-    const BeamElement el(e0, test::PaperSection(), damped, taper, Quadrature{}, formulation);
-    const Vec24 e = test::Perturbed(e0, 0.03, rng);
-    const Vec24 v = test::Perturbed(Vec24::Zero(), 0.5, rng);
-    // d(f + f_d)/de and d(f_d)/dv from the kernel.
-    Mat24 Ke = Mat24::Zero(), Cv = Mat24::Zero();
-    el.AddTangent(e, v, 1.0, 0.0, Ke);
-    el.AddTangent(e, v, 0.0, 1.0, Cv);
-    Mat24 Ke_fd, Cv_fd;
-    for (int j = 0; j < kElementDofs; ++j) {
-      Vec24 ep = e, em = e, vp = v, vm = v;
-      ep(j) += kFdStep;
-      em(j) -= kFdStep;
-      vp(j) += kFdStep;
-      vm(j) -= kFdStep;
-      Vec24 fp, fm;
-      el.CalcForce(ep, v, fp);
-      el.CalcForce(em, v, fm);
-      Ke_fd.col(j) = (fp - fm) / (2 * kFdStep);
-      el.CalcForce(e, vp, fp);
-      el.CalcForce(e, vm, fm);
-      Cv_fd.col(j) = (fp - fm) / (2 * kFdStep);
+    for (Taper taper : test::kAllTapers) {
+      const Vec24 e0 = test::StraightReference(1.0);
+      const BeamElement el(e0, test::PaperSection(), damped, taper, Quadrature{}, formulation);
+      const Vec24 e = test::Perturbed(e0, 0.03, rng);
+      const Vec24 v = test::Perturbed(Vec24::Zero(), 0.5, rng);
+      // d(f + f_d)/de and d(f_d)/dv from the kernel.
+      Mat24 Ke = Mat24::Zero(), Cv = Mat24::Zero();
+      el.AddTangent(e, v, 1.0, 0.0, Ke);
+      el.AddTangent(e, v, 0.0, 1.0, Cv);
+      Mat24 Ke_fd, Cv_fd;
+      for (int j = 0; j < kElementDofs; ++j) {
+        Vec24 ep = e, em = e, vp = v, vm = v;
+        ep(j) += kFdStep;
+        em(j) -= kFdStep;
+        vp(j) += kFdStep;
+        vm(j) -= kFdStep;
+        Vec24 fp, fm;
+        el.CalcForce(ep, v, fp);
+        el.CalcForce(em, v, fm);
+        Ke_fd.col(j) = (fp - fm) / (2 * kFdStep);
+        el.CalcForce(e, vp, fp);
+        el.CalcForce(e, vm, fm);
+        Cv_fd.col(j) = (fp - fm) / (2 * kFdStep);
+      }
+      EXPECT_LT(MaxAbs(Ke_fd - Ke), kFdRelTolerance * MaxAbs(Ke)) << ToString(taper);
+      EXPECT_LT(MaxAbs(Cv_fd - Cv), kFdRelTolerance * MaxAbs(Cv)) << ToString(taper);
+      // Damping matrix = alpha times the material part: symmetric, and zero with v for a rigid rate.
+      EXPECT_LT(MaxAbs(Cv - Cv.transpose()), kRelRoundoff * MaxAbs(Cv));
+      // Weights combine linearly: H(wK, wC) = wK Ke + wC Cv.
+      Mat24 H = Mat24::Zero();
+      el.AddTangent(e, v, 0.25, 3.0, H);
+      EXPECT_LT(MaxAbs(H - 0.25 * Ke - 3.0 * Cv), kRelRoundoff * MaxAbs(H));
     }
-    EXPECT_LT(MaxAbs(Ke_fd - Ke), kFdRelTolerance * MaxAbs(Ke)) << ToString(taper);
-    EXPECT_LT(MaxAbs(Cv_fd - Cv), kFdRelTolerance * MaxAbs(Cv)) << ToString(taper);
-    // Damping matrix = alpha times the material part: symmetric, and zero with v for a rigid rate.
-    EXPECT_LT(MaxAbs(Cv - Cv.transpose()), kRelRoundoff * MaxAbs(Cv));
-    // Weights combine linearly: H(wK, wC) = wK Ke + wC Cv.
-    Mat24 H = Mat24::Zero();
-    el.AddTangent(e, v, 0.25, 3.0, H);
-    EXPECT_LT(MaxAbs(H - 0.25 * Ke - 3.0 * Cv), kRelRoundoff * MaxAbs(H));
-  }
 }
 
 TEST(BeamElementDerivatives, KelvinVoigtDampingIsAlphaTimesTheMaterialTangent) {
@@ -213,33 +213,33 @@ TEST(BeamElementDerivatives, KelvinVoigtDampingIsAlphaTimesTheMaterialTangent) {
   Material damped = kSteel;
   damped.damping = 1e-3;
   for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
-  for (Taper taper : test::kAllTapers) {
-    SCOPED_TRACE(std::string(ToString(formulation)) + " " + std::string(ToString(taper)));
-    const Vec24 e0 = test::StraightReference(0.7, Vec3(0.0, 0.1, 0.0), test::RandomRotation(rng));
-    const BeamElement elastic(e0, test::PaperSection(), kSteel, taper, Quadrature{5, 3, 3}, formulation);
-    const BeamElement el(e0, test::PaperSection(), damped, taper, Quadrature{5, 3, 3}, formulation);
-    const Vec24 v = test::Perturbed(Vec24::Zero(), 0.5, rng), zero = Vec24::Zero();
-    Mat24 K0, C0 = Mat24::Zero();
-    elastic.CalcStiffness(e0, K0);
-    el.AddTangent(e0, v, 0.0, 1.0, C0);
-    EXPECT_LT(MaxAbs(C0 - damped.damping * K0), kRelRoundoff * MaxAbs(C0));
-    // At a deformed state: f(e, v) - f(e, 0) = C(e) v, and f(e, 0) is the elastic force.
-    const Vec24 e = test::Perturbed(e0, 0.05, rng);
-    Vec24 f_v, f_0, f_elastic;
-    el.CalcForce(e, v, f_v);
-    el.CalcForce(e, zero, f_0);
-    elastic.CalcInternalForce(e, f_elastic);
-    Mat24 C = Mat24::Zero();
-    el.AddTangent(e, v, 0.0, 1.0, C);
-    const Vec24 f_d = f_v - f_0;
-    EXPECT_LT((f_d - C * v).cwiseAbs().maxCoeff(), kRelRoundoff * f_d.cwiseAbs().maxCoeff());
-    EXPECT_LT((f_0 - f_elastic).cwiseAbs().maxCoeff(), kRelRoundoff * f_elastic.cwiseAbs().maxCoeff());
-    // At zero velocity the d/de of the damped element is the elastic stiffness.
-    Mat24 K_damped = Mat24::Zero(), K = Mat24::Zero();
-    el.AddTangent(e, zero, 1.0, 0.0, K_damped);
-    elastic.AddTangent(e, zero, 1.0, 0.0, K);
-    EXPECT_LT(MaxAbs(K_damped - K), kRelRoundoff * MaxAbs(K));
-  }
+    for (Taper taper : test::kAllTapers) {
+      SCOPED_TRACE(std::string(ToString(formulation)) + " " + std::string(ToString(taper)));
+      const Vec24 e0 = test::StraightReference(0.7, Vec3(0.0, 0.1, 0.0), test::RandomRotation(rng));
+      const BeamElement elastic(e0, test::PaperSection(), kSteel, taper, Quadrature{5, 3, 3}, formulation);
+      const BeamElement el(e0, test::PaperSection(), damped, taper, Quadrature{5, 3, 3}, formulation);
+      const Vec24 v = test::Perturbed(Vec24::Zero(), 0.5, rng), zero = Vec24::Zero();
+      Mat24 K0, C0 = Mat24::Zero();
+      elastic.CalcStiffness(e0, K0);
+      el.AddTangent(e0, v, 0.0, 1.0, C0);
+      EXPECT_LT(MaxAbs(C0 - damped.damping * K0), kRelRoundoff * MaxAbs(C0));
+      // At a deformed state: f(e, v) - f(e, 0) = C(e) v, and f(e, 0) is the elastic force.
+      const Vec24 e = test::Perturbed(e0, 0.05, rng);
+      Vec24 f_v, f_0, f_elastic;
+      el.CalcForce(e, v, f_v);
+      el.CalcForce(e, zero, f_0);
+      elastic.CalcInternalForce(e, f_elastic);
+      Mat24 C = Mat24::Zero();
+      el.AddTangent(e, v, 0.0, 1.0, C);
+      const Vec24 f_d = f_v - f_0;
+      EXPECT_LT((f_d - C * v).cwiseAbs().maxCoeff(), kRelRoundoff * f_d.cwiseAbs().maxCoeff());
+      EXPECT_LT((f_0 - f_elastic).cwiseAbs().maxCoeff(), kRelRoundoff * f_elastic.cwiseAbs().maxCoeff());
+      // At zero velocity the d/de of the damped element is the elastic stiffness.
+      Mat24 K_damped = Mat24::Zero(), K = Mat24::Zero();
+      el.AddTangent(e, zero, 1.0, 0.0, K_damped);
+      elastic.AddTangent(e, zero, 1.0, 0.0, K);
+      EXPECT_LT(MaxAbs(K_damped - K), kRelRoundoff * MaxAbs(K));
+    }
 }
 
 TEST(BeamElementDerivatives, UndampedElementHasNoVelocityTangent) {
@@ -270,7 +270,8 @@ TEST(BeamElementDerivatives, DampingForceVanishesForRigidVelocity) {
   // Velocity of a rigid rotation with angular velocity w plus a translation rate.
   const Vec3 w(0.3, -1.0, 2.0), c(1.0, 0.0, -0.5);
   Vec24 v;
-  for (int k = 0; k < 8; ++k) v.segment<3>(3 * k) = w.cross(Vec3(e0.segment<3>(3 * k))) + (k % 4 == 0 ? c : Vec3::Zero());
+  for (int k = 0; k < 8; ++k)
+    v.segment<3>(3 * k) = w.cross(Vec3(e0.segment<3>(3 * k))) + (k % 4 == 0 ? c : Vec3::Zero());
   Vec24 f;
   el.CalcForce(e0, v, f);
   EXPECT_LT(f.cwiseAbs().maxCoeff(), 1e-12 * kSteel.E * damped.damping * el.mass() / kSteel.rho);
@@ -283,17 +284,17 @@ TEST(BeamElementStiffness, FreeElementHasExactlySixZeroEigenvalues) {
   const Section sections[] = {Section{0.02, 0.02, 0.02, 0.02}, test::PaperSection(), Section{0.05, 0.02, 0.01, 0.04}};
   for (const Section& s : sections) {
     for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced})
-    for (Taper taper : test::kAllTapers) {
-      const BeamElement el(test::StraightReference(1.0), s, kSteel, taper, Quadrature{}, formulation);
-      Mat24 K;
-      el.CalcStiffness(el.reference(), K);
-      Eigen::SelfAdjointEigenSolver<Mat24> eig(K);
-      const Vec24 ev = eig.eigenvalues();
-      const double largest = ev.cwiseAbs().maxCoeff();
-      // Rigid modes: round-off zeros (relative 1e-12); elastic modes: clearly positive.
-      for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(ev(i)), 1e-12 * largest) << ToString(taper) << " i " << i;
-      EXPECT_GT(ev(6), 1e-9 * largest) << ToString(taper) << " a0 " << s.a0;
-    }
+      for (Taper taper : test::kAllTapers) {
+        const BeamElement el(test::StraightReference(1.0), s, kSteel, taper, Quadrature{}, formulation);
+        Mat24 K;
+        el.CalcStiffness(el.reference(), K);
+        Eigen::SelfAdjointEigenSolver<Mat24> eig(K);
+        const Vec24 ev = eig.eigenvalues();
+        const double largest = ev.cwiseAbs().maxCoeff();
+        // Rigid modes: round-off zeros (relative 1e-12); elastic modes: clearly positive.
+        for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(ev(i)), 1e-12 * largest) << ToString(taper) << " i " << i;
+        EXPECT_GT(ev(6), 1e-9 * largest) << ToString(taper) << " a0 " << s.a0;
+      }
   }
 }
 
@@ -395,7 +396,8 @@ TEST(BeamElementEnhanced, UniaxialStretchCarriesOnlyTheAxialPoissonCouplingOnThe
                           Formulation::kEnhanced);
     const Vec24 e = Stretched(enh.reference(), eps);
     EXPECT_NEAR(enh.StrainEnergy(e), cont.StrainEnergy(e), 1e-9 * cont.StrainEnergy(e)) << ToString(taper);
-    EXPECT_NEAR(enh.StrainEnergy(e), 0.5 * a * b * L * (kSteel.lambda() + 2 * kSteel.mu()) * E11 * E11, 1e-9 * enh.StrainEnergy(e));
+    EXPECT_NEAR(enh.StrainEnergy(e), 0.5 * a * b * L * (kSteel.lambda() + 2 * kSteel.mu()) * E11 * E11,
+                1e-9 * enh.StrainEnergy(e));
   }
   EXPECT_EQ(ParseFormulation("enhanced"), Formulation::kEnhanced);
   EXPECT_THROW(ParseFormulation("reduced"), std::invalid_argument);
@@ -438,8 +440,7 @@ TEST(BeamElementValidation, RejectsInvalidInputsNamingThem) {
     return "";
   };
   EXPECT_NE(message(e0, Section{0.01, -0.03, 0.01, 0.03}, kSteel, {}).find("a1 = -0.03 m"), std::string::npos);
-  EXPECT_NE(message(e0, test::PaperSection(), Material{2.1e11, 0.6, 7850, 0}, {}).find("nu = 0.6"),
-            std::string::npos);
+  EXPECT_NE(message(e0, test::PaperSection(), Material{2.1e11, 0.6, 7850, 0}, {}).find("nu = 0.6"), std::string::npos);
   EXPECT_NE(message(e0, test::PaperSection(), kSteel, Quadrature{4, 2, 9}).find("nz = 9"), std::string::npos);
   EXPECT_NE(message(test::StraightReference(0.0), test::PaperSection(), kSteel, {}).find("length = 0 m"),
             std::string::npos);

@@ -33,8 +33,10 @@ TEST(SectionValidation, RejectsNonPositiveAndNonFiniteSides) {
     const char* fragment;
   };
   const Case cases[] = {
-      {{-0.01, 0.03, 0.01, 0.03}, "a0 = -0.01 m"}, {{0.01, 0.0, 0.01, 0.03}, "a1 = 0 m"},
-      {{0.01, 0.03, kNaN, 0.03}, "b0 = nan m"},    {{0.01, 0.03, 0.01, kInf}, "b1 = inf m"},
+      {{-0.01, 0.03, 0.01, 0.03}, "a0 = -0.01 m"},
+      {{0.01, 0.0, 0.01, 0.03}, "a1 = 0 m"},
+      {{0.01, 0.03, kNaN, 0.03}, "b0 = nan m"},
+      {{0.01, 0.03, 0.01, kInf}, "b1 = inf m"},
   };
   for (const Case& c : cases) {
     const std::string msg = MessageOf(c.section);
@@ -49,10 +51,14 @@ TEST(MaterialValidation, RejectsEachInvalidParameter) {
     const char* fragment;
   };
   const Case cases[] = {
-      {{0.0, 0.3, 7850, 0}, "E = 0 Pa"},         {{-1.0, 0.3, 7850, 0}, "E = -1 Pa"},
-      {{kNaN, 0.3, 7850, 0}, "E = nan Pa"},      {{2.1e11, 0.5, 7850, 0}, "nu = 0.5"},
-      {{2.1e11, -0.1, 7850, 0}, "nu = -0.1"},    {{2.1e11, 0.3, 0.0, 0}, "rho = 0 kg/m3"},
-      {{2.1e11, 0.3, 7850, -1e-3}, "damping = -0.001 s"}, {{2.1e11, 0.3, kInf, 0}, "rho = inf kg/m3"},
+      {{0.0, 0.3, 7850, 0}, "E = 0 Pa"},
+      {{-1.0, 0.3, 7850, 0}, "E = -1 Pa"},
+      {{kNaN, 0.3, 7850, 0}, "E = nan Pa"},
+      {{2.1e11, 0.5, 7850, 0}, "nu = 0.5"},
+      {{2.1e11, -0.1, 7850, 0}, "nu = -0.1"},
+      {{2.1e11, 0.3, 0.0, 0}, "rho = 0 kg/m3"},
+      {{2.1e11, 0.3, 7850, -1e-3}, "damping = -0.001 s"},
+      {{2.1e11, 0.3, kInf, 0}, "rho = inf kg/m3"},
   };
   for (const Case& c : cases) {
     const std::string msg = MessageOf(c.material);

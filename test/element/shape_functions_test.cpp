@@ -66,7 +66,8 @@ TEST(ShapeFunctions, ParametricDerivativesMatchFiniteDifferences) {
         plus[d] += kFdStep;
         minus[d] -= kFdStep;
         const Vec8 fd = (EvalShape(taper, 1.3, sec, plus[0], plus[1], plus[2]).s -
-                         EvalShape(taper, 1.3, sec, minus[0], minus[1], minus[2]).s) / (2 * kFdStep);
+                         EvalShape(taper, 1.3, sec, minus[0], minus[1], minus[2]).s) /
+                        (2 * kFdStep);
         EXPECT_LT((fd - shape.ds.col(d)).cwiseAbs().maxCoeff(), kFdTolerance) << ToString(taper) << " dir " << d;
       }
     }

@@ -83,12 +83,9 @@ ModelFile EverythingFile() {
   f.analysis.dynamic.t_end = 0.25;
   f.analysis.dynamic.output_dt = 0.05;
   f.outputs.summary = "s.json";
-  f.outputs.probes = {{"position", "", NodeRef::End("b"), ""},
-                      {"displacement", "d", NodeRef::Index("a", 2), ""},
-                      {"rotation", "", NodeRef::End("a"), ""},
-                      {"velocity", "v", NodeRef::End("b"), ""},
-                      {"reaction", "", NodeRef::Ground(), "root"},
-                      {"energy", "", NodeRef::Ground(), ""}};
+  f.outputs.probes = {{"position", "", NodeRef::End("b"), ""},     {"displacement", "d", NodeRef::Index("a", 2), ""},
+                      {"rotation", "", NodeRef::End("a"), ""},     {"velocity", "v", NodeRef::End("b"), ""},
+                      {"reaction", "", NodeRef::Ground(), "root"}, {"energy", "", NodeRef::Ground(), ""}};
   return f;
 }
 
@@ -195,7 +192,8 @@ struct BadCase {
 
 TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
   const std::vector<BadCase> cases = {
-      {"missing key", [](json& j) { j["bodies"][0].erase("length"); }, "bodies[0]: missing key 'length' (a number [m])"},
+      {"missing key", [](json& j) { j["bodies"][0].erase("length"); },
+       "bodies[0]: missing key 'length' (a number [m])"},
       {"unknown key", [](json& j) { j["bodies"][0]["sectoin"] = 1; },
        "bodies[0].sectoin: unknown key (expected one of: name, material, start"},
       {"wrong type", [](json& j) { j["bodies"][0]["length"] = "1"; },
@@ -204,7 +202,10 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
        "bodies[0].section.a1: a1 = -0.01 m: must be > 0"},
       {"unknown taper", [](json& j) { j["bodies"][0]["taper"] = "III"; },
        "bodies[0].taper: 'III', expected one of: I, II, II-consistent"},
-      {"unknown integrator", [](json& j) { j["analysis"] = {{"type", "dynamic"}, {"integrator", "rk4"}, {"t_end", 1}, {"output_dt", 0.1}}; },
+      {"unknown integrator",
+       [](json& j) {
+         j["analysis"] = {{"type", "dynamic"}, {"integrator", "rk4"}, {"t_end", 1}, {"output_dt", 0.1}};
+       },
        "analysis.integrator: 'rk4', expected one of: ida, generalized-alpha, newmark, hht"},
       {"unknown joint kind", [](json& j) { j["joints"][0]["type"] = "hinge"; },
        "joints[0].type: 'hinge', expected one of: clamp, spherical, roller"},
@@ -216,42 +217,82 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
        "joints[0].node: 'beam', expected \"BODY:INDEX\""},
       {"unknown material", [](json& j) { j["bodies"][0]["material"] = "stel"; },
        "bodies[0].material: 'stel': no material of that name (materials: steel)"},
-      {"zero elements", [](json& j) { j["bodies"][0]["elements"] = 0; }, "bodies[0].elements: beam 'beam' elements = 0: must be in [1, 100000]"},
+      {"zero elements", [](json& j) { j["bodies"][0]["elements"] = 0; },
+       "bodies[0].elements: beam 'beam' elements = 0: must be in [1, 100000]"},
       {"fractional elements", [](json& j) { j["bodies"][0]["elements"] = 2.5; },
        "bodies[0].elements: 2.5 is a number, expected an integer"},
       {"negative E", [](json& j) { j["materials"][0]["E"] = -1; }, "materials[0].E: E = -1 Pa: must be > 0"},
-      {"nu too large", [](json& j) { j["materials"][0]["nu"] = 0.5; }, "materials[0].nu: nu = 0.5: must be in [0, 0.5)"},
+      {"nu too large", [](json& j) { j["materials"][0]["nu"] = 0.5; },
+       "materials[0].nu: nu = 0.5: must be in [0, 0.5)"},
       {"unknown analysis", [](json& j) { j["analysis"]["type"] = "transient"; },
        "analysis.type: 'transient', expected one of: static, dynamic, modal"},
       {"missing analysis", [](json& j) { j.erase("analysis"); }, "(top level): missing key 'analysis'"},
-      {"ramp backwards", [](json& j) { j["loads"][0]["function"] = {{"type", "ramp"}, {"t0", 1}, {"t1", 0}}; },
+      {"ramp backwards",
+       [](json& j) {
+         j["loads"][0]["function"] = {{"type", "ramp"}, {"t0", 1}, {"t1", 0}};
+       },
        "loads[0].function.t1: t1 = 0 s: must be > t0 = 1 s"},
-      {"static settings", [](json& j) { j["analysis"]["load_steps"] = 0; }, "analysis.load_steps: load_steps = 0: must be >= 1"},
-      {"ida settings", [](json& j) { j["analysis"] = {{"type", "dynamic"}, {"integrator", "ida"}, {"t_end", 1}, {"output_dt", 0.1}, {"rtol", 2}}; },
+      {"static settings", [](json& j) { j["analysis"]["load_steps"] = 0; },
+       "analysis.load_steps: load_steps = 0: must be >= 1"},
+      {"ida settings",
+       [](json& j) {
+         j["analysis"] = {{"type", "dynamic"}, {"integrator", "ida"}, {"t_end", 1}, {"output_dt", 0.1}, {"rtol", 2}};
+       },
        "analysis.rtol: rtol = 2: must be in (0, 1)"},
-      {"setting of the other integrator", [](json& j) { j["analysis"] = {{"type", "dynamic"}, {"integrator", "ida"}, {"t_end", 1}, {"output_dt", 0.1}, {"dt", 0.01}}; },
+      {"setting of the other integrator",
+       [](json& j) {
+         j["analysis"] = {{"type", "dynamic"}, {"integrator", "ida"}, {"t_end", 1}, {"output_dt", 0.1}, {"dt", 0.01}};
+       },
        "analysis.dt: unknown key (expected one of:"},
       {"ground load", [](json& j) { j["loads"][0]["node"] = "ground"; },
        "loads[0].node: 'ground' is not allowed here, expected a body node"},
-      {"weld to ground", [](json& j) { j["joints"][0] = {{"type", "weld"}, {"node", "beam:0"}, {"to", "ground"}}; },
+      {"weld to ground",
+       [](json& j) {
+         j["joints"][0] = {{"type", "weld"}, {"node", "beam:0"}, {"to", "ground"}};
+       },
        "joints[0].to: 'ground': a weld joint connects two body nodes"},
-      {"roller component", [](json& j) { j["joints"][0] = {{"type", "roller"}, {"node", "beam:0"}, {"fix", {"w"}}}; },
+      {"roller component",
+       [](json& j) {
+         j["joints"][0] = {{"type", "roller"}, {"node", "beam:0"}, {"fix", {"w"}}};
+       },
        "joints[0].fix[0]: 'w', expected \"x\", \"y\" or \"z\""},
       {"velocity in statics", [](json& j) { j["outputs"]["probes"][0]["type"] = "velocity"; },
        "outputs.probes[0].type: 'velocity' needs a dynamic analysis"},
-      {"reaction of an unknown joint", [](json& j) { j["outputs"]["probes"][0] = {{"type", "reaction"}, {"joint", "tip"}}; },
+      {"reaction of an unknown joint",
+       [](json& j) {
+         j["outputs"]["probes"][0] = {{"type", "reaction"}, {"joint", "tip"}};
+       },
        "outputs.probes[0].joint: 'tip': no joint of that name"},
-      {"parallel y axis", [](json& j) { j["bodies"][0]["y_axis"] = {2, 0, 0}; },
+      {"parallel y axis",
+       [](json& j) {
+         j["bodies"][0]["y_axis"] = {2, 0, 0};
+       },
        "bodies[0].y_axis: beam 'beam' y_axis = (2,0,0) is parallel to axis = (1,0,0): must not be"},
-      {"quadrature", [](json& j) { j["bodies"][0]["quadrature"] = {7, 2, 2}; }, "bodies[0].quadrature[0]: quadrature nx = 7 points: must be in [1, 6]"},
-      {"vector length", [](json& j) { j["loads"][0]["force"] = {1, 2}; },
+      {"quadrature",
+       [](json& j) {
+         j["bodies"][0]["quadrature"] = {7, 2, 2};
+       },
+       "bodies[0].quadrature[0]: quadrature nx = 7 points: must be in [1, 6]"},
+      {"vector length",
+       [](json& j) {
+         j["loads"][0]["force"] = {1, 2};
+       },
        "loads[0].force: [1,2] is an array, expected an array of 3 numbers [N]"},
       {"version", [](json& j) { j["version"] = 2; }, "version: 2, expected 1"},
-      {"prescribed component", [](json& j) { j["joints"][0] = {{"type", "prescribed"}, {"node", "beam:1"}, {"component", 12}, {"amplitude", 0}}; },
+      {"prescribed component",
+       [](json& j) {
+         j["joints"][0] = {{"type", "prescribed"}, {"node", "beam:1"}, {"component", 12}, {"amplitude", 0}};
+       },
        "joints[0]: prescribed motion component = 12: must be in 0..11"},
-      {"revolute axis not along a gradient", [](json& j) { j["joints"][0] = {{"type", "revolute"}, {"node", "beam:0"}, {"axis", {1, 1, 0}}}; },
+      {"revolute axis not along a gradient",
+       [](json& j) {
+         j["joints"][0] = {{"type", "revolute"}, {"node", "beam:0"}, {"axis", {1, 1, 0}}};
+       },
        "joints[0]: "},
-      {"duplicate constraint", [](json& j) { j["joints"].push_back({{"type", "clamp"}, {"node", "beam:0"}}); },
+      {"duplicate constraint",
+       [](json& j) {
+         j["joints"].push_back({{"type", "clamp"}, {"node", "beam:0"}});
+       },
        "model: constraint 1 (clamp at node 0) duplicates constraint 0"},
   };
   ASSERT_GE(cases.size(), 15u);

@@ -40,13 +40,15 @@ std::vector<double> RandomValues(const CscPattern& p, unsigned seed, double diag
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> x(static_cast<std::size_t>(p.nnz()));
   for (Index c = 0; c < p.cols; ++c) {
-    for (Index k = p.colptr[c]; k < p.colptr[c + 1]; ++k) x[static_cast<std::size_t>(k)] = p.rowind[k] == c ? diagonal : u(rng);
+    for (Index k = p.colptr[c]; k < p.colptr[c + 1]; ++k)
+      x[static_cast<std::size_t>(k)] = p.rowind[k] == c ? diagonal : u(rng);
   }
   return x;
 }
 
 // The dense [H G^T; G 0].
-Eigen::MatrixXd Dense(const CscPattern& hp, const std::vector<double>& h, const CscPattern& gp, const std::vector<double>& g) {
+Eigen::MatrixXd Dense(const CscPattern& hp, const std::vector<double>& h, const CscPattern& gp,
+                      const std::vector<double>& g) {
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(kN + kM, kN + kM);
   A.topLeftCorner(kN, kN) = Eigen::MatrixXd(View(hp, h));
   A.bottomLeftCorner(kM, kN) = Eigen::MatrixXd(View(gp, g));

@@ -34,7 +34,8 @@ std::vector<double> Values(const CscPattern& p, unsigned seed) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> x(static_cast<std::size_t>(p.nnz()));
   for (Index c = 0; c < p.cols; ++c) {
-    for (Index k = p.colptr[c]; k < p.colptr[c + 1]; ++k) x[static_cast<std::size_t>(k)] = p.rowind[k] == c ? 20.0 : u(rng);
+    for (Index k = p.colptr[c]; k < p.colptr[c + 1]; ++k)
+      x[static_cast<std::size_t>(k)] = p.rowind[k] == c ? 20.0 : u(rng);
   }
   return x;
 }

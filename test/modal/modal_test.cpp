@@ -16,7 +16,7 @@
 namespace ancf {
 namespace {
 
-// Supports of DESIGN §4: at x = 0 position fixed and (r_y)_z = 0; at x = L y and z fixed.
+// Supports of docs/validation.md, section 1.2: at x = 0 position fixed and (r_y)_z = 0; at x = L y and z fixed.
 ModalResult SimplySupported(Taper taper, int elements) {
   Model model;
   TaperedBeamSpec beam;
@@ -36,7 +36,8 @@ ModalResult SimplySupported(Taper taper, int elements) {
 // The paper's columns: 1st, 2nd bending, torsion, 3rd, 4th bending (10 elements), longitudinal.
 std::vector<double> TableColumn(const ModalResult& r, bool ten_elements) {
   const ModeFamilies f = GroupModes(r);
-  if (ten_elements) return {f.bending.at(0), f.bending.at(1), f.torsion.at(0), f.bending.at(2), f.bending.at(3), f.axial.at(0)};
+  if (ten_elements)
+    return {f.bending.at(0), f.bending.at(1), f.torsion.at(0), f.bending.at(2), f.bending.at(3), f.axial.at(0)};
   return {f.bending.at(0), f.bending.at(1), f.torsion.at(0), f.axial.at(0)};
 }
 
@@ -46,10 +47,9 @@ TEST(ModalTable1, AllTwentyAncfEntriesMatchAfterOneScaleFactor) {
                                        {0.5556, 32.411, 4.3672, 8.2119},
                                        {0.4796, 2.1654, 2.7872, 4.9098, 8.8814, 8.1149},
                                        {0.4773, 2.1559, 2.7631, 4.8877, 8.8414, 8.1150}};
-  const std::vector<double> ours[] = {TableColumn(SimplySupported(Taper::kI, 1), false),
-                                      TableColumn(SimplySupported(Taper::kII, 1), false),
-                                      TableColumn(SimplySupported(Taper::kI, 10), true),
-                                      TableColumn(SimplySupported(Taper::kII, 10), true)};
+  const std::vector<double> ours[] = {
+      TableColumn(SimplySupported(Taper::kI, 1), false), TableColumn(SimplySupported(Taper::kII, 1), false),
+      TableColumn(SimplySupported(Taper::kI, 10), true), TableColumn(SimplySupported(Taper::kII, 10), true)};
   // One common scale factor: least squares over the logarithms.
   double log_sum = 0.0;
   int count = 0;
@@ -59,7 +59,7 @@ TEST(ModalTable1, AllTwentyAncfEntriesMatchAfterOneScaleFactor) {
   }
   ASSERT_EQ(count, 20);
   const double scale = std::exp(log_sum / count);
-  // shared/reference: paper ~ 0.010190 x f[Hz] for this material.
+  // docs/validation.md, section 1.2: paper ~ 0.010190 x f[Hz] for this material.
   EXPECT_NEAR(scale, 0.010190, 1e-5);
   // The issue: each entry within 2e-4 relative (the table prints 4-5 digits).
   constexpr double kTable1Tolerance = 2e-4;
@@ -151,7 +151,8 @@ TEST(ModalUniformBeam, BendingAxialAndTorsionAgainstBeamTheory) {
       if (elements != 20) continue;
       for (int i = 0; i < 3; ++i) {
         const double expected = c.beta_l[i] * c.beta_l[i] * c_bend;
-        EXPECT_NEAR(f.bending[i] / expected, 1.0, i == 0 ? kFirstTolerance : kBendingTolerance) << c.supports << " " << i;
+        EXPECT_NEAR(f.bending[i] / expected, 1.0, i == 0 ? kFirstTolerance : kBendingTolerance)
+            << c.supports << " " << i;
       }
       ASSERT_FALSE(f.axial.empty()) << c.supports;
       // The clamp fixes all 12 coordinates, r_x included, hence also the axial strain at the
@@ -197,7 +198,8 @@ TEST(ModalSolvers, DenseAndSparseAgreeOnA64ElementBeam) {
   // low modes to round-off: the square section's pairs stay degenerate to 1e-13.
   constexpr double kDenseLowestPair = 5e-8, kDenseHigher = 1e-8, kSparsePair = 1e-13;
   for (int i = 0; i < 10; ++i) {
-    EXPECT_NEAR(sparse.modes[i].frequency_hz / dense.modes[i].frequency_hz, 1.0, i < 2 ? kDenseLowestPair : kDenseHigher)
+    EXPECT_NEAR(sparse.modes[i].frequency_hz / dense.modes[i].frequency_hz, 1.0,
+                i < 2 ? kDenseLowestPair : kDenseHigher)
         << i;
   }
   for (int i = 0; i < 10; i += 2) {

@@ -77,7 +77,8 @@ TEST(AncfdaeCli, BadInputExitsTwoWithOneLine) {
   for (const char* command : {"validate ", "run "}) {
     const test::CommandResult r = test::RunExecutable("ancfdae", command + (dir / "m.json").string());
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_EQ(r.err, "ancfdae: error: " + (dir / "m.json").string() + ": bodies[0].section.a1: a1 = -0.01 m: must be > 0 (section side along y at the end)\n");
+    EXPECT_EQ(r.err, "ancfdae: error: " + (dir / "m.json").string() +
+                         ": bodies[0].section.a1: a1 = -0.01 m: must be > 0 (section side along y at the end)\n");
   }
   const test::CommandResult missing = test::RunExecutable("ancfdae", "run " + (dir / "none.json").string());
   EXPECT_EQ(missing.exit_code, 2);
@@ -89,7 +90,8 @@ TEST(AncfdaeCli, BadInputExitsTwoWithOneLine) {
 TEST(AncfdaeCli, SolverFailureExitsThreeAfterWritingTheSummary) {
   const fs::path dir = Scratch("fail");
   WriteText(dir / "m.json", kSmall);
-  const test::CommandResult r = test::RunExecutable("ancfdae", "run " + (dir / "m.json").string() + " --out " + (dir / "out").string());
+  const test::CommandResult r =
+      test::RunExecutable("ancfdae", "run " + (dir / "m.json").string() + " --out " + (dir / "out").string());
   EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
   const json s = ReadJson(dir / "out" / "summary.json");
   EXPECT_EQ(s["status"], "failed");
@@ -99,11 +101,12 @@ TEST(AncfdaeCli, SolverFailureExitsThreeAfterWritingTheSummary) {
 
 TEST(AncfdaeCli, ClampedBeamDumpReproducesTheScenario) {
   const fs::path dir = Scratch("clamped");
-  const test::CommandResult s = test::RunExecutable(
-      "clamped_beam", "--elements 8,2 --moment 0,0,500 --force 0,-20,5 --json " + (dir / "s.json").string() +
-                          " --dump-model " + (dir / "m.json").string());
+  const test::CommandResult s =
+      test::RunExecutable("clamped_beam", "--elements 8,2 --moment 0,0,500 --force 0,-20,5 --json " +
+                                              (dir / "s.json").string() + " --dump-model " + (dir / "m.json").string());
   ASSERT_EQ(s.exit_code, 0) << s.err;
-  const test::CommandResult r = test::RunExecutable("ancfdae", "run " + (dir / "m.json").string() + " --out " + dir.string());
+  const test::CommandResult r =
+      test::RunExecutable("ancfdae", "run " + (dir / "m.json").string() + " --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json scenario = ReadJson(dir / "s.json")["runs"][0];
   const json ours = ReadJson(dir / "summary.json");
@@ -119,11 +122,13 @@ TEST(AncfdaeCli, ClampedBeamDumpReproducesTheScenario) {
 TEST(AncfdaeCli, PendulumDumpReproducesTheTrajectory) {
   for (const char* integrator : {"generalized-alpha", "ida"}) {
     const fs::path dir = Scratch(std::string("pendulum_") + integrator);
-    const test::CommandResult s = test::RunExecutable(
-        "pendulum", std::string("--integrator ") + integrator + " --t-end 0.1 --quiet --json " + (dir / "s.json").string() +
-                        " --csv " + (dir / "s.csv").string() + " --dump-model " + (dir / "m.json").string());
+    const test::CommandResult s =
+        test::RunExecutable("pendulum", std::string("--integrator ") + integrator + " --t-end 0.1 --quiet --json " +
+                                            (dir / "s.json").string() + " --csv " + (dir / "s.csv").string() +
+                                            " --dump-model " + (dir / "m.json").string());
     ASSERT_EQ(s.exit_code, 0) << s.err;
-    const test::CommandResult r = test::RunExecutable("ancfdae", "run " + (dir / "m.json").string() + " --out " + dir.string());
+    const test::CommandResult r =
+        test::RunExecutable("ancfdae", "run " + (dir / "m.json").string() + " --out " + dir.string());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json scenario = ReadJson(dir / "s.json");
     const json ours = ReadJson(dir / "summary.json");
@@ -143,11 +148,12 @@ TEST(AncfdaeCli, PendulumDumpReproducesTheTrajectory) {
 TEST(AncfdaeCli, ModalDumpReproducesTheFrequencies) {
   for (const char* supports : {"simply", "clamped-clamped"}) {
     const fs::path dir = Scratch(std::string("modal_") + supports);
-    const test::CommandResult s = test::RunExecutable(
-        "modal", std::string("--elements 10 --taper I --supports ") + supports + " --json " + (dir / "s.json").string() +
-                     " --dump-model " + (dir / "m.json").string());
+    const test::CommandResult s =
+        test::RunExecutable("modal", std::string("--elements 10 --taper I --supports ") + supports + " --json " +
+                                         (dir / "s.json").string() + " --dump-model " + (dir / "m.json").string());
     ASSERT_EQ(s.exit_code, 0) << s.err;
-    const test::CommandResult r = test::RunExecutable("ancfdae", "run " + (dir / "m.json").string() + " --out " + dir.string());
+    const test::CommandResult r =
+        test::RunExecutable("ancfdae", "run " + (dir / "m.json").string() + " --out " + dir.string());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json scenario = ReadJson(dir / "s.json")["runs"][0]["modes"];
     const json ours = ReadJson(dir / "summary.json")["modes"];

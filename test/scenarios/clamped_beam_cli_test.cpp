@@ -79,10 +79,9 @@ TEST(ClampedBeamExecutable, BadOptionsExitTwoNamingTheOption) {
     const char* fragment;
   };
   const Case cases[] = {
-      {"--length -1", "length = -1 m"},         {"--taper X", "taper = 'X'"},
-      {"--elements 0", "elements = 0"},         {"--moment 1,2", "--moment"},
-      {"--force 1,x,3", "--force"},             {"--elements 2,a", "--elements"},
-      {"--load-steps 0", "load_steps = 0"},     {"--nu 0.7", "nu = 0.7"},
+      {"--length -1", "length = -1 m"},     {"--taper X", "taper = 'X'"}, {"--elements 0", "elements = 0"},
+      {"--moment 1,2", "--moment"},         {"--force 1,x,3", "--force"}, {"--elements 2,a", "--elements"},
+      {"--load-steps 0", "load_steps = 0"}, {"--nu 0.7", "nu = 0.7"},
   };
   for (const Case& c : cases) {
     const test::CommandResult r = test::RunExecutable("clamped_beam", c.args);

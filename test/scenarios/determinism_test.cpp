@@ -11,7 +11,8 @@
 namespace ancf {
 namespace {
 
-std::string RunTwiceAndRead(const std::string& exe, const std::string& args, const std::string& name, std::string& first) {
+std::string RunTwiceAndRead(const std::string& exe, const std::string& args, const std::string& name,
+                            std::string& first) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path();
   std::string texts[2];
   for (int k = 0; k < 2; ++k) {

@@ -20,7 +20,7 @@ TEST(ElementExecutable, DefaultsPrintTheMatricesOfThePaperElement) {
   EXPECT_EQ(j["input"]["taper"], "II");
   EXPECT_EQ(j["mass"].size(), 24u);
   EXPECT_EQ(j["stiffness"][3].size(), 24u);
-  // Total gravity force along y: m g with m = 3.40167 kg (DESIGN §4), g = -9.81.
+  // Total gravity force along y: m g with m = 3.40167 kg (docs/validation.md, section 1.3), g = -9.81.
   double fy = j["gravity_force"][1].get<double>() + j["gravity_force"][13].get<double>();
   EXPECT_NEAR(fy, -9.81 * 3.401666666666667, 1e-10);
   EXPECT_EQ(j["energy"].get<double>(), 0.0);

@@ -58,11 +58,11 @@ void ExpectFailedSummary(const json& j, const std::string& flag, const std::stri
 
 TEST(StaticsFailure, NewtonLimitKeepsEveryRunInCsvAndJson) {
   const fs::path dir = Scratch("newton_limit");
-  const test::CommandResult r = test::RunExecutable(
-      "clamped_beam",
-      "--elements 2,4 --load-steps 1 --max-iterations 1 --json " + (dir / "r.json").string() + " --csv " +
-          (dir / "r.csv").string(),
-      kTimeLimit);
+  const test::CommandResult r =
+      test::RunExecutable("clamped_beam",
+                          "--elements 2,4 --load-steps 1 --max-iterations 1 --json " + (dir / "r.json").string() +
+                              " --csv " + (dir / "r.csv").string(),
+                          kTimeLimit);
   ASSERT_EQ(r.exit_code, 3) << r.out << r.err;
   const json j = json::parse(test::ReadFile(dir / "r.json"));
   ExpectFailedSummary(j, "KIN_MAXITER_REACHED", "did not converge beyond load factor 0");
@@ -111,7 +111,8 @@ TEST(StaticsFailure, MaxSecondsStopsTheRuns) {
 
 TEST(StaticsFailure, MaxIterationsIsEnforcedNotJustAccepted) {
   // The same solve passes with the default 50 and fails with 2 Newton iterations per step.
-  const test::CommandResult ok = test::RunExecutable("clamped_beam", "--elements 4 --load-steps 1 --json -", kTimeLimit);
+  const test::CommandResult ok =
+      test::RunExecutable("clamped_beam", "--elements 4 --load-steps 1 --json -", kTimeLimit);
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_GT(json::parse(ok.out)["runs"][0]["newton_iterations"].get<long>(), 2);
   const test::CommandResult bad =
@@ -184,11 +185,11 @@ TEST(IdaFailure, EachStepFailureIsReportedWithIdasFlag) {
   };
   for (const IdaCase& c : cases) {
     const fs::path dir = Scratch(std::string("ida_") + c.name);
-    const test::CommandResult r = test::RunExecutable(
-        "pendulum",
-        std::string("--t-end 0.5 ") + c.args + " --json " + (dir / "r.json").string() + " --csv " +
-            (dir / "r.csv").string(),
-        kTimeLimit);
+    const test::CommandResult r =
+        test::RunExecutable("pendulum",
+                            std::string("--t-end 0.5 ") + c.args + " --json " + (dir / "r.json").string() + " --csv " +
+                                (dir / "r.csv").string(),
+                            kTimeLimit);
     ASSERT_EQ(r.exit_code, 3) << c.args << ": " << r.out << r.err;
     const json j = json::parse(test::ReadFile(dir / "r.json"));
     ExpectFailedSummary(j, c.flag, c.reason);
@@ -214,11 +215,11 @@ TEST(GeneralizedAlphaFailure, NewtonFailureKeepsRowsAndReportsTheTime) {
 
 TEST(GeneralizedAlphaFailure, MaxStepsStopsAtTheStepLimit) {
   const fs::path dir = Scratch("alpha_steps");
-  const test::CommandResult r = test::RunExecutable(
-      "pendulum",
-      "--integrator hht --dt 1e-3 --t-end 0.5 --max-steps 100 --json " + (dir / "r.json").string() + " --csv " +
-          (dir / "r.csv").string() + " --vtk " + (dir / "vtk").string(),
-      kTimeLimit);
+  const test::CommandResult r =
+      test::RunExecutable("pendulum",
+                          "--integrator hht --dt 1e-3 --t-end 0.5 --max-steps 100 --json " + (dir / "r.json").string() +
+                              " --csv " + (dir / "r.csv").string() + " --vtk " + (dir / "vtk").string(),
+                          kTimeLimit);
   ASSERT_EQ(r.exit_code, 3) << r.out << r.err;
   const json j = json::parse(test::ReadFile(dir / "r.json"));
   ExpectFailedSummary(j, "MAX_STEPS", "step limit max_steps = 100");
@@ -241,7 +242,8 @@ TEST(GeneralizedAlphaFailure, MaxSecondsStopsTheRun) {
 TEST(GeneralizedAlphaFailure, GravityThatInvertsTheBeamEndsCleanly) {
   const fs::path dir = Scratch("alpha_force");
   const test::CommandResult r = test::RunExecutable(
-      "pendulum", "--integrator newmark --dt 1e-2 --t-end 0.5 --gravity 0,-1e9,0 --json - --csv " + (dir / "r.csv").string(),
+      "pendulum",
+      "--integrator newmark --dt 1e-2 --t-end 0.5 --gravity 0,-1e9,0 --json - --csv " + (dir / "r.csv").string(),
       kTimeLimit);
   ASSERT_EQ(r.exit_code, 3) << r.err;
   const json j = json::parse(r.out);
@@ -292,7 +294,8 @@ std::string WriteModel(const fs::path& dir, const std::string& analysis, const s
 TEST(RunnerFailure, StaticNewtonLimitWritesSummaryAndTheLastConvergedRow) {
   const fs::path dir = Scratch("runner_static");
   const std::string model = WriteModel(dir, R"({"type": "static", "load_steps": 1, "max_iterations": 1})");
-  const test::CommandResult r = test::RunExecutable("ancfdae", "run " + model + " --out " + (dir / "out").string(), kTimeLimit);
+  const test::CommandResult r =
+      test::RunExecutable("ancfdae", "run " + model + " --out " + (dir / "out").string(), kTimeLimit);
   ASSERT_EQ(r.exit_code, 3) << r.out << r.err;
   const json j = json::parse(test::ReadFile(dir / "out" / "summary.json"));
   ExpectFailedSummary(j, "KIN_MAXITER_REACHED", "did not converge beyond load factor 0");
@@ -307,7 +310,8 @@ TEST(RunnerFailure, PrestressFailureEndsTheModalAnalysis) {
   const fs::path dir = Scratch("runner_prestress");
   const std::string model =
       WriteModel(dir, R"({"type": "modal", "modes": 4, "prestress": {"load_steps": 1, "max_iterations": 1}})");
-  const test::CommandResult r = test::RunExecutable("ancfdae", "run " + model + " --out " + (dir / "out").string(), kTimeLimit);
+  const test::CommandResult r =
+      test::RunExecutable("ancfdae", "run " + model + " --out " + (dir / "out").string(), kTimeLimit);
   ASSERT_EQ(r.exit_code, 3) << r.out << r.err;
   const json j = json::parse(test::ReadFile(dir / "out" / "summary.json"));
   ExpectFailedSummary(j, "KIN_MAXITER_REACHED", "did not converge beyond load factor 0");
@@ -321,7 +325,8 @@ TEST(RunnerFailure, CommandLineBoundsOverrideTheFile) {
       WriteModel(dir, R"({"type": "dynamic", "integrator": "hht", "t_end": 0.5, "output_dt": 0.01, "dt": 0.001})", "1");
   const std::string out = " --out " + (dir / "out").string();
   // Steps: 100 steps of 1 ms reach t = 0.1 s.
-  const test::CommandResult steps = test::RunExecutable("ancfdae", "run " + model + out + " --max-steps 100", kTimeLimit);
+  const test::CommandResult steps =
+      test::RunExecutable("ancfdae", "run " + model + out + " --max-steps 100", kTimeLimit);
   ASSERT_EQ(steps.exit_code, 3) << steps.out << steps.err;
   const json js = json::parse(test::ReadFile(dir / "out" / "summary.json"));
   ExpectFailedSummary(js, "MAX_STEPS", "step limit max_steps = 100");
@@ -330,13 +335,15 @@ TEST(RunnerFailure, CommandLineBoundsOverrideTheFile) {
   ASSERT_EQ(csv.size(), 12u);  // header, t = 0 ... 0.1
   EXPECT_NEAR(FirstField(csv.back()), 0.1, 1e-12);
   int frames = 0;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir / "out" / "vtk")) frames += e.path().extension() == ".vtu";
+  for (const fs::directory_entry& e : fs::directory_iterator(dir / "out" / "vtk"))
+    frames += e.path().extension() == ".vtu";
   EXPECT_EQ(frames, 11);
   // Wall time and Newton iterations.
   const test::CommandResult seconds =
       test::RunExecutable("ancfdae", "run " + model + out + " --max-seconds 1e-6", kTimeLimit);
   ASSERT_EQ(seconds.exit_code, 3) << seconds.err;
-  ExpectFailedSummary(json::parse(test::ReadFile(dir / "out" / "summary.json")), "MAX_SECONDS", "max_seconds = 1e-06 s");
+  ExpectFailedSummary(json::parse(test::ReadFile(dir / "out" / "summary.json")), "MAX_SECONDS",
+                      "max_seconds = 1e-06 s");
   const test::CommandResult newton =
       test::RunExecutable("ancfdae", "run " + model + out + " --max-iterations 1", kTimeLimit);
   ASSERT_EQ(newton.exit_code, 3) << newton.err;
@@ -346,8 +353,8 @@ TEST(RunnerFailure, CommandLineBoundsOverrideTheFile) {
 TEST(RunnerFailure, FileBoundsAreEnforced) {
   const fs::path dir = Scratch("runner_file_bounds");
   const std::string out = " --out " + (dir / "out").string();
-  const std::string ida =
-      WriteModel(dir, R"({"type": "dynamic", "integrator": "ida", "t_end": 0.5, "output_dt": 0.01, "max_steps": 30})", "1");
+  const std::string ida = WriteModel(
+      dir, R"({"type": "dynamic", "integrator": "ida", "t_end": 0.5, "output_dt": 0.01, "max_steps": 30})", "1");
   const test::CommandResult r1 = test::RunExecutable("ancfdae", "run " + ida + out, kTimeLimit);
   ASSERT_EQ(r1.exit_code, 3) << r1.out << r1.err;
   ExpectFailedSummary(json::parse(test::ReadFile(dir / "out" / "summary.json")), "IDA_TOO_MUCH_WORK", "max_steps = 30");
@@ -373,7 +380,8 @@ TEST(InterruptedRun, KilledPendulumLeavesCompleteCsvRowsAndNoBrokenJson) {
   const fs::path dir = Scratch("killed_pendulum");
   const fs::path csv = dir / "r.csv", summary = dir / "r.json";
   // A run that needs far longer than the 3 s it gets.
-  RunAndKill("pendulum", "--integrator hht --elements 8 --t-end 1000 --csv " + csv.string() + " --json " + summary.string(), 3);
+  RunAndKill("pendulum",
+             "--integrator hht --elements 8 --t-end 1000 --csv " + csv.string() + " --json " + summary.string(), 3);
   // Every row written is complete (flushed per output time); the JSON is written only at the end,
   // atomically, so it is absent rather than truncated.
   const std::vector<std::string> lines = Lines(csv);

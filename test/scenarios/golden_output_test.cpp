@@ -38,8 +38,8 @@ bool Ignored(const std::string& name) { return name == "seconds" || name == "wal
 // shares of a mode (fractions of 1) and constraint violations (lengths of a 1 m model), whose
 // values are round-off themselves.
 double ScaleFloor(const std::string& name) {
-  static const std::vector<std::string> unit_scale = {"axial", "bending_y", "bending_z", "torsion", "phi_max",
-                                                      "phi_dot_max"};
+  static const std::vector<std::string> unit_scale = {"axial",   "bending_y", "bending_z",
+                                                      "torsion", "phi_max",   "phi_dot_max"};
   return std::find(unit_scale.begin(), unit_scale.end(), name) != unit_scale.end() ? 1.0 : 0.0;
 }
 
@@ -128,7 +128,8 @@ TEST_P(GoldenOutput, MatchesTheStoredOutput) {
   std::string args = c.args;
   for (const auto& [key, value] : {std::pair<std::string, std::string>{"{OUT}", out.string()},
                                    std::pair<std::string, std::string>{"{SRC}", ANCFDAE_SOURCE_DIR}}) {
-    for (std::size_t at = args.find(key); at != std::string::npos; at = args.find(key)) args.replace(at, key.size(), value);
+    for (std::size_t at = args.find(key); at != std::string::npos; at = args.find(key))
+      args.replace(at, key.size(), value);
   }
   const test::CommandResult r = test::RunExecutable(c.exe, args);
   ASSERT_EQ(r.exit_code, 0) << c.exe << " " << args << "\n" << r.err;
@@ -162,8 +163,9 @@ TEST_P(GoldenOutput, MatchesTheStoredOutput) {
     ++beyond;
     ADD_FAILURE() << c.name << " " << e.where << ": stored " << e.text << ", now " << a.text;
   }
-  if (differing > 0) std::cout << c.name << ": " << differing << " values differ in the last digits, " << beyond
-                               << " beyond round-off\n";
+  if (differing > 0)
+    std::cout << c.name << ": " << differing << " values differ in the last digits, " << beyond
+              << " beyond round-off\n";
   fs::remove_all(out);
 }
 

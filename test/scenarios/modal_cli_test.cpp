@@ -21,7 +21,8 @@ TEST(ModalExecutable, DefaultsCompareWithThePapersTable) {
     ASSERT_EQ(j["runs"].size(), 2u);
     EXPECT_EQ(j["runs"][0]["modes"].size(), 12u);
     const nlohmann::json& mode = j["runs"][1]["modes"][0];
-    for (const char* key : {"index", "kind", "frequency_hz", "omega_rad_s", "energy_split"}) EXPECT_TRUE(mode.contains(key)) << key;
+    for (const char* key : {"index", "kind", "frequency_hz", "omega_rad_s", "energy_split"})
+      EXPECT_TRUE(mode.contains(key)) << key;
     EXPECT_TRUE(mode["energy_split"].contains("bending_y"));
     const nlohmann::json& cmp = j["paper_comparison"];
     EXPECT_NEAR(cmp["scale"].get<double>(), 0.010190, 2e-5);
@@ -34,11 +35,13 @@ TEST(ModalExecutable, DefaultsCompareWithThePapersTable) {
 
 TEST(ModalExecutable, OtherSupportsAndCsv) {
   const std::string csv = (std::filesystem::temp_directory_path() / "ancfdae_modal_test.csv").string();
-  const test::CommandResult r = test::RunExecutable("modal", "--supports free-free --elements 4 --modes 8 --csv " + csv);
+  const test::CommandResult r =
+      test::RunExecutable("modal", "--supports free-free --elements 4 --modes 8 --csv " + csv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.find("paper Table 1"), std::string::npos) << "no comparison for other supports";
   const std::string text = test::ReadFile(csv);
-  EXPECT_EQ(text.rfind("elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion\n", 0), 0u);
+  EXPECT_EQ(text.rfind("elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion\n", 0),
+            0u);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 9);
   EXPECT_NE(text.find(",rigid,"), std::string::npos);
   std::filesystem::remove(csv);

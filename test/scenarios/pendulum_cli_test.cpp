@@ -27,11 +27,13 @@ TEST(PendulumExecutable, GeneralizedAlphaRunWritesJsonAndCsv) {
   EXPECT_LT(j["energy_drift_relative"].get<double>(), 1e-3);
   EXPECT_NEAR(j["final"]["t"].get<double>(), 0.5, 1e-12);
   const std::string text = test::ReadFile(csv);
-  EXPECT_EQ(text.rfind("t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n", 0), 0u);
+  EXPECT_EQ(text.rfind("t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n", 0),
+            0u);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 52);  // header + t = 0, 0.01, ..., 0.5
   // At t = 0.5 s the chord angle is close to the rigid pendulum's 1.500989 rad.
   const std::string last = text.substr(text.rfind('\n', text.size() - 2) + 1);
-  const double angle = std::stod(last.substr(last.find(',', last.find(',', last.find(',', last.find(',') + 1) + 1) + 1) + 1));
+  const double angle =
+      std::stod(last.substr(last.find(',', last.find(',', last.find(',', last.find(',') + 1) + 1) + 1) + 1));
   EXPECT_NEAR(angle, 1.500989, 1e-3) << last;
   std::filesystem::remove(csv);
 }
@@ -48,7 +50,8 @@ TEST(PendulumExecutable, IdaRunOnAFlexibleBeamSucceeds) {
 TEST(PendulumExecutable, NewtonFailureExitsThreeAndKeepsTheRows) {
   const std::string csv = (std::filesystem::temp_directory_path() / "ancfdae_pendulum_fail.csv").string();
   const test::CommandResult r = test::RunExecutable(
-      "pendulum", "--integrator generalized-alpha --dt 0.02 --max-iterations 6 --output-dt 0.02 --t-end 1 --csv " + csv);
+      "pendulum",
+      "--integrator generalized-alpha --dt 0.02 --max-iterations 6 --output-dt 0.02 --t-end 1 --csv " + csv);
   EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
   EXPECT_NE(r.out.find("failed"), std::string::npos) << r.out;
   const std::string text = test::ReadFile(csv);

@@ -34,9 +34,9 @@ TEST(VtkOutput, PendulumFramesReadBackWithVtk) {
   std::filesystem::remove_all(dir);
   const std::string csv = (dir / "p.csv").string();
   std::filesystem::create_directories(dir);
-  const test::CommandResult r = test::RunExecutable(
-      "pendulum", "--integrator generalized-alpha --t-end 0.1 --output-dt 0.05 --quiet --vtk " + dir.string() +
-                      " --csv " + csv);
+  const test::CommandResult r =
+      test::RunExecutable("pendulum", "--integrator generalized-alpha --t-end 0.1 --output-dt 0.05 --quiet --vtk " +
+                                          dir.string() + " --csv " + csv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "pendulum.pvd"));
   // 4 elements x 5 slices x 4 corners = 80 points, 4 x 4 = 16 hexahedra; the last four points are

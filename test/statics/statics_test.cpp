@@ -65,8 +65,8 @@ TEST(StaticsCantilever, UniformTipForceMatchesTimoshenkoAt16Elements) {
   const double E = 2.1e11, I = std::pow(0.01, 4) / 12.0, A = 1e-4, G = E / 2.0;
   const double expected = 2.0 / (3.0 * E * I) + 2.0 / (5.0 / 6.0 * G * A);
   EXPECT_NEAR(tip.displacement.z() / expected, 1.0, kUniformTolerance) << tip.displacement.transpose();
-  const CantileverResponse theory = LinearCantilever({1.0, kUniform10mm, Material{2.1e11, 0.0, 7850, 0}}, F,
-                                                     Vec3::Zero(), true);
+  const CantileverResponse theory =
+      LinearCantilever({1.0, kUniform10mm, Material{2.1e11, 0.0, 7850, 0}}, F, Vec3::Zero(), true);
   EXPECT_NEAR(theory.tip_displacement.z(), expected, 1e-12 * expected);
 }
 
@@ -84,7 +84,7 @@ TEST(StaticsCantilever, UniformEndMomentMatchesEulerBernoulli) {
 }
 
 TEST(StaticsCantilever, TaperedSmallMomentConvergesBelowOnePercentForEveryVariant) {
-  // DESIGN §4 / reference README: M = 1.09038 N m gives v = 8.0769230769e-4 m.
+  // docs/validation.md, section 1.4: M = 1.09038 N m gives v = 8.0769230769e-4 m.
   const double M = 1.09038, v_ref = 8.0769230769e-4;
   for (Taper taper : {Taper::kI, Taper::kII, Taper::kIIConsistent}) {
     double previous = 1.0;
@@ -100,7 +100,7 @@ TEST(StaticsCantilever, TaperedSmallMomentConvergesBelowOnePercentForEveryVarian
 }
 
 TEST(StaticsCantilever, TaperedLargeMomentApproachesTheElastica) {
-  // M = 1090.38 N m turns the tip by 1 rad (reference README).
+  // M = 1090.38 N m turns the tip by 1 rad (docs/validation.md, section 1.4).
   const double M = 1090.38;
   const CantileverResponse elastica = ElasticaEndMoment({1.0, kPaper, Material{2.1e11, 0.0, 7850, 0}}, M);
   ASSERT_NEAR(elastica.tip_rotation.z(), 1.0, 1e-5);

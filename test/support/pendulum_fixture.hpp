@@ -1,5 +1,5 @@
 // The paper's pendulum for the dynamics tests, and the rigid physical pendulum it is compared
-// with (shared/reference/README.md).
+// with (docs/validation.md, section 1).
 #pragma once
 
 #include <memory>

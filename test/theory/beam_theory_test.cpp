@@ -1,4 +1,4 @@
-// Beam-theory references against independently computed values (shared/reference/README.md)
+// Beam-theory references against independently computed values (docs/validation.md, section 1)
 // and closed forms of the uniform cantilever.
 #include "engine/theory/beam_theory.hpp"
 
