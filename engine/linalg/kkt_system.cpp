@@ -10,10 +10,12 @@ enum Block { kH = 0, kG = 1, kGt = 2 };
 }  // namespace
 
 KktSystem::KktSystem(const CscPattern& h, const CscPattern& g)
-    : n_(h.rows),
-      m_(g.rows),
-      system_(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}}),
-      values_(static_cast<std::size_t>(system_.pattern().nnz()), 0.0) {}
+    : n_(h.rows), m_(g.rows), system_(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}}) {}
+
+std::span<double> KktSystem::values() {
+  if (values_.empty()) values_.assign(static_cast<std::size_t>(system_.pattern().nnz()), 0.0);
+  return values_;
+}
 
 void KktSystem::AddToH(double w, std::span<const double> h_values, std::span<double> values) const {
   system_.Scatter(kH, w, h_values, values);
@@ -29,9 +31,9 @@ KluSolver& KktSystem::Klu() {
   return *klu_;
 }
 
-bool KktSystem::Factor() { return Klu().Factor(values_); }
+bool KktSystem::Factor() { return Klu().Factor(values()); }
 
-bool KktSystem::Refactor() { return Klu().Refactor(values_); }
+bool KktSystem::Refactor() { return Klu().Refactor(values()); }
 
 bool KktSystem::Solve(Eigen::Ref<Eigen::VectorXd> rhs) const { return klu_ && klu_->Solve(rhs); }
 

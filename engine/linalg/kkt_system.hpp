@@ -31,17 +31,18 @@ class KktSystem {
   Index num_lambda() const { return m_; }
   const CscPattern& pattern() const { return system_.pattern(); }
 
-  // The system's own values (zero after construction).
-  std::span<double> values() { return values_; }
+  // The system's own values (zero when first used; a system that only lays out a solver's
+  // values, as statics' in KINSOL's matrix, never allocates them).
+  std::span<double> values();
   // The H block of values, to add an assembled matrix straight in (BlockValues of the h pattern).
   BlockValues H(std::span<double> values) const { return system_.Placed(0, values); }
-  BlockValues H() { return H(values_); }
+  BlockValues H() { return H(values()); }
   // values(H block) += w h_values (h pattern order).
   void AddToH(double w, std::span<const double> h_values, std::span<double> values) const;
-  void AddToH(double w, std::span<const double> h_values) { AddToH(w, h_values, values_); }
+  void AddToH(double w, std::span<const double> h_values) { AddToH(w, h_values, values()); }
   // values(G and G^T blocks) += g_values (g pattern order); on zeroed values this writes them.
   void AddConstraintJacobian(std::span<const double> g_values, std::span<double> values) const;
-  void AddConstraintJacobian(std::span<const double> g_values) { AddConstraintJacobian(g_values, values_); }
+  void AddConstraintJacobian(std::span<const double> g_values) { AddConstraintJacobian(g_values, values()); }
 
   // Factorization of the own values: fresh with partial pivoting, or reusing the last pivot
   // order (KluSolver::Refactor); false when singular.
@@ -60,7 +61,7 @@ class KktSystem {
 
   Index n_, m_;
   BlockSystem system_;
-  std::vector<double> values_;
+  std::vector<double> values_;      // allocated on first use
   std::unique_ptr<KluSolver> klu_;  // analysed on the first factorization
 };
 
