@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "constraints/linear_constraint.hpp"
+#include "engine/base/errors.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -16,10 +17,11 @@ int RequireNode(std::string_view owner, std::string_view name, int node) {
                               ": must be a node index >= 0");
 }
 
-void RequireFinite(std::string_view owner, std::string_view name, const Vec3& v, std::string_view unit) {
+void RequireFinite(std::string_view owner, std::string_view name, const Vec3& v, std::string_view unit,
+                   std::string_view key) {
   if (v.allFinite()) return;
-  throw std::invalid_argument(std::string(owner) + " " + std::string(name) + " = " + FormatVector(v) + " " +
-                              std::string(unit) + ": must be finite");
+  throw InvalidParameter(std::string(key), std::string(owner) + " " + std::string(name) + " = " + FormatVector(v) +
+                                               " " + std::string(unit) + ": must be finite");
 }
 
 void RequireFinite(std::string_view owner, std::string_view name, const NodeVector& q) {
@@ -27,8 +29,7 @@ void RequireFinite(std::string_view owner, std::string_view name, const NodeVect
   for (int c = 0; c < kNodeDofs; ++c) {
     if (std::isfinite(q(c))) continue;
     throw std::invalid_argument(std::string(owner) + " " + std::string(name) + " component " + std::to_string(c) +
-                                " = " + FormatNumber(q(c)) + (c < kSlopeX ? " m" : " (dimensionless)") +
-                                ": must be finite");
+                                " = " + FormatNumber(q(c)) + " " + std::string(CoordinateUnit(c)) + ": must be finite");
   }
 }
 
@@ -37,6 +38,8 @@ int RequireDistinct(std::string_view owner, int node_a, int node_b) {
   throw std::invalid_argument(std::string(owner) + " node_b = " + std::to_string(node_b) +
                               ": must differ from node_a = " + std::to_string(node_a));
 }
+
+std::string_view CoordinateUnit(int component) { return component < kSlopeX ? "m" : "(dimensionless)"; }
 
 std::vector<int> NodePairDofs(int node_a, int node_b, int first, int count) {
   std::vector<int> dofs = NodeDofRange(std::min(node_a, node_b), first, count);

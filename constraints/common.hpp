@@ -23,7 +23,9 @@ using NodeVector = Eigen::Matrix<double, kNodeDofs, 1>;
 int RequireNode(std::string_view owner, std::string_view name, int node);
 
 // Throw "<owner> <name> = (x,y,z) <unit>: must be finite" unless every entry is finite.
-void RequireFinite(std::string_view owner, std::string_view name, const Vec3& v, std::string_view unit);
+// The error is an InvalidParameter with key (the model file's key of the argument, "" if none).
+void RequireFinite(std::string_view owner, std::string_view name, const Vec3& v, std::string_view unit,
+                   std::string_view key = {});
 
 // Throw "<owner> <name> component <c> = <value> <unit>: must be finite" for the first
 // non-finite one of the 12 nodal coordinates.
@@ -31,6 +33,10 @@ void RequireFinite(std::string_view owner, std::string_view name, const NodeVect
 
 // Return node_b; throw "<owner> node_b = <b>: must differ from node_a = <a>" if they are equal.
 int RequireDistinct(std::string_view owner, int node_a, int node_b);
+
+// Unit of nodal coordinate component c: "m" for the position (c = 0..2), "(dimensionless)" for
+// the gradients.
+std::string_view CoordinateUnit(int component);
 
 // Dofs of the coordinates first .. first + count - 1 of two distinct nodes, the lower node's
 // block first so that the list is ascending.

@@ -22,10 +22,13 @@ LinearConstraint::LinearConstraint(std::string kind, std::string description, st
 }
 
 void LinearConstraint::CalcPhi(const ConstVecRef& x, const Instant& at, VecRef phi) const {
-  // Each row in column order (A x)_i, less its target c_i + s a_i f(t).
+  // Each row in column order (A x)_i over its nonzero coefficients (a non-finite coordinate
+  // spoils only its own rows), less its target c_i + s a_i f(t).
   for (Eigen::Index i = 0; i < A_.rows(); ++i) {
     double sum = 0.0;
-    for (Eigen::Index j = 0; j < A_.cols(); ++j) sum += A_(i, j) * x(j);
+    for (Eigen::Index j = 0; j < A_.cols(); ++j) {
+      if (A_(i, j) != 0.0) sum += A_(i, j) * x(j);
+    }
     const double target = a_.size() == 0 ? c_(i) : c_(i) + at.scale * a_(i) * f_.Value(at.t);
     phi(i) = sum - target;
   }

@@ -7,6 +7,7 @@
 
 #include "constraints/common.hpp"
 #include "constraints/linear_constraint.hpp"
+#include "engine/base/errors.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -14,14 +15,12 @@ namespace {
 
 constexpr const char* kOwner = "prescribed motion";
 
-// Unit of coordinate component: m for the position, dimensionless for the gradients.
-std::string UnitOf(int component) { return component < kSlopeX ? "m" : "(dimensionless)"; }
-
-// Throw "prescribed motion <name> = <value> <unit>: must be finite" unless value is finite.
-void RequireFiniteValue(const char* name, double value, int component) {
+// Throw InvalidParameter(key, "prescribed motion <name> = <value> <unit>: must be finite")
+// unless value is finite.
+void RequireFiniteValue(const char* key, const char* name, double value, int component) {
   if (std::isfinite(value)) return;
-  throw std::invalid_argument(std::string(kOwner) + " " + name + " = " + FormatNumber(value) + " " + UnitOf(component) +
-                              ": must be finite");
+  throw InvalidParameter(key, std::string(kOwner) + " " + name + " = " + FormatNumber(value) + " " +
+                                  std::string(CoordinateUnit(component)) + ": must be finite");
 }
 
 }  // namespace
@@ -29,23 +28,23 @@ void RequireFiniteValue(const char* name, double value, int component) {
 std::unique_ptr<Constraint> MakePrescribedMotion(int node, int component, double q0, double amplitude, TimeFunction f) {
   RequireNode(kOwner, "node", node);
   if (component < 0 || component >= kNodeDofs) {
-    throw std::invalid_argument(std::string(kOwner) + " component = " + std::to_string(component) +
-                                ": must be in 0..11 (r, r_x, r_y, r_z)");
+    throw InvalidParameter("component", std::string(kOwner) + " component = " + std::to_string(component) +
+                                            ": must be in 0..11 (r, r_x, r_y, r_z)");
   }
-  RequireFiniteValue("q0", q0, component);
-  RequireFiniteValue("amplitude", amplitude, component);
+  RequireFiniteValue("value", "q0", q0, component);
+  RequireFiniteValue("amplitude", "amplitude", amplitude, component);
   // Name the parameter in front of the time function's own message.
   try {
-    Validate(f);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string(kOwner) + " time function f: " + e.what());
+    WithinObject("function", [&]() { Validate(f); });
+  } catch (const InvalidParameter& e) {
+    throw InvalidParameter(e.key(), std::string(kOwner) + " time function f: " + e.what());
   }
   const char* vector_names[] = {"r", "r_x", "r_y", "r_z"};
   std::string description =
       "prescribed motion of node " + std::to_string(node) + " coordinate " + std::to_string(component) + " (";
   description += "xyz"[component % 3];
   description += std::string(" of ") + vector_names[component / 3] + "): " + FormatNumber(q0) + " + " +
-                 FormatNumber(amplitude) + " " + UnitOf(component) + " x " + f.Describe();
+                 FormatNumber(amplitude) + " " + std::string(CoordinateUnit(component)) + " x " + f.Describe();
   return std::make_unique<LinearConstraint>(
       "prescribed", description, std::vector<int>{NodeDof(node, component)}, std::vector<int>{node},
       Eigen::MatrixXd::Ones(1, 1), Eigen::VectorXd::Constant(1, q0), Eigen::VectorXd::Constant(1, amplitude), f);

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "constraints/linear_constraint.hpp"
+#include "engine/base/errors.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -16,8 +17,8 @@ constexpr const char* kOwner = "revolute joint";
 // n / |n|; throw unless n is finite and nonzero.
 Vec3 UnitAxis(const Vec3& axis) {
   if (!axis.allFinite() || axis.norm() == 0.0) {
-    throw std::invalid_argument(std::string(kOwner) + " axis n = " + FormatVector(axis) +
-                                " (dimensionless): must be a nonzero finite vector");
+    throw InvalidParameter("axis", std::string(kOwner) + " axis n = " + FormatVector(axis) +
+                                       " (dimensionless): must be a nonzero finite vector");
   }
   return axis.normalized();
 }
@@ -30,10 +31,10 @@ int AxialGradient(const NodeVector& q0, const Vec3& n, const Vec3& axis) {
     const double length = r_k.norm();
     if (length > 0.0 && r_k.cross(n).norm() <= kRevoluteParallelTolerance * length) return offset;
   }
-  throw std::invalid_argument(
-      std::string(kOwner) + " axis n = " + FormatVector(axis) +
-      " (dimensionless): no gradient r_x, r_y, r_z of q0 is parallel to it within relative tolerance " +
-      FormatNumber(kRevoluteParallelTolerance));
+  throw InvalidParameter(
+      "axis", std::string(kOwner) + " axis n = " + FormatVector(axis) +
+                  " (dimensionless): no gradient r_x, r_y, r_z of q0 is parallel to it within relative tolerance " +
+                  FormatNumber(kRevoluteParallelTolerance));
 }
 
 // A unit vector perpendicular to the unit n: the coordinate axis least aligned with n, with its
@@ -52,7 +53,7 @@ std::unique_ptr<Constraint> MakeRevoluteToGround(int node, const NodeVector& q0,
   RequireFinite(kOwner, "q0", q0);
   const Vec3 n = UnitAxis(axis);
   const int gradient = AxialGradient(q0, n, axis);
-  RequireFinite(kOwner, "point p", point, "m");
+  RequireFinite(kOwner, "point p", point, "m", "point");
   const Vec3 t1 = Perpendicular(n), t2 = n.cross(t1);
   // Rows: the position fixed, the gradient's components across the axis zero.
   std::vector<int> dofs = NodeDofRange(node, kPosition, 3);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "constraints/linear_constraint.hpp"
+#include "engine/base/errors.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -21,9 +22,9 @@ std::unique_ptr<Constraint> MakeRoller(int node, std::array<bool, 3> fixed, cons
     names += "xyz"[c];
   }
   if (dofs.empty()) {
-    throw std::invalid_argument("roller fixed = (false,false,false): must fix at least one position component");
+    throw InvalidParameter("fix", "roller fixed = (false,false,false): must fix at least one position component");
   }
-  RequireFinite("roller", "point p", point, "m");
+  RequireFinite("roller", "point p", point, "m", "point");
   const auto n = static_cast<Eigen::Index>(dofs.size());
   return std::make_unique<LinearConstraint>(
       "roller",

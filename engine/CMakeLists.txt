@@ -3,6 +3,7 @@
 add_library(ancfdae_engine
   base/format.cpp
   base/errors.cpp
+  base/names.cpp
   linalg/pattern.cpp
   linalg/klu_solver.cpp
   linalg/kkt_system.cpp

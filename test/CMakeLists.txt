@@ -27,6 +27,7 @@ add_executable(ancfdae_tests
   dynamics/ida_test.cpp
   dynamics/integrator_crosscheck_test.cpp
   modal/modal_test.cpp
+  analysis/analysis_test.cpp
   io/model_file_test.cpp
   io/model_file_fuzz_test.cpp
   scenarios/element_fuzz_test.cpp

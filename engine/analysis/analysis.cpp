@@ -20,7 +20,7 @@ void Validate(const Analysis& a) {
   switch (a.type) {
     case AnalysisType::kStatic: Validate(a.statics); return;
     case AnalysisType::kDynamic:
-      Validate(a.dynamic, 0);
+      Validate(a.dynamic);
       if (a.integrator == Integrator::kIda) {
         Validate(a.ida);
       } else {

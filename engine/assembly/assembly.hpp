@@ -1,10 +1,10 @@
 // Assembly of a validated model into fixed sparse patterns (docs/theory.md §6.1–6.3): the DOF map
 // (12 coordinates per node), the coordinate pattern qq (element blocks, nodal blocks, Hessian
 // blocks of nonlinear constraints) and the constraint-Jacobian pattern G (m x n), with
-// precomputed slot indices so that every evaluation scatters into preallocated values.
-// Equations of motion, written once: M a - Q(t, q, v) + Phi_q^T lambda = 0, Phi(q, t) = 0, with
-//   Q = Q_ext(t, q) - f_int(q) - f_damp(q, v),
-// and tangents H += wK (-dQ/dq) + wC (-dQ/dv) + wM M for whatever weights an analysis needs.
+// precomputed slot indices so that every evaluation scatters into the caller's values. It
+// evaluates the pieces of the equations of motion (EquationOfMotion puts them together):
+//   Q = Q_ext(t, q) - f_int(q) - f_damp(q, v),  H += wK (-dQ/dq) + wC (-dQ/dv) + wM M,
+// Phi, Phi_q, Phi_t, gamma and the constraint Hessian; it keeps no mutable state.
 #pragma once
 
 #include <span>

@@ -4,14 +4,15 @@
 #include <cmath>
 
 #include "engine/base/format.hpp"
-#include "engine/base/names.hpp"
 
 namespace ancf {
 
-void RequireParameter(bool ok, std::string_view key, double value, std::string_view unit, std::string_view requirement,
-                      bool allow_infinite) {
-  if (ok && (std::isfinite(value) || (allow_infinite && std::isinf(value)))) return;
-  std::string message(key);
+void RequireLabelled(bool ok, std::string_view label, std::string_view key, double value, std::string_view unit,
+                     std::string_view requirement) {
+  if (ok && std::isfinite(value)) return;
+  std::string message(label);
+  if (!message.empty()) message += " ";
+  message += key;
   message += " = ";
   message += FormatNumber(value);
   if (!unit.empty()) {
@@ -21,6 +22,12 @@ void RequireParameter(bool ok, std::string_view key, double value, std::string_v
   message += ": must be ";
   message += requirement;
   throw InvalidParameter(std::string(key), message);
+}
+
+void RequireParameter(bool ok, std::string_view key, double value, std::string_view unit, std::string_view requirement,
+                      bool allow_infinite) {
+  if (ok && allow_infinite && std::isinf(value)) return;
+  RequireLabelled(ok, "", key, value, unit, requirement);
 }
 
 void RequireCount(bool ok, std::string_view key, long long value, std::string_view requirement) {
@@ -44,15 +51,6 @@ void WithinObject(std::string_view object, const std::function<void()>& check) {
     }
     throw InvalidParameter(key, e.what());
   }
-}
-
-std::string JoinNames(const std::vector<std::string_view>& names) {
-  std::string out;
-  for (std::string_view n : names) {
-    if (!out.empty()) out += ", ";
-    out += n;
-  }
-  return out;
 }
 
 }  // namespace ancf

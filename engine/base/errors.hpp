@@ -2,8 +2,8 @@
 // its value and unit and what it must be ("a0 = 0 m: must be > 0"). InvalidParameter also carries
 // the parameter's key relative to the object checked ("a0", "section.a0", "quadrature[0]"), the
 // key a model file uses for it, so that a reader can prefix the message with the JSON path of the
-// offending value itself. Validation lives in the engine's Validate functions; readers and
-// command lines only prefix.
+// offending value itself. Ranges are checked by the engine's Validate functions; a model-file
+// reader checks types and names and prefixes the engine's messages.
 #pragma once
 
 #include <functional>
@@ -28,6 +28,9 @@ class InvalidParameter : public std::invalid_argument {
 // be empty.
 void RequireParameter(bool ok, std::string_view key, double value, std::string_view unit, std::string_view requirement,
                       bool allow_infinite = false);
+// The same with a label in front of the key ("time step dt = 0 s: must be ...").
+void RequireLabelled(bool ok, std::string_view label, std::string_view key, double value, std::string_view unit,
+                     std::string_view requirement);
 // The same for an integer parameter.
 void RequireCount(bool ok, std::string_view key, long long value, std::string_view requirement);
 

@@ -359,19 +359,12 @@ void Fail(Trajectory& trajectory, double t_reached, Failure failure) {
 }  // namespace
 
 void Validate(const GeneralizedAlphaSettings& s) {
-  // InvalidParameter(key, "<what> <key> = <value>: must be <requirement>") unless ok (and finite).
-  const auto require = [](bool ok, const char* what, const char* key, double value, const char* unit,
-                          const char* requirement) {
-    if (ok && std::isfinite(value)) return;
-    throw InvalidParameter(key,
-                           std::string(what) + key + " = " + FormatNumber(value) + unit + ": must be " + requirement);
-  };
-  require(s.dt > 0.0, "time step ", "dt", s.dt, " s", "finite and > 0");
-  require(s.rho_inf >= 0.0 && s.rho_inf <= 1.0, "spectral radius ", "rho_inf", s.rho_inf, "", "in [0, 1]");
-  require(s.alpha >= -1.0 / 3.0 && s.alpha <= 0.0, "HHT ", "alpha", s.alpha, "", "in [-1/3, 0]");
-  require(s.beta > 0.0, "Newmark ", "beta", s.beta, "", "finite and > 0");
-  require(s.gamma >= 0.5, "Newmark ", "gamma", s.gamma, "", "finite and >= 1/2");
-  require(s.rtol > 0.0 && s.rtol < 1.0, "relative tolerance ", "rtol", s.rtol, "", "in (0, 1)");
+  RequireLabelled(s.dt > 0.0, "time step", "dt", s.dt, "s", "finite and > 0");
+  RequireLabelled(s.rho_inf >= 0.0 && s.rho_inf <= 1.0, "spectral radius", "rho_inf", s.rho_inf, "", "in [0, 1]");
+  RequireLabelled(s.alpha >= -1.0 / 3.0 && s.alpha <= 0.0, "HHT", "alpha", s.alpha, "", "in [-1/3, 0]");
+  RequireLabelled(s.beta > 0.0, "Newmark", "beta", s.beta, "", "finite and > 0");
+  RequireLabelled(s.gamma >= 0.5, "Newmark", "gamma", s.gamma, "", "finite and >= 1/2");
+  RequireLabelled(s.rtol > 0.0 && s.rtol < 1.0, "relative tolerance", "rtol", s.rtol, "", "in (0, 1)");
   RequireCount(s.max_iterations >= 1, "max_iterations", s.max_iterations, ">= 1");
   RequireCount(s.max_halvings >= 0, "max_halvings", s.max_halvings, ">= 0");
 }

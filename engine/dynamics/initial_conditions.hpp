@@ -1,4 +1,4 @@
-// Consistent initial values (docs/theory.md §5.3): from any given q and v,
+// Consistent initial values (docs/theory.md §6.6): from any given q and v,
 //   1. positions: Gauss-Newton q <- q - G^T (G G^T)^-1 Phi(q) until |Phi| <= tolerance,
 //   2. velocities: v <- v - G^T (G G^T)^-1 (G v + Phi_t),
 //   3. accelerations and multipliers: [M G^T; G 0] [a; lambda] = [Q(t, q, v); gamma] (KLU),

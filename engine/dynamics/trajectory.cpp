@@ -14,11 +14,11 @@ void Validate(const DynamicSettings& s, int num_q) {
   RequireParameter(true, "t0", s.t0, "s", "finite");
   RequireParameter(s.t_end > s.t0, "t_end", s.t_end, "s", "finite and > t0 = " + FormatNumber(s.t0) + " s");
   RequireParameter(s.output_dt > 0.0, "output_dt", s.output_dt, "s", "> 0");
-  if (s.q0.size() != 0 && (s.q0.size() != num_q || !s.q0.allFinite())) {
+  if (s.q0.size() != 0 && ((num_q >= 0 && s.q0.size() != num_q) || !s.q0.allFinite())) {
     throw std::invalid_argument("initial coordinates: " + std::to_string(s.q0.size()) + " values, expected " +
                                 std::to_string(num_q) + " finite ones");
   }
-  if (s.v0.size() != 0 && (s.v0.size() != num_q || !s.v0.allFinite())) {
+  if (s.v0.size() != 0 && ((num_q >= 0 && s.v0.size() != num_q) || !s.v0.allFinite())) {
     throw std::invalid_argument("initial velocities: " + std::to_string(s.v0.size()) + " values, expected " +
                                 std::to_string(num_q) + " finite ones");
   }

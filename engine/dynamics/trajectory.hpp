@@ -69,8 +69,9 @@ struct DynamicSettings {
   long max_steps = 10000000;
 };
 
-// Throws std::invalid_argument naming a setting out of range.
-void Validate(const DynamicSettings& settings, int num_q);
+// Throws InvalidParameter naming a setting out of range, and std::invalid_argument when q0 or v0
+// is given without num_q finite values (num_q < 0: their sizes are not checked).
+void Validate(const DynamicSettings& settings, int num_q = -1);
 
 // Output times t0 + k output_dt up to t_end (t_end always included, last interval may be short).
 std::vector<double> OutputTimes(const DynamicSettings& settings);

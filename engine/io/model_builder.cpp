@@ -13,16 +13,9 @@ using json_io::Fail;
 using json_io::Item;
 using json_io::Prefixed;
 
-// Global node of ref given the first global node of each body (-1 for ground).
-int GlobalNode(const ModelFile& f, const std::vector<int>& first_node, const NodeRef& ref) {
-  for (std::size_t b = 0; b < f.bodies.size(); ++b) {
-    if (ref.is_ground() || f.bodies[b].spec.name != ref.body) continue;
-    const int index = ref.where == NodeRef::Where::kStart ? 0
-                      : ref.where == NodeRef::Where::kEnd ? f.bodies[b].spec.elements
-                                                          : ref.index;
-    return first_node[b] + index;
-  }
-  return -1;
+// Global node of ref in the bodies built so far, -1 for ground.
+int NodeOf(const Model& model, const NodeRef& ref, const std::string& path) {
+  return ref.is_ground() ? -1 : ResolveNode(model, ref, path);
 }
 
 }  // namespace
@@ -49,40 +42,41 @@ BuiltModel BuildModel(const ModelFile& f) {
   BuiltModel built;
   Model& model = built.model;
   // Bodies in file order, each with its material.
-  std::vector<int> first_node;
   for (std::size_t i = 0; i < f.bodies.size(); ++i) {
     TaperedBeamSpec spec = f.bodies[i].spec;
     for (const MaterialEntry& m : f.materials) {
       if (m.name == f.bodies[i].material) spec.material = m.material;
     }
-    first_node.push_back(model.num_nodes());
     Prefixed(Item("bodies", i), [&]() { model.AddTaperedBeam(spec); });
   }
   // Joints in file order.
   for (std::size_t i = 0; i < f.joints.size(); ++i) {
     const JointEntry& e = f.joints[i];
-    const JointContext context{model, GlobalNode(f, first_node, e.node), GlobalNode(f, first_node, e.other)};
+    const std::string path = Item("joints", i);
+    const JointContext context{model, NodeOf(model, e.node, path + ".node"), NodeOf(model, e.other, path + ".to")};
     std::unique_ptr<Constraint> c;
-    Prefixed(Item("joints", i), [&]() { c = FindKind(JointKinds(), e.kind)->build(e, context); });
+    Prefixed(path, [&]() { c = FindKind(JointKinds(), e.kind)->build(e, context); });
     built.joint_constraint.push_back(model.AddConstraint(std::move(c)));
   }
   // Loads in file order.
   for (std::size_t i = 0; i < f.loads.size(); ++i) {
     const LoadEntry& l = f.loads[i];
-    Prefixed(Item("loads", i),
-             [&]() { FindKind(LoadKinds(), l.kind)->build(l, GlobalNode(f, first_node, l.node), model); });
+    const std::string path = Item("loads", i);
+    const int node = NodeOf(model, l.node, path + ".node");
+    Prefixed(path, [&]() { FindKind(LoadKinds(), l.kind)->build(l, node, model); });
   }
   Prefixed("model", [&]() { model.Validate(); });
   // Probe targets.
-  for (const ProbeEntry& p : f.outputs.probes) {
+  for (std::size_t i = 0; i < f.outputs.probes.size(); ++i) {
+    const ProbeEntry& p = f.outputs.probes[i];
     const ProbeKind::Target target = FindKind(ProbeKinds(), p.kind)->target;
     int node = -1, constraint = -1;
     if (target == ProbeKind::Target::kJoint) {
-      for (std::size_t i = 0; i < f.joints.size(); ++i) {
-        if (f.joints[i].name == p.joint) constraint = built.joint_constraint[i];
+      for (std::size_t k = 0; k < f.joints.size(); ++k) {
+        if (f.joints[k].name == p.joint) constraint = built.joint_constraint[k];
       }
     } else if (target == ProbeKind::Target::kNode) {
-      node = GlobalNode(f, first_node, p.node);
+      node = NodeOf(model, p.node, Item("outputs.probes", i) + ".node");
     }
     built.probe_node.push_back(node);
     built.probe_constraint.push_back(constraint);

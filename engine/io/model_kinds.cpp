@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "constraints/all.hpp"
+#include "engine/base/names.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/model/kinematics.hpp"
 
@@ -22,21 +23,25 @@ using json_io::Values;
 
 // ---- Time functions ----
 
-const std::vector<TimeFunctionKind> kTimeFunctions = {
-    {"constant",
-     TimeFunction::Kind::kConstant,
-     {},
-     [](const ObjectReader&) { return TimeFunction::Constant(); },
-     [](const TimeFunction&, ojson&) {}},
-    {"ramp",
-     TimeFunction::Kind::kRamp,
-     {"t0", "t1"},
-     [](const ObjectReader& r) { return TimeFunction::Ramp(r.Number("t0", "s"), r.Number("t1", "s")); },
-     [](const TimeFunction& f, ojson& j) {
-       j["t0"] = f.t0;
-       j["t1"] = f.t1;
-     }},
-};
+// The table, built on first use (no order of static initialization to depend on).
+const std::vector<TimeFunctionKind>& TimeFunctionTable() {
+  static const std::vector<TimeFunctionKind> kinds = {
+      {"constant",
+       TimeFunction::Kind::kConstant,
+       {},
+       [](const ObjectReader&) { return TimeFunction::Constant(); },
+       [](const TimeFunction&, ojson&) {}},
+      {"ramp",
+       TimeFunction::Kind::kRamp,
+       {"t0", "t1"},
+       [](const ObjectReader& r) { return TimeFunction::Ramp(r.Number("t0", "s"), r.Number("t1", "s")); },
+       [](const TimeFunction& f, ojson& j) {
+         j["t0"] = f.t0;
+         j["t1"] = f.t1;
+       }},
+  };
+  return kinds;
+}
 
 // ---- Joints ----
 
@@ -58,126 +63,136 @@ void WritePoint(const JointEntry& e, ojson& j) {
 void ReadNothing(const ObjectReader&, JointEntry&) {}
 void WriteNothing(const JointEntry&, ojson&) {}
 
-const std::vector<JointKind> kJoints = {
-    {"clamp",
-     {},
-     false,
-     "",
-     ReadNothing,
-     WriteNothing,
-     [](const JointEntry&, const JointContext& c) { return MakeClamp(c.node, c.model.node_reference(c.node)); }},
-    {"spherical",
-     {"point"},
-     false,
-     "",
-     ReadPoint,
-     WritePoint,
-     [](const JointEntry& e, const JointContext& c) { return MakeSphericalToGround(c.node, PointOf(e, c)); }},
-    {"roller",
-     {"fix", "point"},
-     false,
-     "",
-     [](const ObjectReader& r, JointEntry& e) {
-       // The fixed components: a list of "x", "y", "z", each at most once.
-       const json& fix = r.Array("fix", true, "an array of fixed components among \"x\", \"y\", \"z\"");
-       for (std::size_t i = 0; i < fix.size(); ++i) {
-         const std::string p = Item(r.Path("fix"), i);
-         if (!fix[i].is_string()) FailType(p, fix[i], "\"x\", \"y\" or \"z\"");
-         const std::string c = fix[i].get<std::string>();
-         if (c != "x" && c != "y" && c != "z") Fail(p, "'" + c + "', expected \"x\", \"y\" or \"z\"");
-         const auto k = static_cast<std::size_t>(c[0] - 'x');
-         if (e.fixed[k]) Fail(p, "'" + c + "' given twice");
-         e.fixed[k] = true;
-       }
-       ReadPoint(r, e);
-     },
-     [](const JointEntry& e, ojson& j) {
-       WritePoint(e, j);
-       j["fix"] = ojson::array();
-       for (std::size_t k = 0; k < 3; ++k) {
-         if (e.fixed[k]) j["fix"].push_back(std::string(1, static_cast<char>('x' + k)));
-       }
-     },
-     [](const JointEntry& e, const JointContext& c) { return MakeRoller(c.node, e.fixed, PointOf(e, c)); }},
-    {"torsion-lock",
-     {},
-     false,
-     "",
-     ReadNothing,
-     WriteNothing,
-     [](const JointEntry&, const JointContext& c) { return MakeTorsionLock(c.node, c.model.node_reference(c.node)); }},
-    {"revolute",
-     {"axis", "point"},
-     false,
-     "",
-     [](const ObjectReader& r, JointEntry& e) {
-       e.axis = r.Vector("axis", "-");
-       ReadPoint(r, e);
-     },
-     [](const JointEntry& e, ojson& j) {
-       WritePoint(e, j);
-       j["axis"] = Values(e.axis);
-     },
-     [](const JointEntry& e, const JointContext& c) {
-       return MakeRevoluteToGround(c.node, c.model.node_reference(c.node), PointOf(e, c), e.axis);
-     }},
-    {"node-spherical",
-     {},
-     true,
-     "spherical",
-     ReadNothing,
-     WriteNothing,
-     [](const JointEntry&, const JointContext& c) { return MakeNodeSpherical(c.node, c.other); }},
-    {"weld",
-     {},
-     true,
-     "clamp",
-     ReadNothing,
-     WriteNothing,
-     [](const JointEntry&, const JointContext& c) { return MakeNodeWeld(c.node, c.other); }},
-    {"prescribed",
-     {"component", "value", "amplitude", "function"},
-     false,
-     "",
-     [](const ObjectReader& r, JointEntry& e) {
-       e.component = r.Integer("component");
-       if (r.Has("value")) {
-         e.has_value = true;
-         e.value = r.Number("value", "m or -");
-       }
-       e.amplitude = r.Number("amplitude", "m or -");
-       e.function = ReadTimeFunction(r, "function");
-     },
-     [](const JointEntry& e, ojson& j) {
-       j["component"] = e.component;
-       if (e.has_value) j["value"] = e.value;
-       j["amplitude"] = e.amplitude;
-       j["function"] = WriteTimeFunction(e.function);
-     },
-     [](const JointEntry& e, const JointContext& c) {
-       // The reference value of the coordinate (when it exists: the factory checks the component).
-       const bool exists = e.component >= 0 && e.component < kNodeDofs;
-       const double value = e.has_value ? e.value : exists ? c.model.reference()(NodeDof(c.node, e.component)) : 0.0;
-       return MakePrescribedMotion(c.node, e.component, value, e.amplitude, e.function);
-     }},
-};
+// The table, built on first use (no order of static initialization to depend on).
+const std::vector<JointKind>& JointTable() {
+  static const std::vector<JointKind> kinds = {
+      {"clamp",
+       {},
+       false,
+       "",
+       ReadNothing,
+       WriteNothing,
+       [](const JointEntry&, const JointContext& c) { return MakeClamp(c.node, c.model.node_reference(c.node)); }},
+      {"spherical",
+       {"point"},
+       false,
+       "",
+       ReadPoint,
+       WritePoint,
+       [](const JointEntry& e, const JointContext& c) { return MakeSphericalToGround(c.node, PointOf(e, c)); }},
+      {"roller",
+       {"fix", "point"},
+       false,
+       "",
+       [](const ObjectReader& r, JointEntry& e) {
+         // The fixed components: a list of "x", "y", "z", each at most once.
+         const json& fix = r.Array("fix", true, "an array of fixed components among \"x\", \"y\", \"z\"");
+         for (std::size_t i = 0; i < fix.size(); ++i) {
+           const std::string p = Item(r.Path("fix"), i);
+           if (!fix[i].is_string()) FailType(p, fix[i], "\"x\", \"y\" or \"z\"");
+           const std::string c = fix[i].get<std::string>();
+           if (c != "x" && c != "y" && c != "z") Fail(p, "'" + c + "', expected \"x\", \"y\" or \"z\"");
+           const auto k = static_cast<std::size_t>(c[0] - 'x');
+           if (e.fixed[k]) Fail(p, "'" + c + "' given twice");
+           e.fixed[k] = true;
+         }
+         ReadPoint(r, e);
+       },
+       [](const JointEntry& e, ojson& j) {
+         WritePoint(e, j);
+         j["fix"] = ojson::array();
+         for (std::size_t k = 0; k < 3; ++k) {
+           if (e.fixed[k]) j["fix"].push_back(std::string(1, static_cast<char>('x' + k)));
+         }
+       },
+       [](const JointEntry& e, const JointContext& c) { return MakeRoller(c.node, e.fixed, PointOf(e, c)); }},
+      {"torsion-lock",
+       {},
+       false,
+       "",
+       ReadNothing,
+       WriteNothing,
+       [](const JointEntry&, const JointContext& c) {
+         return MakeTorsionLock(c.node, c.model.node_reference(c.node));
+       }},
+      {"revolute",
+       {"axis", "point"},
+       false,
+       "",
+       [](const ObjectReader& r, JointEntry& e) {
+         e.axis = r.Vector("axis", "-");
+         ReadPoint(r, e);
+       },
+       [](const JointEntry& e, ojson& j) {
+         WritePoint(e, j);
+         j["axis"] = Values(e.axis);
+       },
+       [](const JointEntry& e, const JointContext& c) {
+         return MakeRevoluteToGround(c.node, c.model.node_reference(c.node), PointOf(e, c), e.axis);
+       }},
+      {"node-spherical",
+       {},
+       true,
+       "spherical",
+       ReadNothing,
+       WriteNothing,
+       [](const JointEntry&, const JointContext& c) { return MakeNodeSpherical(c.node, c.other); }},
+      {"weld",
+       {},
+       true,
+       "clamp",
+       ReadNothing,
+       WriteNothing,
+       [](const JointEntry&, const JointContext& c) { return MakeNodeWeld(c.node, c.other); }},
+      {"prescribed",
+       {"component", "value", "amplitude", "function"},
+       false,
+       "",
+       [](const ObjectReader& r, JointEntry& e) {
+         e.component = r.Integer("component");
+         if (r.Has("value")) {
+           e.has_value = true;
+           e.value = r.Number("value", "m or -");
+         }
+         e.amplitude = r.Number("amplitude", "m or -");
+         e.function = ReadTimeFunction(r, "function");
+       },
+       [](const JointEntry& e, ojson& j) {
+         j["component"] = e.component;
+         if (e.has_value) j["value"] = e.value;
+         j["amplitude"] = e.amplitude;
+         j["function"] = WriteTimeFunction(e.function);
+       },
+       [](const JointEntry& e, const JointContext& c) {
+         // The reference value of the coordinate (when it exists: the factory checks the component).
+         const bool exists = e.component >= 0 && e.component < kNodeDofs;
+         const double value = e.has_value ? e.value : exists ? c.model.reference()(NodeDof(c.node, e.component)) : 0.0;
+         return MakePrescribedMotion(c.node, e.component, value, e.amplitude, e.function);
+       }},
+  };
+  return kinds;
+}
 
 // ---- Loads ----
 
-const std::vector<LoadKind> kLoads = {
-    {"gravity", "g", "m/s2", false,
-     [](const LoadEntry& e, int, Model& model) {
-       model.AddGravity({e.value, e.function});
-     }},
-    {"force", "force", "N", true,
-     [](const LoadEntry& e, int node, Model& model) {
-       model.AddNodalForce({node, e.value, e.function});
-     }},
-    {"moment", "moment", "N m", true,
-     [](const LoadEntry& e, int node, Model& model) {
-       model.AddNodalMoment({node, e.value, e.function});
-     }},
-};
+// The table, built on first use (no order of static initialization to depend on).
+const std::vector<LoadKind>& LoadTable() {
+  static const std::vector<LoadKind> kinds = {
+      {"gravity", "g", "m/s2", false,
+       [](const LoadEntry& e, int, Model& model) {
+         model.AddGravity({e.value, e.function});
+       }},
+      {"force", "force", "N", true,
+       [](const LoadEntry& e, int node, Model& model) {
+         model.AddNodalForce({node, e.value, e.function});
+       }},
+      {"moment", "moment", "N m", true,
+       [](const LoadEntry& e, int node, Model& model) {
+         model.AddNodalMoment({node, e.value, e.function});
+       }},
+  };
+  return kinds;
+}
 
 // ---- Probes ----
 
@@ -185,48 +200,52 @@ std::vector<std::string> Xyz(const ProbeContext&) { return {"x", "y", "z"}; }
 int ProbeNode(const ProbeContext& c) { return c.built.probe_node[static_cast<std::size_t>(c.probe)]; }
 std::vector<double> Components(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-const std::vector<ProbeKind> kProbes = {
-    {"position", ProbeKind::Target::kNode, false, Xyz,
-     [](const ProbeContext& c, const ProbeSnapshot& s) { return Components(NodePosition(*s.q, ProbeNode(c))); }},
-    {"displacement", ProbeKind::Target::kNode, false, Xyz,
-     [](const ProbeContext& c, const ProbeSnapshot& s) {
-       const int node = ProbeNode(c);
-       return Components(NodePosition(*s.q, node) - NodePosition(c.built.model.reference(), node));
-     }},
-    {"rotation", ProbeKind::Target::kNode, false, Xyz,
-     [](const ProbeContext& c, const ProbeSnapshot& s) {
-       return Components(NodeRotation(*s.q, c.built.model.reference(), ProbeNode(c)));
-     }},
-    {"velocity", ProbeKind::Target::kNode, true, Xyz,
-     [](const ProbeContext& c, const ProbeSnapshot& s) {
-       return Components(s.v->segment<3>(NodeDof(ProbeNode(c), kPosition)));
-     }},
-    {"reaction", ProbeKind::Target::kJoint, false,
-     [](const ProbeContext& c) {
-       // One column per equation of the joint's constraint.
-       const int constraint = c.built.probe_constraint[static_cast<std::size_t>(c.probe)];
-       std::vector<std::string> suffixes;
-       for (int i = 0; i < c.built.model.constraints()[static_cast<std::size_t>(constraint)]->size(); ++i) {
-         suffixes.push_back(std::to_string(i));
-       }
-       return suffixes;
-     },
-     [](const ProbeContext& c, const ProbeSnapshot& s) {
-       const int constraint = c.built.probe_constraint[static_cast<std::size_t>(c.probe)];
-       const int size = c.built.model.constraints()[static_cast<std::size_t>(constraint)]->size();
-       const Eigen::VectorXd lambda = s.lambda->segment(c.assembly.constraint_offset(constraint), size);
-       return std::vector<double>(lambda.data(), lambda.data() + lambda.size());
-     }},
-    {"energy", ProbeKind::Target::kNone, false,
-     [](const ProbeContext&) {
-       return std::vector<std::string>{"kinetic", "potential", "elastic", "total"};
-     },
-     [](const ProbeContext& c, const ProbeSnapshot& s) {
-       const double potential = c.assembly.GravityPotential(s.at, *s.q);
-       const double elastic = c.assembly.StrainEnergy(*s.q);
-       return std::vector<double>{s.kinetic, potential, elastic, s.kinetic + potential + elastic};
-     }},
-};
+// The table, built on first use (no order of static initialization to depend on).
+const std::vector<ProbeKind>& ProbeTable() {
+  static const std::vector<ProbeKind> kinds = {
+      {"position", ProbeKind::Target::kNode, false, Xyz,
+       [](const ProbeContext& c, const ProbeSnapshot& s) { return Components(NodePosition(*s.q, ProbeNode(c))); }},
+      {"displacement", ProbeKind::Target::kNode, false, Xyz,
+       [](const ProbeContext& c, const ProbeSnapshot& s) {
+         const int node = ProbeNode(c);
+         return Components(NodePosition(*s.q, node) - NodePosition(c.built.model.reference(), node));
+       }},
+      {"rotation", ProbeKind::Target::kNode, false, Xyz,
+       [](const ProbeContext& c, const ProbeSnapshot& s) {
+         return Components(NodeRotation(*s.q, c.built.model.reference(), ProbeNode(c)));
+       }},
+      {"velocity", ProbeKind::Target::kNode, true, Xyz,
+       [](const ProbeContext& c, const ProbeSnapshot& s) {
+         return Components(s.v->segment<3>(NodeDof(ProbeNode(c), kPosition)));
+       }},
+      {"reaction", ProbeKind::Target::kJoint, false,
+       [](const ProbeContext& c) {
+         // One column per equation of the joint's constraint.
+         const int constraint = c.built.probe_constraint[static_cast<std::size_t>(c.probe)];
+         std::vector<std::string> suffixes;
+         for (int i = 0; i < c.built.model.constraints()[static_cast<std::size_t>(constraint)]->size(); ++i) {
+           suffixes.push_back(std::to_string(i));
+         }
+         return suffixes;
+       },
+       [](const ProbeContext& c, const ProbeSnapshot& s) {
+         const int constraint = c.built.probe_constraint[static_cast<std::size_t>(c.probe)];
+         const int size = c.built.model.constraints()[static_cast<std::size_t>(constraint)]->size();
+         const Eigen::VectorXd lambda = s.lambda->segment(c.assembly.constraint_offset(constraint), size);
+         return std::vector<double>(lambda.data(), lambda.data() + lambda.size());
+       }},
+      {"energy", ProbeKind::Target::kNone, false,
+       [](const ProbeContext&) {
+         return std::vector<std::string>{"kinetic", "potential", "elastic", "total"};
+       },
+       [](const ProbeContext& c, const ProbeSnapshot& s) {
+         const double potential = c.assembly.GravityPotential(s.at, *s.q);
+         const double elastic = c.assembly.StrainEnergy(*s.q);
+         return std::vector<double>{s.kinetic, potential, elastic, s.kinetic + potential + elastic};
+       }},
+  };
+  return kinds;
+}
 
 // ---- Analyses ----
 
@@ -403,12 +422,16 @@ void WriteModal(const Analysis& a, ojson& j) {
   }
 }
 
-const std::vector<AnalysisKind> kAnalyses = {
-    {"static", AnalysisType::kStatic, ReadStatic,
-     [](const Analysis& a, ojson& j) { WriteStaticSettings(a.statics, j); }},
-    {"dynamic", AnalysisType::kDynamic, ReadDynamic, WriteDynamic},
-    {"modal", AnalysisType::kModal, ReadModal, WriteModal},
-};
+// The table, built on first use (no order of static initialization to depend on).
+const std::vector<AnalysisKind>& AnalysisTable() {
+  static const std::vector<AnalysisKind> kinds = {
+      {ToString(AnalysisType::kStatic), AnalysisType::kStatic, ReadStatic,
+       [](const Analysis& a, ojson& j) { WriteStaticSettings(a.statics, j); }},
+      {ToString(AnalysisType::kDynamic), AnalysisType::kDynamic, ReadDynamic, WriteDynamic},
+      {ToString(AnalysisType::kModal), AnalysisType::kModal, ReadModal, WriteModal},
+  };
+  return kinds;
+}
 
 }  // namespace
 
@@ -419,7 +442,7 @@ TimeFunction ReadTimeFunction(const ObjectReader& parent, std::string_view key) 
   if (!j.is_object())
     FailType(path, j, "an object {\"type\": \"constant\"} or {\"type\": \"ramp\", \"t0\": s, \"t1\": s}");
   const TimeFunctionKind& kind =
-      *FindKind(kTimeFunctions, json_io::PeekChoice(j, path, "type", KindNames(kTimeFunctions)));
+      *FindKind(TimeFunctionTable(), json_io::PeekChoice(j, path, "type", KindNames(TimeFunctionTable())));
   std::vector<std::string_view> keys = {"type"};
   keys.insert(keys.end(), kind.keys.begin(), kind.keys.end());
   const TimeFunction f = kind.read(ObjectReader(j, path, keys));
@@ -428,7 +451,7 @@ TimeFunction ReadTimeFunction(const ObjectReader& parent, std::string_view key) 
 }
 
 ojson WriteTimeFunction(const TimeFunction& f) {
-  for (const TimeFunctionKind& kind : kTimeFunctions) {
+  for (const TimeFunctionKind& kind : TimeFunctionTable()) {
     if (kind.kind != f.kind) continue;
     ojson j = {{"type", std::string(kind.name)}};
     kind.write(f, j);
@@ -437,22 +460,23 @@ ojson WriteTimeFunction(const TimeFunction& f) {
   return {{"type", "constant"}};
 }
 
-const std::vector<TimeFunctionKind>& TimeFunctionKinds() { return kTimeFunctions; }
-const std::vector<JointKind>& JointKinds() { return kJoints; }
-const std::vector<LoadKind>& LoadKinds() { return kLoads; }
-const std::vector<ProbeKind>& ProbeKinds() { return kProbes; }
-const std::vector<AnalysisKind>& AnalysisKinds() { return kAnalyses; }
+const std::vector<TimeFunctionKind>& TimeFunctionKinds() { return TimeFunctionTable(); }
+const std::vector<JointKind>& JointKinds() { return JointTable(); }
+const std::vector<LoadKind>& LoadKinds() { return LoadTable(); }
+const std::vector<ProbeKind>& ProbeKinds() { return ProbeTable(); }
+const std::vector<AnalysisKind>& AnalysisKinds() { return AnalysisTable(); }
 
 std::vector<std::string> ProbeColumns(const ModelFile& file, const ProbeContext& c) {
   const ProbeEntry& probe = file.outputs.probes[static_cast<std::size_t>(c.probe)];
   const std::string name = ProbeName(probe, c.probe);
   std::vector<std::string> columns;
-  for (const std::string& suffix : FindKind(kProbes, probe.kind)->suffixes(c)) columns.push_back(name + "_" + suffix);
+  for (const std::string& suffix : FindKind(ProbeTable(), probe.kind)->suffixes(c))
+    columns.push_back(name + "_" + suffix);
   return columns;
 }
 
 std::vector<double> ProbeValues(const ModelFile& file, const ProbeContext& c, const ProbeSnapshot& s) {
-  return FindKind(kProbes, file.outputs.probes[static_cast<std::size_t>(c.probe)].kind)->values(c, s);
+  return FindKind(ProbeTable(), file.outputs.probes[static_cast<std::size_t>(c.probe)].kind)->values(c, s);
 }
 
 }  // namespace ancf

@@ -240,7 +240,8 @@ ModelFile ReadModelFile(const json& j) {
   for (std::size_t i = 0; i < joints.size(); ++i) f.joints.push_back(ReadJoint(joints[i], Item("joints", i)));
   const json& loads = top.Array("loads", false, "an array of loads");
   for (std::size_t i = 0; i < loads.size(); ++i) f.loads.push_back(ReadLoad(loads[i], Item("loads", i)));
-  f.analysis = ReadAnalysis(top.Required("analysis", "an object with \"type\": static, dynamic or modal"), "analysis");
+  f.analysis = ReadAnalysis(
+      top.Required("analysis", "an object with \"type\": one of " + JoinNames(KindNames(AnalysisKinds()))), "analysis");
   if (top.Has("outputs")) f.outputs = ReadOutputs(top.Required("outputs", ""), "outputs");
   ValidateModelFile(f);
   return f;

@@ -6,7 +6,7 @@
 //   gamma = -(Phi_q v)_q v - 2 Phi_qt v - Phi_tt   so that Phi_q a = gamma,
 //   AddHessian: H += w d(Phi_q^T lambda)/dx      (zero for linear constraints).
 // Rheonomic terms are multiplied by Instant::scale, the static load factor (1 in dynamics).
-// A kind is its equations behind these virtual functions (most kinds are rows of the one
+// A kind is its equations behind these virtual functions (the linear kinds are rows of the one
 // LinearConstraint in constraints/); engine code never branches on the kind.
 #pragma once
 

@@ -24,9 +24,9 @@ constexpr double kParallelLimit = 1e-6;
 constexpr int kMaxElementsPerBeam = 100000;
 
 // v / |v|; InvalidParameter(key) unless v is finite and nonzero.
-Vec3 Direction(const Vec3& v, const std::string& where, const std::string& key) {
+Vec3 Direction(const Vec3& v, const std::string& key) {
   if (!v.allFinite() || !(v.norm() > kMinDirectionNorm)) {
-    throw InvalidParameter(key, where + key + " = " + FormatVector(v) + ": must be a nonzero finite direction");
+    throw InvalidParameter(key, key + " = " + FormatVector(v) + ": must be a nonzero finite direction");
   }
   return v.normalized();
 }
@@ -37,28 +37,43 @@ struct CheckedSpec {
   Vec3 y;
 };
 
-CheckedSpec Check(const TaperedBeamSpec& spec_in) {
+CheckedSpec CheckFields(const TaperedBeamSpec& spec_in) {
   TaperedBeamSpec spec = spec_in;
-  const std::string where = "beam '" + spec.name + "' ";
-  if (spec.elements < 1 || spec.elements > kMaxElementsPerBeam) {
-    throw InvalidParameter("elements", where + "elements = " + std::to_string(spec.elements) + ": must be in [1, " +
-                                           std::to_string(kMaxElementsPerBeam) + "]");
-  }
+  RequireCount(spec.elements >= 1 && spec.elements <= kMaxElementsPerBeam, "elements", spec.elements,
+               "in [1, " + std::to_string(kMaxElementsPerBeam) + "]");
   RequireParameter(spec.length > 0.0, "length", spec.length, "m", "> 0");
   if (!spec.start.allFinite())
-    throw InvalidParameter("start", where + "start = " + FormatVector(spec.start) + " m: must be finite");
+    throw InvalidParameter("start", "start = " + FormatVector(spec.start) + " m: must be finite");
   // Section frame: the axis, y made perpendicular to it.
-  spec.axis = Direction(spec.axis, where, "axis");
-  spec.y_axis = Direction(spec.y_axis, where, "y_axis");
+  spec.axis = Direction(spec.axis, "axis");
+  spec.y_axis = Direction(spec.y_axis, "y_axis");
   Vec3 y = spec.y_axis - spec.y_axis.dot(spec.axis) * spec.axis;
   if (y.norm() < kParallelLimit) {
-    throw InvalidParameter("y_axis", where + "y_axis = " + FormatVector(spec_in.y_axis) +
+    throw InvalidParameter("y_axis", "y_axis = " + FormatVector(spec_in.y_axis) +
                                          " is parallel to axis = " + FormatVector(spec_in.axis) + ": must not be");
   }
   WithinObject("section", [&]() { ancf::Validate(spec.section); });
   ancf::Validate(spec.material);
   ancf::Validate(spec.quadrature);
   return {spec, y.normalized()};
+}
+
+// CheckFields with the beam's name in front of every message ("beam 'x' length = ...").
+CheckedSpec Check(const TaperedBeamSpec& spec) {
+  try {
+    return CheckFields(spec);
+  } catch (const InvalidParameter& e) {
+    throw InvalidParameter(e.key(), "beam '" + spec.name + "' " + e.what());
+  }
+}
+
+// f valid, with what (the load) and "time function" in front of its message.
+void ValidateFunction(const TimeFunction& f, const std::string& what) {
+  try {
+    ancf::Validate(f);
+  } catch (const InvalidParameter& e) {
+    throw InvalidParameter("function." + e.key(), what + " time function: " + e.what());
+  }
 }
 
 }  // namespace
@@ -156,14 +171,14 @@ void Model::Validate() const {
   // Loads: existing nodes, finite values, valid time functions.
   for (const GravityLoad& g : gravity_) {
     if (!g.g.allFinite()) throw std::invalid_argument("gravity = " + FormatVector(g.g) + " m/s2: must be finite");
-    ancf::Validate(g.f);
+    ValidateFunction(g.f, "gravity");
   }
   for (std::size_t i = 0; i < forces_.size(); ++i) {
     const std::string what = "nodal force " + std::to_string(i);
     check_node(forces_[i].node, what);
     if (!forces_[i].force.allFinite())
       throw std::invalid_argument(what + " = " + FormatVector(forces_[i].force) + " N: must be finite");
-    ancf::Validate(forces_[i].f);
+    ValidateFunction(forces_[i].f, what);
   }
   for (std::size_t i = 0; i < moments_.size(); ++i) {
     const std::string what = "nodal moment " + std::to_string(i);
@@ -171,7 +186,7 @@ void Model::Validate() const {
     if (!moments_[i].moment.allFinite()) {
       throw std::invalid_argument(what + " = " + FormatVector(moments_[i].moment) + " N m: must be finite");
     }
-    ancf::Validate(moments_[i].f);
+    ValidateFunction(moments_[i].f, what);
   }
 }
 

@@ -20,7 +20,6 @@
 #include "engine/io/model_file.hpp"
 #include "engine/io/model_kinds.hpp"
 #include "engine/io/vtk_writer.hpp"
-#include "engine/model/kinematics.hpp"
 #include "scenarios/common/cli.hpp"
 
 namespace {
@@ -143,8 +142,12 @@ class ProbeOutput {
   std::vector<std::vector<double>> last_;
 };
 
+// A solver's report: status success/failed, the outcome in the engine's terms (success,
+// no-convergence, evaluation-failed, singular, step-limit, time-limit, interrupted), the reason,
+// the solver's flag and its Newton iterations.
 json ReportJson(const ancf::SolveReport& r) {
   return {{"status", r.ok() ? "success" : "failed"},
+          {"outcome", std::string(ancf::ToString(r.status))},
           {"message", r.message},
           {"flag", r.flag},
           {"iterations", r.iterations}};
@@ -255,15 +258,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
       j["modes"] = json::array();
       std::cout << "ancfdae: modal (" << m.report.message << ")\n  index  kind          f [Hz]\n";
       for (const ancf::Mode& mode : m.modes) {
-        j["modes"].push_back({{"index", mode.index},
-                              {"kind", std::string(ancf::ToString(mode.kind))},
-                              {"frequency_hz", mode.frequency_hz},
-                              {"omega_rad_s", mode.omega_rad_s},
-                              {"energy_split",
-                               {{"axial", mode.energy_split.axial},
-                                {"bending_y", mode.energy_split.bending_y},
-                                {"bending_z", mode.energy_split.bending_z},
-                                {"torsion", mode.energy_split.torsion}}}});
+        j["modes"].push_back(ancf::cli::ModeJson(mode));
         std::cout << std::setw(7) << mode.index << "  " << std::left << std::setw(10) << ancf::ToString(mode.kind)
                   << std::right << std::setw(12) << std::setprecision(6) << mode.frequency_hz << "\n";
       }

@@ -301,12 +301,7 @@ int Run(Options& o) {
     o.moment = Vec3(0.0, 0.0, 1000.0);
     o.has_moment = true;
   }
-  if (o.elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
-  for (int n : o.elements) {
-    ancf::TaperedBeamSpec spec = o.beam;
-    spec.elements = n;
-    ancf::Validate(spec);
-  }
+  ancf::cli::ValidateMeshes(o.beam, o.elements);
   ancf::Validate(o.statics);
   // Output paths before any work: a bad one is bad input, not a lost run.
   ancf::cli::CheckWritable(o.json_path, "--json");
@@ -323,15 +318,8 @@ int Run(Options& o) {
   for (int n : o.elements) {
     ancf::StaticSettings settings = o.statics;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (std::isfinite(o.statics.max_seconds) && elapsed >= o.statics.max_seconds) {
-      if (!failure) {
-        failure = ancf::SolveReport{};
-        failure->status = ancf::SolveReport::Status::kTimeLimit;
-        failure->flag = "MAX_SECONDS";
-        failure->message = "wall-time limit max_seconds = " + ancf::FormatNumber(o.statics.max_seconds) +
-                           " s reached after " + std::to_string(runs.size()) + " of " +
-                           std::to_string(o.elements.size()) + " runs";
-      }
+    if (auto limit = ancf::cli::RunsTimeLimit(elapsed, o.statics.max_seconds, runs.size(), o.elements.size())) {
+      if (!failure) failure = std::move(limit);
       break;
     }
     settings.max_seconds = o.statics.max_seconds - elapsed;

@@ -228,4 +228,35 @@ nlohmann::json StatsJson(const IntegratorStats& stats) {
           {"last_order", stats.last_order}};
 }
 
+nlohmann::json ModeJson(const Mode& m) {
+  return {{"index", m.index},
+          {"kind", std::string(ToString(m.kind))},
+          {"frequency_hz", m.frequency_hz},
+          {"omega_rad_s", m.omega_rad_s},
+          {"energy_split",
+           {{"axial", m.energy_split.axial},
+            {"bending_y", m.energy_split.bending_y},
+            {"bending_z", m.energy_split.bending_z},
+            {"torsion", m.energy_split.torsion}}}};
+}
+
+void ValidateMeshes(const TaperedBeamSpec& beam, const std::vector<int>& elements) {
+  if (elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
+  for (int n : elements) {
+    TaperedBeamSpec spec = beam;
+    spec.elements = n;
+    Validate(spec);
+  }
+}
+
+std::optional<SolveReport> RunsTimeLimit(double elapsed, double max_seconds, std::size_t done, std::size_t total) {
+  if (!(elapsed >= max_seconds)) return std::nullopt;
+  SolveReport report;
+  report.status = SolveReport::Status::kTimeLimit;
+  report.flag = "MAX_SECONDS";
+  report.message = "wall-time limit max_seconds = " + FormatNumber(max_seconds) + " s reached after " +
+                   std::to_string(done) + " of " + std::to_string(total) + " runs";
+  return report;
+}
+
 }  // namespace ancf::cli

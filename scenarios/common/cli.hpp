@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,8 @@
 #include "engine/element/material.hpp"
 #include "engine/element/quadrature.hpp"
 #include "engine/element/shape_functions.hpp"
+#include "engine/modal/modal.hpp"
+#include "engine/model/model.hpp"
 
 namespace ancf::cli {
 
@@ -73,6 +76,17 @@ void CheckWritable(const std::string& path, const std::string& option);
 // ancfdae run): steps, residual_evaluations, jacobian_evaluations, newton_iterations,
 // error_test_failures, convergence_failures, last_step [s], last_order.
 nlohmann::json StatsJson(const IntegratorStats& stats);
+
+// The meshes of a scenario that runs one beam at several element counts: at least one count,
+// each beam valid (Validate(TaperedBeamSpec)); throws std::invalid_argument otherwise.
+void ValidateMeshes(const TaperedBeamSpec& beam, const std::vector<int>& elements);
+// The failure of a run sequence whose wall-time limit max_seconds [s] (infinite: none) is used up
+// after elapsed [s] with done of total runs: status time limit, flag MAX_SECONDS; nothing before.
+std::optional<SolveReport> RunsTimeLimit(double elapsed, double max_seconds, std::size_t done, std::size_t total);
+
+// A mode as the JSON of the modal summaries (modal, ancfdae run): index, kind, frequency_hz [Hz],
+// omega_rad_s [rad/s], energy_split {axial, bending_y, bending_z, torsion}.
+nlohmann::json ModeJson(const Mode& mode);
 
 // Write json to path ("-" = stdout), via a temporary file renamed into place; errors name option.
 void WriteJson(const nlohmann::json& json, const std::string& path, const std::string& option = "--json");

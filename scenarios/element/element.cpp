@@ -2,11 +2,14 @@
 #include "scenarios/element/element.hpp"
 
 #include <cmath>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "engine/base/format.hpp"
+#include "engine/io/vtk_writer.hpp"
+#include "engine/model/model.hpp"
 
 namespace ancf::element_cli {
 namespace {
@@ -132,6 +135,38 @@ Result Compute(const Options& o) {
   out["stiffness"] = Rows(K);
   out["energy"] = energy;
   return r;
+}
+
+int Run(const Options& o) {
+  const Result r = Compute(o);
+
+  // ParaView: the element as a one-element model (same reference), then the perturbed state.
+  if (!o.vtk_dir.empty()) {
+    Model model;
+    TaperedBeamSpec spec;
+    spec.name = "element";
+    spec.length = o.length;
+    spec.section = o.section;
+    spec.material = o.material;
+    spec.taper = o.taper;
+    spec.quadrature = o.quadrature;
+    spec.formulation = o.formulation;
+    model.AddTaperedBeam(spec);
+    VtkSeries vtk(model, o.vtk_dir, "element");
+    vtk.Write(0.0, model.reference(), Eigen::VectorXd());
+    vtk.Write(1.0, Eigen::VectorXd(r.e), Eigen::VectorXd());
+  }
+  if (o.verbosity.verbose) {
+    std::cerr << "element: " << r.gauss_points << " Gauss points, length " << r.length << " m, mass " << r.mass
+              << " kg\n";
+  }
+
+  cli::WriteJson(r.json, o.json_path);
+  if (o.json_path != "-") {
+    std::cout << "element: taper " << ToString(o.taper) << ", mass " << r.mass << " kg, energy "
+              << r.json["energy"].get<double>() << " J; written to " << o.json_path << "\n";
+  }
+  return cli::kExitSuccess;
 }
 
 }  // namespace ancf::element_cli

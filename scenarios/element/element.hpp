@@ -44,4 +44,8 @@ struct Result {
 // Throws std::invalid_argument naming the option, value and unit on bad input.
 Result Compute(const Options& options);
 
+// The executable's work: Compute, the ParaView frames (the reference and the perturbed state)
+// and the JSON; returns the exit code.
+int Run(const Options& options);
+
 }  // namespace ancf::element_cli

@@ -146,13 +146,8 @@ int Run(Options& o) {
   bool compare_paper = o.compare_paper;
   if (settings.modes < 1) throw std::invalid_argument("--modes = " + std::to_string(settings.modes) + ": must be >= 1");
   settings.solver = ancf::ParseModalSolver(o.solver, "--solver");
-  if (elements.empty()) throw std::invalid_argument("--elements: give at least one number of elements");
   // Every run's beam and the supports' name before any work.
-  for (int n : elements) {
-    ancf::TaperedBeamSpec spec = beam;
-    spec.elements = n;
-    ancf::Validate(spec);
-  }
+  ancf::cli::ValidateMeshes(beam, elements);
   ancf::Validate(settings);
   ModelOf(beam, elements.front(), supports, settings);
   // Output paths before any work: a bad one is bad input, not a lost run.
@@ -173,12 +168,8 @@ int Run(Options& o) {
   for (int n : elements) {
     // Wall-time limit before each run (an eigen solve in progress is not interrupted).
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed > max_seconds) {
-      failure = ancf::SolveReport{};
-      failure->status = ancf::SolveReport::Status::kTimeLimit;
-      failure->flag = "MAX_SECONDS";
-      failure->message = "wall-time limit max_seconds = " + ancf::FormatNumber(max_seconds) + " s reached after " +
-                         std::to_string(runs.size()) + " of " + std::to_string(elements.size()) + " runs";
+    if (auto limit = ancf::cli::RunsTimeLimit(elapsed, max_seconds, runs.size(), elements.size())) {
+      failure = std::move(limit);
       break;
     }
     const ancf::ModelFile file = ModelOf(beam, n, supports, settings);
@@ -257,15 +248,7 @@ int Run(Options& o) {
     }
     all_ok = all_ok && run.result.report.ok();
     for (const ancf::Mode& m : run.result.modes) {
-      modes.push_back({{"index", m.index},
-                       {"kind", std::string(ancf::ToString(m.kind))},
-                       {"frequency_hz", m.frequency_hz},
-                       {"omega_rad_s", m.omega_rad_s},
-                       {"energy_split",
-                        {{"axial", m.energy_split.axial},
-                         {"bending_y", m.energy_split.bending_y},
-                         {"bending_z", m.energy_split.bending_z},
-                         {"torsion", m.energy_split.torsion}}}});
+      modes.push_back(ancf::cli::ModeJson(m));
       if (human) {
         std::cout << std::setw(7) << m.index << "  " << std::left << std::setw(10) << ancf::ToString(m.kind)
                   << std::right << std::setw(12) << std::setprecision(6) << m.frequency_hz << "\n";

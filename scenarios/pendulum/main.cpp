@@ -102,7 +102,6 @@ void AddOptions(CLI::App& app, Options& o) {
 void Resolve(Options& o) {
   ancf::Analysis& a = o.analysis;
   a.integrator = ancf::ParseIntegrator(o.integrator, "--integrator");
-  a.alpha.scheme = ancf::SchemeOf(a.integrator);
   a.alpha.newton = ancf::ParseNewtonUpdate(o.newton, "--newton");
   a.ida.linear_solver = ancf::ParseIdaLinearSolver(o.linear_solver, "--linear-solver");
   a.ida.atol = o.atol;

@@ -126,7 +126,7 @@ TEST(Allocation, KernelsAndAssembledEvaluationsDoNotAllocate) {
   EXPECT_EQ(allocations - before, 0) << "EquationOfMotion";
   // The counter works: a vector allocates.
   const long control = allocations;
-  auto probe = std::make_unique<std::vector<double> >(100);
+  auto probe = std::make_unique<std::vector<double>>(100);
   EXPECT_GT(allocations - control, 0);
 #endif
 }

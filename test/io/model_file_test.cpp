@@ -199,7 +199,7 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
       {"wrong type", [](json& j) { j["bodies"][0]["length"] = "1"; },
        "bodies[0].length: \"1\" is a string, expected a number [m]"},
       {"negative side", [](json& j) { j["bodies"][0]["section"]["a1"] = -0.01; },
-       "bodies[0].section.a1: a1 = -0.01 m: must be > 0"},
+       "bodies[0].section.a1: beam 'beam' a1 = -0.01 m: must be > 0"},
       {"unknown taper", [](json& j) { j["bodies"][0]["taper"] = "III"; },
        "bodies[0].taper: 'III', expected one of: I, II, II-consistent"},
       {"unknown integrator",
@@ -272,7 +272,7 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
        [](json& j) {
          j["bodies"][0]["quadrature"] = {7, 2, 2};
        },
-       "bodies[0].quadrature[0]: quadrature nx = 7 points: must be in [1, 6]"},
+       "bodies[0].quadrature[0]: beam 'beam' quadrature nx = 7 points: must be in [1, 6]"},
       {"vector length",
        [](json& j) {
          j["loads"][0]["force"] = {1, 2};
@@ -283,12 +283,12 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
        [](json& j) {
          j["joints"][0] = {{"type", "prescribed"}, {"node", "beam:1"}, {"component", 12}, {"amplitude", 0}};
        },
-       "joints[0]: prescribed motion component = 12: must be in 0..11"},
+       "joints[0].component: prescribed motion component = 12: must be in 0..11"},
       {"revolute axis not along a gradient",
        [](json& j) {
          j["joints"][0] = {{"type", "revolute"}, {"node", "beam:0"}, {"axis", {1, 1, 0}}};
        },
-       "joints[0]: "},
+       "joints[0].axis: revolute joint axis n = (1,1,0)"},
       {"duplicate constraint",
        [](json& j) {
          j["joints"].push_back({{"type", "clamp"}, {"node", "beam:0"}});

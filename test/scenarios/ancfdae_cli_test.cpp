@@ -77,8 +77,9 @@ TEST(AncfdaeCli, BadInputExitsTwoWithOneLine) {
   for (const char* command : {"validate ", "run "}) {
     const test::CommandResult r = test::RunExecutable("ancfdae", command + (dir / "m.json").string());
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_EQ(r.err, "ancfdae: error: " + (dir / "m.json").string() +
-                         ": bodies[0].section.a1: a1 = -0.01 m: must be > 0 (section side along y at the end)\n");
+    EXPECT_EQ(r.err,
+              "ancfdae: error: " + (dir / "m.json").string() +
+                  ": bodies[0].section.a1: beam 'beam' a1 = -0.01 m: must be > 0 (section side along y at the end)\n");
   }
   const test::CommandResult missing = test::RunExecutable("ancfdae", "run " + (dir / "none.json").string());
   EXPECT_EQ(missing.exit_code, 2);

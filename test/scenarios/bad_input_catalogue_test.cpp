@@ -172,9 +172,9 @@ std::vector<Row> Catalogue() {
       {"ModelVersionUnknown", "ancfdae", validate, Edit("{\n", "{\"version\": 2,\n"), 2, "version: 2, expected 1"},
       // ---- Model files: values ----
       {"ModelLengthNegative", "ancfdae", validate, Edit(R"("length": 1)", R"("length": -1)"), 2,
-       "bodies[0].length: length = -1 m: must be > 0"},
+       "bodies[0].length: beam 'beam' length = -1 m: must be > 0"},
       {"ModelSideZero", "ancfdae", run, Edit(R"("a0": 0.01)", R"("a0": 0)"), 2,
-       "bodies[0].section.a0: a0 = 0 m: must be > 0"},
+       "bodies[0].section.a0: beam 'beam' a0 = 0 m: must be > 0"},
       {"ModelPoissonHalf", "ancfdae", validate, Edit(R"("nu": 0)", R"("nu": 0.5)"), 2,
        "materials[0].nu: nu = 0.5: must be in [0, 0.5)"},
       {"ModelElementsZero", "ancfdae", validate, Edit(R"("elements": 4)", R"("elements": 0)"), 2,
