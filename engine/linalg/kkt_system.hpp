@@ -48,7 +48,8 @@ class KktSystem {
   // order (KluSolver::Refactor); false when singular.
   bool Factor();
   bool Refactor();
-  // rhs <- [x; y] for rhs = [b; c] with the last factorization; false if there is none.
+  // rhs <- [x; y] for rhs = [b; c] with the last factorization; false if there is none. Const,
+  // but it uses KLU's workspace: a system is solved on one thread at a time.
   bool Solve(Eigen::Ref<Eigen::VectorXd> rhs) const;
   // A Newton increment with the equilibrium rows scaled by s > 0 (the factorized matrix is
   // [s H', G^T; G, 0] for the unscaled tangent H'): for the residual r = [r_q; r_lambda], solves
