@@ -39,6 +39,9 @@ target_include_directories(ancfdae_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ancfdae_tests PRIVATE ANCFDAE_TEST_BIN_DIR="$<TARGET_FILE_DIR:element>")
 # Model-file tests read examples/ from the source tree.
 target_compile_definitions(ancfdae_tests PRIVATE ANCFDAE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The golden-output test compares to the last digit only in the build its outputs came from.
+target_compile_definitions(ancfdae_tests PRIVATE
+  ANCFDAE_BUILD_ID="${CMAKE_CXX_COMPILER_ID} ${CMAKE_BUILD_TYPE} native=${ANCFDAE_NATIVE}")
 target_link_libraries(ancfdae_tests PRIVATE ancfdae::engine GTest::gtest_main nlohmann_json::nlohmann_json
   ancfdae_warnings)
 add_dependencies(ancfdae_tests element clamped_beam pendulum modal ancfdae)

@@ -89,6 +89,29 @@ TEST(GglResidual, JacobianMatchesFiniteDifferences) {
       J_fd.col(j) += cj * (rp - rm) / (2 * kFdStep);
     }
     EXPECT_LT((J_fd - J).cwiseAbs().maxCoeff(), kFdRelTolerance * J.cwiseAbs().maxCoeff());
+    // Block by block ([F_q, F_v, F_lam, F_mu] x [q, v, lambda, mu]), each on the scale of its own
+    // largest entry, so that the O(1) blocks (-I, G^T mu, G, (G v)_q) are checked as closely as
+    // the stiff K and cj M ones. The absolute floor of a row block is the round-off of its
+    // difference quotients, kRoundoffFactor eps |F_rows| (1 + cj) / h.
+    constexpr double kRoundoffFactor = 100.0;
+    Eigen::VectorXd r0(N);
+    ggl.Residual(t, y, yp, r0);
+    const int n = ggl.num_q(), m = ggl.num_lambda();
+    const int start[] = {0, n, 2 * n, 2 * n + m, N};
+    for (int bi = 0; bi < 4; ++bi) {
+      const int rows = start[bi + 1] - start[bi];
+      if (rows == 0) continue;
+      const double floor = kRoundoffFactor * std::numeric_limits<double>::epsilon() *
+                           std::max(1.0, r0.segment(start[bi], rows).cwiseAbs().maxCoeff()) * (1.0 + cj) / kFdStep;
+      for (int bj = 0; bj < 4; ++bj) {
+        const int cols = start[bj + 1] - start[bj];
+        if (cols == 0) continue;
+        const Eigen::MatrixXd block = J.block(start[bi], start[bj], rows, cols);
+        const Eigen::MatrixXd fd = J_fd.block(start[bi], start[bj], rows, cols);
+        EXPECT_LE((fd - block).cwiseAbs().maxCoeff(), kFdRelTolerance * block.cwiseAbs().maxCoeff() + floor)
+            << "block (" << bi << ", " << bj << ")";
+      }
+    }
   }
 }
 

@@ -2,8 +2,11 @@
 // compares its output file with the stored copy test/golden/<name>.<ext>. Cells must be equal as
 // text; a number that differs must agree within round-off, kRoundoff relative to the largest
 // magnitude of its column (CSV) or key (JSON), so that a change of summation order passes and a
-// change of physics fails. Wall-clock values and the model's path are not compared.
-// ANCFDAE_UPDATE_GOLDEN=1 rewrites the stored copies from the current build instead.
+// change of physics fails. That holds in the build the copies came from (test/golden/build.txt:
+// compiler, build type, native); another compiler or optimization level contracts and orders
+// floating-point operations differently, and there the numbers are compared within
+// kOtherBuildTolerance. Wall-clock values and the model's path are not compared.
+// ANCFDAE_UPDATE_GOLDEN=1 rewrites the stored copies (and build.txt) from the current build.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -30,6 +33,17 @@ const fs::path kGoldenDir = fs::path(ANCFDAE_SOURCE_DIR) / "test" / "golden";
 // Relative round-off bound [-]: a few hundred eps, far below any tolerance of the solvers
 // (1e-6 .. 1e-10), so a changed iteration count or a changed equation shows.
 constexpr double kRoundoff = 1e-12;
+// Relative bound in another build [-]: g++ -O3 and clang -O1 (the sanitizer build) differ by at
+// most 9.3e-11 of the column scale on these cases (the damped enhanced pendulum's total energy,
+// which cancels to 1e-4 of its parts); 1e-6 still shows a changed equation.
+constexpr double kOtherBuildTolerance = 1e-6;
+
+// Whether this is the build the stored outputs came from.
+bool ReferenceBuild() {
+  std::string stored = test::ReadFile(kGoldenDir / "build.txt");
+  while (!stored.empty() && (stored.back() == '\n' || stored.back() == ' ')) stored.pop_back();
+  return stored == ANCFDAE_BUILD_ID;
+}
 
 // Columns and keys that are not results: wall time and the model file's path.
 bool Ignored(const std::string& name) { return name == "seconds" || name == "wall_seconds" || name == "model"; }
@@ -137,6 +151,7 @@ TEST_P(GoldenOutput, MatchesTheStoredOutput) {
   const fs::path stored_path = kGoldenDir / (c.name + fs::path(c.file).extension().string());
   if (std::getenv("ANCFDAE_UPDATE_GOLDEN") != nullptr) {
     std::ofstream(stored_path, std::ios::binary) << produced;
+    std::ofstream(kGoldenDir / "build.txt") << ANCFDAE_BUILD_ID << "\n";
     fs::remove_all(out);
     GTEST_SKIP() << "rewrote " << stored_path;
   }
@@ -150,6 +165,7 @@ TEST_P(GoldenOutput, MatchesTheStoredOutput) {
     double v = 0.0;
     if (Number(e.text, v)) scale[e.column] = std::max({scale[e.column], std::abs(v), ScaleFloor(e.column)});
   }
+  const double tolerance = ReferenceBuild() ? kRoundoff : kOtherBuildTolerance;
   int differing = 0, beyond = 0;
   for (std::size_t i = 0; i < expected.size(); ++i) {
     const Cell& e = expected[i];
@@ -159,7 +175,7 @@ TEST_P(GoldenOutput, MatchesTheStoredOutput) {
     ++differing;
     double x = 0.0, y = 0.0;
     const bool numbers = Number(e.text, x) && Number(a.text, y);
-    if (numbers && std::abs(x - y) <= kRoundoff * std::max({std::abs(x), std::abs(y), scale[e.column]})) continue;
+    if (numbers && std::abs(x - y) <= tolerance * std::max({std::abs(x), std::abs(y), scale[e.column]})) continue;
     ++beyond;
     ADD_FAILURE() << c.name << " " << e.where << ": stored " << e.text << ", now " << a.text;
   }
