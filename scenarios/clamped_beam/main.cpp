@@ -186,26 +186,18 @@ nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<
                       const std::string& status, const std::optional<ancf::SolveReport>& failure) {
   nlohmann::json j;
   j["scenario"] = "clamped_beam";
-  j["input"] = {
-      {"taper", std::string(ancf::ToString(o.beam.taper))},
-      {"formulation", std::string(ancf::ToString(o.beam.formulation))},
-      {"elements", o.elements},
-      {"length", o.beam.length},
-      {"a0", o.beam.section.a0},
-      {"a1", o.beam.section.a1},
-      {"b0", o.beam.section.b0},
-      {"b1", o.beam.section.b1},
-      {"E", o.beam.material.E},
-      {"nu", o.beam.material.nu},
-      {"rho", o.beam.material.rho},
-      {"moment", Values(o.has_moment ? o.moment : Vec3::Zero())},
-      {"force", Values(o.has_force ? o.force : Vec3::Zero())},
-      {"gravity", Values(o.has_gravity ? o.gravity : Vec3::Zero())},
-      {"load_steps", o.statics.load_steps},
-      {"max_iterations", o.statics.max_iterations},
-      {"max_steps", o.statics.max_steps},
-      {"max_seconds", std::isfinite(o.statics.max_seconds) ? nlohmann::json(o.statics.max_seconds) : nlohmann::json()},
-      {"quadrature", {o.beam.quadrature.nx, o.beam.quadrature.ny, o.beam.quadrature.nz}}};
+  j["input"] =
+      ancf::cli::BeamInputJson(o.beam.taper, o.beam.formulation, o.beam.length, o.beam.section, o.beam.material, false);
+  j["input"].update(
+      {{"elements", o.elements},
+       {"moment", Values(o.has_moment ? o.moment : Vec3::Zero())},
+       {"force", Values(o.has_force ? o.force : Vec3::Zero())},
+       {"gravity", Values(o.has_gravity ? o.gravity : Vec3::Zero())},
+       {"load_steps", o.statics.load_steps},
+       {"max_iterations", o.statics.max_iterations},
+       {"max_steps", o.statics.max_steps},
+       {"max_seconds", std::isfinite(o.statics.max_seconds) ? nlohmann::json(o.statics.max_seconds) : nlohmann::json()},
+       {"quadrature", {o.beam.quadrature.nx, o.beam.quadrature.ny, o.beam.quadrature.nz}}});
   j["reference"] = {{"model", ref.model},
                     {"tip_displacement", Values(ref.tip_displacement)},
                     {"tip_rotation", Values(ref.tip_rotation)}};

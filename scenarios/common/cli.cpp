@@ -259,4 +259,20 @@ std::optional<SolveReport> RunsTimeLimit(double elapsed, double max_seconds, std
   return report;
 }
 
+nlohmann::json BeamInputJson(Taper taper, Formulation formulation, double length, const Section& section,
+                             const Material& material, bool with_damping) {
+  nlohmann::json j = {{"taper", std::string(ToString(taper))},
+                      {"formulation", std::string(ToString(formulation))},
+                      {"length", length},
+                      {"a0", section.a0},
+                      {"a1", section.a1},
+                      {"b0", section.b0},
+                      {"b1", section.b1},
+                      {"E", material.E},
+                      {"nu", material.nu},
+                      {"rho", material.rho}};
+  if (with_damping) j["damping"] = material.damping;
+  return j;
+}
+
 }  // namespace ancf::cli

@@ -84,6 +84,11 @@ void ValidateMeshes(const TaperedBeamSpec& beam, const std::vector<int>& element
 // after elapsed [s] with done of total runs: status time limit, flag MAX_SECONDS; nothing before.
 std::optional<SolveReport> RunsTimeLimit(double elapsed, double max_seconds, std::size_t done, std::size_t total);
 
+// The beam part of a summary's "input": taper, formulation, length [m], a0, a1, b0, b1 [m], E [Pa],
+// nu, rho [kg/m3], and damping [s] when with_damping.
+nlohmann::json BeamInputJson(Taper taper, Formulation formulation, double length, const Section& section,
+                             const Material& material, bool with_damping);
+
 // A mode as the JSON of the modal summaries (modal, ancfdae run): index, kind, frequency_hz [Hz],
 // omega_rad_s [rad/s], energy_split {axial, bending_y, bending_z, torsion}.
 nlohmann::json ModeJson(const Mode& mode);

@@ -115,20 +115,10 @@ Result Compute(const Options& o) {
   r.length = element.length();
   r.mass = element.mass();
   nlohmann::json& out = r.json;
-  out["input"] = {{"taper", std::string(ToString(o.taper))},
-                  {"formulation", std::string(ToString(o.formulation))},
-                  {"length", o.length},
-                  {"a0", o.section.a0},
-                  {"a1", o.section.a1},
-                  {"b0", o.section.b0},
-                  {"b1", o.section.b1},
-                  {"E", o.material.E},
-                  {"nu", o.material.nu},
-                  {"rho", o.material.rho},
-                  {"damping", o.material.damping},
-                  {"quadrature", {o.quadrature.nx, o.quadrature.ny, o.quadrature.nz}},
-                  {"gravity", {o.gravity.x(), o.gravity.y(), o.gravity.z()}},
-                  {"perturb", perturbations}};
+  out["input"] = cli::BeamInputJson(o.taper, o.formulation, o.length, o.section, o.material, true);
+  out["input"].update({{"quadrature", {o.quadrature.nx, o.quadrature.ny, o.quadrature.nz}},
+                       {"gravity", {o.gravity.x(), o.gravity.y(), o.gravity.z()}},
+                       {"perturb", perturbations}});
   out["mass"] = Rows(M);
   out["gravity_force"] = Values(Qg);
   out["internal_force"] = Values(f);

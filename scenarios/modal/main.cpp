@@ -220,22 +220,13 @@ int Run(Options& o) {
   // Output: table per run, the comparison, JSON, CSV.
   nlohmann::json j;
   j["scenario"] = "modal";
-  j["input"] = {{"taper", std::string(ancf::ToString(beam.taper))},
-                {"formulation", std::string(ancf::ToString(beam.formulation))},
-                {"elements", elements},
-                {"length", beam.length},
-                {"a0", s.a0},
-                {"a1", s.a1},
-                {"b0", s.b0},
-                {"b1", s.b1},
-                {"E", beam.material.E},
-                {"nu", beam.material.nu},
-                {"rho", beam.material.rho},
-                {"supports", supports},
-                {"modes", settings.modes},
-                {"solver", o.solver},
-                {"max_iterations", settings.max_iterations},
-                {"max_seconds", std::isfinite(max_seconds) ? nlohmann::json(max_seconds) : nlohmann::json()}};
+  j["input"] = ancf::cli::BeamInputJson(beam.taper, beam.formulation, beam.length, s, beam.material, false);
+  j["input"].update({{"elements", elements},
+                     {"supports", supports},
+                     {"modes", settings.modes},
+                     {"solver", o.solver},
+                     {"max_iterations", settings.max_iterations},
+                     {"max_seconds", std::isfinite(max_seconds) ? nlohmann::json(max_seconds) : nlohmann::json()}});
   j["runs"] = nlohmann::json::array();
   const bool human = json_path != "-";
   bool all_ok = !failure;

@@ -212,24 +212,15 @@ int Run(Options& o) {
   const ancf::TaperedBeamSpec& beam = o.beam;
   nlohmann::json j;
   j["scenario"] = "pendulum";
-  j["input"] = {{"integrator", name},
-                {"taper", std::string(ancf::ToString(beam.taper))},
-                {"formulation", std::string(ancf::ToString(beam.formulation))},
-                {"elements", beam.elements},
-                {"length", beam.length},
-                {"a0", beam.section.a0},
-                {"a1", beam.section.a1},
-                {"b0", beam.section.b0},
-                {"b1", beam.section.b1},
-                {"E", beam.material.E},
-                {"nu", beam.material.nu},
-                {"rho", beam.material.rho},
-                {"damping", beam.material.damping},
-                {"gravity", Values(o.gravity)},
-                {"t_end", dyn.t_end},
-                {"output_dt", dyn.output_dt},
-                {"max_steps", dyn.max_steps},
-                {"max_seconds", std::isfinite(dyn.max_seconds) ? nlohmann::json(dyn.max_seconds) : nlohmann::json()}};
+  j["input"] = ancf::cli::BeamInputJson(beam.taper, beam.formulation, beam.length, beam.section, beam.material, true);
+  j["input"].update(
+      {{"integrator", name},
+       {"elements", beam.elements},
+       {"gravity", Values(o.gravity)},
+       {"t_end", dyn.t_end},
+       {"output_dt", dyn.output_dt},
+       {"max_steps", dyn.max_steps},
+       {"max_seconds", std::isfinite(dyn.max_seconds) ? nlohmann::json(dyn.max_seconds) : nlohmann::json()}});
   const ancf::Analysis& a = o.analysis;
   if (ida) {
     j["input"]["rtol"] = a.ida.rtol;
