@@ -39,6 +39,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(spectra 1.0 REQUIRED CONFIG)
+find_package(muparser 2.3 REQUIRED CONFIG)
 
 # Warning flags shared by every target of the project.
 add_library(ancfdae_warnings INTERFACE)

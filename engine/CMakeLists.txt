@@ -49,6 +49,8 @@ target_link_libraries(ancfdae_engine
          SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolklu SUNDIALS::KLU
          Spectra::Spectra
   PRIVATE ancfdae_warnings)
+# Expression time functions (engine/model/time_function) are parsed by muparser.
+target_link_libraries(ancfdae_engine PRIVATE muparser::muparser)
 # Model files (engine/io/model_file) are read and written with nlohmann-json.
 target_link_libraries(ancfdae_engine PUBLIC nlohmann_json::nlohmann_json)
 # Threads of the element loops (engine/assembly/threads.hpp): OpenMP when the compiler has it

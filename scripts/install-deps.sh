@@ -9,7 +9,7 @@ packages=(
   g++ cmake ninja-build
   clang libclang-rt-14-dev llvm clang-format
   libsundials-dev libsuitesparse-dev libeigen3-dev
-  libcli11-dev nlohmann-json3-dev libspectra-dev
+  libcli11-dev nlohmann-json3-dev libspectra-dev libmuparser-dev
   libgtest-dev libbenchmark-dev
   python3-vtk9 python3-matplotlib
 )

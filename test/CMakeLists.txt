@@ -13,6 +13,7 @@ add_executable(ancfdae_tests
   linalg/klu_solver_test.cpp
   linalg/kkt_system_test.cpp
   model/model_test.cpp
+  model/time_function_test.cpp
   statics/statics_test.cpp
   statics/enhanced_validation_test.cpp
   theory/beam_theory_test.cpp

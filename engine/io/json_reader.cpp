@@ -158,6 +158,20 @@ std::string ObjectReader::Choice(std::string_view key, const std::vector<std::st
   return s;
 }
 
+std::vector<double> ObjectReader::Numbers(std::string_view key, std::string_view unit) const {
+  std::string expected = "an array of numbers [";
+  expected += unit;
+  expected += "]";
+  const json& v = Required(key, expected);
+  if (!v.is_array() || v.empty()) FailType(Path(key), v, expected);
+  std::vector<double> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_number()) FailType(Item(Path(key), i), v[i], "a number");
+    out.push_back(v[i].get<double>());
+  }
+  return out;
+}
+
 Vec3 ObjectReader::Vector(std::string_view key, std::string_view unit, std::optional<Vec3> fallback) const {
   std::string expected = "an array of 3 numbers [";
   expected += unit;

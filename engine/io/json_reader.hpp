@@ -54,6 +54,8 @@ class ObjectReader {
   // A string that must be one of choices.
   std::string Choice(std::string_view key, const std::vector<std::string_view>& choices,
                      std::optional<std::string> fallback = {}) const;
+  // An array of numbers (at least one).
+  std::vector<double> Numbers(std::string_view key, std::string_view unit) const;
   // An array of 3 numbers.
   Vec3 Vector(std::string_view key, std::string_view unit, std::optional<Vec3> fallback = {}) const;
   // An array (an absent optional one is empty).

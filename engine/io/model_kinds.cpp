@@ -39,6 +39,46 @@ const std::vector<TimeFunctionKind>& TimeFunctionTable() {
          j["t0"] = f.t0;
          j["t1"] = f.t1;
        }},
+      {"harmonic",
+       TimeFunction::Kind::kHarmonic,
+       {"amplitude", "frequency", "phase", "offset"},
+       [](const ObjectReader& r) {
+         return TimeFunction::Harmonic(r.Number("amplitude", "-"), r.Number("frequency", "Hz"),
+                                       r.Number("phase", "rad", 0.0), r.Number("offset", "-", 0.0));
+       },
+       [](const TimeFunction& f, ojson& j) {
+         j["amplitude"] = f.amplitude;
+         j["frequency"] = f.frequency;
+         j["phase"] = f.phase;
+         j["offset"] = f.offset;
+       }},
+      {"smooth-step",
+       TimeFunction::Kind::kSmoothStep,
+       {"t0", "t1"},
+       [](const ObjectReader& r) { return TimeFunction::SmoothStep(r.Number("t0", "s"), r.Number("t1", "s")); },
+       [](const TimeFunction& f, ojson& j) {
+         j["t0"] = f.t0;
+         j["t1"] = f.t1;
+       }},
+      {"table",
+       TimeFunction::Kind::kTable,
+       {"t", "f"},
+       [](const ObjectReader& r) { return TimeFunction::Table(r.Numbers("t", "s"), r.Numbers("f", "-")); },
+       [](const TimeFunction& f, ojson& j) {
+         j["t"] = f.times;
+         j["f"] = f.values;
+       }},
+      {"expression",
+       TimeFunction::Kind::kExpression,
+       {"f", "df", "ddf"},
+       [](const ObjectReader& r) {
+         return TimeFunction::Expression(r.String("f"), r.String("df", std::string()), r.String("ddf", std::string()));
+       },
+       [](const TimeFunction& f, ojson& j) {
+         j["f"] = f.expression;
+         if (!f.rate_expression.empty()) j["df"] = f.rate_expression;
+         if (!f.acceleration_expression.empty()) j["ddf"] = f.acceleration_expression;
+       }},
   };
   return kinds;
 }
@@ -439,14 +479,17 @@ TimeFunction ReadTimeFunction(const ObjectReader& parent, std::string_view key) 
   if (!parent.Has(key)) return TimeFunction::Constant();
   const std::string path = parent.Path(key);
   const json& j = parent.Required(key, "a time function");
-  if (!j.is_object())
-    FailType(path, j, "an object {\"type\": \"constant\"} or {\"type\": \"ramp\", \"t0\": s, \"t1\": s}");
+  if (!j.is_object()) FailType(path, j, "an object with \"type\": one of " + JoinNames(KindNames(TimeFunctionTable())));
   const TimeFunctionKind& kind =
       *FindKind(TimeFunctionTable(), json_io::PeekChoice(j, path, "type", KindNames(TimeFunctionTable())));
   std::vector<std::string_view> keys = {"type"};
   keys.insert(keys.end(), kind.keys.begin(), kind.keys.end());
-  const TimeFunction f = kind.read(ObjectReader(j, path, keys));
-  Prefixed(path, [&]() { Validate(f); });
+  const ObjectReader r(j, path, keys);
+  TimeFunction f;
+  Prefixed(path, [&]() {
+    f = kind.read(r);
+    Validate(f);
+  });
   return f;
 }
 

@@ -37,7 +37,8 @@ inline constexpr double kFdStep = 1e-6;
 // scale max(1, largest entry); well above the ~1e-10 round-off.
 inline constexpr double kFdRelTolerance = 1e-7;
 // Time step of the second difference in t [s]: round-off 4 eps |Phi| / h^2 ~ 1e-9, and Phi is
-// exactly quadratic in t along the trajectory for constraints linear in q (no truncation).
+// exactly quadratic in t along the trajectory for constraints linear in q whose explicit time
+// dependence is at most quadratic (otherwise ConstraintCase::phi_tttt bounds the truncation).
 inline constexpr double kFdTimeStep = 1e-3;
 // Relative tolerance of the second difference, on the scale max(1, |q| + |v| + |a|).
 inline constexpr double kFd2RelTolerance = 1e-6;
@@ -139,6 +140,9 @@ struct ConstraintCase {
   Eigen::VectorXd v_consistent;    // Phi_q v + Phi_t = 0 at q_consistent
   Instant at;
   bool rheonomic = false;  // false: Phi_t = 0 and, if linear, gamma = 0 are required
+  // Bound on |d^4 Phi / dt^4| at fixed q within kFdTimeStep of at.t: the second difference in
+  // CheckGamma is exact to h^2 / 12 times it.
+  double phi_tttt = 0.0;
 };
 
 // dofs() sorted, unique, each inside the 12 coordinates of one of nodes(); size() > 0.
@@ -206,7 +210,7 @@ inline void CheckPhiT(const Constraint& c, const Eigen::VectorXd& q, const Insta
 
 // gamma through d^2/dt^2 Phi(q(t), t) = Phi_q a - gamma along q(t) = q + (t - t0) v + (t - t0)^2 a / 2.
 inline void CheckGamma(const Constraint& c, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                       const Eigen::VectorXd& a, const Instant& at) {
+                       const Eigen::VectorXd& a, const Instant& at, double phi_tttt) {
   const Eigen::VectorXd gamma = EvalGamma(c, q, v, at);
   ASSERT_TRUE(gamma.allFinite()) << "CalcGamma left entries unset";
   const double h = kFdTimeStep;
@@ -216,7 +220,8 @@ inline void CheckGamma(const Constraint& c, const Eigen::VectorXd& q, const Eige
       (h * h);
   const Eigen::VectorXd expected = EvalJacobian(c, q, at) * Gather(c, a) - gamma;
   const double scale = std::max(1.0, MaxAbs(q) + MaxAbs(v) + MaxAbs(a));
-  EXPECT_LE(MaxAbs(d2 - expected), kFd2RelTolerance * scale) << "d2Phi/dt2 " << d2.transpose();
+  const double truncation = h * h / 12.0 * phi_tttt;
+  EXPECT_LE(MaxAbs(d2 - expected), kFd2RelTolerance * scale + truncation) << "d2Phi/dt2 " << d2.transpose();
 }
 
 // All generic checks of one constraint.
@@ -240,8 +245,8 @@ inline void CheckConstraint(const Constraint& c, const ConstraintCase& k) {
   }
   // gamma along trajectories through the consistent state and a random one.
   const Eigen::VectorXd v_random = RandomCoordinates(rng), a_random = RandomCoordinates(rng);
-  CheckGamma(c, k.q_consistent, k.v_consistent, a_random, k.at);
-  CheckGamma(c, q_random, v_random, a_random, k.at);
+  CheckGamma(c, k.q_consistent, k.v_consistent, a_random, k.at, k.phi_tttt);
+  CheckGamma(c, q_random, v_random, a_random, k.at, k.phi_tttt);
   // Linear: constant Phi_q.
   if (c.is_linear()) {
     EXPECT_LE(MaxAbs(EvalJacobian(c, q_random, k.at) - EvalJacobian(c, k.q_consistent, k.at)), 0.0);

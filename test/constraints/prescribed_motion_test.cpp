@@ -3,7 +3,9 @@
 // argument validation.
 #include "constraints/prescribed_motion.hpp"
 
+#include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -26,12 +28,23 @@ double Target(const Constraint& motion, const Instant& at) {
   return -test::EvalPhi(motion, Eigen::VectorXd::Zero(test::kTestNodes * kNodeDofs), at)(0);
 }
 
-TEST(PrescribedMotion, PassesGenericChecksForRampAndConstant) {
+TEST(PrescribedMotion, PassesGenericChecksForEveryKindOfTimeFunction) {
   std::mt19937 rng(10);
-  // Inside the ramp (f' != 0) with a partial load factor, after it, and a constant function.
-  const Instant instants[] = {{0.7, 0.6}, {1.5, 1.0}, {0.3, 1.0}};
-  const TimeFunction functions[] = {kRamp, kRamp, TimeFunction::Constant()};
-  for (int i = 0; i < 3; ++i) {
+  // Inside the ramp (f' != 0) with a partial load factor, after it, a constant function, and
+  // functions with f'' != 0 (the time derivatives of Phi_t enter the acceleration level).
+  const Instant instants[] = {{0.7, 0.6}, {1.5, 1.0}, {0.3, 1.0}, {0.45, 1.0}, {0.8, 1.0}, {0.3, 1.0}, {0.6, 1.0}};
+  const TimeFunction functions[] = {kRamp,
+                                    kRamp,
+                                    TimeFunction::Constant(),
+                                    TimeFunction::Harmonic(0.8, 1.5, 0.3, 0.1),
+                                    TimeFunction::SmoothStep(0.2, 1.2),
+                                    TimeFunction::Table({0.0, 0.5, 1.0}, {0.0, 1.0, 0.4}),
+                                    TimeFunction::Expression("t^3")};
+  // Largest |f''''|: A w^4 for the harmonic, 360 / (t1 - t0)^4 for the quintic step, 0 for the
+  // piecewise cubic table and t^3.
+  const double w = 2.0 * std::numbers::pi * 1.5;
+  const double f_tttt[] = {0.0, 0.0, 0.0, 0.8 * w * w * w * w, 360.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < std::size(functions); ++i) {
     const std::unique_ptr<Constraint> motion_owner =
         MakePrescribedMotion(kNode, kComponent, kQ0, kAmplitude, functions[i]);
     const Constraint& motion = *motion_owner;
@@ -39,6 +52,7 @@ TEST(PrescribedMotion, PassesGenericChecksForRampAndConstant) {
     test::ConstraintCase k;
     k.at = at;
     k.rheonomic = true;
+    k.phi_tttt = at.scale * std::abs(kAmplitude) * f_tttt[i];
     // Consistent: the coordinate on its target, moving at its prescribed rate.
     const int dof = NodeDof(kNode, kComponent);
     k.q_consistent = test::RandomCoordinates(rng);

@@ -232,6 +232,31 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
          j["loads"][0]["function"] = {{"type", "ramp"}, {"t0", 1}, {"t1", 0}};
        },
        "loads[0].function.t1: t1 = 0 s: must be > t0 = 1 s"},
+      {"unknown function kind",
+       [](json& j) {
+         j["loads"][0]["function"] = {{"type", "sine"}};
+       },
+       "loads[0].function.type: 'sine', expected one of: constant, ramp, harmonic, smooth-step, table, expression"},
+      {"negative frequency",
+       [](json& j) {
+         j["loads"][0]["function"] = {{"type", "harmonic"}, {"amplitude", 1}, {"frequency", -3}};
+       },
+       "loads[0].function.frequency: frequency = -3 Hz: must be >= 0"},
+      {"table out of order",
+       [](json& j) {
+         j["loads"][0]["function"] = {{"type", "table"}, {"t", {0, 2, 1}}, {"f", {0, 1, 2}}};
+       },
+       "loads[0].function.t[2]: t[2] = 1 s"},
+      {"table lengths",
+       [](json& j) {
+         j["loads"][0]["function"] = {{"type", "table"}, {"t", {0, 1, 2}}, {"f", {0, 1}}};
+       },
+       "loads[0].function.t: table t has 3 times and f 2 values: must be as many"},
+      {"expression syntax",
+       [](json& j) {
+         j["loads"][0]["function"] = {{"type", "expression"}, {"f", "sin(t"}};
+       },
+       "loads[0].function.f: expression f = 'sin(t': "},
       {"static settings", [](json& j) { j["analysis"]["load_steps"] = 0; },
        "analysis.load_steps: load_steps = 0: must be >= 1"},
       {"ida settings",
