@@ -2,6 +2,7 @@
 #pragma once
 
 #include "constraints/clamp.hpp"
+#include "constraints/joints.hpp"
 #include "constraints/node_spherical.hpp"
 #include "constraints/node_weld.hpp"
 #include "constraints/prescribed_motion.hpp"

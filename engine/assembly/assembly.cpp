@@ -318,7 +318,6 @@ void Assembly::AssignMass(double wM, const BlockValues& kvals) const {
 
 void Assembly::AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& lambda,
                                     double w, const BlockValues& kvals) const {
-  (void)at;
   const auto& constraints = model_.constraints();
   for (std::size_t c = 0; c < constraints.size(); ++c) {
     const Constraint& con = *constraints[c];
@@ -328,7 +327,7 @@ void Assembly::AddConstraintHessian(const Instant& at, const Eigen::VectorXd& q,
     const ConstraintVector x = GatherConstraint(con, q);
     const ConstraintVector lambda_c = lambda.segment(constraint_offset_[c], con.size());
     ConstraintSquare h = ConstraintSquare::Zero(nd, nd);
-    con.AddHessian(x, lambda_c, w, h);
+    con.AddHessian(x, at, lambda_c, w, h);
     for (Index j = 0; j < nd; ++j) {
       double* column = kvals.column(dofs[static_cast<std::size_t>(j)]);
       for (Index i = 0; i < nd; ++i) column[constraint_h_slots_[c][static_cast<std::size_t>(j * nd + i)]] += h(i, j);
@@ -374,25 +373,28 @@ void Assembly::CalcConstraintJacobian(const Instant& at, const Eigen::VectorXd& 
 
 void Assembly::CalcVelocityConstraintJacobian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                               std::span<double> gq_vals) const {
-  (void)at;
   const auto& constraints = model_.constraints();
   for (std::size_t c = 0; c < constraints.size(); ++c) {
     const Constraint& con = *constraints[c];
     const std::vector<Index>& slots = constraint_g_slots_[c];
-    if (con.is_linear()) {
+    if (con.is_linear() && !con.phi_t_depends_on_q()) {
       for (Index slot : slots) gq_vals[slot] = 0.0;
       continue;
     }
-    // Row i of (G v)_q is (H_i v)^T with H_i the Hessian of Phi_i (AddHessian with lambda = e_i).
+    // Row i of (G v)_q is (H_i v)^T with H_i the Hessian of Phi_i (AddHessian with lambda = e_i),
+    // and (Phi_t)_q adds to it.
     const auto nd = static_cast<Index>(con.dofs().size());
     const ConstraintVector x = GatherConstraint(con, q), xdot = GatherConstraint(con, v);
     ConstraintRows gq(con.size(), nd);
-    for (int row = 0; row < con.size(); ++row) {
-      ConstraintVector unit = ConstraintVector::Zero(con.size());
-      unit(row) = 1.0;
-      ConstraintSquare h = ConstraintSquare::Zero(nd, nd);
-      con.AddHessian(x, unit, 1.0, h);
-      gq.row(row) = (h * xdot).transpose();
+    con.CalcPhiTJacobian(x, at, gq);
+    if (!con.is_linear()) {
+      for (int row = 0; row < con.size(); ++row) {
+        ConstraintVector unit = ConstraintVector::Zero(con.size());
+        unit(row) = 1.0;
+        ConstraintSquare h = ConstraintSquare::Zero(nd, nd);
+        con.AddHessian(x, at, unit, 1.0, h);
+        gq.row(row) += (h * xdot).transpose();
+      }
     }
     const double* values = gq.data();
     for (std::size_t k = 0; k < slots.size(); ++k) gq_vals[slots[k]] = values[k];

@@ -76,8 +76,8 @@ class Assembly {
   // gvals = Phi_q(q) in g_pattern() order (overwritten).
   void CalcConstraintJacobian(const Instant& at, const Eigen::VectorXd& q, std::span<double> gvals) const;
 
-  // gq_vals = (Phi_q v)_q in g_pattern() order (overwritten): row i is v^T d^2 Phi_i / dq^2,
-  // zero for linear constraints.
+  // gq_vals = (Phi_q v + Phi_t)_q in g_pattern() order (overwritten): row i is
+  // v^T d^2 Phi_i / dq^2 + d(Phi_t,i)/dq, zero for linear constraints without a drive.
   void CalcVelocityConstraintJacobian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                       std::span<double> gq_vals) const;
 

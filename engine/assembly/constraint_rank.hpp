@@ -1,6 +1,6 @@
 // Detection of redundant or conflicting constraints: Phi_q must have full row rank at the
 // configuration where an analysis starts, otherwise the multipliers are not unique and the
-// KKT matrices are singular (docs/theory.md §5.3).
+// KKT matrices are singular (docs/theory.md §5.4).
 #pragma once
 
 #include <Eigen/Core>

@@ -114,7 +114,7 @@ bool GglSystem::Jacobian(double t, double cj, const Eigen::Ref<const Eigen::Vect
   bool ok = eom_.AddTangent(at, q_, v_, lambda_, 1.0, 0.0, 0.0, system_.Placed(kVq, values));
   ok = eom_.SetTangent(at, q_, v_, lambda_, 0.0, 1.0, cj, system_.Placed(kVv, values)) && ok;
   system_.Scatter(kVlambda, 1.0, gvals, values);
-  // Row blocks F_lam: G; F_mu: (G v)_q, G.
+  // Row blocks F_lam: G; F_mu: (G v + Phi_t)_q, G.
   system_.Scatter(kLambdaQ, 1.0, gvals, values);
   assembly().CalcVelocityConstraintJacobian(at, q_, v_, gq_vals_);
   system_.Scatter(kMuQ, 1.0, gq_vals_, values);

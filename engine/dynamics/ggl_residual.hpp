@@ -8,8 +8,8 @@
 //   [ cj I + (G^T mu)_q       -I            0     G^T ]
 //   [ K_t + (G^T lambda)_q    cj M + C_t    G^T   0   ]
 //   [ G                       0             0     0   ]
-//   [ (G v)_q                 G             0     0   ]
-// (Phi_t is taken independent of q: true for every constraint kind of constraints/.)
+//   [ (G v + Phi_t)_q         G             0     0   ]
+// ((Phi_t)_q is nonzero for a drive whose axis moves with the bodies.)
 #pragma once
 
 #include <span>

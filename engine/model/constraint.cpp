@@ -24,6 +24,8 @@ Constraint::Constraint(std::string kind, std::string description, int size, std:
 
 void Constraint::CalcPhiT(const ConstVecRef&, const Instant&, VecRef phi_t) const { phi_t.setZero(); }
 
-void Constraint::AddHessian(const ConstVecRef&, const ConstVecRef&, double, MatRef) const {}
+void Constraint::CalcPhiTJacobian(const ConstVecRef&, const Instant&, MatRef G_t) const { G_t.setZero(); }
+
+void Constraint::AddHessian(const ConstVecRef&, const Instant&, const ConstVecRef&, double, MatRef) const {}
 
 }  // namespace ancf

@@ -3,6 +3,7 @@
 //   Phi(x, t)                       size() equations, written as lengths where possible,
 //   Phi_q = dPhi/dx                 a dense size() x dofs().size() block,
 //   Phi_t                           (rheonomic constraints only),
+//   (Phi_t)_x                       (a drive whose Phi_t depends on x),
 //   gamma = -(Phi_q v)_q v - 2 Phi_qt v - Phi_tt   so that Phi_q a = gamma,
 //   AddHessian: H += w d(Phi_q^T lambda)/dx      (zero for linear constraints).
 // Rheonomic terms are multiplied by Instant::scale, the static load factor (1 in dynamics).
@@ -47,8 +48,10 @@ class Constraint {
   const std::vector<int>& dofs() const { return dofs_; }
   // Nodes it refers to (for model validation).
   const std::vector<int>& nodes() const { return nodes_; }
-  // True when Phi is linear in q (constant Phi_q, zero Hessian).
+  // True when Phi is linear in q (Phi_q independent of q, zero Hessian).
   virtual bool is_linear() const = 0;
+  // True when Phi_t depends on q (a drive about a moving axis).
+  virtual bool phi_t_depends_on_q() const { return false; }
 
   // phi = Phi(x, at); phi has size() entries.
   virtual void CalcPhi(const ConstVecRef& x, const Instant& at, VecRef phi) const = 0;
@@ -56,10 +59,12 @@ class Constraint {
   virtual void CalcJacobian(const ConstVecRef& x, const Instant& at, MatRef G) const = 0;
   // phi_t = dPhi/dt; zero unless rheonomic.
   virtual void CalcPhiT(const ConstVecRef& x, const Instant& at, VecRef phi_t) const;
+  // G_t = d(Phi_t)/dx, size() x dofs().size(), overwritten; zero unless phi_t_depends_on_q().
+  virtual void CalcPhiTJacobian(const ConstVecRef& x, const Instant& at, MatRef G_t) const;
   // gamma = -(Phi_q xdot)_q xdot - 2 Phi_qt xdot - Phi_tt.
   virtual void CalcGamma(const ConstVecRef& x, const ConstVecRef& xdot, const Instant& at, VecRef gamma) const = 0;
   // H += w d(Phi_q^T lambda)/dx, H is dofs().size() square; nothing for linear constraints.
-  virtual void AddHessian(const ConstVecRef& x, const ConstVecRef& lambda, double w, MatRef H) const;
+  virtual void AddHessian(const ConstVecRef& x, const Instant& at, const ConstVecRef& lambda, double w, MatRef H) const;
 
  protected:
   // Throws std::invalid_argument when size or the number of dofs exceeds the limits above.

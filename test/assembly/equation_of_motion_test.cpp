@@ -44,7 +44,7 @@ class Distance final : public Constraint {
   void CalcGamma(const ConstVecRef&, const ConstVecRef& v, const Instant&, VecRef gamma) const override {
     gamma(0) = -v.squaredNorm() / l_;
   }
-  void AddHessian(const ConstVecRef&, const ConstVecRef& lambda, double w, MatRef H) const override {
+  void AddHessian(const ConstVecRef&, const Instant&, const ConstVecRef& lambda, double w, MatRef H) const override {
     H += (w * lambda(0) / l_) * Eigen::MatrixXd::Identity(3, 3);
   }
   mutable int jacobian_calls = 0;

@@ -9,4 +9,5 @@ target_sources(ancfdae_tests PRIVATE
   node_weld_test.cpp
   prescribed_motion_test.cpp
   constraint_kinds_test.cpp
+  joints_test.cpp
 )

@@ -186,7 +186,7 @@ inline void CheckHessian(const Constraint& c, const Eigen::VectorXd& q, const In
   Eigen::MatrixXd H0(n, n);
   for (Eigen::Index i = 0; i < H0.size(); ++i) H0(i) = u(rng);
   Eigen::MatrixXd H = H0;
-  c.AddHessian(Gather(c, q), lambda, w, H);
+  c.AddHessian(Gather(c, q), at, lambda, w, H);
   Eigen::MatrixXd H_fd(n, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     Eigen::VectorXd qp = q, qm = q;

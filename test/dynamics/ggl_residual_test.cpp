@@ -36,6 +36,46 @@ Model PendulumWithJoints(double damping = 1e-3) {
   return model;
 }
 
+// Two beams joined by a revolute joint that a time function drives (a bilinear constraint whose
+// Phi_t depends on q), the second beam held at a distance from a ground point.
+Model DrivenLinkage() {
+  Model model;
+  TaperedBeamSpec first, second;
+  first.name = "first";
+  first.elements = 2;
+  second.name = "second";
+  second.elements = 2;
+  second.start = Vec3(1.0, 0.0, 0.0);
+  second.axis = Vec3(0.0, 1.0, 0.0);
+  second.y_axis = Vec3(-1.0, 0.0, 0.0);
+  model.AddTaperedBeam(first);
+  model.AddTaperedBeam(second);
+  const auto side = [&](int node) {
+    JointSide s;
+    s.node = node;
+    s.q0 = model.node_reference(node);
+    s.name = "node " + std::to_string(node);
+    return s;
+  };
+  model.AddConstraint(MakeClamp(0, model.node_reference(0)));
+  JointSpec drive;
+  drive.type = JointType::kRevolute;
+  drive.node = side(3);
+  drive.to = side(2);
+  drive.point = Vec3(1.0, 0.0, 0.0);
+  drive.axis = Vec3(0.0, 0.0, 1.0);
+  drive.driven = true;
+  drive.drive = TimeFunction::Harmonic(0.3, 2.0, 0.0, 0.0);
+  model.AddConstraint(MakeJoint(drive));
+  JointSpec distance;
+  distance.type = JointType::kDistance;
+  distance.node = side(5);
+  distance.point = Vec3(2.0, 1.0, 0.0);
+  model.AddConstraint(MakeJoint(distance));
+  model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
+  return model;
+}
+
 TEST(GglResidual, VanishesAtConsistentInitialValues) {
   const Model model = PendulumWithJoints();
   const Assembly assembly(model);
@@ -53,9 +93,10 @@ TEST(GglResidual, VanishesAtConsistentInitialValues) {
 }
 
 TEST(GglResidual, JacobianMatchesFiniteDifferences) {
-  for (const double damping : {1e-3, 0.0}) {
-    SCOPED_TRACE(damping);
-    const Model model = PendulumWithJoints(damping);
+  // A damped and an undamped pendulum, and the driven linkage.
+  for (int variant = 0; variant < 3; ++variant) {
+    SCOPED_TRACE(variant);
+    const Model model = variant < 2 ? PendulumWithJoints(variant == 0 ? 1e-3 : 0.0) : DrivenLinkage();
     const Assembly assembly(model);
     GglSystem ggl(assembly);
     const int N = ggl.size();
