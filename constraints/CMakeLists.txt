@@ -10,6 +10,5 @@ target_sources(ancfdae_engine PRIVATE
   node_spherical.cpp
   node_weld.cpp
   prescribed_motion.cpp
-  bilinear_constraint.cpp
   joints.cpp
 )

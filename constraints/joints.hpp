@@ -25,8 +25,8 @@
 #include <string_view>
 #include <vector>
 
-#include "constraints/bilinear_constraint.hpp"
 #include "constraints/common.hpp"
+#include "engine/model/bilinear_constraint.hpp"
 
 namespace ancf {
 

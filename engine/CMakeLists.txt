@@ -14,6 +14,8 @@ add_library(ancfdae_engine
   model/time_function.cpp
   model/loads.cpp
   model/constraint.cpp
+  model/bilinear_constraint.cpp
+  model/rigid_body.cpp
   model/model.cpp
   model/kinematics.cpp
   theory/beam_theory.cpp

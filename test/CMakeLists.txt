@@ -14,6 +14,7 @@ add_executable(ancfdae_tests
   linalg/kkt_system_test.cpp
   model/model_test.cpp
   model/time_function_test.cpp
+  model/rigid_body_test.cpp
   statics/statics_test.cpp
   statics/enhanced_validation_test.cpp
   theory/beam_theory_test.cpp
@@ -26,6 +27,7 @@ add_executable(ancfdae_tests
   dynamics/generalized_alpha_test.cpp
   dynamics/ggl_residual_test.cpp
   dynamics/ida_test.cpp
+  dynamics/rigid_body_dynamics_test.cpp
   dynamics/integrator_crosscheck_test.cpp
   modal/modal_test.cpp
   analysis/analysis_test.cpp

@@ -143,6 +143,18 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
     model_.elements()[el].element.CalcMass(M);
     ScatterElement(static_cast<int>(el), M, mass_values_);
   }
+  // Nodal masses: J (x) I3 on the node's block.
+  for (const NodalMass& nodal : model_.nodal_masses()) {
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; b < 4; ++b) {
+        if (nodal.J(a, b) == 0.0) continue;
+        for (int i = 0; i < 3; ++i) {
+          mass_values_[static_cast<std::size_t>(
+              qq_.Find(NodeDof(nodal.node, 3 * a + i), NodeDof(nodal.node, 3 * b + i)))] += nodal.J(a, b);
+        }
+      }
+    }
+  }
 }
 
 Vec24 Assembly::Gather(const Eigen::VectorXd& q, int element) const {
@@ -211,6 +223,10 @@ void Assembly::MultiplyMass(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::R
       return 0;
     });
   }
+  for (const NodalMass& nodal : model_.nodal_masses()) {
+    const Eigen::Matrix<double, 3, 4> X = x.segment<12>(NodeDof(nodal.node, 0)).reshaped(3, 4);
+    y.segment<12>(NodeDof(nodal.node, 0)) += (X * nodal.J).reshaped();
+  }
 }
 
 bool Assembly::CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> Q) const {
@@ -223,6 +239,9 @@ bool Assembly::CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, E
       for (int k = 0; k < kShapeFunctions; ++k) {
         Q.segment<3>(NodeDof(e.nodes[k / 4], 3 * (k % 4))) += shape(k) * g;
       }
+    }
+    for (const NodalMass& nodal : model_.nodal_masses()) {
+      for (int k = 0; k < 4; ++k) Q.segment<3>(NodeDof(nodal.node, 3 * k)) += nodal.J(k, 0) * g;
     }
   }
   // Dead nodal forces on positions.
@@ -423,6 +442,9 @@ double Assembly::GravityPotential(const Instant& at, const Eigen::VectorXd& q) c
       const Vec8& shape = e.element.gravity_shape();
       for (int k = 0; k < kShapeFunctions; ++k)
         V -= shape(k) * g.dot(q.segment<3>(NodeDof(e.nodes[k / 4], 3 * (k % 4))));
+    }
+    for (const NodalMass& nodal : model_.nodal_masses()) {
+      for (int k = 0; k < 4; ++k) V -= nodal.J(k, 0) * g.dot(q.segment<3>(NodeDof(nodal.node, 3 * k)));
     }
   }
   return V;

@@ -41,9 +41,10 @@ class Assembly {
   int constraint_offset(int c) const { return constraint_offset_[static_cast<std::size_t>(c)]; }
   const CscPattern& qq_pattern() const { return qq_; }
   const CscPattern& g_pattern() const { return g_; }
-  // The mass matrix values in qq_pattern() order (constant for ANCF).
+  // The mass matrix values in qq_pattern() order (constant: ANCF elements and nodal masses).
   std::span<const double> mass_values() const { return mass_values_; }
-  // y = M x, element by element from the 8 x 8 shape mass blocks (M_e = m_e (x) I3): the same
+  // y = M x, element by element from the 8 x 8 shape mass blocks (M_e = m_e (x) I3), then the
+  // nodal masses (J (x) I3): the same
   // product as View(qq_pattern(), mass_values()) * x up to round-off, without streaming the
   // sparse values and indices, and bitwise identical for every thread count.
   void MultiplyMass(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;

@@ -9,9 +9,10 @@ namespace ancf {
 ReferenceScales Scales(const Assembly& assembly, const Instant& loads) {
   const Model& model = assembly.model();
   ReferenceScales s;
-  // Length: the longest body.
+  // Length: the longest beam, or twice the largest rigid body's length (RigidBodyLength).
   double length = 0.0;
   for (const Body& b : model.bodies()) length = std::max(length, b.spec.length);
+  for (const RigidBody& b : model.rigid_bodies()) length = std::max(length, 2.0 * RigidBodyLength(b.spec));
   s.length = length > 0.0 ? length : 1.0;
   // Velocity: free fall over L under the net gravity.
   Vec3 g = Vec3::Zero();

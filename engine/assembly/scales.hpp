@@ -1,6 +1,6 @@
 // Reference scales of a model (docs/theory.md §6.5), one definition for every solver: the units
 // in which its tolerances and scalings are relative.
-//   length L [m]            the longest body
+//   length L [m]            the longest beam, or twice the largest rigid body's length
 //   velocity V [m/s]        sqrt(|g| L) under the net gravity g = sum of the gravity loads,
 //                           else L / (1 s)
 //   force F [N]             the larger of the weight m |g| and the largest component of the

@@ -2,6 +2,7 @@
 #include "engine/dynamics/ida_integrator.hpp"
 #include "engine/base/errors.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <ida/ida.h>
 #include <ida/ida_ls.h>
@@ -201,10 +203,14 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
     auto ide = sundials::AsEigen(id.get()), at = sundials::AsEigen(atol.get());
     ide.head(2 * n).setOnes();
     ide.tail(2 * m).setZero();
-    // Slope rates out of the error test unless asked for (see IdaSettings::slope_rate_error_test).
+    // Beam slope rates out of the error test unless asked for (see
+    // IdaSettings::slope_rate_error_test); a rigid body's axis rates, its angular velocity,
+    // always in.
     if (!settings.slope_rate_error_test) {
+      std::vector<bool> rigid(static_cast<std::size_t>(model.num_nodes()), false);
+      for (const RigidBody& body : model.rigid_bodies()) rigid[static_cast<std::size_t>(body.node)] = true;
       for (int i = 0; i < n; ++i) {
-        if (IsSlope(i)) ide(n + i) = 0.0;
+        if (IsSlope(i) && !rigid[static_cast<std::size_t>(i / kNodeDofs)]) ide(n + i) = 0.0;
       }
     }
     for (int i = 0; i < n; ++i) {
@@ -231,6 +237,26 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   if (settings.min_step > 0.0) Check(IDASetMinStep(ida.get(), settings.min_step), "IDASetMinStep");
   Check(IDASetStopTime(ida.get(), dyn.t_end), "IDASetStopTime");
   Check(IDASetDeltaCjLSetup(ida.get(), settings.delta_cj), "IDASetDeltaCjLSetup");
+  // The first step: IDA's own guess 0.5 / ||y'|| makes the first-order change one error weight,
+  // which for a body that starts moving fast (a spinning rigid body: ||y'|| ~ w / rtol) is orders
+  // of magnitude below the step the error test accepts; there the index-2 multipliers are
+  // ill-conditioned (their Newton corrections grow like cj = 1/h times the round-off of the
+  // velocity constraint) and the corrector fails. The step whose second-order term
+  // h^2 ||q''|| / 2 is one weight (the local error of the first BDF step) is used instead,
+  // at most 1e-3 of the run and max_step.
+  {
+    const auto at = sundials::AsEigen(atol.get());
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double weighted = s0.a(i) / (rtol * std::abs(s0.q(i)) + at(i));
+      sum += weighted * weighted;
+    }
+    const double a_norm = std::sqrt(sum / n);
+    double h0 = 1e-3 * (dyn.t_end - dyn.t0);
+    if (a_norm > 0.0) h0 = std::min(h0, std::sqrt(2.0 / a_norm));
+    if (settings.max_step > 0.0) h0 = std::min(h0, settings.max_step);
+    Check(IDASetInitStep(ida.get(), h0), "IDASetInitStep");
+  }
   sundials::Matrix J;
   sundials::LinearSolver ls;
   if (problem.dense) {

@@ -40,7 +40,8 @@ struct IdaSettings {
   LinearSolver linear_solver = LinearSolver::kAuto;
   int dense_threshold = 120;       // kAuto: dense LU up to this many unknowns (2 n + 2 m), KLU above
   bool output_every_step = false;  // also sample at every internal step
-  // Keep the rates of the slope coordinates in IDA's local error test. Off by default (they get
+  // Keep the rates of the beams' slope coordinates in IDA's local error test (a rigid body's
+  // axis rates, its angular velocity, always are). Off by default (they get
   // id = 0, like the algebraic variables; their accuracy follows from the slopes, which stay in
   // the test, through q' = v): a beam released from rest vibrates, and resolving the slope rates
   // of those vibrations to rtol costs far more steps. Measured on the steel pendulum (4

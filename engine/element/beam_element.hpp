@@ -12,7 +12,7 @@
 // enhanced one (Formulation::kEnhanced) replaces the isotropic law by the Voigt split D0 (full
 // rule) + Dv (beam axis) of material.hpp, both of the form S = Lambda tr(E) I + 2 M o E, and
 // Kelvin-Voigt damping (S += alpha S(dE/dt)) in both.
-// Mass M = (int rho s s^T dV) (x) I3 and gravity (int rho s dV) (x) g (docs/theory.md §4.1-4.2).
+// Mass M = (int rho s s^T dV) (x) I3 and gravity (int rho s dV) (x) g (docs/theory.md §4.1, 4.3).
 #pragma once
 
 #include <memory>

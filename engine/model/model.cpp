@@ -127,6 +127,26 @@ int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
   return static_cast<int>(bodies_.size()) - 1;
 }
 
+int Model::AddRigidBody(const RigidBodySpec& spec) {
+  ancf::Validate(spec);
+  RigidBody body{spec.name, spec, num_nodes(), RigidBodyFrame(spec)};
+  reference_.conservativeResize(reference_.size() + kNodeDofs);
+  reference_.segment<3>(NodeDof(body.node, kPosition)) = spec.position;
+  reference_.segment<3>(NodeDof(body.node, kSlopeX)) = body.frame.col(0);
+  reference_.segment<3>(NodeDof(body.node, kSlopeY)) = body.frame.col(1);
+  reference_.segment<3>(NodeDof(body.node, kSlopeZ)) = body.frame.col(2);
+  nodal_masses_.push_back({body.node, RigidBodyMassBlock(spec)});
+  AddConstraint(MakeRigidity(spec, body.node));
+  rigid_bodies_.push_back(std::move(body));
+  return static_cast<int>(rigid_bodies_.size()) - 1;
+}
+
+void Model::AddPointMass(int node, double mass) {
+  NodalMass point{node, Eigen::Matrix4d::Zero()};
+  point.J(0, 0) = mass;
+  nodal_masses_.push_back(point);
+}
+
 int Model::AddConstraint(std::unique_ptr<Constraint> constraint) {
   if (!constraint) throw std::invalid_argument("constraint: must not be null");
   constraints_.push_back(std::move(constraint));
@@ -136,11 +156,14 @@ int Model::AddConstraint(std::unique_ptr<Constraint> constraint) {
 double Model::mass() const {
   double m = 0.0;
   for (const ModelElement& e : elements_) m += e.element.mass();
+  for (const NodalMass& nodal : nodal_masses_) m += nodal.J(0, 0);
   return m;
 }
 
 void Model::Validate() const {
-  if (elements_.empty()) throw std::invalid_argument("model: has no elements; add at least one beam");
+  if (elements_.empty() && rigid_bodies_.empty()) {
+    throw std::invalid_argument("model: has no bodies; add at least one beam or rigid body");
+  }
   const int n = num_nodes();
   auto check_node = [n](int node, const std::string& what) {
     if (node < 0 || node >= n) {
@@ -148,7 +171,8 @@ void Model::Validate() const {
                                   std::to_string(n - 1) + ")");
     }
   };
-  // Constraints: nodes and coordinates exist, no two of the same kind on the same coordinates.
+  // Constraints: nodes and coordinates exist, no two alike (same kind and description) on the
+  // same coordinates.
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
     const Constraint& con = *constraints_[c];
     const std::string what = "constraint " + std::to_string(c) + " (" + con.Describe() + ")";
@@ -162,10 +186,18 @@ void Model::Validate() const {
       std::vector<int> a = con.dofs(), b = other.dofs();
       std::sort(a.begin(), a.end());
       std::sort(b.begin(), b.end());
-      if (other.kind() == con.kind() && a == b) {
+      if (other.kind() == con.kind() && a == b && other.Describe() == con.Describe()) {
         throw std::invalid_argument(what + " duplicates constraint " + std::to_string(d) + " (" + other.Describe() +
                                     ")");
       }
+    }
+  }
+  for (std::size_t i = 0; i < nodal_masses_.size(); ++i) {
+    const NodalMass& nodal = nodal_masses_[i];
+    const std::string what = "point mass " + std::to_string(i);
+    check_node(nodal.node, what);
+    if (!(std::isfinite(nodal.J(0, 0)) && nodal.J(0, 0) > 0.0)) {
+      throw InvalidParameter("mass", what + " mass = " + FormatNumber(nodal.J(0, 0)) + " kg: must be > 0");
     }
   }
   // Loads: existing nodes, finite values, valid time functions.

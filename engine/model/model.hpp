@@ -1,6 +1,6 @@
-// The multibody model (docs/library.md, section 3): nodes with 12 coordinates, bodies meshed with tapered ANCF
-// beam elements sharing nodes, constraints, and loads. Built by Add* calls, then checked once by
-// Validate(); analyses read it as const.
+// The multibody model (docs/library.md, section 3): nodes with 12 coordinates, beams meshed with
+// tapered ANCF elements sharing nodes, rigid bodies (one node each), point masses, constraints,
+// and loads. Built by Add* calls, then checked once by Validate(); analyses read it as const.
 #pragma once
 
 #include <array>
@@ -13,6 +13,7 @@
 #include "engine/element/beam_element.hpp"
 #include "engine/model/constraint.hpp"
 #include "engine/model/loads.hpp"
+#include "engine/model/rigid_body.hpp"
 
 namespace ancf {
 
@@ -49,6 +50,21 @@ struct Body {
   Mat3 frame;                 // reference frame (axis, y, z) as columns
 };
 
+struct RigidBody {
+  std::string name;
+  RigidBodySpec spec;
+  int node;    // its node [r, u, v, w]
+  Mat3 frame;  // body axes at the reference as columns
+};
+
+// A constant mass on one node's coordinates: M += J (x) I3 on the node's four vectors, gravity
+// Q_k += J(k, 0) g on vector k (J symmetric positive semi-definite; [kg] on r, [kg m^2] on the
+// axes). A rigid body's is Jbar; a point mass m on a node is m on r alone.
+struct NodalMass {
+  int node = 0;
+  Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
+};
+
 struct ModelElement {
   BeamElement element;
   int body;
@@ -64,13 +80,19 @@ class Model {
   // Add a tapered beam; returns its body index. Throws InvalidParameter on a bad spec, its key
   // that of the spec's field ("length", "section.a0", "quadrature[0]"; the material's "E", ...).
   int AddTaperedBeam(const TaperedBeamSpec& spec);
+  // Add a rigid body: a node [r, u, v, w] at its reference position and axes, its mass, and its
+  // rigidity constraint (kind "rigid-body"); returns its index in rigid_bodies(). Throws
+  // InvalidParameter on a bad spec (Validate(RigidBodySpec)).
+  int AddRigidBody(const RigidBodySpec& spec);
+  // Add a point mass [kg] > 0 on the position of node (validated by Validate()).
+  void AddPointMass(int node, double mass);
   // Add a constraint (owned by the model); returns its index.
   int AddConstraint(std::unique_ptr<Constraint> constraint);
   void AddGravity(const GravityLoad& load) { gravity_.push_back(load); }
   void AddNodalForce(const NodalForce& load) { forces_.push_back(load); }
   void AddNodalMoment(const NodalMoment& load) { moments_.push_back(load); }
 
-  // Throws std::invalid_argument naming the first problem: no elements, a constraint or load on
+  // Throws std::invalid_argument naming the first problem: no bodies, a constraint or load on
   // a missing node, duplicated constraints, non-finite load values, invalid time functions.
   void Validate() const;
 
@@ -80,17 +102,21 @@ class Model {
   Vec12 node_reference(int node) const { return reference_.segment<kNodeDofs>(kNodeDofs * node); }
   const std::vector<Body>& bodies() const { return bodies_; }
   const std::vector<ModelElement>& elements() const { return elements_; }
+  const std::vector<RigidBody>& rigid_bodies() const { return rigid_bodies_; }
+  const std::vector<NodalMass>& nodal_masses() const { return nodal_masses_; }
   const std::vector<std::unique_ptr<Constraint>>& constraints() const { return constraints_; }
   const std::vector<GravityLoad>& gravity() const { return gravity_; }
   const std::vector<NodalForce>& forces() const { return forces_; }
   const std::vector<NodalMoment>& moments() const { return moments_; }
-  // Sum of the element masses [kg].
+  // Sum of the element, rigid-body and point masses [kg].
   double mass() const;
 
  private:
   Eigen::VectorXd reference_;
   std::vector<Body> bodies_;
   std::vector<ModelElement> elements_;
+  std::vector<RigidBody> rigid_bodies_;
+  std::vector<NodalMass> nodal_masses_;
   std::vector<std::unique_ptr<Constraint>> constraints_;
   std::vector<GravityLoad> gravity_;
   std::vector<NodalForce> forces_;

@@ -1,5 +1,5 @@
 // Scalar time functions that multiply loads and prescribed motions, with their first and second
-// derivatives (docs/theory.md §4.5):
+// derivatives (docs/theory.md §4.6):
 //   constant     f = 1
 //   ramp         linear from 0 at t0 to 1 at t1, constant outside (a piecewise linear function:
 //                f'' = 0, f' the right derivative at the kinks)

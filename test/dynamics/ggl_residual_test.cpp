@@ -76,6 +76,47 @@ Model DrivenLinkage() {
   return model;
 }
 
+// A rigid bar hanging from a revolute joint at its end (offset from its centre of mass), with a
+// second rigid body fixed to it by a universal joint: rigidity (bilinear) and joints on rigid
+// sides.
+Model RigidChain() {
+  Model model;
+  RigidBodySpec bar;
+  bar.name = "bar";
+  bar.mass = 2.0;
+  bar.inertia = Vec3(0.01, 0.2, 0.2).asDiagonal();
+  bar.position = Vec3(0.5, 0.0, 0.0);
+  bar.x_axis = Vec3(1.0, 0.2, 0.0);
+  const int first = model.rigid_bodies()[static_cast<std::size_t>(model.AddRigidBody(bar))].node;
+  RigidBodySpec bob = bar;
+  bob.name = "bob";
+  bob.position = Vec3(1.5, 0.0, 0.0);
+  const int second = model.rigid_bodies()[static_cast<std::size_t>(model.AddRigidBody(bob))].node;
+  const auto side = [&](int node) {
+    JointSide s;
+    s.node = node;
+    s.q0 = model.node_reference(node);
+    s.name = "node " + std::to_string(node);
+    return s;
+  };
+  JointSpec pivot;
+  pivot.type = JointType::kRevolute;
+  pivot.node = side(first);
+  pivot.point = Vec3::Zero();
+  pivot.axis = Vec3(0.0, 0.1, 1.0);
+  model.AddConstraint(MakeJoint(pivot));
+  JointSpec cardan;
+  cardan.type = JointType::kUniversal;
+  cardan.node = side(second);
+  cardan.to = side(first);
+  cardan.point = Vec3(1.0, 0.0, 0.0);
+  cardan.axis = Vec3::UnitZ();
+  cardan.axis2 = Vec3::UnitY();
+  model.AddConstraint(MakeJoint(cardan));
+  model.AddGravity({Vec3(0.0, -9.81, 0.0), {}});
+  return model;
+}
+
 TEST(GglResidual, VanishesAtConsistentInitialValues) {
   const Model model = PendulumWithJoints();
   const Assembly assembly(model);
@@ -93,10 +134,12 @@ TEST(GglResidual, VanishesAtConsistentInitialValues) {
 }
 
 TEST(GglResidual, JacobianMatchesFiniteDifferences) {
-  // A damped and an undamped pendulum, and the driven linkage.
-  for (int variant = 0; variant < 3; ++variant) {
+  // A damped and an undamped pendulum, the driven linkage, and the chain of rigid bodies.
+  for (int variant = 0; variant < 4; ++variant) {
     SCOPED_TRACE(variant);
-    const Model model = variant < 2 ? PendulumWithJoints(variant == 0 ? 1e-3 : 0.0) : DrivenLinkage();
+    const Model model = variant < 2    ? PendulumWithJoints(variant == 0 ? 1e-3 : 0.0)
+                        : variant == 2 ? DrivenLinkage()
+                                       : RigidChain();
     const Assembly assembly(model);
     GglSystem ggl(assembly);
     const int N = ggl.size();

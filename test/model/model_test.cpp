@@ -135,7 +135,7 @@ TEST(ModelValidation, RejectsBadBeamsAndModels) {
   EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.section.b1 = 0; }).find("b1 = 0 m"), std::string::npos);
   EXPECT_NE(beam_error([](TaperedBeamSpec& s) { s.material.nu = 0.5; }).find("nu = 0.5"), std::string::npos);
 
-  EXPECT_NE(ErrorOf([] { Model().Validate(); }).find("no elements"), std::string::npos);
+  EXPECT_NE(ErrorOf([] { Model().Validate(); }).find("no bodies"), std::string::npos);
   Model model;
   model.AddTaperedBeam(TaperedBeamSpec{});
   model.AddConstraint(MakeClamp(0, model.node_reference(0)));

@@ -1,5 +1,5 @@
 // Sums of dot products of nodal combinations (see bilinear_constraint.hpp).
-#include "constraints/bilinear_constraint.hpp"
+#include "engine/model/bilinear_constraint.hpp"
 
 #include <algorithm>
 #include <cmath>
