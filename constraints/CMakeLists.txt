@@ -11,4 +11,5 @@ target_sources(ancfdae_engine PRIVATE
   node_weld.cpp
   prescribed_motion.cpp
   joints.cpp
+  force_elements.cpp
 )

@@ -36,23 +36,6 @@ Vec3 Local(const JointSide& side, const Vec3& y, const char* key) {
   return B.partialPivLu().solve(y);
 }
 
-Vec3 UnitAxis(const Vec3& axis, const char* key, std::string_view owner) {
-  if (!axis.allFinite() || axis.norm() == 0.0) {
-    throw InvalidParameter(key, std::string(owner) + " " + key + " = " + FormatVector(axis) +
-                                    " (dimensionless): must be a nonzero finite vector");
-  }
-  return axis.normalized();
-}
-
-// A unit vector perpendicular to the unit n: the coordinate axis least aligned with n, with its
-// n component removed.
-Vec3 Perpendicular(const Vec3& n) {
-  Eigen::Index least = 0;
-  n.cwiseAbs().minCoeff(&least);
-  const Vec3 e = Vec3::Unit(least);
-  return (e - e.dot(n) * n).normalized();
-}
-
 // s_a y_a + s_b y_b.
 NodalCombination Combine(const NodalCombination& y_a, double s_a, const NodalCombination& y_b, double s_b) {
   NodalCombination y;
@@ -86,6 +69,21 @@ std::string_view JointTypeName(JointType type) {
     case JointType::kDistance: return "distance";
   }
   return "joint";
+}
+
+Vec3 UnitAxis(const Vec3& axis, const char* key, std::string_view owner) {
+  if (!axis.allFinite() || axis.norm() == 0.0) {
+    throw InvalidParameter(key, std::string(owner) + " " + key + " = " + FormatVector(axis) +
+                                    " (dimensionless): must be a nonzero finite vector");
+  }
+  return axis.normalized();
+}
+
+Vec3 Perpendicular(const Vec3& n) {
+  Eigen::Index least = 0;
+  n.cwiseAbs().minCoeff(&least);
+  const Vec3 e = Vec3::Unit(least);
+  return (e - e.dot(n) * n).normalized();
 }
 
 NodalCombination MarkerPoint(const JointSide& side, const Vec3& point, int slot) {

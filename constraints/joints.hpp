@@ -60,6 +60,12 @@ std::string_view JointTypeName(JointType type);
 // length is zero.
 std::unique_ptr<Constraint> MakeJoint(const JointSpec& spec);
 
+// axis / |axis|; throws InvalidParameter(key) naming owner when axis is zero or not finite.
+Vec3 UnitAxis(const Vec3& axis, const char* key, std::string_view owner);
+// A unit vector perpendicular to the unit n: the coordinate axis least aligned with n, with its
+// n component removed (the b1 of the joint rows).
+Vec3 Perpendicular(const Vec3& n);
+
 // A point / direction given in global coordinates at the reference, fixed on a side.
 NodalCombination MarkerPoint(const JointSide& side, const Vec3& point, int slot);
 NodalCombination MarkerDirection(const JointSide& side, const Vec3& direction, int slot);

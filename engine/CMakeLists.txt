@@ -14,6 +14,7 @@ add_library(ancfdae_engine
   model/time_function.cpp
   model/loads.cpp
   model/constraint.cpp
+  model/force_element.cpp
   model/bilinear_constraint.cpp
   model/rigid_body.cpp
   model/model.cpp

@@ -65,6 +65,7 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
     for (const auto& c : constraints) {
       if (!c->is_linear()) count += c->dofs().size() * c->dofs().size();
     }
+    for (const auto& f : model_.force_elements()) count += f->dofs().size() * f->dofs().size();
     entries.reserve(count);
   }
   for (int node = 0; node < model_.num_nodes(); ++node) {
@@ -81,6 +82,11 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
     if (c->is_linear()) continue;
     for (int a : c->dofs()) {
       for (int b : c->dofs()) entries.emplace_back(a, b);
+    }
+  }
+  for (const auto& f : model_.force_elements()) {
+    for (int a : f->dofs()) {
+      for (int b : f->dofs()) entries.emplace_back(a, b);
     }
   }
   qq_ = MakePattern(n_, n_, std::move(entries));
@@ -127,6 +133,13 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
     }
     constraint_h_slots_.push_back(std::move(hs));
   }
+  for (const auto& f : model_.force_elements()) {
+    std::vector<Index> slots;
+    for (int b : f->dofs()) {
+      for (int a : f->dofs()) slots.push_back(qq_.Find(a, b));
+    }
+    force_slots_.push_back(std::move(slots));
+  }
   for (const NodalMoment& load : model_.moments()) {
     std::array<Index, 81> slots;
     for (int j = 0; j < 9; ++j) {
@@ -163,6 +176,10 @@ Vec24 Assembly::Gather(const Eigen::VectorXd& q, int element) const {
   local.head<12>() = q.segment<12>(NodeDof(e.nodes[0], 0));
   local.tail<12>() = q.segment<12>(NodeDof(e.nodes[1], 0));
   return local;
+}
+
+void Assembly::Gather(const std::vector<int>& dofs, const Eigen::VectorXd& q, ForceVector& x) {
+  for (std::size_t i = 0; i < dofs.size(); ++i) x(static_cast<Index>(i)) = q(dofs[i]);
 }
 
 Assembly::ConstraintVector Assembly::GatherConstraint(const Constraint& c, const Eigen::VectorXd& q) {
@@ -261,9 +278,27 @@ bool Assembly::CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, E
   return ok;
 }
 
+bool Assembly::AddForceElements(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                Eigen::Ref<Eigen::VectorXd> Q) const {
+  bool ok = true;
+  for (const auto& f : model_.force_elements()) {
+    const auto nd = static_cast<Index>(f->dofs().size());
+    ForceVector x(nd), xdot(nd), Qf(nd);
+    Gather(f->dofs(), q, x);
+    Gather(f->dofs(), v, xdot);
+    if (!f->CalcForce(x, xdot, at, Qf)) {
+      ok = false;
+      continue;
+    }
+    for (Index i = 0; i < nd; ++i) Q(f->dofs()[static_cast<std::size_t>(i)]) += Qf(i);
+  }
+  return ok;
+}
+
 bool Assembly::CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                           Eigen::Ref<Eigen::VectorXd> Q) const {
   bool ok = CalcExternalForces(at, q, Q);
+  ok = AddForceElements(at, q, v, Q) && ok;
   // Internal (elastic + damping) forces, subtracted, class by class (threads.hpp); an inverted
   // element (det F <= 0 at a Gauss point) makes the evaluation fail so that a solver cuts its
   // step.
@@ -308,8 +343,28 @@ bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eig
         column[k] += wM * mass_values_[static_cast<std::size_t>(k)];
     }
   }
-  // Load stiffness of follower moments: -dQ/dq.
+  // Force elements: wK (-dQ/dq) + wC (-dQ/dv).
   bool ok = non_finite == 0 && std::isfinite(wM);
+  if (wK != 0.0 || wC != 0.0) {
+    const auto& forces = model_.force_elements();
+    for (std::size_t e = 0; e < forces.size(); ++e) {
+      const ForceElement& f = *forces[e];
+      const auto nd = static_cast<Index>(f.dofs().size());
+      ForceVector x(nd), xdot(nd);
+      Gather(f.dofs(), q, x);
+      Gather(f.dofs(), v, xdot);
+      ForceSquare h = ForceSquare::Zero(nd, nd);
+      if (!f.AddTangent(x, xdot, at, wK, wC, h) || !h.allFinite()) {
+        ok = false;
+        continue;
+      }
+      for (Index j = 0; j < nd; ++j) {
+        double* column = kvals.column(f.dofs()[static_cast<std::size_t>(j)]);
+        for (Index i = 0; i < nd; ++i) column[force_slots_[e][static_cast<std::size_t>(j * nd + i)]] += h(i, j);
+      }
+    }
+  }
+  // Load stiffness of follower moments: -dQ/dq.
   if (wK != 0.0) {
     for (std::size_t i = 0; i < model_.moments().size(); ++i) {
       const NodalMoment& load = model_.moments()[i];
@@ -430,6 +485,11 @@ double Assembly::StrainEnergy(const Eigen::VectorXd& q) const {
   double U = 0.0;
   for (std::size_t el = 0; el < model_.elements().size(); ++el) {
     U += model_.elements()[el].element.StrainEnergy(Gather(q, static_cast<int>(el)));
+  }
+  for (const auto& f : model_.force_elements()) {
+    ForceVector x(static_cast<Index>(f->dofs().size()));
+    Gather(f->dofs(), q, x);
+    U += f->Energy(x);
   }
   return U;
 }

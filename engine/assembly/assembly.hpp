@@ -3,7 +3,8 @@
 // blocks of nonlinear constraints) and the constraint-Jacobian pattern G (m x n), with
 // precomputed slot indices so that every evaluation scatters into the caller's values. It
 // evaluates the pieces of the equations of motion (EquationOfMotion puts them together):
-//   Q = Q_ext(t, q) - f_int(q) - f_damp(q, v),  H += wK (-dQ/dq) + wC (-dQ/dv) + wM M,
+//   Q = Q_ext(t, q) + Q_f(t, q, v) - f_int(q) - f_damp(q, v)   (Q_f: the force elements),
+//   H += wK (-dQ/dq) + wC (-dQ/dv) + wM M,
 // Phi, Phi_q, Phi_t, gamma and the constraint Hessian; it keeps no mutable state.
 #pragma once
 
@@ -52,7 +53,7 @@ class Assembly {
   // Q_ext: gravity, nodal forces, follower moments, each scaled by its time function and by
   // at.scale. Returns false when a loaded node frame is inverted (det [r_x r_y r_z] <= 0).
   bool CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> Q) const;
-  // Q = Q_ext - f_int - f_damp. Returns false on a non-finite value, an inverted element
+  // Q = Q_ext + Q_f - f_int - f_damp. Returns false on a non-finite value, an inverted element
   // (det F <= 0 at a Gauss point) or an inverted loaded node frame.
   bool CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                   Eigen::Ref<Eigen::VectorXd> Q) const;
@@ -82,7 +83,8 @@ class Assembly {
   void CalcVelocityConstraintJacobian(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                       std::span<double> gq_vals) const;
 
-  // Energies [J]: kinetic 1/2 v^T M v, elastic U(q), gravity potential -Q_g(t)^T q.
+  // Energies [J]: kinetic 1/2 v^T M v, elastic U(q) (elements and force elements' springs),
+  // gravity potential -Q_g(t)^T q.
   double KineticEnergy(const Eigen::VectorXd& v) const;
   double StrainEnergy(const Eigen::VectorXd& q) const;
   double GravityPotential(const Instant& at, const Eigen::VectorXd& q) const;
@@ -98,6 +100,12 @@ class Assembly {
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintDofs, kMaxConstraintDofs>;
   // x = q[dofs()] of a constraint.
   static ConstraintVector GatherConstraint(const Constraint& c, const Eigen::VectorXd& q);
+  using ForceVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxForceDofs, 1>;
+  using ForceSquare = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxForceDofs, kMaxForceDofs>;
+  static void Gather(const std::vector<int>& dofs, const Eigen::VectorXd& q, ForceVector& x);
+  // Q += the force elements' forces; false when one cannot be evaluated.
+  bool AddForceElements(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                        Eigen::Ref<Eigen::VectorXd> Q) const;
   void ScatterElement(int element, const Mat24& H, const BlockValues& kvals) const;
   // Sum of fn(element) over one colour class, on threads_ threads when the class is large enough
   // (every chunk of a class writes its own entries).
@@ -118,6 +126,7 @@ class Assembly {
   std::vector<std::array<Index, 2 * kElementDofs>> element_slots_;  // [a * 24 + j]
   std::vector<std::vector<Index>> constraint_g_slots_;              // column-major local order
   std::vector<std::vector<Index>> constraint_h_slots_;              // nonlinear constraints only
+  std::vector<std::vector<Index>> force_slots_;                     // column-major local order
   std::vector<std::array<Index, 81>> moment_slots_;                 // slope block of each loaded node
 };
 

@@ -13,8 +13,9 @@ Mat3 Cross(const Vec3& a) {
   return m;
 }
 
-// Dual basis g^k = J^-T e_k as the columns of J^-T; false when det J <= 0.
-bool DualBasis(const Vec9& slopes, Mat3& dual) {
+}  // namespace
+
+bool CalcDualBasis(const Vec9& slopes, Mat3& dual) {
   const Mat3 J = Eigen::Map<const Mat3>(slopes.data());
   const double det = J.determinant();
   if (!(det > 0.0)) return false;
@@ -22,18 +23,16 @@ bool DualBasis(const Vec9& slopes, Mat3& dual) {
   return true;
 }
 
-}  // namespace
-
 bool CalcFollowerMomentForce(const Vec9& slopes, const Vec3& M, Vec9& Q) {
   Mat3 dual;
-  if (!DualBasis(slopes, dual)) return false;
+  if (!CalcDualBasis(slopes, dual)) return false;
   for (int k = 0; k < 3; ++k) Q.segment<3>(3 * k) = 0.5 * M.cross(dual.col(k));
   return true;
 }
 
 bool CalcFollowerMomentJacobian(const Vec9& slopes, const Vec3& M, Mat9& dQ) {
   Mat3 dual;
-  if (!DualBasis(slopes, dual)) return false;
+  if (!CalcDualBasis(slopes, dual)) return false;
   // dg^k/dr_l = -g^l g^k^T, so dQ_k/dr_l = -1/2 [M]x g^l g^k^T.
   const Mat3 mx = Cross(M);
   for (int k = 0; k < 3; ++k) {

@@ -32,6 +32,9 @@ struct NodalMoment {
 using Vec9 = Eigen::Matrix<double, 9, 1>;
 using Mat9 = Eigen::Matrix<double, 9, 9>;
 
+// Dual basis g^k = J^-T e_k of a node's slopes, as the columns of dual; false when det J <= 0.
+bool CalcDualBasis(const Vec9& slopes, Mat3& dual);
+
 // Generalized force of moment M [N m] on the slopes s = [r_x, r_y, r_z] of a node (9 values).
 // Returns false (and leaves Q untouched) when J is singular (det J <= 0: inverted node frame).
 bool CalcFollowerMomentForce(const Vec9& slopes, const Vec3& M, Vec9& Q);

@@ -153,6 +153,12 @@ int Model::AddConstraint(std::unique_ptr<Constraint> constraint) {
   return static_cast<int>(constraints_.size()) - 1;
 }
 
+int Model::AddForceElement(std::unique_ptr<ForceElement> element) {
+  if (!element) throw std::invalid_argument("force element: must not be null");
+  force_elements_.push_back(std::move(element));
+  return static_cast<int>(force_elements_.size()) - 1;
+}
+
 double Model::mass() const {
   double m = 0.0;
   for (const ModelElement& e : elements_) m += e.element.mass();
@@ -191,6 +197,10 @@ void Model::Validate() const {
                                     ")");
       }
     }
+  }
+  for (std::size_t i = 0; i < force_elements_.size(); ++i) {
+    const ForceElement& f = *force_elements_[i];
+    for (int node : f.nodes()) check_node(node, "force element " + std::to_string(i) + " (" + f.Describe() + ")");
   }
   for (std::size_t i = 0; i < nodal_masses_.size(); ++i) {
     const NodalMass& nodal = nodal_masses_[i];

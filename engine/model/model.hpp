@@ -1,6 +1,6 @@
 // The multibody model (docs/library.md, section 3): nodes with 12 coordinates, beams meshed with
 // tapered ANCF elements sharing nodes, rigid bodies (one node each), point masses, constraints,
-// and loads. Built by Add* calls, then checked once by Validate(); analyses read it as const.
+// force elements and loads. Built by Add* calls, then checked once by Validate(); analyses read it as const.
 #pragma once
 
 #include <array>
@@ -12,6 +12,7 @@
 
 #include "engine/element/beam_element.hpp"
 #include "engine/model/constraint.hpp"
+#include "engine/model/force_element.hpp"
 #include "engine/model/loads.hpp"
 #include "engine/model/rigid_body.hpp"
 
@@ -88,6 +89,8 @@ class Model {
   void AddPointMass(int node, double mass);
   // Add a constraint (owned by the model); returns its index.
   int AddConstraint(std::unique_ptr<Constraint> constraint);
+  // Add a force element (owned by the model); returns its index.
+  int AddForceElement(std::unique_ptr<ForceElement> element);
   void AddGravity(const GravityLoad& load) { gravity_.push_back(load); }
   void AddNodalForce(const NodalForce& load) { forces_.push_back(load); }
   void AddNodalMoment(const NodalMoment& load) { moments_.push_back(load); }
@@ -105,6 +108,7 @@ class Model {
   const std::vector<RigidBody>& rigid_bodies() const { return rigid_bodies_; }
   const std::vector<NodalMass>& nodal_masses() const { return nodal_masses_; }
   const std::vector<std::unique_ptr<Constraint>>& constraints() const { return constraints_; }
+  const std::vector<std::unique_ptr<ForceElement>>& force_elements() const { return force_elements_; }
   const std::vector<GravityLoad>& gravity() const { return gravity_; }
   const std::vector<NodalForce>& forces() const { return forces_; }
   const std::vector<NodalMoment>& moments() const { return moments_; }
@@ -118,6 +122,7 @@ class Model {
   std::vector<RigidBody> rigid_bodies_;
   std::vector<NodalMass> nodal_masses_;
   std::vector<std::unique_ptr<Constraint>> constraints_;
+  std::vector<std::unique_ptr<ForceElement>> force_elements_;
   std::vector<GravityLoad> gravity_;
   std::vector<NodalForce> forces_;
   std::vector<NodalMoment> moments_;

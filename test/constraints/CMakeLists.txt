@@ -10,4 +10,5 @@ target_sources(ancfdae_tests PRIVATE
   prescribed_motion_test.cpp
   constraint_kinds_test.cpp
   joints_test.cpp
+  force_elements_test.cpp
 )
