@@ -28,18 +28,6 @@ std::vector<int> NodesOf(const JointSide& i, const JointSide& j) {
 
 int VectorsOf(const JointSide& j) { return j.is_ground() ? 4 : 8; }
 
-// y(x) and y(xdot) (without the constant) of a combination over the 3-vectors of x.
-Vec3 Evaluate(const NodalCombination& y, const ConstVecRef& x, int vectors) {
-  Vec3 out = y.constant;
-  for (int k = 0; k < vectors; ++k) out += y.alpha[static_cast<std::size_t>(k)] * x.segment<3>(3 * k);
-  return out;
-}
-Vec3 Rate(const NodalCombination& y, const ConstVecRef& v, int vectors) {
-  Vec3 out = Vec3::Zero();
-  for (int k = 0; k < vectors; ++k) out += y.alpha[static_cast<std::size_t>(k)] * v.segment<3>(3 * k);
-  return out;
-}
-
 // s_a y_a + s_b y_b.
 NodalCombination Combine(const NodalCombination& y_a, double s_a, const NodalCombination& y_b, double s_b) {
   NodalCombination y;
@@ -50,7 +38,7 @@ NodalCombination Combine(const NodalCombination& y_a, double s_a, const NodalCom
 
 // The gradient and the (constant) Hessian of a . b over x.
 void DotDerivatives(const DotTerm& t, const ConstVecRef& x, int vectors, Vector& g, Square& h) {
-  const Vec3 a = Evaluate(t.a, x, vectors), b = Evaluate(t.b, x, vectors);
+  const Vec3 a = t.a.Value(x), b = t.b.Value(x);
   g.setZero(3 * vectors);
   h.setZero(3 * vectors, 3 * vectors);
   for (int k = 0; k < vectors; ++k) {
@@ -80,7 +68,7 @@ class SpringDamper final : public ForceElement {
 
   bool CalcForce(const ConstVecRef& x, const ConstVecRef& xdot, const Instant&, VecRef Q) const override {
     State s;
-    if (!Evaluate(x, xdot, s)) return false;
+    if (!Compute(x, xdot, s)) return false;
     const Vec3 f = -s.force * s.e;
     for (int k = 0; k < vectors_; ++k) Q.segment<3>(3 * k) = d_.alpha[static_cast<std::size_t>(k)] * f;
     return true;
@@ -89,7 +77,7 @@ class SpringDamper final : public ForceElement {
   bool AddTangent(const ConstVecRef& x, const ConstVecRef& xdot, const Instant&, double wK, double wC,
                   MatRef H) const override {
     State s;
-    if (!Evaluate(x, xdot, s)) return false;
+    if (!Compute(x, xdot, s)) return false;
     // f = -s e, s = k (l - l0) + c e . d'; de/dd = P / l with P = I - e e^T.
     const Mat3 P = Mat3::Identity() - s.e * s.e.transpose();
     const Mat3 df_dd = -s.e * (k_ * s.e + c_ * P * s.rate / s.length).transpose() - s.force * P / s.length;
@@ -105,7 +93,7 @@ class SpringDamper final : public ForceElement {
   }
 
   double Energy(const ConstVecRef& x) const override {
-    const double stretch = ancf::Evaluate(d_, x, vectors_).norm() - l0_;
+    const double stretch = d_.Value(x).norm() - l0_;
     return 0.5 * k_ * stretch * stretch;
   }
 
@@ -114,12 +102,12 @@ class SpringDamper final : public ForceElement {
     Vec3 e, rate;
     double length, force;
   };
-  bool Evaluate(const ConstVecRef& x, const ConstVecRef& xdot, State& s) const {
-    const Vec3 d = ancf::Evaluate(d_, x, vectors_);
+  bool Compute(const ConstVecRef& x, const ConstVecRef& xdot, State& s) const {
+    const Vec3 d = d_.Value(x);
     s.length = d.norm();
     if (!(s.length > kMinSpringLength)) return false;
     s.e = d / s.length;
-    s.rate = Rate(d_, xdot, vectors_);
+    s.rate = d_.Rate(xdot);
     s.force = k_ * (s.length - l0_) + c_ * s.e.dot(s.rate);
     return std::isfinite(s.force);
   }
@@ -245,16 +233,15 @@ RelativeAngle::RelativeAngle(const JointSide& i, const JointSide& j, const Vec3&
 }
 
 double RelativeAngle::Value(const ConstVecRef& x) const {
-  const int vectors = dofs_ / 3;
-  const double c = Evaluate(cos_.a, x, vectors).dot(Evaluate(cos_.b, x, vectors));
-  const double s = Evaluate(sin_.a, x, vectors).dot(Evaluate(sin_.b, x, vectors));
+  const double c = cos_.a.Value(x).dot(cos_.b.Value(x));
+  const double s = sin_.a.Value(x).dot(sin_.b.Value(x));
   return std::atan2(s, c);
 }
 
 bool RelativeAngle::Derivatives(const ConstVecRef& x, double& theta, Vector& g, Square& h) const {
   const int vectors = dofs_ / 3;
-  const double c = Evaluate(cos_.a, x, vectors).dot(Evaluate(cos_.b, x, vectors));
-  const double s = Evaluate(sin_.a, x, vectors).dot(Evaluate(sin_.b, x, vectors));
+  const double c = cos_.a.Value(x).dot(cos_.b.Value(x));
+  const double s = sin_.a.Value(x).dot(sin_.b.Value(x));
   const double r2 = c * c + s * s;
   if (!(r2 > 0.0) || !std::isfinite(r2)) return false;
   Vector gc, gs;

@@ -36,8 +36,19 @@ inline Integrator ParseIntegrator(std::string_view name, std::string_view key = 
 // The scheme of the built-in stepper that a non-IDA integrator names (generalized-alpha for IDA).
 AlphaScheme SchemeOf(Integrator integrator);
 
+// What to do with redundant constraint equations at the start: remove them (and report which),
+// or stop with bad input.
+enum class Redundant { kRemove, kError };
+inline constexpr std::array<Named<Redundant>, 2> kRedundantNames{
+    {{Redundant::kRemove, "remove"}, {Redundant::kError, "error"}}};
+inline std::string_view ToString(Redundant r) { return NameOf(kRedundantNames, r); }
+
 struct Analysis {
   AnalysisType type = AnalysisType::kStatic;
+  // The start: assemble (move a violated start to the nearest consistent configuration instead
+  // of rejecting it) and what to do with redundant equations.
+  bool assemble = false;
+  Redundant redundant = Redundant::kRemove;
   StaticSettings statics;  // static, and the prestress of a prestressed modal analysis
   Integrator integrator = Integrator::kIda;
   DynamicSettings dynamic;

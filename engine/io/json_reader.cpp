@@ -193,12 +193,12 @@ const json& ObjectReader::Array(std::string_view key, bool required, std::string
 }
 
 std::string PeekChoice(const json& j, const std::string& path, std::string_view key,
-                       const std::vector<std::string_view>& choices) {
+                       const std::vector<std::string_view>& choices, std::optional<std::string> fallback) {
   if (!j.is_object()) FailType(path, j, "an object");
   std::vector<std::string_view> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
   keys.push_back(key);
-  return ObjectReader(j, path, keys).Choice(key, choices);
+  return ObjectReader(j, path, keys).Choice(key, choices, std::move(fallback));
 }
 
 json ParseText(const std::string& text) {

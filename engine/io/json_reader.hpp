@@ -69,7 +69,7 @@ class ObjectReader {
 // The string at key of object j, one of choices, read before the other keys are checked (the
 // choice decides which keys are allowed).
 std::string PeekChoice(const json& j, const std::string& path, std::string_view key,
-                       const std::vector<std::string_view>& choices);
+                       const std::vector<std::string_view>& choices, std::optional<std::string> fallback = {});
 
 // JSON text parsed with duplicate keys and nesting deeper than 64 levels rejected (nlohmann keeps
 // the last of two keys silently; far deeper text would overflow the stack where a value is

@@ -18,12 +18,14 @@
 
 namespace ancf {
 
-// Format version written to and accepted from the "version" key.
-inline constexpr int kModelFileVersion = 1;
+// Format version written to the "version" key; versions 1 (beams on ground supports) and 2
+// (multibody: rigid bodies, joints between bodies, force elements, initial velocities) are read.
+inline constexpr int kModelFileVersion = 2;
 
-// A node addressed as "body:INDEX", "body:start", "body:end", or "ground".
+// A node addressed as "beam:INDEX", "beam:start", "beam:end" (a beam's nodes), "body" (a rigid
+// body's one node), or "ground".
 struct NodeRef {
-  enum class Where { kGround, kIndex, kStart, kEnd };
+  enum class Where { kGround, kIndex, kStart, kEnd, kBody };
   Where where = Where::kGround;
   std::string body;  // body name (not for ground)
   int index = 0;     // node index within the body, 0 = start (kIndex only)
@@ -32,6 +34,7 @@ struct NodeRef {
   static NodeRef Start(std::string body) { return {Where::kStart, std::move(body), 0}; }
   static NodeRef End(std::string body) { return {Where::kEnd, std::move(body), 0}; }
   static NodeRef Index(std::string body, int index) { return {Where::kIndex, std::move(body), index}; }
+  static NodeRef Body(std::string body) { return {Where::kBody, std::move(body), 0}; }
   bool is_ground() const { return where == Where::kGround; }
   // The text form above.
   std::string ToString() const;
@@ -45,29 +48,47 @@ struct MaterialEntry {
   Material material;
 };
 
-// A tapered beam; spec.material is ignored: the material is the entry named material.
+enum class BodyType { kBeam, kRigid };
+
+// A tapered beam (spec.material is ignored: the material is the entry named material) or a rigid
+// body, with its initial velocity: the rigid field v + w x (r - r_ref) about the beam's start or
+// the body's centre of mass.
 struct BodyEntry {
-  TaperedBeamSpec spec;  // spec.name is the body name
-  std::string material;
+  BodyType type = BodyType::kBeam;
+  TaperedBeamSpec spec;                  // beam; spec.name is the body name of either type
+  std::string material;                  // beam
+  RigidBodySpec rigid;                   // rigid (rigid.name == spec.name)
+  Vec3 velocity = Vec3::Zero();          // [m/s]
+  Vec3 angular_velocity = Vec3::Zero();  // [rad/s]
+  const std::string& name() const { return spec.name; }
+  static BodyEntry Beam(TaperedBeamSpec spec, std::string material);
+  static BodyEntry Rigid(RigidBodySpec spec);
 };
 
 // One joint or support; kind is a registered joint kind (model_kinds.hpp), which decides the
 // fields that apply:
 //   clamp, torsion-lock         node (to ground)
-//   spherical                   node, point (default: the node's reference position)
-//   roller                      node, fixed components, point (default as spherical)
-//   revolute                    node, axis, point (default as spherical)
+//   roller                      node, fixed components, point (default: the node's reference position)
+//   spherical, fixed            node, to (a body or ground), point (default as roller)
+//   revolute, cylindrical,      node, to, point, axis; revolute: angle (a drive), prismatic:
+//   prismatic                   distance (a drive)
+//   universal                   node, to, point, axis (on node), axis2 (on to)
+//   distance                    node, to, point (on to), length (default: the reference distance)
 //   node-spherical, weld        node, other (a second node, not ground)
 //   prescribed                  node, component, value (default: reference), amplitude, function
 struct JointEntry {
   std::string kind;
-  std::string name;  // optional, unique; used by reaction probes
+  std::string name;  // optional, unique; used by joint probes and rotational springs
   NodeRef node;
-  NodeRef other;  // node-spherical, weld
+  NodeRef other;  // "to"
   bool has_point = false;
   Vec3 point = Vec3::Zero();                       // [m]
   std::array<bool, 3> fixed{false, false, false};  // roller: x, y, z fixed
-  Vec3 axis = Vec3::UnitZ();                       // revolute [-], nonzero
+  Vec3 axis = Vec3::UnitZ();                       // [-], nonzero
+  Vec3 axis2 = Vec3::UnitX();                      // universal [-]
+  double length = -1.0;                            // distance [m]; < 0: the reference distance
+  bool driven = false;                             // revolute angle / prismatic distance given
+  TimeFunction drive;                              // its theta(t) [rad] or s(t) [m]
   int component = 0;                               // prescribed: 0..11 in [r, r_x, r_y, r_z] order
   bool has_value = false;
   double value = 0.0;      // prescribed q0 [m or -]
@@ -75,17 +96,32 @@ struct JointEntry {
   TimeFunction function;   // prescribed f(t)
 };
 
-// One load; kind is a registered load kind: gravity (value g [m/s^2]), force (node, value [N]),
-// moment (node, value [N m]), each scaled by its time function.
+// One load or force element; kind is a registered load kind: gravity (value g [m/s^2]), force
+// (node, value [N]), moment (node, value [N m]), each scaled by its time function; point-mass
+// (node, mass [kg]); spring-damper (node, to, point, point2, stiffness, damping, length);
+// rotational-spring-damper (joint, stiffness, damping); torque (node, to, axis, torque [N m],
+// function).
 struct LoadEntry {
   std::string kind = "gravity";
   NodeRef node;
+  NodeRef other;  // "to" (ground by default)
   Vec3 value = Vec3::Zero();
   TimeFunction function;
+  double mass = 0.0;  // [kg]
+  bool has_point = false, has_point2 = false;
+  Vec3 point = Vec3::Zero(), point2 = Vec3::Zero();  // [m]
+  double stiffness = 0.0, damping = 0.0;             // [N/m, N s/m] or [N m/rad, N m s/rad]
+  double length = -1.0;                              // [m]; < 0: the reference distance
+  std::string joint;                                 // rotational-spring-damper: a revolute's name
+  Vec3 axis = Vec3::UnitZ();                         // torque [-]
+  double torque = 0.0;                               // [N m]
+  // A gravity, force or moment load.
+  static LoadEntry Vector(std::string kind, NodeRef node, Vec3 value, TimeFunction function = {});
 };
 
 // One output probe; kind is a registered probe kind (position, displacement, rotation,
-// velocity: of a node; reaction: of a named joint; energy).
+// velocity: of a node or rigid body; reaction, multipliers, angle, driver: of a named joint;
+// energy).
 struct ProbeEntry {
   std::string kind = "position";
   std::string name;   // column prefix; default derived from kind and target
@@ -101,6 +137,7 @@ struct OutputEntry {
 };
 
 struct ModelFile {
+  int version = kModelFileVersion;
   std::string title;
   std::vector<MaterialEntry> materials;
   std::vector<BodyEntry> bodies;
@@ -129,12 +166,27 @@ void SaveModelFile(const ModelFile& file, const std::string& path);
 // probes valid for the analysis, the analysis' settings in range. Throws as ReadModelFile.
 void ValidateModelFile(const ModelFile& file);
 
-// The model of a description with the global node of every NodeRef resolved.
+// A joint as built: its constraint, its sides' global nodes (other: -1 for ground), its point
+// [m] and axis at the reference.
+struct BuiltJoint {
+  std::string kind;
+  bool driven = false;
+  int constraint = -1;
+  int node = -1, other = -1;
+  Vec3 point = Vec3::Zero();
+  Vec3 axis = Vec3::UnitZ();
+};
+
+// The model of a description with the global node of every NodeRef resolved, and the initial
+// velocities of its bodies (zero where none is given).
 struct BuiltModel {
   Model model;
+  std::vector<BuiltJoint> joints;     // one per joint
   std::vector<int> joint_constraint;  // constraint index of each joint
   std::vector<int> probe_node;        // global node of each node probe (-1 otherwise)
-  std::vector<int> probe_constraint;  // constraint index of each reaction probe (-1 otherwise)
+  std::vector<int> probe_joint;       // joint index of each joint probe (-1 otherwise)
+  Eigen::VectorXd v0;                 // initial velocities [m/s, 1/s]
+  bool moving = false;                // some body has a nonzero initial velocity
 };
 
 // Validate the description, then build the model (bodies, joints and loads in file order) and

@@ -4,7 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 #include "constraints/all.hpp"
+#include "constraints/force_elements.hpp"
+#include "engine/base/errors.hpp"
+#include "engine/base/format.hpp"
 #include "engine/base/names.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/model/kinematics.hpp"
@@ -103,26 +108,82 @@ void WritePoint(const JointEntry& e, ojson& j) {
 void ReadNothing(const ObjectReader&, JointEntry&) {}
 void WriteNothing(const JointEntry&, ojson&) {}
 
+void ReadPointAxis(const ObjectReader& r, JointEntry& e) {
+  ReadPoint(r, e);
+  e.axis = r.Vector("axis", "-");
+}
+void WritePointAxis(const JointEntry& e, ojson& j) {
+  WritePoint(e, j);
+  j["axis"] = Values(e.axis);
+}
+
+// A drive (key: "angle" [rad] or "distance" [m]) as a time function, when given.
+void ReadDrive(const ObjectReader& r, JointEntry& e, std::string_view key) {
+  if (!r.Has(key)) return;
+  e.driven = true;
+  e.drive = ReadTimeFunction(r, key);
+}
+void WriteDrive(const JointEntry& e, ojson& j, const char* key) {
+  if (e.driven) j[key] = WriteTimeFunction(e.drive);
+}
+
+// A joint between bodies (constraints/joints.hpp) from an entry.
+std::unique_ptr<Constraint> BuildJoint(JointType type, const JointEntry& e, const JointContext& c) {
+  JointSpec spec;
+  spec.type = type;
+  spec.node = c.Node();
+  spec.to = c.Other();
+  spec.point = type == JointType::kDistance && !e.has_point && c.other >= 0 ? NodePosition(c.model.reference(), c.other)
+                                                                            : PointOf(e, c);
+  spec.axis = e.axis;
+  spec.axis2 = e.axis2;
+  spec.length = e.length;
+  spec.driven = e.driven;
+  spec.drive = e.drive;
+  return MakeJoint(spec);
+}
+
+// A spherical or revolute joint to the ground at the node itself: the support kinds of format
+// version 1 (pin the node's position; keep one of its gradients along the axis), which are the
+// same equations on fewer coordinates.
+bool AtTheNode(const JointEntry& e, const JointContext& c) {
+  return c.other < 0 && !e.driven && (!e.has_point || e.point == NodePosition(c.model.reference(), c.node));
+}
+
+bool AxisAlongAGradient(const Vec3& axis, const JointContext& c) {
+  const Vec12 q0 = c.model.node_reference(c.node);
+  if (!axis.allFinite() || axis.norm() == 0.0) return false;
+  const Vec3 n = axis.normalized();
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 g = q0.segment<3>(kSlopeX + 3 * k);
+    if (g.cross(n).norm() <= kRevoluteParallelTolerance * g.norm()) return true;
+  }
+  return false;
+}
+
 // The table, built on first use (no order of static initialization to depend on).
 const std::vector<JointKind>& JointTable() {
   static const std::vector<JointKind> kinds = {
       {"clamp",
        {},
-       false,
+       Partner::kGround,
        "",
        ReadNothing,
        WriteNothing,
        [](const JointEntry&, const JointContext& c) { return MakeClamp(c.node, c.model.node_reference(c.node)); }},
       {"spherical",
        {"point"},
-       false,
+       Partner::kAny,
        "",
        ReadPoint,
        WritePoint,
-       [](const JointEntry& e, const JointContext& c) { return MakeSphericalToGround(c.node, PointOf(e, c)); }},
+       [](const JointEntry& e, const JointContext& c) {
+         if (AtTheNode(e, c)) return MakeSphericalToGround(c.node, PointOf(e, c));
+         return BuildJoint(JointType::kSpherical, e, c);
+       }},
       {"roller",
        {"fix", "point"},
-       false,
+       Partner::kGround,
        "",
        [](const ObjectReader& r, JointEntry& e) {
          // The fixed components: a list of "x", "y", "z", each at most once.
@@ -148,7 +209,7 @@ const std::vector<JointKind>& JointTable() {
        [](const JointEntry& e, const JointContext& c) { return MakeRoller(c.node, e.fixed, PointOf(e, c)); }},
       {"torsion-lock",
        {},
-       false,
+       Partner::kGround,
        "",
        ReadNothing,
        WriteNothing,
@@ -156,37 +217,94 @@ const std::vector<JointKind>& JointTable() {
          return MakeTorsionLock(c.node, c.model.node_reference(c.node));
        }},
       {"revolute",
-       {"axis", "point"},
-       false,
+       {"axis", "point", "angle"},
+       Partner::kAny,
        "",
        [](const ObjectReader& r, JointEntry& e) {
-         e.axis = r.Vector("axis", "-");
+         ReadPointAxis(r, e);
+         ReadDrive(r, e, "angle");
+       },
+       [](const JointEntry& e, ojson& j) {
+         WritePointAxis(e, j);
+         WriteDrive(e, j, "angle");
+       },
+       [](const JointEntry& e, const JointContext& c) {
+         if (AtTheNode(e, c) && AxisAlongAGradient(e.axis, c)) {
+           return MakeRevoluteToGround(c.node, c.model.node_reference(c.node), PointOf(e, c), e.axis);
+         }
+         return BuildJoint(JointType::kRevolute, e, c);
+       }},
+      {"cylindrical",
+       {"axis", "point"},
+       Partner::kAny,
+       "",
+       ReadPointAxis,
+       WritePointAxis,
+       [](const JointEntry& e, const JointContext& c) { return BuildJoint(JointType::kCylindrical, e, c); }},
+      {"prismatic",
+       {"axis", "point", "distance"},
+       Partner::kAny,
+       "",
+       [](const ObjectReader& r, JointEntry& e) {
+         ReadPointAxis(r, e);
+         ReadDrive(r, e, "distance");
+       },
+       [](const JointEntry& e, ojson& j) {
+         WritePointAxis(e, j);
+         WriteDrive(e, j, "distance");
+       },
+       [](const JointEntry& e, const JointContext& c) { return BuildJoint(JointType::kPrismatic, e, c); }},
+      {"universal",
+       {"axis", "axis2", "point"},
+       Partner::kAny,
+       "",
+       [](const ObjectReader& r, JointEntry& e) {
+         ReadPointAxis(r, e);
+         e.axis2 = r.Vector("axis2", "-");
+       },
+       [](const JointEntry& e, ojson& j) {
+         WritePointAxis(e, j);
+         j["axis2"] = Values(e.axis2);
+       },
+       [](const JointEntry& e, const JointContext& c) { return BuildJoint(JointType::kUniversal, e, c); }},
+      {"fixed",
+       {"point"},
+       Partner::kAny,
+       "",
+       ReadPoint,
+       WritePoint,
+       [](const JointEntry& e, const JointContext& c) { return BuildJoint(JointType::kFixed, e, c); }},
+      {"distance",
+       {"point", "length"},
+       Partner::kAny,
+       "",
+       [](const ObjectReader& r, JointEntry& e) {
          ReadPoint(r, e);
+         e.length = r.Number("length", "m", -1.0);
+         if (r.Has("length") && !(e.length > 0.0)) Fail(r.Path("length"), FormatNumber(e.length) + " m: must be > 0");
        },
        [](const JointEntry& e, ojson& j) {
          WritePoint(e, j);
-         j["axis"] = Values(e.axis);
+         if (e.length > 0.0) j["length"] = e.length;
        },
-       [](const JointEntry& e, const JointContext& c) {
-         return MakeRevoluteToGround(c.node, c.model.node_reference(c.node), PointOf(e, c), e.axis);
-       }},
+       [](const JointEntry& e, const JointContext& c) { return BuildJoint(JointType::kDistance, e, c); }},
       {"node-spherical",
        {},
-       true,
+       Partner::kBody,
        "spherical",
        ReadNothing,
        WriteNothing,
        [](const JointEntry&, const JointContext& c) { return MakeNodeSpherical(c.node, c.other); }},
       {"weld",
        {},
-       true,
+       Partner::kBody,
        "clamp",
        ReadNothing,
        WriteNothing,
        [](const JointEntry&, const JointContext& c) { return MakeNodeWeld(c.node, c.other); }},
       {"prescribed",
        {"component", "value", "amplitude", "function"},
-       false,
+       Partner::kGround,
        "",
        [](const ObjectReader& r, JointEntry& e) {
          e.component = r.Integer("component");
@@ -215,20 +333,136 @@ const std::vector<JointKind>& JointTable() {
 
 // ---- Loads ----
 
+void ReadValue(const ObjectReader& r, LoadEntry& e, const char* key, const char* unit) {
+  e.value = r.Vector(key, unit);
+  e.function = ReadTimeFunction(r, "function");
+}
+void WriteValue(const LoadEntry& e, ojson& j, const char* key) {
+  j[key] = Values(e.value);
+  if (e.function.kind != TimeFunction::Kind::kConstant) j["function"] = WriteTimeFunction(e.function);
+}
+
+void ReadRates(const ObjectReader& r, LoadEntry& e, const char* stiffness_unit, const char* damping_unit) {
+  e.stiffness = r.Number("stiffness", stiffness_unit, 0.0);
+  e.damping = r.Number("damping", damping_unit, 0.0);
+}
+void WriteRates(const LoadEntry& e, ojson& j) {
+  j["stiffness"] = e.stiffness;
+  j["damping"] = e.damping;
+}
+
 // The table, built on first use (no order of static initialization to depend on).
 const std::vector<LoadKind>& LoadTable() {
   static const std::vector<LoadKind> kinds = {
-      {"gravity", "g", "m/s2", false,
-       [](const LoadEntry& e, int, Model& model) {
+      {"gravity",
+       {"g", "function"},
+       false,
+       false,
+       [](const ObjectReader& r, LoadEntry& e) { ReadValue(r, e, "g", "m/s2"); },
+       [](const LoadEntry& e, ojson& j) { WriteValue(e, j, "g"); },
+       [](const LoadEntry& e, const LoadContext&, Model& model) {
          model.AddGravity({e.value, e.function});
        }},
-      {"force", "force", "N", true,
-       [](const LoadEntry& e, int node, Model& model) {
-         model.AddNodalForce({node, e.value, e.function});
+      {"force",
+       {"node", "force", "function"},
+       true,
+       false,
+       [](const ObjectReader& r, LoadEntry& e) { ReadValue(r, e, "force", "N"); },
+       [](const LoadEntry& e, ojson& j) { WriteValue(e, j, "force"); },
+       [](const LoadEntry& e, const LoadContext& c, Model& model) {
+         model.AddNodalForce({c.sides.node, e.value, e.function});
        }},
-      {"moment", "moment", "N m", true,
-       [](const LoadEntry& e, int node, Model& model) {
-         model.AddNodalMoment({node, e.value, e.function});
+      {"moment",
+       {"node", "moment", "function"},
+       true,
+       false,
+       [](const ObjectReader& r, LoadEntry& e) { ReadValue(r, e, "moment", "N m"); },
+       [](const LoadEntry& e, ojson& j) { WriteValue(e, j, "moment"); },
+       [](const LoadEntry& e, const LoadContext& c, Model& model) {
+         model.AddNodalMoment({c.sides.node, e.value, e.function});
+       }},
+      {"point-mass",
+       {"node", "mass"},
+       true,
+       false,
+       [](const ObjectReader& r, LoadEntry& e) {
+         e.mass = r.Number("mass", "kg");
+         if (!(e.mass > 0.0) || !std::isfinite(e.mass)) Fail(r.Path("mass"), FormatNumber(e.mass) + " kg: must be > 0");
+       },
+       [](const LoadEntry& e, ojson& j) { j["mass"] = e.mass; },
+       [](const LoadEntry& e, const LoadContext& c, Model& model) { model.AddPointMass(c.sides.node, e.mass); }},
+      {"spring-damper",
+       {"node", "to", "point", "point2", "stiffness", "damping", "length"},
+       true,
+       true,
+       [](const ObjectReader& r, LoadEntry& e) {
+         e.has_point = r.Has("point");
+         e.has_point2 = r.Has("point2");
+         e.point = r.Vector("point", "m", Vec3::Zero());
+         e.point2 = r.Vector("point2", "m", Vec3::Zero());
+         ReadRates(r, e, "N/m", "N s/m");
+         e.length = r.Number("length", "m", -1.0);
+         if (r.Has("length") && !(e.length > 0.0)) Fail(r.Path("length"), FormatNumber(e.length) + " m: must be > 0");
+       },
+       [](const LoadEntry& e, ojson& j) {
+         if (e.has_point) j["point"] = Values(e.point);
+         if (e.has_point2) j["point2"] = Values(e.point2);
+         WriteRates(e, j);
+         if (e.length > 0.0) j["length"] = e.length;
+       },
+       [](const LoadEntry& e, const LoadContext& c, Model& model) {
+         // Default points: each side's node (the ground side has none: point2 is then required).
+         const Eigen::VectorXd& q0 = model.reference();
+         SpringDamperSpec spec;
+         spec.node = c.sides.Node();
+         spec.to = c.sides.Other();
+         spec.point = e.has_point ? e.point : NodePosition(q0, c.sides.node);
+         if (!e.has_point2 && c.sides.other < 0) {
+           throw InvalidParameter("point2", "spring-damper to ground: give point2, the spring's ground point [m]");
+         }
+         spec.point2 = e.has_point2 ? e.point2 : NodePosition(q0, c.sides.other);
+         spec.stiffness = e.stiffness;
+         spec.damping = e.damping;
+         spec.length = e.length;
+         model.AddForceElement(MakeSpringDamper(spec));
+       }},
+      {"rotational-spring-damper",
+       {"joint", "stiffness", "damping"},
+       false,
+       false,
+       [](const ObjectReader& r, LoadEntry& e) {
+         e.joint = r.String("joint");
+         ReadRates(r, e, "N m/rad", "N m s/rad");
+       },
+       [](const LoadEntry& e, ojson& j) {
+         j["joint"] = e.joint;
+         WriteRates(e, j);
+       },
+       [](const LoadEntry& e, const LoadContext& c, Model& model) {
+         RotationalSpringDamperSpec spec;
+         spec.node = c.sides.Node();
+         spec.to = c.sides.Other();
+         spec.axis = c.joint->axis;
+         spec.stiffness = e.stiffness;
+         spec.damping = e.damping;
+         model.AddForceElement(MakeRotationalSpringDamper(spec));
+       }},
+      {"torque",
+       {"node", "to", "axis", "torque", "function"},
+       true,
+       true,
+       [](const ObjectReader& r, LoadEntry& e) {
+         e.axis = r.Vector("axis", "-");
+         e.torque = r.Number("torque", "N m");
+         e.function = ReadTimeFunction(r, "function");
+       },
+       [](const LoadEntry& e, ojson& j) {
+         j["axis"] = Values(e.axis);
+         j["torque"] = e.torque;
+         if (e.function.kind != TimeFunction::Kind::kConstant) j["function"] = WriteTimeFunction(e.function);
+       },
+       [](const LoadEntry& e, const LoadContext& c, Model& model) {
+         model.AddForceElement(MakeTorque({c.sides.Node(), c.sides.Other(), e.axis, e.torque, e.function}));
        }},
   };
   return kinds;
@@ -238,7 +472,52 @@ const std::vector<LoadKind>& LoadTable() {
 
 std::vector<std::string> Xyz(const ProbeContext&) { return {"x", "y", "z"}; }
 int ProbeNode(const ProbeContext& c) { return c.built.probe_node[static_cast<std::size_t>(c.probe)]; }
+const BuiltJoint& ProbeJoint(const ProbeContext& c) {
+  return c.built.joints[static_cast<std::size_t>(c.built.probe_joint[static_cast<std::size_t>(c.probe)])];
+}
 std::vector<double> Components(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+// A side of a built joint for the probes.
+JointSide SideOf(const Model& model, int node) {
+  JointSide side;
+  if (node < 0) return side;
+  side.node = node;
+  side.q0 = model.node_reference(node);
+  return side;
+}
+
+// The joint's coordinates x = [node i, node j] at q.
+Eigen::VectorXd JointCoordinates(const BuiltJoint& joint, const Eigen::VectorXd& q) {
+  Eigen::VectorXd x(joint.other < 0 ? kNodeDofs : 2 * kNodeDofs);
+  x.head<kNodeDofs>() = q.segment<kNodeDofs>(NodeDof(joint.node, 0));
+  if (joint.other >= 0) x.tail<kNodeDofs>() = q.segment<kNodeDofs>(NodeDof(joint.other, 0));
+  return x;
+}
+
+// Force [N] and moment [N m] about the joint's point that the joint exerts on its node side:
+// Q = -Phi_q^T lambda on the node's coordinates [r, X_1, X_2, X_3], F = Q_r and
+// M = sum_k X_k x Q_k + (r - p) x Q_r with p the joint's point as carried by the node.
+std::array<Vec3, 2> JointReaction(const ProbeContext& c, const ProbeSnapshot& s) {
+  const BuiltJoint& joint = ProbeJoint(c);
+  const Constraint& con = *c.built.model.constraints()[static_cast<std::size_t>(joint.constraint)];
+  const auto nd = static_cast<Eigen::Index>(con.dofs().size());
+  Eigen::VectorXd x(nd);
+  for (Eigen::Index k = 0; k < nd; ++k) x(k) = (*s.q)(con.dofs()[static_cast<std::size_t>(k)]);
+  Eigen::MatrixXd G(con.size(), nd);
+  con.CalcJacobian(x, s.at, G);
+  const Eigen::VectorXd Q =
+      -G.transpose() * s.lambda->segment(c.assembly.constraint_offset(joint.constraint), con.size());
+  Vec12 Qn = Vec12::Zero();
+  for (Eigen::Index k = 0; k < nd; ++k) {
+    const int dof = con.dofs()[static_cast<std::size_t>(k)];
+    if (dof / kNodeDofs == joint.node) Qn(dof % kNodeDofs) += Q(k);
+  }
+  const Vec12 qn = s.q->segment<kNodeDofs>(NodeDof(joint.node, 0));
+  const Vec3 p = MarkerPoint(SideOf(c.built.model, joint.node), joint.point, 0).Value(qn);
+  Vec3 M = (qn.head<3>() - p).cross(Qn.head<3>());
+  for (int k = 1; k < 4; ++k) M += qn.segment<3>(3 * k).cross(Qn.segment<3>(3 * k));
+  return {Vec3(Qn.head<3>()), M};
+}
 
 // The table, built on first use (no order of static initialization to depend on).
 const std::vector<ProbeKind>& ProbeTable() {
@@ -259,9 +538,15 @@ const std::vector<ProbeKind>& ProbeTable() {
          return Components(s.v->segment<3>(NodeDof(ProbeNode(c), kPosition)));
        }},
       {"reaction", ProbeKind::Target::kJoint, false,
+       [](const ProbeContext&) { return std::vector<std::string>{"fx", "fy", "fz", "mx", "my", "mz"}; },
+       [](const ProbeContext& c, const ProbeSnapshot& s) {
+         const std::array<Vec3, 2> fm = JointReaction(c, s);
+         return std::vector<double>{fm[0].x(), fm[0].y(), fm[0].z(), fm[1].x(), fm[1].y(), fm[1].z()};
+       }},
+      {"multipliers", ProbeKind::Target::kJoint, false,
        [](const ProbeContext& c) {
          // One column per equation of the joint's constraint.
-         const int constraint = c.built.probe_constraint[static_cast<std::size_t>(c.probe)];
+         const int constraint = ProbeJoint(c).constraint;
          std::vector<std::string> suffixes;
          for (int i = 0; i < c.built.model.constraints()[static_cast<std::size_t>(constraint)]->size(); ++i) {
            suffixes.push_back(std::to_string(i));
@@ -269,10 +554,33 @@ const std::vector<ProbeKind>& ProbeTable() {
          return suffixes;
        },
        [](const ProbeContext& c, const ProbeSnapshot& s) {
-         const int constraint = c.built.probe_constraint[static_cast<std::size_t>(c.probe)];
+         const int constraint = ProbeJoint(c).constraint;
          const int size = c.built.model.constraints()[static_cast<std::size_t>(constraint)]->size();
          const Eigen::VectorXd lambda = s.lambda->segment(c.assembly.constraint_offset(constraint), size);
          return std::vector<double>(lambda.data(), lambda.data() + lambda.size());
+       }},
+      {"angle", ProbeKind::Target::kJoint, false, [](const ProbeContext&) { return std::vector<std::string>{"rad"}; },
+       [](const ProbeContext& c, const ProbeSnapshot& s) {
+         const BuiltJoint& joint = ProbeJoint(c);
+         const RelativeAngle angle(SideOf(c.built.model, joint.node), SideOf(c.built.model, joint.other), joint.axis);
+         return std::vector<double>{angle.Value(JointCoordinates(joint, *s.q))};
+       }},
+      {"driver", ProbeKind::Target::kJoint, false,
+       [](const ProbeContext& c) {
+         return std::vector<std::string>{ProbeJoint(c).kind == "revolute" ? "torque" : "force"};
+       },
+       [](const ProbeContext& c, const ProbeSnapshot& s) {
+         // The reaction's component along the drive's axis: about the axis as node carries it
+         // (revolute), along the axis as to carries it (prismatic).
+         const BuiltJoint& joint = ProbeJoint(c);
+         const std::array<Vec3, 2> fm = JointReaction(c, s);
+         const bool revolute = joint.kind == "revolute";
+         const int side = revolute ? joint.node : joint.other;
+         const Vec3 a = side < 0 ? joint.axis.normalized()
+                                 : MarkerDirection(SideOf(c.built.model, side), joint.axis.normalized(), 0)
+                                       .Value(s.q->segment<kNodeDofs>(NodeDof(side, 0)))
+                                       .normalized();
+         return std::vector<double>{a.dot(revolute ? fm[1] : fm[0])};
        }},
       {"energy", ProbeKind::Target::kNone, false,
        [](const ProbeContext&) {
@@ -291,6 +599,19 @@ const std::vector<ProbeKind>& ProbeTable() {
 
 const std::vector<std::string_view> kStaticKeys = {"load_steps",  "min_step_fraction", "max_iterations", "max_steps",
                                                    "max_seconds", "tolerance",         "time",           "line_search"};
+
+// The keys every analysis type has: how the start is treated.
+const std::vector<std::string_view> kStartKeys = {"assemble", "redundant"};
+
+void ReadStart(const ObjectReader& r, Analysis& a) {
+  a.assemble = r.Boolean("assemble", a.assemble);
+  a.redundant = ValueNamed(kRedundantNames, r.Choice("redundant", NamesOf(kRedundantNames), "remove"), "redundant");
+}
+
+void WriteStart(const Analysis& a, ojson& j) {
+  j["assemble"] = a.assemble;
+  j["redundant"] = std::string(ToString(a.redundant));
+}
 
 StaticSettings ReadStaticSettings(const ObjectReader& r) {
   StaticSettings s;
@@ -319,9 +640,12 @@ void WriteStaticSettings(const StaticSettings& s, ojson& j) {
 Analysis ReadStatic(const json& j, const std::string& path) {
   std::vector<std::string_view> keys = {"type"};
   keys.insert(keys.end(), kStaticKeys.begin(), kStaticKeys.end());
+  keys.insert(keys.end(), kStartKeys.begin(), kStartKeys.end());
   Analysis a;
   a.type = AnalysisType::kStatic;
-  a.statics = ReadStaticSettings(ObjectReader(j, path, keys));
+  const ObjectReader r(j, path, keys);
+  a.statics = ReadStaticSettings(r);
+  ReadStart(r, a);
   return a;
 }
 
@@ -340,7 +664,9 @@ Analysis ReadDynamic(const json& j, const std::string& path) {
   } else {
     keys.insert(keys.end(), {"dt", "rho_inf", "alpha", "beta", "gamma", "newton", "halve_on_failure", "max_halvings"});
   }
+  keys.insert(keys.end(), kStartKeys.begin(), kStartKeys.end());
   const ObjectReader r(j, path, keys);
+  ReadStart(r, a);
   DynamicSettings& d = a.dynamic;
   d.t0 = r.Number("t0", "s", 0.0);
   d.t_end = r.Number("t_end", "s");
@@ -385,9 +711,10 @@ Analysis ReadDynamic(const json& j, const std::string& path) {
 Analysis ReadModal(const json& j, const std::string& path) {
   const ObjectReader r(j, path,
                        {"type", "modes", "solver", "dense_max_dofs", "shift", "tolerance", "max_iterations",
-                        "rigid_threshold", "prestress"});
+                        "rigid_threshold", "prestress", "assemble", "redundant"});
   Analysis a;
   a.type = AnalysisType::kModal;
+  ReadStart(r, a);
   ModalSettings& m = a.modal;
   m.modes = r.Integer("modes", m.modes);
   m.solver = ParseModalSolver(r.Choice("solver", NamesOf(kModalSolverNames), "auto"));
@@ -466,14 +793,31 @@ void WriteModal(const Analysis& a, ojson& j) {
 const std::vector<AnalysisKind>& AnalysisTable() {
   static const std::vector<AnalysisKind> kinds = {
       {ToString(AnalysisType::kStatic), AnalysisType::kStatic, ReadStatic,
-       [](const Analysis& a, ojson& j) { WriteStaticSettings(a.statics, j); }},
-      {ToString(AnalysisType::kDynamic), AnalysisType::kDynamic, ReadDynamic, WriteDynamic},
-      {ToString(AnalysisType::kModal), AnalysisType::kModal, ReadModal, WriteModal},
+       [](const Analysis& a, ojson& j) {
+         WriteStaticSettings(a.statics, j);
+         WriteStart(a, j);
+       }},
+      {ToString(AnalysisType::kDynamic), AnalysisType::kDynamic, ReadDynamic,
+       [](const Analysis& a, ojson& j) {
+         WriteDynamic(a, j);
+         WriteStart(a, j);
+       }},
+      {ToString(AnalysisType::kModal), AnalysisType::kModal, ReadModal,
+       [](const Analysis& a, ojson& j) {
+         WriteModal(a, j);
+         WriteStart(a, j);
+       }},
   };
   return kinds;
 }
 
 }  // namespace
+
+JointSide JointContext::Node() const { return {node, model.node_reference(node), node_name}; }
+JointSide JointContext::Other() const {
+  if (other < 0) return {};
+  return {other, model.node_reference(other), other_name};
+}
 
 TimeFunction ReadTimeFunction(const ObjectReader& parent, std::string_view key) {
   if (!parent.Has(key)) return TimeFunction::Constant();

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "constraints/joints.hpp"
 #include "engine/assembly/assembly.hpp"
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_file.hpp"
@@ -30,31 +31,44 @@ TimeFunction ReadTimeFunction(const json_io::ObjectReader& parent, std::string_v
 json_io::ojson WriteTimeFunction(const TimeFunction& f);
 
 // ---- Joints ----
-// What a joint's builder knows: the built bodies and the global nodes of node and to.
+// What a joint's or force element's builder knows: the built bodies and the global nodes of
+// node and to, as joint sides (JointSide: the node and its reference coordinates).
 struct JointContext {
   const Model& model;
   int node;   // global node of JointEntry::node
   int other;  // global node of JointEntry::other, -1 for ground
+  std::string node_name, other_name;
+  JointSide Node() const;
+  JointSide Other() const;
 };
+// What "to" may name: the ground only, a second body only, or either.
+enum class Partner { kGround, kBody, kAny };
 struct JointKind {
   std::string_view name;
   std::vector<std::string_view> keys;  // beyond type, name, node, to
-  // "to": a second body node (node-to-node kinds), else ground; the ground kind to suggest.
-  bool two_nodes;
-  std::string_view ground_kind;
+  Partner partner;
+  std::string_view ground_kind;  // kBody: the kind to suggest for the ground
   void (*read)(const json_io::ObjectReader& r, JointEntry& e);
   void (*write)(const JointEntry& e, json_io::ojson& j);
   std::unique_ptr<Constraint> (*build)(const JointEntry& e, const JointContext& c);
 };
 const std::vector<JointKind>& JointKinds();
 
-// ---- Loads ----
+// ---- Loads and force elements ----
+// A load's builder: the joint context of its node and to, and the joint a rotational spring
+// acts on (nullptr otherwise).
+struct LoadContext {
+  JointContext sides;
+  const JointEntry* joint;
+};
 struct LoadKind {
   std::string_view name;
-  std::string_view value_key;   // the key of the value vector
-  std::string_view value_unit;  // its unit
-  bool on_node;                 // needs a node
-  void (*build)(const LoadEntry& e, int node, Model& model);
+  std::vector<std::string_view> keys;  // beyond type (node and to included where they apply)
+  bool on_node;                        // needs a node
+  bool has_to;                         // may name a second side ("to", default ground)
+  void (*read)(const json_io::ObjectReader& r, LoadEntry& e);
+  void (*write)(const LoadEntry& e, json_io::ojson& j);
+  void (*build)(const LoadEntry& e, const LoadContext& c, Model& model);
 };
 const std::vector<LoadKind>& LoadKinds();
 
@@ -79,7 +93,7 @@ struct ProbeKind {
   std::string_view name;
   enum class Target { kNone, kNode, kJoint } target;
   bool dynamic_only;  // reads velocities
-  // Column suffixes ("x", "y", "z"; the energies; the reaction's equation indices).
+  // Column suffixes ("x", "y", "z"; the energies; the multipliers' equation indices).
   std::vector<std::string> (*suffixes)(const ProbeContext& c);
   std::vector<double> (*values)(const ProbeContext& c, const ProbeSnapshot& s);
 };

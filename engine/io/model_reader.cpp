@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/base/format.hpp"
 #include "engine/base/names.hpp"
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_file.hpp"
@@ -44,10 +45,41 @@ MaterialEntry ReadMaterial(const json& j, const std::string& path) {
   return m;
 }
 
+// The inertia tensor about the centre of mass from [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] [kg m^2].
+Mat3 ReadInertia(const ObjectReader& r) {
+  const std::vector<double> i = r.Numbers("inertia", "kg m2");
+  if (i.size() != 6) {
+    Fail(r.Path("inertia"),
+         "an array of " + std::to_string(i.size()) + " numbers, expected 6: [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] [kg m2]");
+  }
+  Mat3 J;
+  J << i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2];
+  return J;
+}
+
+BodyEntry ReadRigidBody(const json& j, const std::string& path) {
+  const ObjectReader r(
+      j, path, {"name", "type", "mass", "inertia", "position", "x_axis", "y_axis", "velocity", "angular_velocity"});
+  BodyEntry b;
+  b.type = BodyType::kRigid;
+  RigidBodySpec& s = b.rigid;
+  s.name = r.String("name");
+  b.spec.name = s.name;
+  s.mass = r.Number("mass", "kg");
+  s.inertia = ReadInertia(r);
+  s.position = r.Vector("position", "m", Vec3::Zero());
+  s.x_axis = r.Vector("x_axis", "-", Vec3::UnitX());
+  s.y_axis = r.Vector("y_axis", "-", Vec3::UnitY());
+  b.velocity = r.Vector("velocity", "m/s", Vec3::Zero());
+  b.angular_velocity = r.Vector("angular_velocity", "rad/s", Vec3::Zero());
+  return b;
+}
+
 BodyEntry ReadBody(const json& j, const std::string& path) {
+  if (PeekChoice(j, path, "type", {"beam", "rigid"}, "beam") == "rigid") return ReadRigidBody(j, path);
   const ObjectReader r(j, path,
-                       {"name", "material", "start", "axis", "y_axis", "length", "elements", "section", "taper",
-                        "formulation", "quadrature"});
+                       {"name", "type", "material", "start", "axis", "y_axis", "length", "elements", "section", "taper",
+                        "formulation", "quadrature", "velocity", "angular_velocity"});
   BodyEntry b;
   TaperedBeamSpec& s = b.spec;
   s.name = r.String("name");
@@ -78,6 +110,8 @@ BodyEntry ReadBody(const json& j, const std::string& path) {
     }
     s.quadrature = Quadrature{n[0], n[1], n[2]};
   }
+  b.velocity = r.Vector("velocity", "m/s", Vec3::Zero());
+  b.angular_velocity = r.Vector("angular_velocity", "rad/s", Vec3::Zero());
   return b;
 }
 
@@ -90,8 +124,8 @@ JointEntry ReadJoint(const json& j, const std::string& path) {
   e.kind = std::string(kind.name);
   e.name = r.String("name", std::string());
   e.node = ReadNode(r, "node", false);
-  // "to": a second body node, or ground.
-  if (kind.two_nodes) {
+  // "to": a second body node, the ground, or either.
+  if (kind.partner == Partner::kBody) {
     e.other = ReadNode(r, "to", true);
     if (e.other.is_ground()) {
       Fail(r.Path("to"), "'ground': a " + e.kind + " joint connects two body nodes (use " +
@@ -99,7 +133,7 @@ JointEntry ReadJoint(const json& j, const std::string& path) {
     }
   } else {
     e.other = ReadNode(r, "to", true, NodeRef::Ground());
-    if (!e.other.is_ground())
+    if (kind.partner == Partner::kGround && !e.other.is_ground())
       Fail(r.Path("to"), "'" + e.other.ToString() + "', a " + e.kind + " joint attaches to 'ground'");
   }
   kind.read(r, e);
@@ -108,14 +142,14 @@ JointEntry ReadJoint(const json& j, const std::string& path) {
 
 LoadEntry ReadLoad(const json& j, const std::string& path) {
   const LoadKind& kind = *FindKind(LoadKinds(), PeekChoice(j, path, "type", KindNames(LoadKinds())));
-  std::vector<std::string_view> keys = {"type", kind.value_key, "function"};
-  if (kind.on_node) keys.push_back("node");
+  std::vector<std::string_view> keys = {"type"};
+  keys.insert(keys.end(), kind.keys.begin(), kind.keys.end());
   const ObjectReader r(j, path, keys);
   LoadEntry l;
   l.kind = std::string(kind.name);
   if (kind.on_node) l.node = ReadNode(r, "node", false);
-  l.value = r.Vector(kind.value_key, kind.value_unit);
-  l.function = ReadTimeFunction(r, "function");
+  if (kind.has_to) l.other = ReadNode(r, "to", true, NodeRef::Ground());
+  kind.read(r, l);
   return l;
 }
 
@@ -153,7 +187,15 @@ OutputEntry ReadOutputs(const json& j, const std::string& path) {
 
 const BodyEntry* FindBody(const ModelFile& f, const std::string& name) {
   for (const BodyEntry& b : f.bodies) {
-    if (b.spec.name == name) return &b;
+    if (b.name() == name) return &b;
+  }
+  return nullptr;
+}
+
+const JointEntry* FindJoint(const ModelFile& f, const std::string& name) {
+  if (name.empty()) return nullptr;
+  for (const JointEntry& j : f.joints) {
+    if (j.name == name) return &j;
   }
   return nullptr;
 }
@@ -164,9 +206,18 @@ void CheckNodeRef(const ModelFile& f, const NodeRef& ref, const std::string& pat
   const BodyEntry* body = FindBody(f, ref.body);
   if (body == nullptr) {
     std::vector<std::string_view> names;
-    for (const BodyEntry& b : f.bodies) names.push_back(b.spec.name);
+    for (const BodyEntry& b : f.bodies) names.push_back(b.name());
     Fail(path,
          std::string("'") + ref.ToString() + "': no body named '" + ref.body + "' (bodies: " + JoinNames(names) + ")");
+  }
+  const bool rigid = body->type == BodyType::kRigid;
+  if (rigid && ref.where != NodeRef::Where::kBody) {
+    Fail(path,
+         "'" + ref.ToString() + "': '" + ref.body + "' is a rigid body (one node): name it as '" + ref.body + "'");
+  }
+  if (!rigid && ref.where == NodeRef::Where::kBody) {
+    Fail(path, "'" + ref.ToString() + "': '" + ref.body + "' is a beam: name one of its nodes as '" + ref.body +
+                   ":INDEX', '" + ref.body + ":start' or '" + ref.body + ":end'");
   }
   if (ref.where == NodeRef::Where::kIndex && (ref.index < 0 || ref.index > body->spec.elements)) {
     Fail(path, std::string("'") + ref.ToString() + "': node index " + std::to_string(ref.index) +
@@ -176,12 +227,37 @@ void CheckNodeRef(const ModelFile& f, const NodeRef& ref, const std::string& pat
 
 }  // namespace
 
+BodyEntry BodyEntry::Beam(TaperedBeamSpec spec, std::string material) {
+  BodyEntry b;
+  b.spec = std::move(spec);
+  b.material = std::move(material);
+  return b;
+}
+
+BodyEntry BodyEntry::Rigid(RigidBodySpec spec) {
+  BodyEntry b;
+  b.type = BodyType::kRigid;
+  b.spec.name = spec.name;
+  b.rigid = std::move(spec);
+  return b;
+}
+
+LoadEntry LoadEntry::Vector(std::string kind, NodeRef node, Vec3 value, TimeFunction function) {
+  LoadEntry l;
+  l.kind = std::move(kind);
+  l.node = std::move(node);
+  l.value = value;
+  l.function = std::move(function);
+  return l;
+}
+
 std::string NodeRef::ToString() const {
   switch (where) {
     case Where::kGround: return "ground";
     case Where::kStart: return body + ":start";
     case Where::kEnd: return body + ":end";
     case Where::kIndex: return body + ":" + std::to_string(index);
+    case Where::kBody: return body;
   }
   return "ground";
 }
@@ -189,7 +265,9 @@ std::string NodeRef::ToString() const {
 NodeRef ParseNodeRef(const std::string& text, const std::string& path) {
   if (text == "ground") return NodeRef::Ground();
   const std::size_t colon = text.rfind(':');
-  const std::string expected = "', expected \"BODY:INDEX\", \"BODY:start\", \"BODY:end\" or \"ground\"";
+  const std::string expected =
+      "', expected \"BEAM:INDEX\", \"BEAM:start\", \"BEAM:end\", a rigid body's name or \"ground\"";
+  if (colon == std::string::npos && !text.empty()) return NodeRef::Body(text);
   if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) Fail(path, "'" + text + expected);
   const std::string body = text.substr(0, colon), where = text.substr(colon + 1);
   if (where == "start") return NodeRef::Start(body);
@@ -226,9 +304,9 @@ ModelFile ReadModelFile(const json& j) {
   const ObjectReader top(j, "", {"version", "title", "materials", "bodies", "joints", "loads", "analysis", "outputs"});
   ModelFile f;
   if (top.Has("version")) {
-    const int version = top.Integer("version");
-    if (version != kModelFileVersion)
-      Fail("version", std::to_string(version) + ", expected " + std::to_string(kModelFileVersion));
+    f.version = top.Integer("version");
+    if (f.version != 1 && f.version != kModelFileVersion)
+      Fail("version", std::to_string(f.version) + ", expected 1 or " + std::to_string(kModelFileVersion));
   }
   f.title = top.String("title", std::string());
   const json& materials = top.Array("materials", true, "an array of materials");
@@ -271,11 +349,19 @@ void ValidateModelFile(const ModelFile& f) {
   for (std::size_t i = 0; i < f.bodies.size(); ++i) {
     const BodyEntry& b = f.bodies[i];
     const std::string path = Item("bodies", i);
-    const std::string& name = b.spec.name;
+    const std::string& name = b.name();
     if (name.empty() || name == "ground" || name.find(':') != std::string::npos) {
       Fail(path + ".name", "'" + name + "', expected a nonempty name without ':' other than 'ground'");
     }
     if (!names.insert(name).second) Fail(path + ".name", "'" + name + "' is used twice");
+    if (!b.velocity.allFinite()) Fail(path + ".velocity", FormatVector(b.velocity) + " m/s: must be finite");
+    if (!b.angular_velocity.allFinite()) {
+      Fail(path + ".angular_velocity", FormatVector(b.angular_velocity) + " rad/s: must be finite");
+    }
+    if (b.type == BodyType::kRigid) {
+      Prefixed(path, [&]() { Validate(b.rigid); });
+      continue;
+    }
     const bool known = std::any_of(f.materials.begin(), f.materials.end(),
                                    [&](const MaterialEntry& m) { return m.name == b.material; });
     if (!known) {
@@ -299,14 +385,24 @@ void ValidateModelFile(const ModelFile& f) {
     CheckNodeRef(f, jt.node, path + ".node");
     CheckNodeRef(f, jt.other, path + ".to");
   }
-  // Loads: known kinds on existing nodes.
+  // Loads: known kinds on existing nodes; a rotational spring on a revolute joint.
   for (std::size_t i = 0; i < f.loads.size(); ++i) {
-    const LoadKind* kind = FindKind(LoadKinds(), f.loads[i].kind);
+    const LoadEntry& l = f.loads[i];
+    const std::string path = Item("loads", i);
+    const LoadKind* kind = FindKind(LoadKinds(), l.kind);
     if (kind == nullptr) {
-      Fail(Item("loads", i) + ".type",
-           "'" + f.loads[i].kind + "', expected one of: " + JoinNames(KindNames(LoadKinds())));
+      Fail(path + ".type", "'" + l.kind + "', expected one of: " + JoinNames(KindNames(LoadKinds())));
     }
-    if (kind->on_node) CheckNodeRef(f, f.loads[i].node, Item("loads", i) + ".node");
+    if (kind->on_node) CheckNodeRef(f, l.node, path + ".node");
+    if (kind->has_to) CheckNodeRef(f, l.other, path + ".to");
+    if (l.kind == "rotational-spring-damper") {
+      const JointEntry* joint = FindJoint(f, l.joint);
+      if (joint == nullptr)
+        Fail(path + ".joint", "'" + l.joint + "': no joint of that name (give the joint a \"name\")");
+      if (joint->kind != "revolute") {
+        Fail(path + ".joint", "'" + l.joint + "' is a " + joint->kind + " joint, expected a revolute joint");
+      }
+    }
   }
   // The analysis' settings.
   Prefixed("analysis", [&]() { Validate(f.analysis); });
@@ -318,8 +414,17 @@ void ValidateModelFile(const ModelFile& f) {
     const ProbeKind* kind = FindKind(ProbeKinds(), p.kind);
     if (kind == nullptr)
       Fail(path + ".type", "'" + p.kind + "', expected one of: " + JoinNames(KindNames(ProbeKinds())));
-    if (kind->target == ProbeKind::Target::kJoint && !names.contains(p.joint)) {
-      Fail(path + ".joint", "'" + p.joint + "': no joint of that name (give the joint a \"name\")");
+    if (kind->target == ProbeKind::Target::kJoint) {
+      const JointEntry* joint = FindJoint(f, p.joint);
+      if (joint == nullptr)
+        Fail(path + ".joint", "'" + p.joint + "': no joint of that name (give the joint a \"name\")");
+      if (p.kind == "angle" && joint->kind != "revolute") {
+        Fail(path + ".joint",
+             "'" + p.joint + "' is a " + joint->kind + " joint, an angle probe needs a revolute joint");
+      }
+      if (p.kind == "driver" && !joint->driven) {
+        Fail(path + ".joint", "'" + p.joint + "' has no drive (give it an \"angle\" or a \"distance\")");
+      }
     }
     if (kind->target == ProbeKind::Target::kNode) CheckNodeRef(f, p.node, path + ".node");
     if (kind->dynamic_only && f.analysis.type != AnalysisType::kDynamic) {

@@ -28,6 +28,20 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
   j["bodies"] = ojson::array();
   for (const BodyEntry& b : f.bodies) {
     const TaperedBeamSpec& s = b.spec;
+    if (b.type == BodyType::kRigid) {
+      const RigidBodySpec& r = b.rigid;
+      const Mat3& J = r.inertia;
+      j["bodies"].push_back({{"name", r.name},
+                             {"type", "rigid"},
+                             {"mass", r.mass},
+                             {"inertia", {J(0, 0), J(1, 1), J(2, 2), J(0, 1), J(0, 2), J(1, 2)}},
+                             {"position", Values(r.position)},
+                             {"x_axis", Values(r.x_axis)},
+                             {"y_axis", Values(r.y_axis)},
+                             {"velocity", Values(b.velocity)},
+                             {"angular_velocity", Values(b.angular_velocity)}});
+      continue;
+    }
     j["bodies"].push_back(
         {{"name", s.name},
          {"material", b.material},
@@ -39,7 +53,9 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
          {"section", {{"a0", s.section.a0}, {"a1", s.section.a1}, {"b0", s.section.b0}, {"b1", s.section.b1}}},
          {"taper", std::string(ToString(s.taper))},
          {"formulation", std::string(ToString(s.formulation))},
-         {"quadrature", {s.quadrature.nx, s.quadrature.ny, s.quadrature.nz}}});
+         {"quadrature", {s.quadrature.nx, s.quadrature.ny, s.quadrature.nz}},
+         {"velocity", Values(b.velocity)},
+         {"angular_velocity", Values(b.angular_velocity)}});
   }
   j["joints"] = ojson::array();
   for (const JointEntry& e : f.joints) {
@@ -53,8 +69,8 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
     const LoadKind* kind = FindKind(LoadKinds(), l.kind);
     ojson jl = {{"type", l.kind}};
     if (kind && kind->on_node) jl["node"] = l.node.ToString();
-    jl[std::string(kind ? kind->value_key : "value")] = Values(l.value);
-    if (l.function.kind != TimeFunction::Kind::kConstant) jl["function"] = WriteTimeFunction(l.function);
+    if (kind && kind->has_to) jl["to"] = l.other.ToString();
+    if (kind) kind->write(l, jl);
     j["loads"].push_back(jl);
   }
   // Analysis: the settings of its type only; NaN (derived) and infinite (no limit) are omitted.

@@ -41,6 +41,17 @@ bool NodalCombination::is_constant() const {
   return std::all_of(alpha.begin(), alpha.end(), [](double a) { return a == 0.0; });
 }
 
+Vec3 NodalCombination::Value(const Eigen::Ref<const Eigen::VectorXd>& x) const { return constant + Rate(x); }
+
+Vec3 NodalCombination::Rate(const Eigen::Ref<const Eigen::VectorXd>& v) const {
+  Vec3 out = Vec3::Zero();
+  const auto vectors = static_cast<std::size_t>(v.size() / 3);
+  for (std::size_t k = 0; k < vectors && k < alpha.size(); ++k) {
+    if (alpha[k] != 0.0) out += alpha[k] * v.segment<3>(3 * static_cast<Eigen::Index>(k));
+  }
+  return out;
+}
+
 BilinearConstraint::BilinearConstraint(std::string kind, std::string description, std::vector<int> nodes,
                                        std::vector<BilinearRow> rows, TimeFunction drive, double amplitude)
     : Constraint(std::move(kind), std::move(description), static_cast<int>(rows.size()), DofsOf(Ascending(nodes, rows)),
@@ -92,26 +103,8 @@ BilinearConstraint::Coefficients BilinearConstraint::CoefficientsOf(const Biline
   return k;
 }
 
-Vec3 BilinearConstraint::Evaluate(const NodalCombination& y, const ConstVecRef& x) const {
-  Vec3 out = y.constant;
-  for (int k = 0; k < vectors_; ++k) {
-    const double alpha = y.alpha[static_cast<std::size_t>(k)];
-    if (alpha != 0.0) out += alpha * x.segment<3>(3 * k);
-  }
-  return out;
-}
-
-Vec3 BilinearConstraint::Rate(const NodalCombination& y, const ConstVecRef& v) const {
-  Vec3 out = Vec3::Zero();
-  for (int k = 0; k < vectors_; ++k) {
-    const double alpha = y.alpha[static_cast<std::size_t>(k)];
-    if (alpha != 0.0) out += alpha * v.segment<3>(3 * k);
-  }
-  return out;
-}
-
 void BilinearConstraint::AddGradient(const DotTerm& term, const ConstVecRef& x, double scale, MatRef G, int row) const {
-  const Vec3 a = Evaluate(term.a, x), b = Evaluate(term.b, x);
+  const Vec3 a = term.a.Value(x), b = term.b.Value(x);
   for (int k = 0; k < vectors_; ++k) {
     const auto sk = static_cast<std::size_t>(k);
     const double alpha = term.a.alpha[sk], beta = term.b.alpha[sk];
@@ -127,7 +120,7 @@ void BilinearConstraint::CalcPhi(const ConstVecRef& x, const Instant& at, VecRef
     double value = row.constant + k.offset;
     for (std::size_t m = 0; m < row.terms.size(); ++m) {
       const DotTerm& term = row.terms[m];
-      value += k.c[std::min<std::size_t>(m, 1)] * term.weight * Evaluate(term.a, x).dot(Evaluate(term.b, x));
+      value += k.c[std::min<std::size_t>(m, 1)] * term.weight * term.a.Value(x).dot(term.b.Value(x));
     }
     phi(r) = value;
   }
@@ -154,8 +147,7 @@ void BilinearConstraint::CalcPhiT(const ConstVecRef& x, const Instant& at, VecRe
     double value = k.offset_t;
     for (std::size_t m = 0; m < row.terms.size(); ++m) {
       const DotTerm& term = row.terms[m];
-      if (row.motion == RowMotion::kAngle)
-        value += k.c_t[m] * term.weight * Evaluate(term.a, x).dot(Evaluate(term.b, x));
+      if (row.motion == RowMotion::kAngle) value += k.c_t[m] * term.weight * term.a.Value(x).dot(term.b.Value(x));
     }
     phi_t(r) = value;
   }
@@ -180,11 +172,11 @@ void BilinearConstraint::CalcGamma(const ConstVecRef& x, const ConstVecRef& xdot
     for (std::size_t m = 0; m < row.terms.size(); ++m) {
       const DotTerm& term = row.terms[m];
       const std::size_t i = std::min<std::size_t>(m, 1);
-      value -= k.c[i] * term.weight * 2.0 * Rate(term.a, xdot).dot(Rate(term.b, xdot));
+      value -= k.c[i] * term.weight * 2.0 * term.a.Rate(xdot).dot(term.b.Rate(xdot));
       if (row.motion == RowMotion::kAngle) {
-        const Vec3 a = Evaluate(term.a, x), b = Evaluate(term.b, x);
+        const Vec3 a = term.a.Value(x), b = term.b.Value(x);
         // d(a.b)/dx v = a . (B v) + b . (A v).
-        value -= 2.0 * k.c_t[i] * term.weight * (a.dot(Rate(term.b, xdot)) + b.dot(Rate(term.a, xdot)));
+        value -= 2.0 * k.c_t[i] * term.weight * (a.dot(term.b.Rate(xdot)) + b.dot(term.a.Rate(xdot)));
         value -= k.c_tt[i] * term.weight * a.dot(b);
       }
     }

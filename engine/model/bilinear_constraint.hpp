@@ -30,6 +30,9 @@ struct NodalCombination {
   std::array<double, 8> alpha{};
   Vec3 constant = Vec3::Zero();
   bool is_constant() const;
+  // y(x) and the rate y(v) (without the constant); x, v: the nodes' coordinates (12 per node).
+  Vec3 Value(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  Vec3 Rate(const Eigen::Ref<const Eigen::VectorXd>& v) const;
 };
 
 // weight * a(x) . b(x).
@@ -79,9 +82,6 @@ class BilinearConstraint final : public Constraint {
     double offset = 0.0, offset_t = 0.0, offset_tt = 0.0;  // the -s A f(t) of an offset row
   };
   Coefficients CoefficientsOf(const BilinearRow& row, const Instant& at) const;
-  // y(x), and y(v) without the constant.
-  Vec3 Evaluate(const NodalCombination& y, const ConstVecRef& x) const;
-  Vec3 Rate(const NodalCombination& y, const ConstVecRef& v) const;
   // G_row += scale * d(a.b)/dx.
   void AddGradient(const DotTerm& term, const ConstVecRef& x, double scale, MatRef G, int row) const;
 

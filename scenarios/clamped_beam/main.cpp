@@ -89,16 +89,16 @@ ancf::ModelFile ModelOf(const Options& o, int elements, const ancf::StaticSettin
   ancf::TaperedBeamSpec spec = o.beam;
   spec.elements = elements;
   f.materials.push_back({"material", spec.material});
-  f.bodies.push_back({spec, "material"});
+  f.bodies.push_back(ancf::BodyEntry::Beam(spec, "material"));
   ancf::JointEntry clamp;
   clamp.kind = "clamp";
   clamp.name = "root";
   clamp.node = ancf::NodeRef::Start(spec.name);
   f.joints.push_back(clamp);
   const ancf::NodeRef tip = ancf::NodeRef::End(spec.name);
-  if (o.has_moment) f.loads.push_back({"moment", tip, o.moment, {}});
-  if (o.has_force) f.loads.push_back({"force", tip, o.force, {}});
-  if (o.has_gravity) f.loads.push_back({"gravity", ancf::NodeRef::Ground(), o.gravity, {}});
+  if (o.has_moment) f.loads.push_back(ancf::LoadEntry::Vector("moment", tip, o.moment));
+  if (o.has_force) f.loads.push_back(ancf::LoadEntry::Vector("force", tip, o.force));
+  if (o.has_gravity) f.loads.push_back(ancf::LoadEntry::Vector("gravity", ancf::NodeRef::Ground(), o.gravity));
   f.analysis.type = ancf::AnalysisType::kStatic;
   f.analysis.statics = settings;
   f.outputs.probes = {{"position", "tip", tip, ""},

@@ -67,7 +67,7 @@ ancf::ModelFile ModelOf(const ancf::TaperedBeamSpec& beam, int elements, const s
   ancf::TaperedBeamSpec spec = beam;
   spec.elements = elements;
   f.materials.push_back({"material", spec.material});
-  f.bodies.push_back({spec, "material"});
+  f.bodies.push_back(ancf::BodyEntry::Beam(spec, "material"));
   auto add = [&f](const std::string& kind, const ancf::NodeRef& node) {
     ancf::JointEntry e;
     e.kind = kind;

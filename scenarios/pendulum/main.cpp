@@ -121,13 +121,13 @@ ancf::ModelFile ModelOf(const Options& o) {
   ancf::ModelFile f;
   f.title = "pendulum: tapered beam pinned at x = 0, released horizontal under gravity";
   f.materials.push_back({"material", o.beam.material});
-  f.bodies.push_back({o.beam, "material"});
+  f.bodies.push_back(ancf::BodyEntry::Beam(o.beam, "material"));
   ancf::JointEntry pin;
   pin.kind = "spherical";
   pin.name = "pin";
   pin.node = ancf::NodeRef::Start(o.beam.name);
   f.joints.push_back(pin);
-  f.loads.push_back({"gravity", ancf::NodeRef::Ground(), o.gravity, {}});
+  f.loads.push_back(ancf::LoadEntry::Vector("gravity", ancf::NodeRef::Ground(), o.gravity));
   f.analysis = o.analysis;
   const ancf::NodeRef tip = ancf::NodeRef::End(o.beam.name);
   f.outputs.probes = {{"position", "tip", tip, ""},

@@ -38,7 +38,7 @@ ModelFile EverythingFile() {
   b.y_axis = Vec3(-1.0, 0.0, 0.0);
   b.length = 0.5;
   b.formulation = Formulation::kEnhanced;
-  f.bodies = {{a, "steel"}, {b, "steel"}};
+  f.bodies = {BodyEntry::Beam(a, "steel"), BodyEntry::Beam(b, "steel")};
   JointEntry clamp;
   clamp.kind = "clamp";
   clamp.name = "root";
@@ -73,9 +73,9 @@ ModelFile EverythingFile() {
   prescribed.amplitude = 1e-3;
   prescribed.function = TimeFunction::Ramp(0.1, 0.3);
   f.joints = {clamp, spherical, roller, lock, revolute, node_spherical, weld, prescribed};
-  f.loads = {{"gravity", NodeRef::Ground(), Vec3(0.0, -9.81, 0.0), {}},
-             {"force", NodeRef::End("b"), Vec3(1.0, 2.0, 3.0), TimeFunction::Ramp(0.0, 0.5)},
-             {"moment", NodeRef::Index("b", 1), Vec3(0.0, 0.0, 4.5), {}}};
+  f.loads = {LoadEntry::Vector("gravity", NodeRef::Ground(), Vec3(0.0, -9.81, 0.0)),
+             LoadEntry::Vector("force", NodeRef::End("b"), Vec3(1.0, 2.0, 3.0), TimeFunction::Ramp(0.0, 0.5)),
+             LoadEntry::Vector("moment", NodeRef::Index("b", 1), Vec3(0.0, 0.0, 4.5))};
   f.analysis.type = AnalysisType::kDynamic;
   f.analysis.integrator = Integrator::kHht;
   f.analysis.alpha.scheme = AlphaScheme::kHht;
@@ -130,7 +130,7 @@ TEST(ModelFile, WriteThenReadGivesTheSameModel) {
   EXPECT_EQ(read.analysis.alpha.scheme, AlphaScheme::kHht);
   EXPECT_EQ(read.analysis.alpha.alpha, -0.2);
   EXPECT_EQ(y.probe_node, x.probe_node);
-  EXPECT_EQ(y.probe_constraint, x.probe_constraint);
+  EXPECT_EQ(y.probe_joint, x.probe_joint);
 }
 
 TEST(ModelFile, EveryAnalysisTypeRoundTrips) {
@@ -195,7 +195,7 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
       {"missing key", [](json& j) { j["bodies"][0].erase("length"); },
        "bodies[0]: missing key 'length' (a number [m])"},
       {"unknown key", [](json& j) { j["bodies"][0]["sectoin"] = 1; },
-       "bodies[0].sectoin: unknown key (expected one of: name, material, start"},
+       "bodies[0].sectoin: unknown key (expected one of: name, type, material, start"},
       {"wrong type", [](json& j) { j["bodies"][0]["length"] = "1"; },
        "bodies[0].length: \"1\" is a string, expected a number [m]"},
       {"negative side", [](json& j) { j["bodies"][0]["section"]["a1"] = -0.01; },
@@ -213,8 +213,10 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
        "joints[0].node: 'beam:9': node index 9 out of range (body 'beam' has nodes 0..2)"},
       {"unknown body", [](json& j) { j["loads"][0]["node"] = "bem:end"; },
        "loads[0].node: 'bem:end': no body named 'bem' (bodies: beam)"},
-      {"bad node syntax", [](json& j) { j["joints"][0]["node"] = "beam"; },
-       "joints[0].node: 'beam', expected \"BODY:INDEX\""},
+      {"bad node syntax", [](json& j) { j["joints"][0]["node"] = "beam:"; },
+       "joints[0].node: 'beam:', expected \"BEAM:INDEX\""},
+      {"beam named as a rigid body", [](json& j) { j["joints"][0]["node"] = "beam"; },
+       "joints[0].node: 'beam': 'beam' is a beam: name one of its nodes as 'beam:INDEX'"},
       {"unknown material", [](json& j) { j["bodies"][0]["material"] = "stel"; },
        "bodies[0].material: 'stel': no material of that name (materials: steel)"},
       {"zero elements", [](json& j) { j["bodies"][0]["elements"] = 0; },
@@ -303,17 +305,17 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
          j["loads"][0]["force"] = {1, 2};
        },
        "loads[0].force: [1,2] is an array, expected an array of 3 numbers [N]"},
-      {"version", [](json& j) { j["version"] = 2; }, "version: 2, expected 1"},
+      {"version", [](json& j) { j["version"] = 3; }, "version: 3, expected 1 or 2"},
       {"prescribed component",
        [](json& j) {
          j["joints"][0] = {{"type", "prescribed"}, {"node", "beam:1"}, {"component", 12}, {"amplitude", 0}};
        },
        "joints[0].component: prescribed motion component = 12: must be in 0..11"},
-      {"revolute axis not along a gradient",
+      {"universal axes not perpendicular",
        [](json& j) {
-         j["joints"][0] = {{"type", "revolute"}, {"node", "beam:0"}, {"axis", {1, 1, 0}}};
+         j["joints"][0] = {{"type", "universal"}, {"node", "beam:0"}, {"axis", {1, 1, 0}}, {"axis2", {1, 0, 0}}};
        },
-       "joints[0].axis: revolute joint axis n = (1,1,0)"},
+       "joints[0].axis2: universal joint axis2"},
       {"duplicate constraint",
        [](json& j) {
          j["joints"].push_back({{"type", "clamp"}, {"node", "beam:0"}});

@@ -169,7 +169,7 @@ std::vector<Row> Catalogue() {
        "bodies[0].elements: 2.5 is a number, expected an integer"},
       {"ModelWrongTypeObject", "ancfdae", validate, Edit(R"("length": 1)", R"("length": {"value": 1})"), 2,
        "bodies[0].length"},
-      {"ModelVersionUnknown", "ancfdae", validate, Edit("{\n", "{\"version\": 2,\n"), 2, "version: 2, expected 1"},
+      {"ModelVersionUnknown", "ancfdae", validate, Edit("{\n", "{\"version\": 3,\n"), 2, "version: 3, expected 1 or 2"},
       // ---- Model files: values ----
       {"ModelLengthNegative", "ancfdae", validate, Edit(R"("length": 1)", R"("length": -1)"), 2,
        "bodies[0].length: beam 'beam' length = -1 m: must be > 0"},
