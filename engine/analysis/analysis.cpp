@@ -53,15 +53,18 @@ AnalysisResult RunAnalysis(const Assembly& assembly, const Analysis& a, const Sa
   const Model& model = assembly.model();
   switch (a.type) {
     case AnalysisType::kStatic: result.statics = SolveStatics(assembly, a.statics); break;
-    case AnalysisType::kDynamic:
+    case AnalysisType::kDynamic: {
+      DynamicSettings dynamic = a.dynamic;
+      dynamic.assemble = a.assemble;
       if (a.integrator == Integrator::kIda) {
-        result.trajectory = IntegrateIda(assembly, a.dynamic, a.ida, on_sample);
+        result.trajectory = IntegrateIda(assembly, dynamic, a.ida, on_sample);
       } else {
         GeneralizedAlphaSettings alpha = a.alpha;
         alpha.scheme = SchemeOf(a.integrator);
-        result.trajectory = IntegrateGeneralizedAlpha(assembly, a.dynamic, alpha, on_sample);
+        result.trajectory = IntegrateGeneralizedAlpha(assembly, dynamic, alpha, on_sample);
       }
       break;
+    }
     case AnalysisType::kModal: {
       // About the reference, or about the static equilibrium under the loads.
       Eigen::VectorXd q = model.reference(), lambda = Eigen::VectorXd::Zero(assembly.num_lambda());

@@ -381,7 +381,10 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   // Consistent initial state at t0 (a_0 = qdd_0).
   const Eigen::VectorXd q_start = dyn.q0.size() != 0 ? dyn.q0 : model.reference();
   const Eigen::VectorXd v_start = dyn.v0.size() != 0 ? dyn.v0 : Eigen::VectorXd::Zero(n);
-  const State initial = ConsistentState(assembly, dyn.t0, q_start, v_start);
+  InitialConditionSettings start_settings;
+  start_settings.assemble = dyn.assemble;
+  StartCorrection correction;
+  const State initial = ConsistentState(assembly, dyn.t0, q_start, v_start, start_settings, &correction);
 
   // Workspace, tolerances and the start values of the history.
   Workspace ws(assembly);
@@ -394,6 +397,7 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   ws.a_n = initial.a;
   ws.lambda_n = initial.lambda;
   Trajectory trajectory;
+  trajectory.start = correction;
   trajectory.stats.last_order = 2;
   trajectory.t_reached = dyn.t0;
   // The first sample, before anything can fail.

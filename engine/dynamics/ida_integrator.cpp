@@ -170,7 +170,10 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   // Consistent initial values: y = [q, v, lambda, mu = 0], y' = [v, a, 0, 0].
   const Eigen::VectorXd q0 = dyn.q0.size() ? dyn.q0 : model.reference();
   const Eigen::VectorXd v0 = dyn.v0.size() ? dyn.v0 : Eigen::VectorXd::Zero(n);
-  const State s0 = ConsistentState(assembly, dyn.t0, q0, v0);
+  InitialConditionSettings start_settings;
+  start_settings.assemble = dyn.assemble;
+  StartCorrection correction;
+  const State s0 = ConsistentState(assembly, dyn.t0, q0, v0, start_settings, &correction);
 
   IdaProblem problem(assembly);
   problem.start = start;
@@ -272,6 +275,7 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   CheckLs(IDASetJacFn(ida.get(), JacobianCallback), "IDASetJacFn");
 
   Trajectory traj;
+  traj.start = correction;
   sundials::Vector y_interp = sundials::MakeVector(N, ctx);
   auto emit = [&](double t, N_Vector state) {
     const auto ye = sundials::AsEigen(state);

@@ -44,7 +44,16 @@ struct IntegratorStats {
   int last_order = 0;      // BDF order (IDA); 2 for generalized-alpha
 };
 
+// How the consistent start changed the given initial values: the largest move of a node's
+// position [m] (assembly) and the largest change of a position's velocity [m/s] (the
+// mass-metric projection onto Phi_q v = -Phi_t).
+struct StartCorrection {
+  double position_move = 0.0;
+  double velocity_change = 0.0;
+};
+
 struct Trajectory {
+  StartCorrection start;
   std::vector<Sample> samples;  // at t0 and each output time reached
   IntegratorStats stats;
   SolveReport report;
@@ -61,6 +70,9 @@ struct DynamicSettings {
   double output_dt = 0.01;  // spacing of the output samples [s], > 0
   Eigen::VectorXd q0;       // initial coordinates (empty: the model's reference)
   Eigen::VectorXd v0;       // initial velocities (empty: at rest)
+  // A start that violates a constraint by more than kStartTolerance: move it to the nearest
+  // consistent configuration (true) or reject it as bad input (false).
+  bool assemble = false;
   // Bounds of the run, both enforced by both integrators: the wall time [s] (checked between
   // steps, default none) and the number of time steps over the whole run [-] (default 1e7).
   // Reaching either ends the run as a failure (flags MAX_SECONDS; MAX_STEPS, IDA_TOO_MUCH_WORK

@@ -117,6 +117,14 @@ BuiltModel BuildModel(const ModelFile& f) {
     Prefixed(path, [&]() { kind->build(l, context, model); });
   }
   Prefixed("model", [&]() { model.Validate(); });
+  // Redundant equations at the start.
+  const Analysis& a = f.analysis;
+  const Instant start = a.type == AnalysisType::kDynamic ? Instant{a.dynamic.t0, 1.0} : Instant{a.statics.time, 0.0};
+  if (a.redundant == Redundant::kRemove) {
+    built.redundant = RemoveRedundantEquations(model, start, model.reference());
+  } else {
+    CheckConstraintRank(Assembly(model), start, model.reference());
+  }
   // Probe targets.
   for (std::size_t i = 0; i < f.outputs.probes.size(); ++i) {
     const ProbeEntry& p = f.outputs.probes[i];

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/analysis/analysis.hpp"
+#include "engine/assembly/constraint_rank.hpp"
 #include "engine/model/model.hpp"
 
 namespace ancf {
@@ -181,16 +182,20 @@ struct BuiltJoint {
 // velocities of its bodies (zero where none is given).
 struct BuiltModel {
   Model model;
-  std::vector<BuiltJoint> joints;     // one per joint
-  std::vector<int> joint_constraint;  // constraint index of each joint
-  std::vector<int> probe_node;        // global node of each node probe (-1 otherwise)
-  std::vector<int> probe_joint;       // joint index of each joint probe (-1 otherwise)
-  Eigen::VectorXd v0;                 // initial velocities [m/s, 1/s]
-  bool moving = false;                // some body has a nonzero initial velocity
+  std::vector<BuiltJoint> joints;            // one per joint
+  std::vector<int> joint_constraint;         // constraint index of each joint
+  std::vector<int> probe_node;               // global node of each node probe (-1 otherwise)
+  std::vector<int> probe_joint;              // joint index of each joint probe (-1 otherwise)
+  Eigen::VectorXd v0;                        // initial velocities [m/s, 1/s]
+  bool moving = false;                       // some body has a nonzero initial velocity
+  std::vector<RedundantEquation> redundant;  // equations removed (analysis.redundant = remove)
 };
 
 // Validate the description, then build the model (bodies, joints and loads in file order) and
-// validate it (Model::Validate). Throws std::invalid_argument naming the JSON path.
+// validate it (Model::Validate); then, at the configuration where the analysis starts (the
+// reference, at t0 or at the static load time), remove the redundant constraint equations
+// (analysis.redundant = remove) or reject them (error). Throws std::invalid_argument naming the
+// JSON path, or the constraint.
 BuiltModel BuildModel(const ModelFile& file);
 
 // Global node of ref in model (the description's bodies must be those of the model); path names

@@ -11,6 +11,7 @@
 // LinearConstraint in constraints/); engine code never branches on the kind.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -67,7 +68,8 @@ class Constraint {
   virtual void AddHessian(const ConstVecRef& x, const Instant& at, const ConstVecRef& lambda, double w, MatRef H) const;
 
  protected:
-  // Throws std::invalid_argument when size or the number of dofs exceeds the limits above.
+  // Throws std::invalid_argument when size or the number of dofs exceeds the limits above
+  // (size 0 is a constraint whose equations were all removed as redundant).
   Constraint(std::string kind, std::string description, int size, std::vector<int> dofs, std::vector<int> nodes);
 
  private:
@@ -77,5 +79,10 @@ class Constraint {
   std::vector<int> dofs_;
   std::vector<int> nodes_;
 };
+
+// The equations rows (ascending, each in 0..size()-1) of constraint, the others removed (as
+// redundant: their multipliers are zero). The kind and the coordinates stay; the description
+// says which equations were removed.
+std::unique_ptr<Constraint> SelectRows(std::unique_ptr<Constraint> constraint, std::vector<int> rows);
 
 }  // namespace ancf

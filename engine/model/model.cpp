@@ -153,6 +153,11 @@ int Model::AddConstraint(std::unique_ptr<Constraint> constraint) {
   return static_cast<int>(constraints_.size()) - 1;
 }
 
+void Model::KeepConstraintRows(int c, std::vector<int> rows) {
+  auto& slot = constraints_.at(static_cast<std::size_t>(c));
+  slot = SelectRows(std::move(slot), std::move(rows));
+}
+
 int Model::AddForceElement(std::unique_ptr<ForceElement> element) {
   if (!element) throw std::invalid_argument("force element: must not be null");
   force_elements_.push_back(std::move(element));

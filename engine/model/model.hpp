@@ -89,6 +89,8 @@ class Model {
   void AddPointMass(int node, double mass);
   // Add a constraint (owned by the model); returns its index.
   int AddConstraint(std::unique_ptr<Constraint> constraint);
+  // Keep only the equations rows of constraint c (SelectRows): the removal of redundant ones.
+  void KeepConstraintRows(int c, std::vector<int> rows);
   // Add a force element (owned by the model); returns its index.
   int AddForceElement(std::unique_ptr<ForceElement> element);
   void AddGravity(const GravityLoad& load) { gravity_.push_back(load); }

@@ -53,21 +53,14 @@ ancf::BuiltModel Build(const ancf::ModelFile& file, const std::string& path) {
   }
 }
 
-// Redundant or conflicting constraints at the configuration where the analysis starts (the
-// reference at t0, or at the static load time), prefixed by the path: bad input for both
-// `validate` and `run`, found before any solver starts.
-void CheckConstraints(const ancf::ModelFile& file, const ancf::Assembly& assembly, const std::string& path) {
-  const ancf::Analysis& a = file.analysis;
-  const ancf::Instant at =
-      a.type == ancf::AnalysisType::kDynamic ? ancf::Instant{a.dynamic.t0, 1.0} : ancf::Instant{a.statics.time, 0.0};
-  try {
-    ancf::CheckConstraintRank(assembly, at, assembly.model().reference());
-  } catch (const std::invalid_argument& e) {
-    std::string message = path;
-    message += ": ";
-    message += e.what();
-    throw std::invalid_argument(message);
+// The redundant equations removed, one line on stderr (unless --quiet).
+void ReportRedundant(const ancf::BuiltModel& built, const ancf::cli::Verbosity& verbosity) {
+  if (built.redundant.empty() || verbosity.quiet) return;
+  std::cerr << "ancfdae: removed " << built.redundant.size() << " redundant constraint equations:";
+  for (const ancf::RedundantEquation& r : built.redundant) {
+    std::cerr << " constraint " << r.constraint << " (" << r.description << ") equation " << r.row << ";";
   }
+  std::cerr << " the reactions of each redundant set are then one valid distribution among many\n";
 }
 
 // Bounds given on the command line, overriding the model file's (unset: keep the file's).
@@ -168,7 +161,8 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
   const ancf::BuiltModel built = Build(file, path);
   const ancf::Model& model = built.model;
   const ancf::Assembly assembly(model);
-  CheckConstraints(file, assembly, path);
+  if (built.moving) file.analysis.dynamic.v0 = built.v0;
+  ReportRedundant(built, verbosity);
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw std::invalid_argument("--out " + out_dir + ": cannot create the folder: " + ec.message());
@@ -185,6 +179,11 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
   j["nodes"] = model.num_nodes();
   j["dofs"] = model.num_dofs();
   j["constraints"] = model.constraints().size();
+  j["redundant_removed"] = built.redundant.size();
+  j["redundant"] = json::array();
+  for (const ancf::RedundantEquation& r : built.redundant) {
+    j["redundant"].push_back({{"constraint", r.constraint}, {"equation", r.row}, {"description", r.description}});
+  }
   j["analysis"] = std::string(ancf::ToString(a.type));
   // One probe row per dynamic sample, streamed; one at the end of statics and modal analyses.
   ProbeOutput out(file, built, assembly, dir / file.outputs.csv,
@@ -229,6 +228,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
     j["integrator"] = std::string(ancf::ToString(a.integrator));
     j["report"] = ReportJson(traj.report);
     j["t_reached"] = traj.t_reached;
+    j["start"] = {{"position_move", traj.start.position_move}, {"velocity_change", traj.start.velocity_change}};
     j["samples"] = traj.samples.size();
     j["stats"] = ancf::cli::StatsJson(traj.stats);
     j["final_time"] = traj.samples.empty() ? 0.0 : traj.samples.back().t;
@@ -283,10 +283,10 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
 int ValidateModel(const std::string& path) {
   const ancf::ModelFile file = Load(path);
   const ancf::BuiltModel built = Build(file, path);
-  const ancf::Assembly assembly(built.model);
-  CheckConstraints(file, assembly, path);
-  std::cout << path << ": valid (" << built.model.bodies().size() << " bodies, " << built.model.num_nodes()
-            << " nodes, " << built.model.constraints().size() << " constraints)\n";
+  ReportRedundant(built, {});
+  std::cout << path << ": valid (" << built.model.bodies().size() + built.model.rigid_bodies().size() << " bodies, "
+            << built.model.num_nodes() << " nodes, " << built.model.constraints().size() << " constraints, "
+            << built.redundant.size() << " redundant equations removed)\n";
   return ancf::cli::kExitSuccess;
 }
 

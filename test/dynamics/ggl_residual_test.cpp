@@ -123,8 +123,10 @@ TEST(GglResidual, VanishesAtConsistentInitialValues) {
   GglSystem ggl(assembly);
   const int n = ggl.num_q(), m = ggl.num_lambda();
   Eigen::VectorXd v0 = Eigen::VectorXd::Zero(n);
-  v0(13) = 0.3;  // inconsistent guesses are projected
-  const State s = ConsistentState(assembly, 0.4, model.reference(), v0);
+  v0(13) = 0.3;  // inconsistent guesses are projected (the prescribed motion moved by t = 0.4 s: assemble)
+  InitialConditionSettings settings;
+  settings.assemble = true;
+  const State s = ConsistentState(assembly, 0.4, model.reference(), v0, settings);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(ggl.size()), yp = y, r(ggl.size());
   y << s.q, s.v, s.lambda, Eigen::VectorXd::Zero(m);
   yp.head(2 * n) << s.v, s.a;

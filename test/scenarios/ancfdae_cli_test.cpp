@@ -66,7 +66,8 @@ TEST(AncfdaeCli, ValidatePrintsTheCounts) {
   WriteText(dir / "m.json", kSmall);
   const test::CommandResult r = test::RunExecutable("ancfdae", "validate " + (dir / "m.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(r.out, (dir / "m.json").string() + ": valid (1 bodies, 5 nodes, 1 constraints)\n");
+  EXPECT_EQ(r.out,
+            (dir / "m.json").string() + ": valid (1 bodies, 5 nodes, 1 constraints, 0 redundant equations removed)\n");
 }
 
 TEST(AncfdaeCli, BadInputExitsTwoWithOneLine) {
