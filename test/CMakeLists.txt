@@ -28,6 +28,7 @@ add_executable(ancfdae_tests
   dynamics/ggl_residual_test.cpp
   dynamics/ida_test.cpp
   dynamics/rigid_body_dynamics_test.cpp
+  dynamics/multibody_test.cpp
   dynamics/integrator_crosscheck_test.cpp
   modal/modal_test.cpp
   analysis/analysis_test.cpp

@@ -309,7 +309,7 @@ ModelFile ReadModelFile(const json& j) {
       Fail("version", std::to_string(f.version) + ", expected 1 or " + std::to_string(kModelFileVersion));
   }
   f.title = top.String("title", std::string());
-  const json& materials = top.Array("materials", true, "an array of materials");
+  const json& materials = top.Array("materials", false, "an array of materials");
   for (std::size_t i = 0; i < materials.size(); ++i)
     f.materials.push_back(ReadMaterial(materials[i], Item("materials", i)));
   const json& bodies = top.Array("bodies", true, "an array of bodies");

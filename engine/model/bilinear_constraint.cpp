@@ -19,19 +19,12 @@ std::vector<int> DofsOf(const std::vector<int>& nodes) {
   return dofs;
 }
 
-// Nodes in ascending order (so that dofs() is sorted): swaps the halves of every combination
-// when the second node is the lower one.
-std::vector<int> Ascending(std::vector<int> nodes, std::vector<BilinearRow>& rows) {
-  if (nodes.size() == 2 && nodes[1] < nodes[0]) {
-    std::swap(nodes[0], nodes[1]);
-    for (BilinearRow& row : rows) {
-      for (DotTerm& term : row.terms) {
-        for (NodalCombination* y : {&term.a, &term.b}) {
-          std::swap_ranges(y->alpha.begin(), y->alpha.begin() + 4, y->alpha.begin() + 4);
-        }
-      }
-    }
-  }
+bool Descending(const std::vector<int>& nodes) { return nodes.size() == 2 && nodes[1] < nodes[0]; }
+
+// Nodes in ascending order, so that dofs() is sorted (the constructor then swaps the halves of
+// every combination).
+std::vector<int> Ascending(std::vector<int> nodes) {
+  if (Descending(nodes)) std::swap(nodes[0], nodes[1]);
   return nodes;
 }
 
@@ -54,14 +47,23 @@ Vec3 NodalCombination::Rate(const Eigen::Ref<const Eigen::VectorXd>& v) const {
 
 BilinearConstraint::BilinearConstraint(std::string kind, std::string description, std::vector<int> nodes,
                                        std::vector<BilinearRow> rows, TimeFunction drive, double amplitude)
-    : Constraint(std::move(kind), std::move(description), static_cast<int>(rows.size()), DofsOf(Ascending(nodes, rows)),
-                 Ascending(nodes, rows)),
+    : Constraint(std::move(kind), std::move(description), static_cast<int>(rows.size()), DofsOf(Ascending(nodes)),
+                 Ascending(nodes)),
       vectors_(4 * static_cast<int>(nodes.size())),
       rows_(std::move(rows)),
       drive_(std::move(drive)),
       amplitude_(amplitude) {
   if (nodes.empty() || nodes.size() > 2 || (nodes.size() == 2 && nodes[0] == nodes[1])) {
     throw std::logic_error("BilinearConstraint: one node or two distinct nodes");
+  }
+  if (Descending(nodes)) {
+    for (BilinearRow& row : rows_) {
+      for (DotTerm& term : row.terms) {
+        for (NodalCombination* y : {&term.a, &term.b}) {
+          std::swap_ranges(y->alpha.begin(), y->alpha.begin() + 4, y->alpha.begin() + 4);
+        }
+      }
+    }
   }
   for (const BilinearRow& row : rows_) {
     if (row.terms.empty() || (row.motion == RowMotion::kAngle && row.terms.size() != 2)) {

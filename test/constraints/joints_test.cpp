@@ -67,8 +67,10 @@ void CheckPhiTJacobian(const Constraint& c, const Eigen::VectorXd& q, const Inst
 
 // A joint of the given type between nodes 0 and 2 (or node 0 and the ground) of a deformed,
 // turned reference, checked on a consistent state near it.
-void CheckKind(JointSpec spec, bool to_ground, std::mt19937& rng) {
-  SCOPED_TRACE(std::string(JointTypeName(spec.type)) + (to_ground ? " to ground" : " between nodes"));
+// node i and j (ignored to ground): 0 and 2, or 2 and 0 (the constraint then orders its nodes).
+void CheckKind(JointSpec spec, bool to_ground, std::mt19937& rng, int i = 0, int j = 2) {
+  SCOPED_TRACE(std::string(JointTypeName(spec.type)) +
+               (to_ground ? " to ground" : " between nodes " + std::to_string(i) + " and " + std::to_string(j)));
   // A reference with non-orthonormal, turned node frames (as a deformed beam's) so that marker
   // offsets use all three gradients.
   Eigen::VectorXd q0 = test::ReferenceCoordinates();
@@ -76,8 +78,8 @@ void CheckKind(JointSpec spec, bool to_ground, std::mt19937& rng) {
   test::RotateNodeFrame(q0, 2, test::Rotation(-0.7, Vec3(0.3, -1.0, 2.0)));
   q0.segment<3>(NodeDof(0, kSlopeY)) *= 1.1;
   q0.segment<3>(NodeDof(2, kSlopeX)) += Vec3(0.05, -0.02, 0.03);
-  spec.node = Side(q0, 0);
-  if (!to_ground) spec.to = Side(q0, 2);
+  spec.node = Side(q0, i);
+  if (!to_ground) spec.to = Side(q0, j);
   spec.point = Vec3(0.3, 0.2, -0.1);
   const std::unique_ptr<Constraint> joint = MakeJoint(spec);
   const Instant at{0.35, 1.0};
@@ -118,6 +120,7 @@ TEST(Joints, EveryKindPassesGenericChecksBetweenNodesAndToGround) {
       spec.axis = Vec3(0.2, 0.1, 1.0);
       spec.axis2 = spec.axis.cross(Vec3::UnitX());
       CheckKind(spec, to_ground, rng);
+      if (!to_ground) CheckKind(spec, to_ground, rng, 2, 0);
     }
   }
 }
