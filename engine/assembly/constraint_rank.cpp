@@ -75,11 +75,11 @@ std::vector<RedundantEquation> RemoveRedundantEquations(Model& model, const Inst
         for (int dof : constraints[c]->dofs()) on_positions = on_positions || dof % kNodeDofs < 3;
         const double tolerance = kRedundantConflictTolerance * (on_positions ? length : 1.0);
         if (!(std::abs(phi(row)) <= tolerance)) {
-          throw std::invalid_argument("constraint " + std::to_string(c) + " (" + constraints[c]->Describe() +
-                                      ") conflicts with the constraints before it: its equation " + std::to_string(r) +
+          throw std::invalid_argument(model.ConstraintName(static_cast<int>(c)) +
+                                      " conflicts with the constraints before it: its equation " + std::to_string(r) +
                                       " depends on theirs but is violated by " + FormatNumber(phi(row)));
         }
-        removed.push_back({static_cast<int>(c), r, constraints[c]->Describe()});
+        removed.push_back({static_cast<int>(c), r, model.ConstraintName(static_cast<int>(c))});
       }
     }
   }
@@ -103,8 +103,8 @@ void CheckConstraintRank(const Assembly& assembly, const Instant& at, const Eige
     const int end = assembly.constraint_offset(static_cast<int>(c)) + constraints[c]->size();
     const int rank = Rank(G.topRows(end));
     if (rank < rank_before + constraints[c]->size()) {
-      throw std::invalid_argument("constraint " + std::to_string(c) + " (" + constraints[c]->Describe() +
-                                  ") is redundant with or conflicts with the constraints before it: Phi_q has rank " +
+      throw std::invalid_argument(assembly.model().ConstraintName(static_cast<int>(c)) +
+                                  " is redundant with or conflicts with the constraints before it: Phi_q has rank " +
                                   std::to_string(rank) + " < " + std::to_string(end) +
                                   " equations; remove the repeated support");
     }

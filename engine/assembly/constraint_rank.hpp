@@ -21,7 +21,7 @@ inline constexpr double kConstraintRankThreshold = 1e-10;
 void CheckConstraintRank(const Assembly& assembly, const Instant& at, const Eigen::VectorXd& q);
 
 // An equation found redundant at the start: constraint index, its row, and the constraint's
-// description (before the removal).
+// name (Model::ConstraintName, before the removal).
 struct RedundantEquation {
   int constraint = 0;
   int row = 0;

@@ -53,8 +53,8 @@ void CheckStart(const Assembly& assembly, const Instant& at, const Eigen::Vector
       }
       const double violation = phi(assembly.constraint_offset(static_cast<int>(c)) + r);
       if (std::abs(violation) <= kStartTolerance * (length_row ? length : 1.0)) continue;
-      throw std::invalid_argument("constraint " + std::to_string(c) + " (" + con.Describe() +
-                                  ") is violated at t0 = " + FormatNumber(at.t) + " s: equation " + std::to_string(r) +
+      throw std::invalid_argument(assembly.model().ConstraintName(static_cast<int>(c)) +
+                                  " is violated at t0 = " + FormatNumber(at.t) + " s: equation " + std::to_string(r) +
                                   " is off by " + FormatNumber(violation) + (length_row ? " m" : " rad") +
                                   "; fix the geometry, or set analysis.assemble = true to move the start to the "
                                   "nearest consistent configuration");

@@ -61,6 +61,7 @@ BuiltModel BuildModel(const ModelFile& f) {
       Prefixed(Item("bodies", i), [&]() {
         nodes.push_back(model.rigid_bodies()[static_cast<std::size_t>(model.AddRigidBody(b.rigid))].node);
       });
+      model.LabelConstraint(static_cast<int>(model.constraints().size()) - 1, Item("bodies", i));
     } else {
       TaperedBeamSpec spec = b.spec;
       for (const MaterialEntry& m : f.materials) {
@@ -92,6 +93,7 @@ BuiltModel BuildModel(const ModelFile& f) {
     std::unique_ptr<Constraint> c;
     Prefixed(path, [&]() { c = FindKind(JointKinds(), e.kind)->build(e, context); });
     const int constraint = model.AddConstraint(std::move(c));
+    model.LabelConstraint(constraint, e.name.empty() ? path : path + " '" + e.name + "'");
     built.joint_constraint.push_back(constraint);
     const Vec3 point = e.has_point ? e.point : NodePosition(model.reference(), context.node);
     built.joints.push_back({e.kind, e.driven, constraint, context.node, context.other, point, e.axis});

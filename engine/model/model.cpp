@@ -150,7 +150,18 @@ void Model::AddPointMass(int node, double mass) {
 int Model::AddConstraint(std::unique_ptr<Constraint> constraint) {
   if (!constraint) throw std::invalid_argument("constraint: must not be null");
   constraints_.push_back(std::move(constraint));
+  constraint_labels_.emplace_back();
   return static_cast<int>(constraints_.size()) - 1;
+}
+
+void Model::LabelConstraint(int c, std::string label) {
+  constraint_labels_.at(static_cast<std::size_t>(c)) = std::move(label);
+}
+
+std::string Model::ConstraintName(int c) const {
+  const auto i = static_cast<std::size_t>(c);
+  const std::string& label = constraint_labels_.at(i);
+  return (label.empty() ? "constraint " + std::to_string(c) : label) + " (" + constraints_.at(i)->Describe() + ")";
 }
 
 void Model::KeepConstraintRows(int c, std::vector<int> rows) {
@@ -186,7 +197,7 @@ void Model::Validate() const {
   // same coordinates.
   for (std::size_t c = 0; c < constraints_.size(); ++c) {
     const Constraint& con = *constraints_[c];
-    const std::string what = "constraint " + std::to_string(c) + " (" + con.Describe() + ")";
+    const std::string what = ConstraintName(static_cast<int>(c));
     for (int node : con.nodes()) check_node(node, what);
     for (int dof : con.dofs()) {
       if (dof < 0 || dof >= num_dofs())
@@ -198,8 +209,7 @@ void Model::Validate() const {
       std::sort(a.begin(), a.end());
       std::sort(b.begin(), b.end());
       if (other.kind() == con.kind() && a == b && other.Describe() == con.Describe()) {
-        throw std::invalid_argument(what + " duplicates constraint " + std::to_string(d) + " (" + other.Describe() +
-                                    ")");
+        throw std::invalid_argument(what + " duplicates " + ConstraintName(static_cast<int>(d)));
       }
     }
   }

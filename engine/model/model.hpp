@@ -89,6 +89,10 @@ class Model {
   void AddPointMass(int node, double mass);
   // Add a constraint (owned by the model); returns its index.
   int AddConstraint(std::unique_ptr<Constraint> constraint);
+  // Name constraint c in messages by label (a model file's "joints[2] 'pin'"); ConstraintName
+  // gives "<label> (<description>)", or "constraint <c> (<description>)" without a label.
+  void LabelConstraint(int c, std::string label);
+  std::string ConstraintName(int c) const;
   // Keep only the equations rows of constraint c (SelectRows): the removal of redundant ones.
   void KeepConstraintRows(int c, std::vector<int> rows);
   // Add a force element (owned by the model); returns its index.
@@ -124,6 +128,7 @@ class Model {
   std::vector<RigidBody> rigid_bodies_;
   std::vector<NodalMass> nodal_masses_;
   std::vector<std::unique_ptr<Constraint>> constraints_;
+  std::vector<std::string> constraint_labels_;  // one per constraint, "" when none
   std::vector<std::unique_ptr<ForceElement>> force_elements_;
   std::vector<GravityLoad> gravity_;
   std::vector<NodalForce> forces_;

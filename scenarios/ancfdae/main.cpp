@@ -58,7 +58,7 @@ void ReportRedundant(const ancf::BuiltModel& built, const ancf::cli::Verbosity& 
   if (built.redundant.empty() || verbosity.quiet) return;
   std::cerr << "ancfdae: removed " << built.redundant.size() << " redundant constraint equations:";
   for (const ancf::RedundantEquation& r : built.redundant) {
-    std::cerr << " constraint " << r.constraint << " (" << r.description << ") equation " << r.row << ";";
+    std::cerr << " " << r.description << " equation " << r.row << ";";
   }
   std::cerr << " the reactions of each redundant set are then one valid distribution among many\n";
 }

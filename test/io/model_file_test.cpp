@@ -320,7 +320,7 @@ TEST(ModelFile, BadInputNamesPathValueAndExpectation) {
        [](json& j) {
          j["joints"].push_back({{"type", "clamp"}, {"node", "beam:0"}});
        },
-       "model: constraint 1 (clamp at node 0) duplicates constraint 0"},
+       "model: joints[1] (clamp at node 0) duplicates joints[0]"},
   };
   ASSERT_GE(cases.size(), 15u);
   for (const BadCase& c : cases) {

@@ -55,6 +55,36 @@ std::string WithJoint(const std::string& joint) {
   return Edit(R"("node": "beam:start"}])", R"("node": "beam:start"}, )" + joint + "]");
 }
 
+// A small valid multibody model (format version 2): a rigid hub driven about z, a beam fixed to it,
+// a point mass, a spring-damper, a rotational spring-damper and a torque, dynamics.
+const char* const kMultibody = R"({
+  "version": 2,
+  "materials": [{"name": "steel", "E": 2.1e11, "nu": 0.3, "rho": 7850}],
+  "bodies": [
+    {"name": "hub", "type": "rigid", "mass": 2, "inertia": [0.02, 0.02, 0.03, 0, 0, 0], "position": [0, 0, 0]},
+    {"name": "beam", "material": "steel", "start": [0.1, 0, 0], "length": 1, "elements": 2,
+     "section": {"a0": 0.01, "a1": 0.01, "b0": 0.01, "b1": 0.01}, "velocity": [0, 0, 0]}
+  ],
+  "joints": [
+    {"type": "revolute", "name": "motor", "node": "hub", "point": [0, 0, 0], "axis": [0, 0, 1],
+     "angle": {"type": "harmonic", "amplitude": 0.1, "frequency": 1}},
+    {"type": "fixed", "name": "root", "node": "beam:start", "to": "hub", "point": [0.1, 0, 0]}
+  ],
+  "loads": [
+    {"type": "point-mass", "node": "beam:end", "mass": 0.1},
+    {"type": "spring-damper", "node": "beam:end", "to": "ground", "point2": [1.1, 1, 0], "stiffness": 10, "damping": 0.1},
+    {"type": "rotational-spring-damper", "joint": "motor", "stiffness": 1, "damping": 0.01},
+    {"type": "torque", "node": "hub", "axis": [0, 0, 1], "torque": 0.5}
+  ],
+  "analysis": {"type": "dynamic", "integrator": "hht", "t_end": 0.01, "output_dt": 0.005, "dt": 1e-3},
+  "outputs": {"probes": [{"type": "angle", "name": "a", "joint": "motor"},
+                         {"type": "driver", "name": "d", "joint": "motor"},
+                         {"type": "reaction", "name": "r", "joint": "root"}]}
+})";
+
+// kMultibody with the first occurrence of from replaced by to.
+std::string EditMultibody(const std::string& from, const std::string& to) { return Edit(from, to, kMultibody); }
+
 struct Row {
   std::string name;      // the test's name
   std::string exe;       // clamped_beam, pendulum, modal, element or ancfdae
@@ -224,11 +254,11 @@ std::vector<Row> Catalogue() {
        "joints[0].type: 'hinge', expected one of: clamp"},
       {"TwoClampsOnOneNode", "ancfdae", validate,
        WithJoint(R"({"type": "clamp", "name": "again", "node": "beam:start"})"), 2,
-       "constraint 1 (clamp at node 0) duplicates constraint 0 (clamp at node 0)"},
+       "joints[1] 'again' (clamp at node 0) duplicates joints[0] 'root' (clamp at node 0)"},
       {"OverConstrainedValidate", "ancfdae", validate,
        Edit(R"("type": "static")", R"("type": "static", "redundant": "error")",
             WithJoint(R"({"type": "spherical", "name": "pin", "node": "beam:start"})")),
-       2, "constraint 1 (spherical joint at node 0 to ground point (0,0,0) m) is redundant with or conflicts with"},
+       2, "joints[1] 'pin' (spherical joint at node 0 to ground point (0,0,0) m) is redundant with or conflicts with"},
       {"OverConstrainedRun", "ancfdae", run,
        Edit(R"("type": "static")", R"("type": "static", "redundant": "error")",
             WithJoint(R"({"type": "spherical", "name": "pin", "node": "beam:start"})")),
@@ -250,6 +280,77 @@ std::vector<Row> Catalogue() {
        "outputs.probes[0].joint: 'pin': no joint of that name"},
       {"LoadOnGround", "ancfdae", validate, Edit(R"("node": "beam:end", "moment")", R"("node": "ground", "moment")"), 2,
        "loads[0].node: 'ground' is not allowed here"},
+      // ---- Multibody model files (format version 2) ----
+      {"MultibodyValid", "ancfdae", run, kMultibody, 0, ""},
+      {"BodyTypeUnknown", "ancfdae", validate, EditMultibody(R"("type": "rigid")", R"("type": "flexible")"), 2,
+       "bodies[0].type: 'flexible', expected one of: beam, rigid"},
+      {"RigidMassZero", "ancfdae", validate, EditMultibody(R"("mass": 2)", R"("mass": 0)"), 2,
+       "bodies[0].mass: rigid body 'hub' mass = 0 kg: must be > 0"},
+      {"RigidInertiaFiveNumbers", "ancfdae", validate,
+       EditMultibody("[0.02, 0.02, 0.03, 0, 0, 0]", "[0.02, 0.02, 0.03, 0, 0]"), 2,
+       "bodies[0].inertia: an array of 5 numbers, expected 6: [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] [kg m2]"},
+      {"RigidInertiaTriangle", "ancfdae", validate,
+       EditMultibody("[0.02, 0.02, 0.03, 0, 0, 0]", "[0.02, 0.02, 0.05, 0, 0, 0]"), 2,
+       "bodies[0].inertia: rigid body 'hub' inertia Izz = 0.05 kg m^2: must be < Ixx + Iyy"},
+      {"RigidInertiaNotPositive", "ancfdae", validate,
+       EditMultibody("[0.02, 0.02, 0.03, 0, 0, 0]", "[0.02, 0.02, 0.03, 0.05, 0, 0]"), 2, "bodies[0].inertia:"},
+      {"RigidAxisZero", "ancfdae", validate, EditMultibody(R"("position": [0, 0, 0]})", R"("x_axis": [0, 0, 0]})"), 2,
+       "bodies[0].x_axis:"},
+      {"BodyVelocityNotAVector", "ancfdae", validate,
+       EditMultibody(R"("velocity": [0, 0, 0])", R"("velocity": "fast")"), 2, "bodies[1].velocity:"},
+      {"RigidBodyAsBeamNode", "ancfdae", validate,
+       EditMultibody(R"("node": "hub", "point")", R"("node": "hub:0", "point")"), 2,
+       "joints[0].node: 'hub:0': 'hub' is a rigid body (one node): name it as 'hub'"},
+      {"JointToUnknownBody", "ancfdae", validate, EditMultibody(R"("to": "hub")", R"("to": "hubb")"), 2,
+       "joints[1].to: 'hubb': no body named 'hubb' (bodies: hub, beam)"},
+      {"FixedJointToItself", "ancfdae", validate, EditMultibody(R"("to": "hub")", R"("to": "beam:start")"), 2,
+       "joints[1].to:"},
+      {"UniversalAxesNotPerpendicular", "ancfdae", validate,
+       EditMultibody(R"("type": "fixed", "name": "root")",
+                     R"("type": "universal", "axis": [0, 0, 1], "axis2": [0, 1, 1], "name": "root")"),
+       2, "joints[1].axis2: universal joint axis2"},
+      {"DriveOnACylindricalJoint", "ancfdae", validate,
+       EditMultibody(R"("type": "revolute", "name": "motor")", R"("type": "cylindrical", "name": "motor")"), 2,
+       "joints[0].angle: unknown key"},
+      {"DriveFunctionUnknown", "ancfdae", validate, EditMultibody(R"("type": "harmonic")", R"("type": "sine")"), 2,
+       "joints[0].angle.type: 'sine', expected one of: constant, ramp, harmonic, smooth-step, table, expression"},
+      {"DistanceLengthNegative", "ancfdae", validate,
+       EditMultibody(R"("type": "fixed", "name": "root")", R"("type": "distance", "length": -1, "name": "root")"), 2,
+       "joints[1].length: -1 m: must be > 0"},
+      {"PointMassNegative", "ancfdae", validate, EditMultibody(R"("mass": 0.1)", R"("mass": -0.1)"), 2,
+       "loads[0].mass: -0.1 kg: must be > 0"},
+      {"SpringStiffnessNegative", "ancfdae", validate, EditMultibody(R"("stiffness": 10)", R"("stiffness": -10)"), 2,
+       "loads[1].stiffness: stiffness = -10 N/m: must be finite and >= 0"},
+      {"SpringToGroundWithoutPoint2", "ancfdae", validate, EditMultibody(R"("point2": [1.1, 1, 0], )", ""), 2,
+       "loads[1].point2: spring-damper to ground: give point2"},
+      {"SpringPointsCoincide", "ancfdae", validate, EditMultibody("[1.1, 1, 0]", "[1.1, 0, 0]"), 2,
+       "loads[1].point2: spring-damper point2 = (1.1,0,0) m: must differ from point"},
+      {"RotationalSpringUnknownJoint", "ancfdae", validate,
+       EditMultibody(R"("joint": "motor", "stiffness")", R"("joint": "motr", "stiffness")"), 2,
+       "loads[2].joint: 'motr': no joint of that name"},
+      {"RotationalSpringOnAFixedJoint", "ancfdae", validate,
+       EditMultibody(R"("joint": "motor", "stiffness")", R"("joint": "root", "stiffness")"), 2,
+       "loads[2].joint: 'root' is a fixed joint, expected a revolute joint"},
+      {"TorqueAxisZero", "ancfdae", validate,
+       EditMultibody(R"("axis": [0, 0, 1], "torque")", R"("axis": [0, 0, 0], "torque")"), 2,
+       "loads[3].axis: torque axis = (0,0,0) (dimensionless): must be a nonzero finite vector"},
+      {"AssembleNotBoolean", "ancfdae", validate, EditMultibody(R"("dt": 1e-3})", R"("dt": 1e-3, "assemble": 1})"), 2,
+       "analysis.assemble:"},
+      {"StartViolated", "ancfdae", run,
+       EditMultibody(R"({"type": "fixed", "name": "root")",
+                     R"({"type": "distance", "node": "beam:end", "point": [1.1, 1, 0], "length": 0.5}, )"
+                     R"({"type": "fixed", "name": "root")"),
+       2,
+       "joints[1] (distance joint of beam:end to ground from (1.1,1,0) m, length 0.5 m) is violated at t0 = 0 s: "
+       "equation 0 is off by 0.75 m; fix the geometry, or set analysis.assemble = true"},
+      {"AngleProbeOnAFixedJoint", "ancfdae", validate,
+       EditMultibody(R"({"type": "angle", "name": "a", "joint": "motor"})",
+                     R"({"type": "angle", "name": "a", "joint": "root"})"),
+       2, "outputs.probes[0].joint: 'root' is a fixed joint, an angle probe needs a revolute joint"},
+      {"DriverProbeWithoutDrive", "ancfdae", validate,
+       EditMultibody(R"({"type": "driver", "name": "d", "joint": "motor"})",
+                     R"({"type": "driver", "name": "d", "joint": "root"})"),
+       2, "outputs.probes[1].joint: 'root' has no drive"},
       // ---- Solver failures from bad models: exit 3 with the reason, nothing lost ----
       {"UnsupportedBeamStatics", "ancfdae", run, Edit(R"({"type": "clamp", "name": "root", "node": "beam:start"})", ""),
        3, "failed: statics did not converge beyond load factor 0"},
