@@ -8,7 +8,9 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include <Eigen/LU>
 #include <kinsol/kinsol.h>
 #include <kinsol/kinsol_ls.h>
 #include <sunmatrix/sunmatrix_sparse.h>
@@ -141,6 +143,65 @@ SolveReport::Status StatusOf(int flag) {
   }
 }
 
+// Largest n + m for which a singular tangent's free motion is found by a dense factorization.
+constexpr int kMaxFreeMotionSize = 1500;
+// Relative pivot threshold of that factorization, on the equilibrated matrix.
+constexpr double kFreeMotionThreshold = 1e-9;
+
+// The bodies that move in the null space of the statics tangent [K G^T; G 0] at (q, lambda) (a
+// mechanism or an unsupported rigid motion), named, for the failure message; empty when the
+// tangent is regular there or the model is too large for the dense factorization.
+std::string FreeMotion(const Assembly& assembly, const Instant& at, const Eigen::VectorXd& q,
+                       const Eigen::VectorXd& lambda) {
+  const int n = assembly.num_q(), m = assembly.num_lambda();
+  if (n + m > kMaxFreeMotionSize) return {};
+  EquationOfMotion eom(assembly);
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+  eom.Evaluate(at, q, v);
+  std::vector<double> kvals(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0);
+  eom.AddTangent(at, q, v, lambda, 1.0, 0.0, 0.0, kvals);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + m, n + m);
+  A.topLeftCorner(n, n) = Eigen::MatrixXd(SparseMatrix(View(assembly.qq_pattern(), kvals)));
+  const Eigen::MatrixXd G = Eigen::MatrixXd(SparseMatrix(eom.G()));
+  A.topRightCorner(n, m) = G.transpose();
+  A.bottomLeftCorner(m, n) = G;
+  // Symmetric equilibration: the stiffness (E A / L) and the constraint rows (1) differ by ten
+  // orders of magnitude.
+  Eigen::VectorXd scale(n + m);
+  for (int i = 0; i < n + m; ++i) {
+    const double largest = A.row(i).cwiseAbs().maxCoeff();
+    scale(i) = largest > 0.0 ? 1.0 / std::sqrt(largest) : 1.0;
+  }
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(scale.asDiagonal() * A * scale.asDiagonal());
+  lu.setThreshold(kFreeMotionThreshold);
+  const Eigen::MatrixXd kernel = scale.asDiagonal() * lu.kernel();
+  if (lu.dimensionOfKernel() == 0 || !kernel.allFinite()) return {};
+  // Each node's share of the free motions (12 coordinates), each motion normalized.
+  Eigen::VectorXd share = Eigen::VectorXd::Zero(n / kNodeDofs);
+  for (Index k = 0; k < kernel.cols(); ++k) {
+    const Eigen::VectorXd d = kernel.col(k).head(n);
+    const double largest = d.cwiseAbs().maxCoeff();
+    if (!(largest > 0.0)) continue;
+    for (int node = 0; node < n / kNodeDofs; ++node) {
+      share(node) = std::max(share(node), d.segment<kNodeDofs>(NodeDof(node, 0)).cwiseAbs().maxCoeff() / largest);
+    }
+  }
+  const auto moves = [&](const std::vector<int>& nodes) {
+    return std::any_of(nodes.begin(), nodes.end(), [&](int node) { return share(node) > 1e-6; });
+  };
+  std::string names;
+  const Model& model = assembly.model();
+  for (const Body& body : model.bodies()) {
+    if (moves(body.nodes)) names += (names.empty() ? "" : ", ") + body.name;
+  }
+  for (const RigidBody& body : model.rigid_bodies()) {
+    if (moves({body.node})) names += (names.empty() ? "" : ", ") + body.name;
+  }
+  if (names.empty()) return {};
+  return "a mechanism: " + std::to_string(lu.dimensionOfKernel()) + " free motion(s) of " + names +
+         " that nothing resists; support it, or run a dynamic analysis";
+}
+
 void Check(int flag, const char* call) {
   if (flag < 0) throw std::runtime_error(std::string(call) + " failed: " + sundials::KinsolFlagName(flag));
 }
@@ -260,11 +321,15 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
     if (ds < settings.min_step_fraction) {
       result.report.status = StatusOf(flag);
       result.report.flag = last_flag;
-      result.report.message = "statics did not converge beyond load factor " + FormatNumber(s) + ": the step to " +
-                              FormatNumber(target) + " failed (" + last_flag + ": " + Describe(flag) +
-                              (problem.last_error.empty() ? "" : "; " + problem.last_error) +
-                              ") and bisection reached the minimum increment " +
-                              FormatNumber(settings.min_step_fraction);
+      // A singular tangent: name the bodies of its free motion.
+      const std::string free = result.report.status == SolveReport::Status::kSingular
+                                   ? FreeMotion(assembly, problem.at, accepted.head(n), accepted.tail(m))
+                                   : std::string();
+      result.report.message =
+          "statics did not converge beyond load factor " + FormatNumber(s) + ": the step to " + FormatNumber(target) +
+          " failed (" + last_flag + ": " + (free.empty() ? Describe(flag) : free) +
+          (problem.last_error.empty() ? "" : "; " + problem.last_error) +
+          ") and bisection reached the minimum increment " + FormatNumber(settings.min_step_fraction);
       break;
     }
   }

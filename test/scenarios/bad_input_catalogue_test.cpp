@@ -354,6 +354,12 @@ std::vector<Row> Catalogue() {
       // ---- Solver failures from bad models: exit 3 with the reason, nothing lost ----
       {"UnsupportedBeamStatics", "ancfdae", run, Edit(R"({"type": "clamp", "name": "root", "node": "beam:start"})", ""),
        3, "failed: statics did not converge beyond load factor 0"},
+      {"MechanismInStatics", "ancfdae", run,
+       R"({"version": 2, "bodies": [{"name": "bar", "type": "rigid", "mass": 1, "inertia": [0.01, 0.02, 0.02, 0, 0, 0],
+                                     "position": [0.5, 0, 0]}],
+           "joints": [{"type": "revolute", "node": "bar", "point": [0, 0, 0], "axis": [0, 0, 1]}],
+           "loads": [{"type": "gravity", "g": [0, -9.81, 0]}], "analysis": {"type": "static"}})",
+       3, "a mechanism: 1 free motion(s) of bar that nothing resists; support it, or run a dynamic analysis"},
       {"MomentThatInvertsAnElement", "clamped_beam", "--elements 2 --moment 0,0,1e9", "", 3,
        "inverted element, det F <= 0"},
   };
