@@ -12,6 +12,12 @@ done
 "$bin/pendulum" --integrator ida --quiet --csv "$tmp/ida.csv" >/dev/null
 "$bin/pendulum" --integrator generalized-alpha --quiet --csv "$tmp/generalized-alpha.csv" >/dev/null
 "$bin/pendulum" --integrator hht --alpha -0.2 --quiet --csv "$tmp/hht.csv" >/dev/null
+mkdir "$tmp/slider_crank"
+"$bin/slider_crank" --t-end 0.0838 --quiet --csv "$tmp/slider_crank/ida.csv" >/dev/null
+"$bin/slider_crank" --t-end 0.0838 --integrator generalized-alpha --quiet \
+  --csv "$tmp/slider_crank/generalized-alpha.csv" >/dev/null
+/usr/bin/python3 "$root/tools/plot.py" slider_crank "$root/docs/figures/slider_crank.png" \
+  "$tmp"/slider_crank/ida.csv "$tmp"/slider_crank/generalized-alpha.csv
 "$bin/modal" --taper I --json "$tmp/modal_I.json" >/dev/null
 "$bin/modal" --taper II --json "$tmp/modal_II.json" >/dev/null
 /usr/bin/python3 "$root/tools/plot.py" clamped_beam "$root/docs/figures/clamped_beam.png" "$tmp"/clamped_*.json
@@ -21,4 +27,4 @@ rm -rf "$tmp"
 # Work-precision study (about 4 min: 26 settings x 3 repeats plus 3 reference runs); also
 # rewrites docs/work-precision.csv and docs/work-precision.md.
 /usr/bin/python3 "$root/tools/work_precision.py" --pendulum "$bin/pendulum"
-echo "figures: docs/figures/clamped_beam.png pendulum.png modal.png work_precision.png"
+echo "figures: docs/figures/clamped_beam.png pendulum.png modal.png slider_crank.png work_precision.png"

@@ -6,6 +6,8 @@
   plot.py pendulum OUT.png RUN.csv [RUN.csv ...]         chord angle, tip path, total energy vs time,
                                                           one curve per run (label = file stem)
   plot.py modal OUT.png RUN.json [RUN.json ...]          ours x s against the paper's Table 1
+  plot.py slider_crank OUT.png RUN.csv [RUN.csv ...]     slider position and rod midspan deflection
+                                                          against the crank angle, one curve per run
 """
 import csv
 import json
@@ -82,11 +84,31 @@ def modal(out, files):
     fig.savefig(out, dpi=120)
 
 
+def slider_crank(out, files):
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    for f in files:
+        rows = list(csv.DictReader(open(f)))
+        turns = [float(r["crank_angle"]) / (2 * 3.141592653589793) for r in rows]
+        label = pathlib.Path(f).stem
+        top.plot(turns, [float(r["slider_x"]) for r in rows], label=label)
+        bottom.plot(turns, [1e3 * float(r["midspan_deflection"]) for r in rows], label=label)
+    top.set_ylabel("slider x [m]")
+    top.set_title("Flexible slider-crank, crank at 150 rad/s")
+    bottom.set_ylabel("rod midspan deflection [mm]")
+    bottom.set_xlabel("crank turns")
+    for ax in (top, bottom):
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+
+
 def main(argv):
-    if len(argv) < 4 or argv[1] not in ("clamped_beam", "pendulum", "modal"):
+    kinds = {"clamped_beam": clamped_beam, "pendulum": pendulum, "modal": modal, "slider_crank": slider_crank}
+    if len(argv) < 4 or argv[1] not in kinds:
         print(__doc__, file=sys.stderr)
         return 2
-    {"clamped_beam": clamped_beam, "pendulum": pendulum, "modal": modal}[argv[1]](argv[2], argv[3:])
+    kinds[argv[1]](argv[2], argv[3:])
     return 0
 
 
