@@ -144,6 +144,108 @@ TEST(CompoundPendulum, SmallAmplitudePeriodIsTwoPiOverOmega0) {
   EXPECT_NEAR(zeros[1], expected, kPeriodTolerance * expected);
 }
 
+TEST(CompoundPendulum, SphericalJointSwingsAsTheRevolute) {
+  // Released horizontal in the x-y plane under gravity -y, a spherical pivot leaves the motion
+  // planar: the same period as the revolute's.
+  ModelFile file = LoadModelFile(Example("compound_pendulum.json"));
+  file.joints[0].kind = "spherical";
+  file.outputs.probes.erase(file.outputs.probes.begin());  // the angle probe needs a revolute
+  const auto run = RunFile(file);
+  const double expected = 4.0 * EllipticK(std::sin(kPi / 4.0)) / kOmega0;
+  const std::vector<double> quarters = Crossings(
+      run->result.trajectory, [](const Sample& s) { return s.v(1); }, 0.1);
+  ASSERT_GE(quarters.size(), 2u);
+  EXPECT_NEAR(2.0 * quarters[1], expected, kPeriodTolerance * expected);
+  for (const Sample& s : run->result.trajectory.samples) EXPECT_NEAR(s.q(2), 0.0, 1e-9);
+}
+
+TEST(DistanceJoint, CentreSwingsAsASimplePendulumAndTheBarDoesNotTurn) {
+  // A distance joint holds only the centre at 0.5 m from the pivot: the centre is a simple
+  // pendulum (T = 4 K(sin 45 deg) sqrt(l / g) from horizontal) and no torque turns the bar.
+  ModelFile file = LoadModelFile(Example("compound_pendulum.json"));
+  JointEntry& joint = file.joints[0];
+  joint.kind = "distance";
+  joint.point = Vec3::Zero();  // on the ground; the node's own point is the centre
+  file.outputs.probes.erase(file.outputs.probes.begin());
+  const auto run = RunFile(file);
+  const double expected = 4.0 * EllipticK(std::sin(kPi / 4.0)) * std::sqrt(kBarOffset / kG);
+  const std::vector<double> quarters = Crossings(
+      run->result.trajectory, [](const Sample& s) { return s.v(1); }, 0.1);
+  ASSERT_GE(quarters.size(), 2u);
+  EXPECT_NEAR(2.0 * quarters[1], expected, kPeriodTolerance * expected);
+  for (const Sample& s : run->result.trajectory.samples) {
+    EXPECT_NEAR(s.q.head<3>().norm(), kBarOffset, 1e-8);
+    EXPECT_NEAR(s.q(kSlopeX), 1.0, 1e-8);  // the bar's x axis stays along +x
+  }
+}
+
+// A rigid block (2 kg, Izz 0.03 kg m^2) without gravity, on one joint to the ground at its
+// centre, as model-file text with the joint and loads given.
+ModelFile Block(const std::string& joint, const std::string& loads, const std::string& velocities) {
+  return ReadModelFileText(R"({"version": 2,
+    "bodies": [{"name": "block", "type": "rigid", "mass": 2, "inertia": [0.02, 0.025, 0.03, 0, 0, 0])" +
+                           (velocities.empty() ? "" : ", " + velocities) + R"(}],
+    "joints": [)" + joint + R"(], "loads": [)" +
+                           loads + R"(],
+    "analysis": {"type": "dynamic", "integrator": "ida", "t_end": 2, "output_dt": 0.001, "rtol": 1e-9}})");
+}
+
+TEST(CylindricalJoint, BlockSlidesAndTurnsFreelyAlongTheAxis) {
+  // Started with 0.3 m/s along x and 2 rad/s about x (and a velocity across the axis, which the
+  // start's projection removes): x = 0.3 t and the angle about x is 2 t, up to IDA's phase
+  // error, which grows by about rtol per step (2.4e-6 rad after 2 s, 4 rad).
+  const auto run = RunFile(Block(R"({"type": "cylindrical", "name": "sleeve", "node": "block", "axis": [1, 0, 0]})", "",
+                                 R"("velocity": [0.3, 0.1, 0], "angular_velocity": [2, 0, 0])"));
+  EXPECT_NEAR(run->result.trajectory.start.velocity_change, 0.1, 1e-12);
+  for (const Sample& s : run->result.trajectory.samples) {
+    EXPECT_NEAR(s.q(0), 0.3 * s.t, 1e-8) << s.t;
+    const Vec3 v_axis = s.q.segment<3>(kSlopeY);
+    EXPECT_NEAR(std::remainder(std::atan2(v_axis.z(), v_axis.y()) - 2.0 * s.t, 2.0 * kPi), 0.0, 1e-5) << s.t;
+  }
+}
+
+TEST(RotationalSpringDamper, TorsionalOscillatorPeriodIsTwoPiSqrtIOverK) {
+  // The block on a revolute about z with a rotational spring k = 3 N m/rad: T = 2 pi sqrt(Izz/k).
+  const auto run = RunFile(Block(R"({"type": "revolute", "name": "hinge", "node": "block", "axis": [0, 0, 1]})",
+                                 R"({"type": "rotational-spring-damper", "joint": "hinge", "stiffness": 3})",
+                                 R"("angular_velocity": [0, 0, 0.5])"));
+  const double expected = 2.0 * kPi * std::sqrt(0.03 / 3.0);
+  const std::vector<double> zeros = Crossings(
+      run->result.trajectory, [](const Sample& s) { return s.q(kSlopeX + 1); }, 0.01);
+  ASSERT_GE(zeros.size(), 3u);
+  EXPECT_NEAR(zeros[2] - zeros[0], expected, kPeriodTolerance * expected);
+}
+
+TEST(Torque, ConstantTorqueTurnsTheBlockAtTOverI) {
+  // T = 0.06 N m about z on the block on a revolute: theta = T t^2 / (2 Izz) = t^2, up to IDA's
+  // global error (BDF order <= 2 at rtol 1e-9: 1.3e-6 relative, 5e-8 at rtol 1e-11).
+  const auto run = RunFile(Block(R"({"type": "revolute", "name": "hinge", "node": "block", "axis": [0, 0, 1]})",
+                                 R"({"type": "torque", "node": "block", "axis": [0, 0, 1], "torque": 0.06})", ""));
+  double previous = 0.0, turns = 0.0;
+  for (const Sample& s : run->result.trajectory.samples) {
+    const double wrapped = std::atan2(s.q(kSlopeX + 1), s.q(kSlopeX));
+    if (wrapped - previous < -kPi) turns += 1.0;
+    previous = wrapped;
+    EXPECT_NEAR(wrapped + 2.0 * kPi * turns, s.t * s.t, 1e-5 * (1.0 + s.t * s.t)) << s.t;
+  }
+}
+
+TEST(Assemble, AViolatedStartIsMovedToTheNearestConsistentConfiguration) {
+  // A distance joint of 0.45 m on the 0.5 m pendulum: bad input without assemble; with it the
+  // start moves by 0.05 m and the run goes on.
+  ModelFile file = LoadModelFile(Example("compound_pendulum.json"));
+  file.joints[0].kind = "distance";
+  file.joints[0].point = Vec3::Zero();
+  file.joints[0].length = 0.45;
+  file.outputs.probes.erase(file.outputs.probes.begin());
+  file.analysis.dynamic.t_end = 0.1;
+  EXPECT_THROW(RunFile(file), std::invalid_argument);
+  file.analysis.assemble = true;
+  const auto run = RunFile(file);
+  EXPECT_NEAR(run->result.trajectory.start.position_move, 0.05, 1e-9);
+  EXPECT_NEAR(run->result.trajectory.samples.front().q.head<3>().norm(), 0.45, 1e-12);
+}
+
 TEST(SpringDamper, PeriodAndLogarithmicDecrementFollowFromKCAndM) {
   // x = A exp(-zeta omega t) sin(omega_d t): crossings T_d / 2 apart, and the speeds at
   // crossings one period apart in the ratio exp(delta), delta = 2 pi zeta / sqrt(1 - zeta^2).
