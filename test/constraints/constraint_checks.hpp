@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "constraints/joints.hpp"
 #include "engine/model/constraint.hpp"
 #include "engine/model/dofs.hpp"
 
@@ -104,6 +105,15 @@ inline void RotateNodeFrame(Eigen::VectorXd& q, int node, const Mat3& R) {
     const Vec3 slope = q.segment<3>(NodeDof(node, offset));
     q.segment<3>(NodeDof(node, offset)) = R * slope;
   }
+}
+
+// Node `node` of q as a joint side, with its coordinates in q as the reference.
+inline JointSide Side(const Eigen::VectorXd& q, int node) {
+  JointSide side;
+  side.node = node;
+  side.q0 = q.segment<kNodeDofs>(NodeDof(node, 0));
+  side.name = "node " + std::to_string(node);
+  return side;
 }
 
 // Rotation by angle [rad] about axis (normalized here).

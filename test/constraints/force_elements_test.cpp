@@ -15,13 +15,7 @@
 namespace ancf {
 namespace {
 
-JointSide Side(const Eigen::VectorXd& q, int node) {
-  JointSide side;
-  side.node = node;
-  side.q0 = q.segment<kNodeDofs>(NodeDof(node, 0));
-  side.name = "node " + std::to_string(node);
-  return side;
-}
+using test::Side;
 
 Eigen::VectorXd Local(const ForceElement& f, const Eigen::VectorXd& q) {
   Eigen::VectorXd x(static_cast<Eigen::Index>(f.dofs().size()));

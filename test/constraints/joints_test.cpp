@@ -20,13 +20,7 @@ namespace {
 constexpr int kProjectionSteps = 30;
 constexpr double kProjectionTolerance = 1e-14;
 
-JointSide Side(const Eigen::VectorXd& q, int node) {
-  JointSide side;
-  side.node = node;
-  side.q0 = q.segment<kNodeDofs>(NodeDof(node, 0));
-  side.name = "node " + std::to_string(node);
-  return side;
-}
+using test::Side;
 
 // The minimum-norm Gauss-Newton projection of q onto Phi(q, at) = 0 over the constraint's dofs.
 Eigen::VectorXd Project(const Constraint& c, Eigen::VectorXd q, const Instant& at) {

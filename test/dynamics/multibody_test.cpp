@@ -246,6 +246,41 @@ TEST(Assemble, AViolatedStartIsMovedToTheNearestConsistentConfiguration) {
   EXPECT_NEAR(run->result.trajectory.samples.front().q.head<3>().norm(), 0.45, 1e-12);
 }
 
+TEST(UniversalJoint, CardanShaftFollowsTanPhi2EqualsTanPhi1CosBeta) {
+  // Two rigid shafts meeting at the origin at beta = 30 deg, each on a revolute to the ground,
+  // joined by a universal joint whose cross arms are z (on the input) and the output's in-plane
+  // normal: with the input driven at phi1 = 3 t, a1 . a2 = 0 gives tan phi2 = tan phi1 cos beta.
+  // The universal's spherical part repeats the revolutes' fixed points: three equations removed.
+  const double beta = kPi / 6.0, c = std::cos(beta), s = std::sin(beta);
+  const std::string d = "[" + std::to_string(c) + ", " + std::to_string(s) + ", 0]";
+  const std::string normal = "[" + std::to_string(-s) + ", " + std::to_string(c) + ", 0]";
+  const ModelFile file = ReadModelFileText(R"({"version": 2,
+    "bodies": [
+      {"name": "input", "type": "rigid", "mass": 1, "inertia": [0.002, 0.08, 0.08, 0, 0, 0], "position": [-0.5, 0, 0]},
+      {"name": "output", "type": "rigid", "mass": 1, "inertia": [0.002, 0.08, 0.08, 0, 0, 0],
+       "position": [)" + std::to_string(0.5 * c) +
+                                           ", " + std::to_string(0.5 * s) + R"(, 0], "x_axis": )" + d +
+                                           R"(, "y_axis": )" + normal + R"(}],
+    "joints": [
+      {"type": "revolute", "name": "in", "node": "input", "point": [0, 0, 0], "axis": [1, 0, 0],
+       "angle": {"type": "expression", "f": "3 * t", "df": "3", "ddf": "0"}},
+      {"type": "revolute", "name": "out", "node": "output", "point": [0, 0, 0], "axis": )" +
+                                           d + R"(},
+      {"type": "universal", "name": "cardan", "node": "output", "to": "input", "point": [0, 0, 0],
+       "axis": )" + normal + R"(, "axis2": [0, 0, 1]}],
+    "analysis": {"type": "dynamic", "integrator": "ida", "t_end": 2, "output_dt": 0.01, "rtol": 1e-10},
+    "outputs": {"probes": [{"type": "angle", "name": "phi2", "joint": "out"}]}})");
+  const auto run = RunFile(file);
+  EXPECT_EQ(run->built.redundant.size(), 3u);
+  for (const Sample& sample : run->result.trajectory.samples) {
+    const double phi1 = 3.0 * sample.t;
+    const ProbeSnapshot snapshot{sample.t, &sample.q, &sample.v, &sample.lambda, {sample.t, 1.0}, sample.kinetic};
+    const double phi2 = ProbeValues(run->file, {run->built, *run->assembly, 0}, snapshot)[0];
+    EXPECT_NEAR(std::remainder(phi2 - std::atan2(std::sin(phi1) * c, std::cos(phi1)), 2.0 * kPi), 0.0, 1e-7)
+        << sample.t;
+  }
+}
+
 TEST(SpringDamper, PeriodAndLogarithmicDecrementFollowFromKCAndM) {
   // x = A exp(-zeta omega t) sin(omega_d t): crossings T_d / 2 apart, and the speeds at
   // crossings one period apart in the ratio exp(delta), delta = 2 pi zeta / sqrt(1 - zeta^2).

@@ -69,6 +69,15 @@ Vec3 AngularMomentum(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   return H;
 }
 
+// The run of a spinning body: kDuration, outputs every 0.05 s, from its initial velocities.
+DynamicSettings SpinRun(const Spin& s) {
+  DynamicSettings dyn;
+  dyn.t_end = kDuration;
+  dyn.output_dt = 0.05;
+  dyn.v0 = s.v0;
+  return dyn;
+}
+
 // Largest angle [rad] between the body's spin axis and its initial direction.
 double MaxTilt(const Trajectory& traj, int axis) {
   double tilt = 0.0;
@@ -84,13 +93,9 @@ TEST(RigidBodyDynamics, TorqueFreeSpinConservesEnergyAndMomentumAndOnlyTheInterm
     SCOPED_TRACE("spin about principal axis " + std::to_string(axis + 1));
     const Spin s = SpinningBody(axis);
     const Assembly assembly(s.model);
-    DynamicSettings dyn;
-    dyn.t_end = kDuration;
-    dyn.output_dt = 0.05;
-    dyn.v0 = s.v0;
     IdaSettings ida;
     ida.rtol = kRtol;
-    const Trajectory traj = IntegrateIda(assembly, dyn, ida);
+    const Trajectory traj = IntegrateIda(assembly, SpinRun(s), ida);
     ASSERT_TRUE(traj.report.ok()) << traj.report.message;
     const Sample& first = traj.samples.front();
     const Vec3 H0 = AngularMomentum(first.q, first.v);
@@ -116,14 +121,10 @@ TEST(RigidBodyDynamics, GeneralizedAlphaSeesTheSameStabilityOfTheAxes) {
     SCOPED_TRACE("spin about principal axis " + std::to_string(axis + 1));
     const Spin s = SpinningBody(axis);
     const Assembly assembly(s.model);
-    DynamicSettings dyn;
-    dyn.t_end = kDuration;
-    dyn.output_dt = 0.05;
-    dyn.v0 = s.v0;
     GeneralizedAlphaSettings alpha;
     alpha.dt = 2e-3;
     alpha.rtol = 1e-9;
-    const Trajectory traj = IntegrateGeneralizedAlpha(assembly, dyn, alpha);
+    const Trajectory traj = IntegrateGeneralizedAlpha(assembly, SpinRun(s), alpha);
     ASSERT_TRUE(traj.report.ok()) << traj.report.message;
     const double tilt = MaxTilt(traj, axis);
     if (axis == 1) {
