@@ -15,6 +15,7 @@ add_executable(ancfdae_tests
   model/model_test.cpp
   model/time_function_test.cpp
   model/rigid_body_test.cpp
+  model/curved_beam_test.cpp
   statics/statics_test.cpp
   statics/enhanced_validation_test.cpp
   theory/beam_theory_test.cpp

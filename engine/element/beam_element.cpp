@@ -41,7 +41,7 @@ BeamElement::Law BeamElement::MakeLaw(double lambda, const Mat3& m) {
 }
 
 BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material& material, Taper taper,
-                         const Quadrature& quadrature, Formulation formulation)
+                         const Quadrature& quadrature, Formulation formulation, double length)
     : e0_(e0),
       section_(section),
       material_(material),
@@ -52,8 +52,8 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
   Validate(material_);
   Validate(quadrature_);
   if (!e0_.allFinite()) throw std::invalid_argument("element reference coordinates: must be finite");
-  length_ = (e0_.segment<3>(12) - e0_.segment<3>(0)).norm();
-  if (!(length_ > 0.0)) {
+  length_ = length > 0.0 ? length : (e0_.segment<3>(12) - e0_.segment<3>(0)).norm();
+  if (!(length_ > 0.0) || !std::isfinite(length_)) {
     throw std::invalid_argument("element length = 0 m: the two nodes coincide; must be > 0");
   }
 

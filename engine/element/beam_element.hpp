@@ -41,11 +41,14 @@ using BlockArray = Eigen::Array<double, kBlockPoints, 1>;
 
 class BeamElement {
  public:
-  // e0: reference coordinates (straight or not); the reference state is stress-free.
+  // e0: reference coordinates (straight or not); the reference state is stress-free. length:
+  // the element's parametric length L [m] (x = xi L along the axis), the arc length of a curved
+  // element; 0: the chord |r_B - r_A|, a straight element's length.
   // Throws std::invalid_argument on an invalid section, material, quadrature or a degenerate
   // reference (zero length, det J0 <= 0 at a Gauss point).
   BeamElement(const Vec24& e0, const Section& section, const Material& material, Taper taper,
-              const Quadrature& quadrature = {}, Formulation formulation = Formulation::kContinuum);
+              const Quadrature& quadrature = {}, Formulation formulation = Formulation::kContinuum,
+              double length = 0.0);
 
   // Whether e0 is this element's reference translated: equal slopes and equal node B - node A,
   // to kTranslationTolerance (relative to the length for the positions).

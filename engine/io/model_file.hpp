@@ -61,6 +61,9 @@ struct BodyEntry {
   RigidBodySpec rigid;                   // rigid (rigid.name == spec.name)
   Vec3 velocity = Vec3::Zero();          // [m/s]
   Vec3 angular_velocity = Vec3::Zero();  // [rad/s]
+  bool has_center = false;               // an arc's "center", checked against its geometry
+  Vec3 center = Vec3::Zero();            // [m]
+  bool has_length = true;                // "length" given (an arc's follows from its shape)
   const std::string& name() const { return spec.name; }
   static BodyEntry Beam(TaperedBeamSpec spec, std::string material);
   static BodyEntry Rigid(RigidBodySpec spec);

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
 #include "engine/base/format.hpp"
 #include "engine/base/names.hpp"
 #include "engine/io/json_reader.hpp"
@@ -78,8 +80,8 @@ BodyEntry ReadRigidBody(const json& j, const std::string& path) {
 BodyEntry ReadBody(const json& j, const std::string& path) {
   if (PeekChoice(j, path, "type", {"beam", "rigid"}, "beam") == "rigid") return ReadRigidBody(j, path);
   const ObjectReader r(j, path,
-                       {"name", "type", "material", "start", "axis", "y_axis", "length", "elements", "section", "taper",
-                        "formulation", "quadrature", "velocity", "angular_velocity"});
+                       {"name", "type", "material", "start", "axis", "y_axis", "length", "shape", "elements", "section",
+                        "taper", "formulation", "quadrature", "velocity", "angular_velocity"});
   BodyEntry b;
   TaperedBeamSpec& s = b.spec;
   s.name = r.String("name");
@@ -87,7 +89,24 @@ BodyEntry ReadBody(const json& j, const std::string& path) {
   s.start = r.Vector("start", "m", Vec3::Zero());
   s.axis = r.Vector("axis", "-", Vec3::UnitX());
   s.y_axis = r.Vector("y_axis", "-", Vec3::UnitY());
-  s.length = r.Number("length", "m");
+  // The shape of the axis: a line (the default) or an arc, whose length follows from it.
+  if (r.Has("shape")) {
+    const json& shape = r.Required("shape", "");
+    const std::string path = r.Path("shape");
+    if (PeekChoice(shape, path, "type", {"line", "arc"}) == "arc") {
+      const ObjectReader a(shape, path, {"type", "center", "radius", "angle", "normal"});
+      s.shape.kind = BeamShape::Kind::kArc;
+      s.shape.radius = a.Number("radius", "m");
+      s.shape.angle = a.Number("angle", "rad");
+      s.shape.normal = a.Vector("normal", "-");
+      b.has_center = a.Has("center");
+      b.center = a.Vector("center", "m", Vec3::Zero());
+    } else {
+      const ObjectReader line(shape, path, {"type"});
+    }
+  }
+  b.has_length = r.Has("length") || s.shape.kind == BeamShape::Kind::kLine;
+  s.length = b.has_length ? r.Number("length", "m") : 0.0;
   s.elements = r.Integer("elements");
   // Section sides at the start (a0, b0) and the end (a1, b1).
   const ObjectReader sec(r.Required("section", "an object {a0, a1, b0, b1} [m]"), r.Path("section"),
@@ -191,6 +210,9 @@ const BodyEntry* FindBody(const ModelFile& f, const std::string& name) {
   }
   return nullptr;
 }
+
+// Relative agreement of an arc's given length and centre with its radius, angle and normal.
+constexpr double kArcConsistency = 1e-9;
 
 const JointEntry* FindJoint(const ModelFile& f, const std::string& name) {
   if (name.empty()) return nullptr;
@@ -371,6 +393,20 @@ void ValidateModelFile(const ModelFile& f) {
            "'" + b.material + "': no material of that name (materials: " + JoinNames(materials) + ")");
     }
     Prefixed(path, [&]() { Validate(b.spec); });
+    if (b.spec.shape.kind == BeamShape::Kind::kArc) {
+      // The arc's length and centre, when given, must be those of its radius, angle and normal.
+      const BeamShape& a = b.spec.shape;
+      const double length = a.radius * a.angle;
+      if (b.has_length && !(std::abs(b.spec.length - length) <= kArcConsistency * length)) {
+        Fail(path + ".length", FormatNumber(b.spec.length) + " m: an arc's length is shape.radius x shape.angle = " +
+                                   FormatNumber(length) + " m (leave it out)");
+      }
+      const Vec3 centre = b.spec.start + a.radius * a.normal.normalized().cross(b.spec.axis.normalized());
+      if (b.has_center && !((b.center - centre).norm() <= kArcConsistency * a.radius)) {
+        Fail(path + ".shape.center",
+             FormatVector(b.center) + " m: must be start + radius (normal x axis) = " + FormatVector(centre) + " m");
+      }
+    }
   }
   // Joints: known kinds, unique names, nodes that exist.
   names.clear();

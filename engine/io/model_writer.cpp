@@ -56,6 +56,12 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
          {"quadrature", {s.quadrature.nx, s.quadrature.ny, s.quadrature.nz}},
          {"velocity", Values(b.velocity)},
          {"angular_velocity", Values(b.angular_velocity)}});
+    if (s.shape.kind == BeamShape::Kind::kArc) {
+      ojson& jb = j["bodies"].back();
+      jb.erase("length");
+      jb["shape"] = {
+          {"type", "arc"}, {"radius", s.shape.radius}, {"angle", s.shape.angle}, {"normal", Values(s.shape.normal)}};
+    }
   }
   j["joints"] = ojson::array();
   for (const JointEntry& e : f.joints) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -20,6 +21,9 @@ constexpr double kMinDirectionNorm = 1e-12;
 // y_axis is parallel to the axis when its part perpendicular to it is shorter than this,
 // relative to its length [-].
 constexpr double kParallelLimit = 1e-6;
+// An arc's normal is perpendicular to the axis when their unit vectors' dot product is below
+// this [-] (normals written with 7 digits pass).
+constexpr double kPerpendicularLimit = 1e-6;
 // Upper bound on elements per beam (about 1 GB of precomputed element data).
 constexpr int kMaxElementsPerBeam = 100000;
 
@@ -41,6 +45,13 @@ CheckedSpec CheckFields(const TaperedBeamSpec& spec_in) {
   TaperedBeamSpec spec = spec_in;
   RequireCount(spec.elements >= 1 && spec.elements <= kMaxElementsPerBeam, "elements", spec.elements,
                "in [1, " + std::to_string(kMaxElementsPerBeam) + "]");
+  if (spec.shape.kind == BeamShape::Kind::kArc) {
+    // An arc's length follows from its radius and angle.
+    const BeamShape& a = spec.shape;
+    RequireParameter(a.radius > 0.0, "shape.radius", a.radius, "m", "> 0");
+    RequireParameter(a.angle > 0.0 && a.angle <= 2.0 * std::numbers::pi, "shape.angle", a.angle, "rad", "in (0, 2 pi]");
+    spec.length = a.radius * a.angle;
+  }
   RequireParameter(spec.length > 0.0, "length", spec.length, "m", "> 0");
   if (!spec.start.allFinite())
     throw InvalidParameter("start", "start = " + FormatVector(spec.start) + " m: must be finite");
@@ -55,6 +66,28 @@ CheckedSpec CheckFields(const TaperedBeamSpec& spec_in) {
   WithinObject("section", [&]() { ancf::Validate(spec.section); });
   ancf::Validate(spec.material);
   ancf::Validate(spec.quadrature);
+  if (spec.shape.kind == BeamShape::Kind::kArc) {
+    BeamShape& a = spec.shape;
+    const Vec3 given = a.normal;
+    a.normal = Direction(a.normal, "shape.normal");
+    if (std::abs(a.normal.dot(spec.axis)) > kPerpendicularLimit) {
+      throw InvalidParameter("shape.normal", "shape.normal = " + FormatVector(given) +
+                                                 " is not perpendicular to axis = " + FormatVector(spec_in.axis) +
+                                                 ": the arc bends about a normal of its tangent");
+    }
+    // The section must fit inside the curvature: half its larger side below the radius at every
+    // element (else the inner fibres fold over, det J0 <= 0).
+    for (int e = 0; e < spec.elements; ++e) {
+      const double x = static_cast<double>(e) / spec.elements, x1 = static_cast<double>(e + 1) / spec.elements;
+      const double half =
+          0.5 * std::max({spec.section.a(x), spec.section.b(x), spec.section.a(x1), spec.section.b(x1)});
+      if (!(a.radius > half)) {
+        throw InvalidParameter("shape.radius", "shape.radius = " + FormatNumber(a.radius) +
+                                                   " m: must exceed half the section's larger side (" +
+                                                   FormatNumber(half) + " m at element " + std::to_string(e) + ")");
+      }
+    }
+  }
   return {spec, y.normalized()};
 }
 
@@ -91,17 +124,27 @@ int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
   body.frame.col(1) = y;
   body.frame.col(2) = z;
 
-  // Nodes: equally spaced on the axis with the frame as gradients.
+  // Nodes: equally spaced by length along the shape, the local frame as gradients (on an arc
+  // the start frame turned about the normal by s / R; centre c = start + R (normal x axis)).
   const int first = num_nodes();
   const int n_nodes = spec.elements + 1;
+  const bool arc = spec.shape.kind == BeamShape::Kind::kArc;
+  const Vec3 inward = spec.shape.normal.cross(spec.axis);
   reference_.conservativeResize(reference_.size() + kNodeDofs * n_nodes);
   for (int i = 0; i < n_nodes; ++i) {
     const int node = first + i;
     const double x = spec.length * i / spec.elements;
-    reference_.segment<3>(NodeDof(node, kPosition)) = spec.start + x * spec.axis;
-    reference_.segment<3>(NodeDof(node, kSlopeX)) = spec.axis;
-    reference_.segment<3>(NodeDof(node, kSlopeY)) = y;
-    reference_.segment<3>(NodeDof(node, kSlopeZ)) = z;
+    Vec3 r = spec.start + x * spec.axis;
+    Mat3 frame = body.frame;
+    if (arc) {
+      const double R = spec.shape.radius, theta = x / R;
+      r = spec.start + R * (1.0 - std::cos(theta)) * inward + R * std::sin(theta) * spec.axis;
+      frame = Eigen::AngleAxisd(theta, spec.shape.normal).toRotationMatrix() * body.frame;
+    }
+    reference_.segment<3>(NodeDof(node, kPosition)) = r;
+    reference_.segment<3>(NodeDof(node, kSlopeX)) = frame.col(0);
+    reference_.segment<3>(NodeDof(node, kSlopeY)) = frame.col(1);
+    reference_.segment<3>(NodeDof(node, kSlopeZ)) = frame.col(2);
     body.nodes.push_back(node);
   }
   // Elements: the linear taper of the beam evaluated at each element's ends.
@@ -117,11 +160,12 @@ int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
     // straight beam) share the Gauss-point data of the first one (memory and cache traffic).
     const bool same_as_previous =
         i > 0 && elements_.back().element.section() == local && elements_.back().element.IsTranslationOf(e0);
-    elements_.push_back(ModelElement{
-        same_as_previous ? elements_.back().element.Translated(e0)
-                         : BeamElement(e0, local, spec.material, spec.taper, spec.quadrature, spec.formulation),
-        static_cast<int>(bodies_.size()),
-        {first + i, first + i + 1}});
+    elements_.push_back(ModelElement{same_as_previous
+                                         ? elements_.back().element.Translated(e0)
+                                         : BeamElement(e0, local, spec.material, spec.taper, spec.quadrature,
+                                                       spec.formulation, arc ? spec.length / spec.elements : 0.0),
+                                     static_cast<int>(bodies_.size()),
+                                     {first + i, first + i + 1}});
   }
   bodies_.push_back(std::move(body));
   return static_cast<int>(bodies_.size()) - 1;

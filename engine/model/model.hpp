@@ -20,18 +20,32 @@ namespace ancf {
 
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 
-// A straight beam of N equal elements from start along the axis; y_axis gives the section's y
-// direction (made perpendicular to axis by Gram-Schmidt), z = axis x y; both directions are
-// normalized (the body keeps the normalized ones). The section
-// tapers linearly over the whole beam: a0, b0 at the start, a1, b1 at the end, so each element
-// gets its own end sides. The reference is stress-free: positions on the axis, gradients equal
-// to the frame (axis, y, z).
+// The reference shape of a beam's axis: a straight line (from start along axis, length), or a
+// circular arc that starts at start with its tangent along axis and bends about normal
+// (right-handed: the tangent turns towards normal x axis) with the radius, through the angle
+// (its length radius x angle).
+struct BeamShape {
+  enum class Kind { kLine, kArc };
+  Kind kind = Kind::kLine;
+  double radius = 0.0;          // arc [m] > 0
+  double angle = 0.0;           // arc [rad] in (0, 2 pi]
+  Vec3 normal = Vec3::UnitZ();  // arc [-], perpendicular to axis
+};
+
+// A beam of N equal elements (by arc length) from start along its shape; y_axis gives the
+// section's y direction at the start (made perpendicular to axis by Gram-Schmidt), z = axis x y;
+// both directions are normalized (the body keeps the normalized ones). Along an arc the section
+// frame turns with the tangent about the normal (no twist). The section tapers linearly over
+// the length: a0, b0 at the start, a1, b1 at the end, so each element gets its own end sides.
+// The reference is stress-free: positions on the axis, gradients equal to the local frame
+// (tangent, y, z).
 struct TaperedBeamSpec {
   std::string name = "beam";
   Vec3 start = Vec3::Zero();    // [m]
   Vec3 axis = Vec3::UnitX();    // direction [-], nonzero
   Vec3 y_axis = Vec3::UnitY();  // direction [-], not parallel to axis
-  double length = 1.0;          // [m]
+  double length = 1.0;          // [m]; an arc's is radius x angle (set by the model)
+  BeamShape shape;
   int elements = 1;
   Section section{0.01, 0.03, 0.01, 0.03};  // sides at start (a0, b0) and end (a1, b1) [m]
   Material material;
