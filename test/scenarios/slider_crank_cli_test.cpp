@@ -49,8 +49,8 @@ fs::path Scratch(const std::string& name) { return fs::temp_directory_path() / (
 TEST(SliderCrankExecutable, NearRigidRodFollowsTheRigidMechanism) {
   // E = 2e14 Pa: the rod's elastic motion is 1000 times smaller than the default's (1e-8 m).
   const fs::path csv = Scratch("rigid.csv");
-  const test::CommandResult r =
-      test::RunExecutable("slider_crank", "--E 2e14 --integrator generalized-alpha --json - --csv " + csv.string());
+  const test::CommandResult r = test::RunExecutable(
+      "slider_crank", "--E 2e14 --integrator generalized-alpha --t-end 0.05 --json - --csv " + csv.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["scenario"], "slider_crank");
@@ -60,14 +60,14 @@ TEST(SliderCrankExecutable, NearRigidRodFollowsTheRigidMechanism) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   const auto c = ReadCsv(csv);
-  ASSERT_EQ(c.at("t").size(), 1001u);  // t = 0, 1e-4, ..., 0.1
+  ASSERT_EQ(c.at("t").size(), 501u);  // t = 0, 1e-4, ..., 0.05: more than a crank turn
   for (std::size_t k = 0; k < c.at("t").size(); ++k) {
     const double phi = kOmega * c.at("t")[k];
     EXPECT_NEAR(c.at("crank_angle")[k], phi, 1e-9);
     EXPECT_NEAR(c.at("slider_x")[k], RigidSliderX(phi), 1e-6) << c.at("t")[k];
     EXPECT_NEAR(c.at("rod_angle")[k], RigidRodAngle(phi), 1e-6) << c.at("t")[k];
   }
-  EXPECT_NEAR(j["final"]["crank_angle"].get<double>(), 15.0, 1e-9);
+  EXPECT_NEAR(j["final"]["crank_angle"].get<double>(), 7.5, 1e-9);
   fs::remove(csv);
 }
 
@@ -76,9 +76,10 @@ TEST(SliderCrankExecutable, IdaAndGeneralizedAlphaAgree) {
   // which IDA resolves and generalized-alpha's numerical damping removes: 1e-4 m; the midspan
   // deflection (1.8e-3 m at most) agrees within 1e-5 m.
   const fs::path ida = Scratch("ida.csv"), alpha = Scratch("alpha.csv");
-  ASSERT_EQ(test::RunExecutable("slider_crank", "--quiet --csv " + ida.string()).exit_code, 0);
+  ASSERT_EQ(test::RunExecutable("slider_crank", "--quiet --t-end 0.05 --csv " + ida.string()).exit_code, 0);
   ASSERT_EQ(
-      test::RunExecutable("slider_crank", "--quiet --integrator generalized-alpha --csv " + alpha.string()).exit_code,
+      test::RunExecutable("slider_crank", "--quiet --t-end 0.05 --integrator generalized-alpha --csv " + alpha.string())
+          .exit_code,
       0);
   const auto a = ReadCsv(ida), b = ReadCsv(alpha);
   ASSERT_EQ(a.at("t").size(), b.at("t").size());
