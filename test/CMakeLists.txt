@@ -10,6 +10,7 @@ add_executable(ancfdae_tests
   assembly/equation_of_motion_test.cpp
   linalg/pattern_test.cpp
   assembly/allocation_test.cpp
+  assembly/distributed_force_test.cpp
   linalg/klu_solver_test.cpp
   linalg/kkt_system_test.cpp
   model/model_test.cpp

@@ -7,6 +7,8 @@
 #include <utility>
 
 #include "engine/assembly/threads.hpp"
+#include "engine/element/quadrature.hpp"
+#include "engine/element/shape_functions.hpp"
 #include "engine/model/dofs.hpp"
 
 namespace ancf {
@@ -149,6 +151,41 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
     moment_slots_.push_back(slots);
   }
 
+  // Distributed forces: the line integrals of each loaded element, by its own axial Gauss rule on
+  // the loaded part of its axis, at least 3 points (exact for the cubic shape functions times the
+  // quadratic slopes of a follower load).
+  for (std::size_t l = 0; l < model_.distributed_forces().size(); ++l) {
+    const DistributedForce& load = model_.distributed_forces()[l];
+    const Body& body = model_.bodies()[static_cast<std::size_t>(load.body)];
+    const double element_length = body.spec.length / static_cast<double>(body.elements.size());
+    const double s1 = load.s1 < 0.0 ? body.spec.length : load.s1;
+    for (std::size_t k = 0; k < body.elements.size(); ++k) {
+      const double x0 = element_length * static_cast<double>(k);
+      const double a = std::max(load.s0, x0), b = std::min(s1, x0 + element_length);
+      if (!(b > a)) continue;
+      const int el = body.elements[k];
+      const BeamElement& element = model_.elements()[static_cast<std::size_t>(el)].element;
+      const GaussRule1D rule = GaussLegendre(std::max(3, element.quadrature().nx));
+      DistributedTerm term{static_cast<int>(l), el, Vec8::Zero(), Mat8::Zero()};
+      for (std::size_t g = 0; g < rule.points.size(); ++g) {
+        const double x = 0.5 * (a + b) + 0.5 * (b - a) * rule.points[g], weight = 0.5 * (b - a) * rule.weights[g];
+        const double xi = (x - x0) / element_length;
+        const Section& section = element.section();
+        const ShapeAt shape = EvalShape(element.taper(), element.length(), section, xi, 0.0, 0.0);
+        if (load.follower) {
+          // The gradients on the axis from the parametric derivatives: d/dx = (1/l) d/dxi,
+          // d/dy = (1/a) d/deta, d/dz = (1/b) d/dzeta with the section's sides at xi.
+          const Vec3 f(load.force.x() / element.length(), load.force.y() / section.a(xi),
+                       load.force.z() / section.b(xi));
+          term.A += weight * shape.s * (shape.ds * f).transpose();
+        } else {
+          term.w += weight * shape.s;
+        }
+      }
+      distributed_.push_back(term);
+    }
+  }
+
   // Mass matrix, constant.
   mass_values_.assign(static_cast<std::size_t>(qq_.nnz()), 0.0);
   Mat24 M;
@@ -265,6 +302,24 @@ bool Assembly::CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, E
   for (const NodalForce& load : model_.forces()) {
     Q.segment<3>(NodeDof(load.node, kPosition)) += at.scale * load.f.Value(at.t) * load.force;
   }
+  // Distributed forces along beams.
+  for (const DistributedTerm& term : distributed_) {
+    const DistributedForce& load = model_.distributed_forces()[static_cast<std::size_t>(term.load)];
+    const double factor = at.scale * load.f.Value(at.t);
+    const ModelElement& e = model_.elements()[static_cast<std::size_t>(term.element)];
+    if (load.follower) {
+      const Vec24 x = Gather(q, term.element);
+      for (int k = 0; k < kShapeFunctions; ++k) {
+        Vec3 f = Vec3::Zero();
+        for (int j = 0; j < kShapeFunctions; ++j) f += term.A(k, j) * x.segment<3>(3 * j);
+        Q.segment<3>(NodeDof(e.nodes[k / 4], 3 * (k % 4))) += factor * f;
+      }
+    } else {
+      for (int k = 0; k < kShapeFunctions; ++k) {
+        Q.segment<3>(NodeDof(e.nodes[k / 4], 3 * (k % 4))) += factor * term.w(k) * load.force;
+      }
+    }
+  }
   // Follower moments on slopes.
   bool ok = true;
   for (const NodalMoment& load : model_.moments()) {
@@ -362,6 +417,21 @@ bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eig
         double* column = kvals.column(f.dofs()[static_cast<std::size_t>(j)]);
         for (Index i = 0; i < nd; ++i) column[force_slots_[e][static_cast<std::size_t>(j * nd + i)]] += h(i, j);
       }
+    }
+  }
+  // Load stiffness of follower distributed forces: -dQ/dq = -factor (A (x) I3).
+  if (wK != 0.0) {
+    for (const DistributedTerm& term : distributed_) {
+      const DistributedForce& load = model_.distributed_forces()[static_cast<std::size_t>(term.load)];
+      if (!load.follower) continue;
+      const double factor = at.scale * load.f.Value(at.t);
+      Mat24 H = Mat24::Zero();
+      for (int k = 0; k < kShapeFunctions; ++k) {
+        for (int j = 0; j < kShapeFunctions; ++j) {
+          H.block<3, 3>(3 * k, 3 * j).diagonal().setConstant(-wK * factor * term.A(k, j));
+        }
+      }
+      ScatterElement(term.element, H, kvals);
     }
   }
   // Load stiffness of follower moments: -dQ/dq.

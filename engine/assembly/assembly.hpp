@@ -50,8 +50,8 @@ class Assembly {
   // sparse values and indices, and bitwise identical for every thread count.
   void MultiplyMass(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const;
 
-  // Q_ext: gravity, nodal forces, follower moments, each scaled by its time function and by
-  // at.scale. Returns false when a loaded node frame is inverted (det [r_x r_y r_z] <= 0).
+  // Q_ext: gravity, nodal forces, follower moments, distributed forces, each scaled by its time
+  // function and by at.scale. Returns false when a loaded node frame is inverted (det [r_x r_y r_z] <= 0).
   bool CalcExternalForces(const Instant& at, const Eigen::VectorXd& q, Eigen::Ref<Eigen::VectorXd> Q) const;
   // Q = Q_ext + Q_f - f_int - f_damp. Returns false on a non-finite value, an inverted element
   // (det F <= 0 at a Gauss point) or an inverted loaded node frame.
@@ -128,6 +128,16 @@ class Assembly {
   std::vector<std::vector<Index>> constraint_h_slots_;              // nonlinear constraints only
   std::vector<std::vector<Index>> force_slots_;                     // column-major local order
   std::vector<std::array<Index, 81>> moment_slots_;                 // slope block of each loaded node
+  // A distributed force on one element: the line integrals over the loaded part of its axis,
+  // w_k = int s_k dx (dead) or A_kl = int s_k c_l dx with c_l = sum_i f_i ds_l/dx_i (follower:
+  // Q_k = sum_l A_kl X_l), before the time function and load factor.
+  struct DistributedTerm {
+    int load;
+    int element;
+    Vec8 w;
+    Mat8 A;
+  };
+  std::vector<DistributedTerm> distributed_;
 };
 
 }  // namespace ancf

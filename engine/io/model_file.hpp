@@ -104,7 +104,7 @@ struct JointEntry {
 // (node, value [N]), moment (node, value [N m]), each scaled by its time function; point-mass
 // (node, mass [kg]); spring-damper (node, to, point, point2, stiffness, damping, length);
 // rotational-spring-damper (joint, stiffness, damping); torque (node, to, axis, torque [N m],
-// function).
+// function); distributed-force (body, force [N/m], range [m], follower, function).
 struct LoadEntry {
   std::string kind = "gravity";
   NodeRef node;
@@ -119,6 +119,9 @@ struct LoadEntry {
   std::string joint;                                 // rotational-spring-damper: a revolute's name
   Vec3 axis = Vec3::UnitZ();                         // torque [-]
   double torque = 0.0;                               // [N m]
+  std::string body;                                  // distributed-force: a beam's name
+  double s0 = 0.0, s1 = -1.0;                        // its arc-length range [m] (s1 < 0: the end)
+  bool follower = false;                             // distributed-force: in the section's gradients
   // A gravity, force or moment load.
   static LoadEntry Vector(std::string kind, NodeRef node, Vec3 value, TimeFunction function = {});
 };

@@ -447,6 +447,37 @@ const std::vector<LoadKind>& LoadTable() {
          spec.damping = e.damping;
          model.AddForceElement(MakeRotationalSpringDamper(spec));
        }},
+      {"distributed-force",
+       {"body", "force", "range", "follower", "function"},
+       false,
+       false,
+       [](const ObjectReader& r, LoadEntry& e) {
+         e.body = r.String("body");
+         ReadValue(r, e, "force", "N/m");
+         e.follower = r.Boolean("follower", false);
+         if (r.Has("range")) {
+           const std::vector<double> range = r.Numbers("range", "m");
+           if (range.size() != 2) {
+             Fail(r.Path("range"),
+                  "an array of " + std::to_string(range.size()) + " numbers, expected 2: [s0, s1] [m] of arc length");
+           }
+           e.s0 = range[0];
+           e.s1 = range[1];
+         }
+       },
+       [](const LoadEntry& e, ojson& j) {
+         j["body"] = e.body;
+         WriteValue(e, j, "force");
+         j["follower"] = e.follower;
+         if (e.s1 >= 0.0) j["range"] = {e.s0, e.s1};
+       },
+       [](const LoadEntry& e, const LoadContext&, Model& model) {
+         int body = -1;
+         for (std::size_t b = 0; b < model.bodies().size(); ++b) {
+           if (model.bodies()[b].name == e.body) body = static_cast<int>(b);
+         }
+         model.AddDistributedForce({body, e.value, e.follower, e.s0, e.s1, e.function});
+       }},
       {"torque",
        {"node", "to", "axis", "torque", "function"},
        true,

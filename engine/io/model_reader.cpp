@@ -431,6 +431,16 @@ void ValidateModelFile(const ModelFile& f) {
     }
     if (kind->on_node) CheckNodeRef(f, l.node, path + ".node");
     if (kind->has_to) CheckNodeRef(f, l.other, path + ".to");
+    if (l.kind == "distributed-force") {
+      const BodyEntry* body = FindBody(f, l.body);
+      if (body == nullptr || body->type != BodyType::kBeam) {
+        std::vector<std::string_view> beams;
+        for (const BodyEntry& b : f.bodies) {
+          if (b.type == BodyType::kBeam) beams.push_back(b.name());
+        }
+        Fail(path + ".body", "'" + l.body + "': no beam of that name (beams: " + JoinNames(beams) + ")");
+      }
+    }
     if (l.kind == "rotational-spring-damper") {
       const JointEntry* joint = FindJoint(f, l.joint);
       if (joint == nullptr)

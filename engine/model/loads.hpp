@@ -23,6 +23,17 @@ struct NodalForce {
   TimeFunction f;
 };
 
+// A force per unit length [N/m] along a beam body's axis, over the whole body or the arc-length
+// range [s0, s1] [m] (s1 < 0: to the end), scaled by f: dead (global, constant) or following the
+// section, f_1 r_x + f_2 r_y + f_3 r_z with the gradients on the axis (linear in q).
+struct DistributedForce {
+  int body = 0;               // index in Model::bodies()
+  Vec3 force = Vec3::Zero();  // [N/m], global (dead) or in the section's gradients (follower)
+  bool follower = false;
+  double s0 = 0.0, s1 = -1.0;  // [m]
+  TimeFunction f;
+};
+
 struct NodalMoment {
   int node = 0;
   Vec3 moment = Vec3::Zero();  // [N m]

@@ -213,6 +213,23 @@ void Model::KeepConstraintRows(int c, std::vector<int> rows) {
   slot = SelectRows(std::move(slot), std::move(rows));
 }
 
+void Model::AddDistributedForce(const DistributedForce& d) {
+  const std::string what = "distributed force";
+  if (d.body < 0 || d.body >= static_cast<int>(bodies_.size())) {
+    throw InvalidParameter("body", what + " body = " + std::to_string(d.body) + ": must be a beam of the model");
+  }
+  if (!d.force.allFinite())
+    throw InvalidParameter("force", what + " = " + FormatVector(d.force) + " N/m: must be finite");
+  const double length = bodies_[static_cast<std::size_t>(d.body)].spec.length;
+  const double end = d.s1 < 0.0 ? length : d.s1;
+  if (!(d.s0 >= 0.0 && d.s0 < end && end <= length * (1.0 + 1e-12))) {
+    throw InvalidParameter("range", what + " range = [" + FormatNumber(d.s0) + ", " + FormatNumber(d.s1) +
+                                        "] m: must satisfy 0 <= s0 < s1 <= " + FormatNumber(length) +
+                                        " m (the body's length)");
+  }
+  distributed_.push_back(d);
+}
+
 int Model::AddForceElement(std::unique_ptr<ForceElement> element) {
   if (!element) throw std::invalid_argument("force element: must not be null");
   force_elements_.push_back(std::move(element));
@@ -281,6 +298,7 @@ void Model::Validate() const {
       throw std::invalid_argument(what + " = " + FormatVector(forces_[i].force) + " N: must be finite");
     ValidateFunction(forces_[i].f, what);
   }
+  for (std::size_t i = 0; i < distributed_.size(); ++i) ValidateFunction(distributed_[i].f, "distributed force");
   for (std::size_t i = 0; i < moments_.size(); ++i) {
     const std::string what = "nodal moment " + std::to_string(i);
     check_node(moments_[i].node, what);

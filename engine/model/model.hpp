@@ -114,6 +114,9 @@ class Model {
   void AddGravity(const GravityLoad& load) { gravity_.push_back(load); }
   void AddNodalForce(const NodalForce& load) { forces_.push_back(load); }
   void AddNodalMoment(const NodalMoment& load) { moments_.push_back(load); }
+  // Add a distributed force on a beam; throws InvalidParameter (keys body, force, range) on a
+  // missing body, a non-finite force or a range outside the body.
+  void AddDistributedForce(const DistributedForce& load);
 
   // Throws std::invalid_argument naming the first problem: no bodies, a constraint or load on
   // a missing node, duplicated constraints, non-finite load values, invalid time functions.
@@ -132,6 +135,7 @@ class Model {
   const std::vector<GravityLoad>& gravity() const { return gravity_; }
   const std::vector<NodalForce>& forces() const { return forces_; }
   const std::vector<NodalMoment>& moments() const { return moments_; }
+  const std::vector<DistributedForce>& distributed_forces() const { return distributed_; }
   // Sum of the element, rigid-body and point masses [kg].
   double mass() const;
 
@@ -147,6 +151,7 @@ class Model {
   std::vector<GravityLoad> gravity_;
   std::vector<NodalForce> forces_;
   std::vector<NodalMoment> moments_;
+  std::vector<DistributedForce> distributed_;
 };
 
 }  // namespace ancf
