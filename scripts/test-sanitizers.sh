@@ -25,7 +25,12 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$reports/ubsan
 cd "$build"
 start=$SECONDS
 status=0
-ctest --output-on-failure --parallel "${CTEST_PARALLEL_LEVEL:-$(nproc)}" --timeout 900 || status=$?
+# The slider_crank executable's three long physics runs (IDA over thousands of steps, about
+# 130 s of the suite under the sanitizers) run in the Release suite only; the code they execute
+# (rigid bodies, joints, drives, both integrators, the scenario) is covered here by the shorter
+# multibody tests and the examples.
+ctest --output-on-failure --parallel "${CTEST_PARALLEL_LEVEL:-$(nproc)}" --timeout 900 \
+  -E '^SliderCrankExecutable\.(NearRigidRod|IdaAndGeneralizedAlpha|DriverWork)' || status=$?
 echo "test-sanitizers: tests ran in $((SECONDS - start)) s"
 if [ -n "$(ls -A "$reports")" ]; then
   echo "test-sanitizers: sanitizer reports:" >&2
