@@ -47,7 +47,7 @@ class RowSubset final : public Constraint {
   void CalcJacobian(const ConstVecRef& x, const Instant& at, MatRef G) const override {
     Rows all(inner_->size(), static_cast<Eigen::Index>(dofs().size()));
     inner_->CalcJacobian(x, at, all);
-    for (std::size_t r = 0; r < rows_.size(); ++r) G.row(static_cast<Eigen::Index>(r)) = all.row(rows_[r]);
+    Select(all, G);
   }
   void CalcPhiT(const ConstVecRef& x, const Instant& at, VecRef phi_t) const override {
     Vector all(inner_->size());
@@ -57,7 +57,7 @@ class RowSubset final : public Constraint {
   void CalcPhiTJacobian(const ConstVecRef& x, const Instant& at, MatRef G_t) const override {
     Rows all(inner_->size(), static_cast<Eigen::Index>(dofs().size()));
     inner_->CalcPhiTJacobian(x, at, all);
-    for (std::size_t r = 0; r < rows_.size(); ++r) G_t.row(static_cast<Eigen::Index>(r)) = all.row(rows_[r]);
+    Select(all, G_t);
   }
   void CalcGamma(const ConstVecRef& x, const ConstVecRef& xdot, const Instant& at, VecRef gamma) const override {
     Vector all(inner_->size());
@@ -75,8 +75,10 @@ class RowSubset final : public Constraint {
  private:
   using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxConstraintEquations, 1>;
   using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintEquations, kMaxConstraintDofs>;
-  void Select(const Vector& all, VecRef out) const {
-    for (std::size_t r = 0; r < rows_.size(); ++r) out(static_cast<Eigen::Index>(r)) = all(rows_[r]);
+  // The kept rows of all (a vector or a matrix of the inner constraint's rows) into out.
+  template <class All, class Out>
+  void Select(const All& all, Out& out) const {
+    for (std::size_t r = 0; r < rows_.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = all.row(rows_[r]);
   }
 
   std::unique_ptr<Constraint> inner_;

@@ -9,6 +9,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "test/constraints/constraint_checks.hpp"
+
 #include "constraints/all.hpp"
 #include "engine/dynamics/initial_conditions.hpp"
 #include "engine/model/dofs.hpp"
@@ -50,13 +52,7 @@ Model DrivenLinkage() {
   second.y_axis = Vec3(-1.0, 0.0, 0.0);
   model.AddTaperedBeam(first);
   model.AddTaperedBeam(second);
-  const auto side = [&](int node) {
-    JointSide s;
-    s.node = node;
-    s.q0 = model.node_reference(node);
-    s.name = "node " + std::to_string(node);
-    return s;
-  };
+  const auto side = [&](int node) { return test::Side(model.reference(), node); };
   model.AddConstraint(MakeClamp(0, model.node_reference(0)));
   JointSpec drive;
   drive.type = JointType::kRevolute;
@@ -92,13 +88,7 @@ Model RigidChain() {
   bob.name = "bob";
   bob.position = Vec3(1.5, 0.0, 0.0);
   const int second = model.rigid_bodies()[static_cast<std::size_t>(model.AddRigidBody(bob))].node;
-  const auto side = [&](int node) {
-    JointSide s;
-    s.node = node;
-    s.q0 = model.node_reference(node);
-    s.name = "node " + std::to_string(node);
-    return s;
-  };
+  const auto side = [&](int node) { return test::Side(model.reference(), node); };
   JointSpec pivot;
   pivot.type = JointType::kRevolute;
   pivot.node = side(first);
