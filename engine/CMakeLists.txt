@@ -17,6 +17,7 @@ add_library(ancfdae_engine
   model/force_element.cpp
   model/bilinear_constraint.cpp
   model/rigid_body.cpp
+  model/beam_shape.cpp
   model/model.cpp
   model/kinematics.cpp
   theory/beam_theory.cpp

@@ -157,11 +157,10 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
   for (std::size_t l = 0; l < model_.distributed_forces().size(); ++l) {
     const DistributedForce& load = model_.distributed_forces()[l];
     const Body& body = model_.bodies()[static_cast<std::size_t>(load.body)];
-    const double element_length = body.spec.length / static_cast<double>(body.elements.size());
     const double s1 = load.s1 < 0.0 ? body.spec.length : load.s1;
     for (std::size_t k = 0; k < body.elements.size(); ++k) {
-      const double x0 = element_length * static_cast<double>(k);
-      const double a = std::max(load.s0, x0), b = std::min(s1, x0 + element_length);
+      const double x0 = body.arc[k], element_length = body.arc[k + 1] - x0;
+      const double a = std::max(load.s0, x0), b = std::min(s1, body.arc[k + 1]);
       if (!(b > a)) continue;
       const int el = body.elements[k];
       const BeamElement& element = model_.elements()[static_cast<std::size_t>(el)].element;

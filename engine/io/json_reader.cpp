@@ -184,6 +184,20 @@ Vec3 ObjectReader::Vector(std::string_view key, std::string_view unit, std::opti
   return Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
 }
 
+std::vector<Vec3> ObjectReader::Vectors(std::string_view key, std::string_view unit, bool required) const {
+  const std::string expected = "an array of 3 numbers [" + std::string(unit) + "]";
+  std::vector<Vec3> out;
+  const json& a = Array(key, required, "an array of [x, y, z] [" + std::string(unit) + "]");
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const json& v = a[i];
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()) {
+      FailType(Item(Path(key), i), v, expected);
+    }
+    out.emplace_back(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  }
+  return out;
+}
+
 const json& ObjectReader::Array(std::string_view key, bool required, std::string_view what) const {
   static const json kEmpty = json::array();
   if (!Has(key) && !required) return kEmpty;

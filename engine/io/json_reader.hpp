@@ -58,6 +58,8 @@ class ObjectReader {
   std::vector<double> Numbers(std::string_view key, std::string_view unit) const;
   // An array of 3 numbers.
   Vec3 Vector(std::string_view key, std::string_view unit, std::optional<Vec3> fallback = {}) const;
+  // An array of 3-vectors (an absent optional one is empty).
+  std::vector<Vec3> Vectors(std::string_view key, std::string_view unit, bool required) const;
   // An array (an absent optional one is empty).
   const json& Array(std::string_view key, bool required, std::string_view what) const;
 

@@ -36,7 +36,7 @@ int ResolveNode(const Model& model, const NodeRef& ref, const std::string& path)
     if (body.name != ref.body) continue;
     const int count = static_cast<int>(body.nodes.size());
     const int index = ref.where == NodeRef::Where::kStart ? 0
-                      : ref.where == NodeRef::Where::kEnd ? count - 1
+                      : ref.where == NodeRef::Where::kEnd ? (body.closed ? 0 : count - 1)
                                                           : ref.index;
     if (index < 0 || index >= count) {
       Fail(path, std::string("'") + ref.ToString() + "': node index " + std::to_string(index) +

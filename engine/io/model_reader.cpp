@@ -93,7 +93,18 @@ BodyEntry ReadBody(const json& j, const std::string& path) {
   if (r.Has("shape")) {
     const json& shape = r.Required("shape", "");
     const std::string path = r.Path("shape");
-    if (PeekChoice(shape, path, "type", {"line", "arc"}) == "arc") {
+    const std::string type = PeekChoice(shape, path, "type", {"line", "arc", "nodes"});
+    if (type == "nodes") {
+      const ObjectReader c(shape, path, {"type", "positions", "tangents", "y_axes"});
+      s.shape.kind = BeamShape::Kind::kNodes;
+      s.shape.positions = c.Vectors("positions", "m", true);
+      s.shape.tangents = c.Vectors("tangents", "-", false);
+      s.shape.y_axes = c.Vectors("y_axes", "-", false);
+      // The curve's points give its start, axis, length and element count.
+      for (const char* key : {"start", "axis", "length"}) {
+        if (r.Has(key)) Fail(r.Path(key), "follows from shape.positions for a curve through points (leave it out)");
+      }
+    } else if (type == "arc") {
       const ObjectReader a(shape, path, {"type", "center", "radius", "angle", "normal"});
       s.shape.kind = BeamShape::Kind::kArc;
       s.shape.radius = a.Number("radius", "m");
@@ -107,7 +118,8 @@ BodyEntry ReadBody(const json& j, const std::string& path) {
   }
   b.has_length = r.Has("length") || s.shape.kind == BeamShape::Kind::kLine;
   s.length = b.has_length ? r.Number("length", "m") : 0.0;
-  s.elements = r.Integer("elements");
+  const bool curve = s.shape.kind == BeamShape::Kind::kNodes;
+  s.elements = curve ? r.Integer("elements", static_cast<int>(s.shape.positions.size()) - 1) : r.Integer("elements");
   // Section sides at the start (a0, b0) and the end (a1, b1).
   const ObjectReader sec(r.Required("section", "an object {a0, a1, b0, b1} [m]"), r.Path("section"),
                          {"a0", "a1", "b0", "b1"});

@@ -56,11 +56,22 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
          {"quadrature", {s.quadrature.nx, s.quadrature.ny, s.quadrature.nz}},
          {"velocity", Values(b.velocity)},
          {"angular_velocity", Values(b.angular_velocity)}});
+    ojson& jb = j["bodies"].back();
     if (s.shape.kind == BeamShape::Kind::kArc) {
-      ojson& jb = j["bodies"].back();
       jb.erase("length");
       jb["shape"] = {
           {"type", "arc"}, {"radius", s.shape.radius}, {"angle", s.shape.angle}, {"normal", Values(s.shape.normal)}};
+    } else if (s.shape.kind == BeamShape::Kind::kNodes) {
+      for (const char* key : {"start", "axis", "length"}) jb.erase(key);
+      jb["shape"] = {{"type", "nodes"}};
+      const std::pair<const char*, const std::vector<Vec3>*> lists[] = {
+          {"positions", &s.shape.positions}, {"tangents", &s.shape.tangents}, {"y_axes", &s.shape.y_axes}};
+      for (const auto& [key, list] : lists) {
+        if (list->empty()) continue;
+        ojson a = ojson::array();
+        for (const Vec3& v : *list) a.push_back(Values(v));
+        jb["shape"][key] = a;
+      }
     }
   }
   j["joints"] = ojson::array();

@@ -26,17 +26,26 @@ namespace {
 // A share above this makes the mode that kind; otherwise it is mixed [-].
 constexpr double kDominantShare = 0.5;
 
-// Masks of the coordinates that carry each kind of motion, in the body frame (e1 axis, e2 = y,
-// e3 = z) of each node: axial r.e1, r_x.e1; bending about z r.e2, r_x.e2, r_y.e1; bending
-// about y r.e3, r_x.e3, r_z.e1; torsion r_y.e3, r_z.e2. Each part is phi restricted to those
-// components, mapped back to global coordinates.
+// Masks of the coordinates that carry each kind of motion, in the reference section frame (e1
+// tangent, e2 = y, e3 = z: the node's reference gradients, orthonormalized) of each node: axial r.e1, r_x.e1; bending
+// about z r.e2, r_x.e2, r_y.e1; bending about y r.e3, r_x.e3, r_z.e1; torsion r_y.e3, r_z.e2. Each part is phi
+// restricted to those components, mapped back to global coordinates.
+Mat3 ReferenceFrame(const Model& model, int node) {
+  const Vec12 r = model.node_reference(node);
+  Mat3 frame;
+  frame.col(0) = r.segment<3>(kSlopeX).normalized();
+  frame.col(1) = (r.segment<3>(kSlopeY) - r.segment<3>(kSlopeY).dot(frame.col(0)) * frame.col(0)).normalized();
+  frame.col(2) = frame.col(0).cross(frame.col(1));
+  return frame;
+}
+
 EnergySplit Split(const Model& model, const Eigen::Map<const SparseMatrix>& M, const Eigen::VectorXd& phi) {
   const int n = model.num_dofs();
   Eigen::VectorXd parts[4];
   for (auto& p : parts) p = Eigen::VectorXd::Zero(n);
   for (const Body& body : model.bodies()) {
-    const Mat3& R = body.frame;
     for (int node : body.nodes) {
+      const Mat3 R = ReferenceFrame(model, node);
       // Local components of the four nodal vectors.
       Vec3 c[4];
       for (int k = 0; k < 4; ++k) c[k] = R.transpose() * phi.segment<3>(NodeDof(node, 3 * k));

@@ -35,38 +35,48 @@ Vec3 Direction(const Vec3& v, const std::string& key) {
   return v.normalized();
 }
 
-// The spec with unit directions and its section's y axis; InvalidParameter on a bad value.
+// The spec with unit directions, its section's y axis at the start and its nodes;
+// InvalidParameter on a bad value.
 struct CheckedSpec {
   TaperedBeamSpec spec;
   Vec3 y;
+  ShapeNodes nodes;
 };
 
 CheckedSpec CheckFields(const TaperedBeamSpec& spec_in) {
   TaperedBeamSpec spec = spec_in;
+  const BeamShape::Kind kind = spec.shape.kind;
   RequireCount(spec.elements >= 1 && spec.elements <= kMaxElementsPerBeam, "elements", spec.elements,
                "in [1, " + std::to_string(kMaxElementsPerBeam) + "]");
-  if (spec.shape.kind == BeamShape::Kind::kArc) {
+  if (kind == BeamShape::Kind::kArc) {
     // An arc's length follows from its radius and angle.
     const BeamShape& a = spec.shape;
     RequireParameter(a.radius > 0.0, "shape.radius", a.radius, "m", "> 0");
-    RequireParameter(a.angle > 0.0 && a.angle <= 2.0 * std::numbers::pi, "shape.angle", a.angle, "rad", "in (0, 2 pi]");
+    RequireParameter(a.angle > 0.0 && a.angle <= 2.0 * std::numbers::pi * (1.0 + kClosedArcTolerance), "shape.angle",
+                     a.angle, "rad", "in (0, 2 pi]");
     spec.length = a.radius * a.angle;
   }
-  RequireParameter(spec.length > 0.0, "length", spec.length, "m", "> 0");
-  if (!spec.start.allFinite())
-    throw InvalidParameter("start", "start = " + FormatVector(spec.start) + " m: must be finite");
-  // Section frame: the axis, y made perpendicular to it.
-  spec.axis = Direction(spec.axis, "axis");
-  spec.y_axis = Direction(spec.y_axis, "y_axis");
-  Vec3 y = spec.y_axis - spec.y_axis.dot(spec.axis) * spec.axis;
-  if (y.norm() < kParallelLimit) {
-    throw InvalidParameter("y_axis", "y_axis = " + FormatVector(spec_in.y_axis) +
-                                         " is parallel to axis = " + FormatVector(spec_in.axis) + ": must not be");
+  if (kind != BeamShape::Kind::kNodes) {
+    RequireParameter(spec.length > 0.0, "length", spec.length, "m", "> 0");
+    if (!spec.start.allFinite())
+      throw InvalidParameter("start", "start = " + FormatVector(spec.start) + " m: must be finite");
+    spec.axis = Direction(spec.axis, "axis");
   }
   WithinObject("section", [&]() { ancf::Validate(spec.section); });
   ancf::Validate(spec.material);
   ancf::Validate(spec.quadrature);
-  if (spec.shape.kind == BeamShape::Kind::kArc) {
+  spec.y_axis = Direction(spec.y_axis, "y_axis");
+  Vec3 y = spec.y_axis;
+  if (kind != BeamShape::Kind::kNodes) {
+    // Section frame: the axis, y made perpendicular to it.
+    y -= y.dot(spec.axis) * spec.axis;
+    if (y.norm() < kParallelLimit) {
+      throw InvalidParameter("y_axis", "y_axis = " + FormatVector(spec_in.y_axis) +
+                                           " is parallel to axis = " + FormatVector(spec_in.axis) + ": must not be");
+    }
+    y.normalize();
+  }
+  if (kind == BeamShape::Kind::kArc) {
     BeamShape& a = spec.shape;
     const Vec3 given = a.normal;
     a.normal = Direction(a.normal, "shape.normal");
@@ -75,20 +85,16 @@ CheckedSpec CheckFields(const TaperedBeamSpec& spec_in) {
                                                  " is not perpendicular to axis = " + FormatVector(spec_in.axis) +
                                                  ": the arc bends about a normal of its tangent");
     }
-    // The section must fit inside the curvature: half its larger side below the radius at every
-    // element (else the inner fibres fold over, det J0 <= 0).
-    for (int e = 0; e < spec.elements; ++e) {
-      const double x = static_cast<double>(e) / spec.elements, x1 = static_cast<double>(e + 1) / spec.elements;
-      const double half =
-          0.5 * std::max({spec.section.a(x), spec.section.b(x), spec.section.a(x1), spec.section.b(x1)});
-      if (!(a.radius > half)) {
-        throw InvalidParameter("shape.radius", "shape.radius = " + FormatNumber(a.radius) +
-                                                   " m: must exceed half the section's larger side (" +
-                                                   FormatNumber(half) + " m at element " + std::to_string(e) + ")");
-      }
-    }
   }
-  return {spec, y.normalized()};
+  ShapeNodes nodes = DiscretizeShape(spec.shape, spec.start, spec.axis, y, spec.length, spec.elements, spec.section);
+  if (kind == BeamShape::Kind::kNodes) {
+    // A curve's start, axis and length are those of its points.
+    spec.start = nodes.positions.front();
+    spec.axis = nodes.frames.front().col(0);
+    y = nodes.frames.front().col(1);
+    spec.length = nodes.arc.back();
+  }
+  return {spec, y, std::move(nodes)};
 }
 
 // CheckFields with the beam's name in front of every message ("beam 'x' length = ...").
@@ -114,47 +120,41 @@ void ValidateFunction(const TimeFunction& f, const std::string& what) {
 void Validate(const TaperedBeamSpec& spec) { Check(spec); }
 
 int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
-  const auto [spec, y] = Check(spec_in);
-  const Vec3 z = spec.axis.cross(y);
+  const auto [spec, y, shape] = Check(spec_in);
 
   Body body;
   body.name = spec.name;
   body.spec = spec;
   body.frame.col(0) = spec.axis;
   body.frame.col(1) = y;
-  body.frame.col(2) = z;
+  body.frame.col(2) = spec.axis.cross(y);
+  body.arc = shape.arc;
+  body.closed = shape.closed;
 
-  // Nodes: equally spaced by length along the shape, the local frame as gradients (on an arc
-  // the start frame turned about the normal by s / R; centre c = start + R (normal x axis)).
+  // Nodes: the shape's positions, its local frames as gradients.
   const int first = num_nodes();
-  const int n_nodes = spec.elements + 1;
-  const bool arc = spec.shape.kind == BeamShape::Kind::kArc;
-  const Vec3 inward = spec.shape.normal.cross(spec.axis);
+  const int n_nodes = static_cast<int>(shape.positions.size());
   reference_.conservativeResize(reference_.size() + kNodeDofs * n_nodes);
   for (int i = 0; i < n_nodes; ++i) {
     const int node = first + i;
-    const double x = spec.length * i / spec.elements;
-    Vec3 r = spec.start + x * spec.axis;
-    Mat3 frame = body.frame;
-    if (arc) {
-      const double R = spec.shape.radius, theta = x / R;
-      r = spec.start + R * (1.0 - std::cos(theta)) * inward + R * std::sin(theta) * spec.axis;
-      frame = Eigen::AngleAxisd(theta, spec.shape.normal).toRotationMatrix() * body.frame;
-    }
-    reference_.segment<3>(NodeDof(node, kPosition)) = r;
+    const Mat3& frame = shape.frames[static_cast<std::size_t>(i)];
+    reference_.segment<3>(NodeDof(node, kPosition)) = shape.positions[static_cast<std::size_t>(i)];
     reference_.segment<3>(NodeDof(node, kSlopeX)) = frame.col(0);
     reference_.segment<3>(NodeDof(node, kSlopeY)) = frame.col(1);
     reference_.segment<3>(NodeDof(node, kSlopeZ)) = frame.col(2);
     body.nodes.push_back(node);
   }
-  // Elements: the linear taper of the beam evaluated at each element's ends.
+  // Elements: the linear taper of the beam (over the arc length) evaluated at each element's ends.
   const Section& s = spec.section;
+  const bool straight = spec.shape.kind == BeamShape::Kind::kLine;
   for (int i = 0; i < spec.elements; ++i) {
-    const double x0 = static_cast<double>(i) / spec.elements, x1 = static_cast<double>(i + 1) / spec.elements;
+    const auto k = static_cast<std::size_t>(i);
+    const double x0 = shape.arc[k] / spec.length, x1 = shape.arc[k + 1] / spec.length;
     const Section local{s.a(x0), s.a(x1), s.b(x0), s.b(x1)};
+    const int a = first + i, b = first + (i + 1) % n_nodes;
     Vec24 e0;
-    e0.head<12>() = node_reference(first + i);
-    e0.tail<12>() = node_reference(first + i + 1);
+    e0.head<12>() = node_reference(a);
+    e0.tail<12>() = node_reference(b);
     body.elements.push_back(static_cast<int>(elements_.size()));
     // Consecutive elements of equal section that are translations of each other (a uniform
     // straight beam) share the Gauss-point data of the first one (memory and cache traffic).
@@ -163,9 +163,9 @@ int Model::AddTaperedBeam(const TaperedBeamSpec& spec_in) {
     elements_.push_back(ModelElement{same_as_previous
                                          ? elements_.back().element.Translated(e0)
                                          : BeamElement(e0, local, spec.material, spec.taper, spec.quadrature,
-                                                       spec.formulation, arc ? spec.length / spec.elements : 0.0),
+                                                       spec.formulation, straight ? 0.0 : shape.lengths[k]),
                                      static_cast<int>(bodies_.size()),
-                                     {first + i, first + i + 1}});
+                                     {a, b}});
   }
   bodies_.push_back(std::move(body));
   return static_cast<int>(bodies_.size()) - 1;

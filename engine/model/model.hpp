@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "engine/element/beam_element.hpp"
+#include "engine/model/beam_shape.hpp"
 #include "engine/model/constraint.hpp"
 #include "engine/model/force_element.hpp"
 #include "engine/model/loads.hpp"
@@ -20,25 +21,14 @@ namespace ancf {
 
 using Vec12 = Eigen::Matrix<double, 12, 1>;
 
-// The reference shape of a beam's axis: a straight line (from start along axis, length), or a
-// circular arc that starts at start with its tangent along axis and bends about normal
-// (right-handed: the tangent turns towards normal x axis) with the radius, through the angle
-// (its length radius x angle).
-struct BeamShape {
-  enum class Kind { kLine, kArc };
-  Kind kind = Kind::kLine;
-  double radius = 0.0;          // arc [m] > 0
-  double angle = 0.0;           // arc [rad] in (0, 2 pi]
-  Vec3 normal = Vec3::UnitZ();  // arc [-], perpendicular to axis
-};
-
-// A beam of N equal elements (by arc length) from start along its shape; y_axis gives the
-// section's y direction at the start (made perpendicular to axis by Gram-Schmidt), z = axis x y;
-// both directions are normalized (the body keeps the normalized ones). Along an arc the section
-// frame turns with the tangent about the normal (no twist). The section tapers linearly over
-// the length: a0, b0 at the start, a1, b1 at the end, so each element gets its own end sides.
-// The reference is stress-free: positions on the axis, gradients equal to the local frame
-// (tangent, y, z).
+// A beam of N elements from start along its shape (lines and arcs: equal elements by arc
+// length; a curve through points: one element between consecutive points, whose start, axis
+// and length follow from the points); y_axis gives the section's y direction at the start (made
+// perpendicular to axis by Gram-Schmidt), z = axis x y; both directions are normalized (the
+// body keeps the normalized ones). Along a curve the section frame follows the tangent without
+// twist (unless the shape gives y axes). The section tapers linearly over the arc length: a0,
+// b0 at the start, a1, b1 at the end, so each element gets its own end sides. The reference is
+// stress-free: positions on the axis, gradients equal to the local frame (tangent, y, z).
 struct TaperedBeamSpec {
   std::string name = "beam";
   Vec3 start = Vec3::Zero();    // [m]
@@ -62,7 +52,9 @@ struct Body {
   TaperedBeamSpec spec;
   std::vector<int> nodes;     // global node indices from start to end
   std::vector<int> elements;  // global element indices from start to end
-  Mat3 frame;                 // reference frame (axis, y, z) as columns
+  std::vector<double> arc;    // arc length from the start to each element's first node and the end [m]
+  bool closed = false;        // a ring: the last element ends at the first node (nodes has one per element)
+  Mat3 frame;                 // reference frame (axis, y, z) at the start as columns
 };
 
 struct RigidBody {

@@ -1,15 +1,19 @@
 // Curved beams: an arc's reference geometry (nodes on the circle, unit tangents, the section
 // frame turned with the tangent), its stress-free reference for every taper variant and both
-// formulations, a quarter circle under a tip load against Castigliano's closed form, and the
-// arc's bad parameters.
+// formulations, a quarter circle under a tip load against Castigliano's closed form, a free
+// ring's in-plane modes against the thin-ring closed form, curves through points (a circle
+// through its points, a helix whose energy a rigid rotation leaves unchanged, loaded or not),
+// and the shapes' bad parameters.
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "constraints/clamp.hpp"
 #include "engine/assembly/assembly.hpp"
 #include "engine/base/errors.hpp"
+#include "engine/modal/modal.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/model/kinematics.hpp"
 #include "engine/model/model.hpp"
@@ -130,6 +134,214 @@ TEST(CurvedBeam, BadArcsNameTheirKey) {
   EXPECT_EQ(key_of(spec), "shape.normal");
   spec = QuarterCircle(0.004, 4, {0.01, 0.01, 0.01, 0.01});
   EXPECT_EQ(key_of(spec), "shape.radius");  // smaller than the section
+}
+
+TEST(CurvedBeam, FreeRingInPlaneModesFollowTheThinRingClosedForm) {
+  // A closed ring (an arc of 2 pi: its last element ends at its first node), free: 6 rigid modes,
+  // then in pairs (cos n theta, sin n theta) the inextensional in-plane bending modes
+  // omega_n = n (n^2 - 1) / sqrt(n^2 + 1) sqrt(E I / (rho A R^4)), I = b a^3 / 12 about the
+  // ring's normal. The section is 3 times deeper out of the plane, so the out-of-plane modes lie
+  // apart. The closed form neglects shear, rotary inertia and stretching, which lower omega_n
+  // as (a / R)^2 (measured -8e-5, -1.2e-4, -1.6e-4 for n = 2, 3, 4 at R / a = 100); curved
+  // elements lock (membrane locking), which raises it. At R / a = 200 and 512 elements the
+  // errors are +2.7e-5, +4.2e-5, +6.2e-5 (continuum; enhanced alike), inside 1e-4.
+  constexpr double R = 1.0, a = 0.005, b = 0.015;
+  for (Formulation formulation : {Formulation::kContinuum, Formulation::kEnhanced}) {
+    SCOPED_TRACE(std::string(ToString(formulation)));
+    TaperedBeamSpec spec = QuarterCircle(R, 512, {a, a, b, b});
+    spec.shape.angle = 2.0 * kPi;
+    spec.material.nu = 0.0;
+    spec.formulation = formulation;
+    Model model;
+    model.AddTaperedBeam(spec);
+    const Body& body = model.bodies().front();
+    ASSERT_TRUE(body.closed);
+    ASSERT_EQ(body.nodes.size(), 512u);  // one node per element: the ring closes on node 0
+    const Assembly assembly(model);
+    ModalSettings settings;
+    settings.modes = 14;
+    const ModalResult result = ComputeModes(assembly, model.reference(), Eigen::VectorXd(), settings);
+    ASSERT_TRUE(result.report.ok()) << result.report.message;
+    int rigid = 0;
+    std::vector<double> in_plane;
+    for (const Mode& mode : result.modes) {
+      if (mode.kind == ModeKind::kRigid) {
+        ++rigid;
+        continue;
+      }
+      // In the plane: no motion along the normal z.
+      double out = 0.0, all = mode.shape.squaredNorm();
+      for (int node : body.nodes) out += std::pow(mode.shape(NodeDof(node, kPosition) + 2), 2);
+      if (out < 1e-4 * all) in_plane.push_back(mode.omega_rad_s);
+    }
+    EXPECT_EQ(rigid, 6);
+    ASSERT_GE(in_plane.size(), 6u);
+    const double E = spec.material.E, I = b * a * a * a / 12.0, rhoA = spec.material.rho * a * b;
+    for (int n = 2; n <= 4; ++n) {
+      const double expected = n * (n * n - 1) / std::sqrt(n * n + 1.0) * std::sqrt(E * I / (rhoA * std::pow(R, 4)));
+      for (int k = 0; k < 2; ++k) {
+        EXPECT_NEAR(in_plane[static_cast<std::size_t>(2 * (n - 2) + k)], expected, 1e-4 * expected) << "n = " << n;
+      }
+    }
+  }
+}
+
+// A curve through points of a helix of radius r and rise c per radian about z, from angle 0 to
+// phi_end, with its exact unit tangents; rotation turns the points and tangents (and the start
+// y axis, the radial direction inwards).
+TaperedBeamSpec Helix(int elements, double phi_end, const Mat3& rotation = Mat3::Identity()) {
+  constexpr double r = 1.0, c = 0.2;
+  TaperedBeamSpec spec;
+  spec.name = "helix";
+  spec.shape.kind = BeamShape::Kind::kNodes;
+  for (int i = 0; i <= elements; ++i) {
+    const double phi = phi_end * i / elements;
+    spec.shape.positions.push_back(rotation * Vec3(r * std::cos(phi), r * std::sin(phi), c * phi));
+    spec.shape.tangents.push_back(rotation * Vec3(-r * std::sin(phi), r * std::cos(phi), c).normalized());
+  }
+  spec.y_axis = rotation * -Vec3::UnitX();
+  spec.elements = elements;
+  spec.section = {0.02, 0.02, 0.02, 0.02};
+  spec.material = {2.1e11, 0.3, 7850.0, 0.0};
+  return spec;
+}
+
+// q with every node's position and gradients turned by rotation.
+Eigen::VectorXd Rotated(const Eigen::VectorXd& q, const Mat3& rotation) {
+  Eigen::VectorXd out = q;
+  for (Eigen::Index k = 0; k < q.size(); k += 3) out.segment<3>(k) = rotation * q.segment<3>(k);
+  return out;
+}
+
+TEST(CurvedBeam, CurveThroughPointsOfACircleIsTheArc) {
+  // With the circle's tangents the curve's nodes and frames are the arc's; from the spline the
+  // interior tangents are exact too (a parabola through three equally spaced points of a circle
+  // has the chord of its neighbours as its middle tangent), and the frame carried along a plane
+  // curve keeps z on the plane's normal.
+  const TaperedBeamSpec arc = QuarterCircle(2.0, 6, {0.02, 0.02, 0.02, 0.02});
+  Model reference;
+  reference.AddTaperedBeam(arc);
+  for (bool spline : {false, true}) {
+    SCOPED_TRACE(spline ? "spline tangents" : "given tangents");
+    TaperedBeamSpec spec = arc;
+    spec.shape = {};
+    spec.shape.kind = BeamShape::Kind::kNodes;
+    for (int node : reference.bodies().front().nodes) {
+      const Vec12 q = reference.node_reference(node);
+      spec.shape.positions.push_back(q.segment<3>(kPosition));
+      if (!spline) spec.shape.tangents.push_back(q.segment<3>(kSlopeX));
+    }
+    Model model;
+    model.AddTaperedBeam(spec);
+    const Body& body = model.bodies().front();
+    EXPECT_LE((body.spec.start - arc.start).norm(), 1e-15);
+    // The Hermite pieces' own arc length approximates the circle's to O(angle^4) per piece
+    // (measured 6.5e-6 relative at pi / 12 with the circle's tangents; 3.8e-5 with the spline's,
+    // whose end tangents, from the end parabolas, are of second order).
+    EXPECT_NEAR(body.spec.length, arc.shape.radius * arc.shape.angle, (spline ? 1e-4 : 1e-5) * kPi);
+    for (std::size_t i = 0; i < body.nodes.size(); ++i) {
+      const Vec12 expected = reference.node_reference(static_cast<int>(i));
+      const Vec12 q = model.node_reference(body.nodes[i]);
+      const bool exact = !spline || (i > 0 && i + 1 < body.nodes.size());
+      EXPECT_LE((q.segment<3>(kPosition) - expected.segment<3>(kPosition)).norm(), 1e-14);
+      if (exact) {
+        EXPECT_LE((q.tail<9>() - expected.tail<9>()).norm(), 1e-13) << "node " << i;
+      }
+      EXPECT_LE((q.segment<3>(kSlopeZ) - Vec3::UnitZ()).norm(), 1e-14);
+    }
+    const Assembly assembly(model);
+    Eigen::VectorXd Q(assembly.num_q());
+    ASSERT_TRUE(assembly.CalcForces({}, model.reference(), Eigen::VectorXd::Zero(assembly.num_q()), Q));
+    EXPECT_LE(Q.cwiseAbs().maxCoeff(), 1e-12 * arc.material.E * 0.02 * 0.02);
+  }
+}
+
+TEST(CurvedBeam, HelixEnergyIsUnchangedByARigidRotation) {
+  // The helix's reference is stress-free, and stays so when turned rigidly; loaded along its
+  // axis, clamped at its start, it deforms into the same shape in every orientation: the
+  // rotated problem's solution is the rotated solution, with the same strain energy, and
+  // turning the loaded state rigidly changes neither its energy nor (but for the rotation) its
+  // internal forces. Tolerances: round-off of E A (forces), E A L (energy) and the Newton
+  // tolerance of the statics (positions, relative to the tip's displacement).
+  const Mat3 rotation = Eigen::AngleAxisd(0.7, Vec3(1.0, -2.0, 0.5).normalized()).toRotationMatrix();
+  const double EA = 2.1e11 * 0.02 * 0.02;
+  StaticResult solved[2];
+  double energy[2];
+  for (int k = 0; k < 2; ++k) {
+    const Mat3 turn = k == 0 ? Mat3::Identity() : rotation;
+    Model free;
+    free.AddTaperedBeam(Helix(24, 1.5 * kPi, turn));
+    const Assembly unloaded(free);
+    Model model;
+    model.AddTaperedBeam(Helix(24, 1.5 * kPi, turn));
+    const Body& body = model.bodies().front();
+    Eigen::VectorXd Q(unloaded.num_q());
+    const Eigen::VectorXd v = Eigen::VectorXd::Zero(unloaded.num_q());
+    ASSERT_TRUE(unloaded.CalcForces({}, model.reference(), v, Q));
+    EXPECT_LE(Q.cwiseAbs().maxCoeff(), 1e-12 * EA);
+    const double length = body.spec.length;
+    EXPECT_LE(std::abs(unloaded.StrainEnergy(model.reference())), 1e-24 * EA * length);
+    const Eigen::VectorXd turned = Rotated(model.reference(), rotation);
+    EXPECT_LE(std::abs(unloaded.StrainEnergy(turned)), 1e-22 * EA * length);
+    model.AddConstraint(MakeClamp(body.nodes.front(), model.node_reference(body.nodes.front())));
+    model.AddNodalForce({body.nodes.back(), turn * Vec3(0.0, 0.0, 2e4), {}});
+    const Assembly assembly(model);
+    solved[k] = SolveStatics(assembly);
+    ASSERT_TRUE(solved[k].report.ok()) << solved[k].report.message;
+    energy[k] = assembly.StrainEnergy(solved[k].q);
+    if (k == 0) {
+      // The loaded state turned rigidly: the same energy, the internal forces turned.
+      Eigen::VectorXd Q0(assembly.num_q()), Q1(assembly.num_q());
+      ASSERT_TRUE(unloaded.CalcForces({}, solved[0].q, v, Q0));
+      ASSERT_TRUE(unloaded.CalcForces({}, Rotated(solved[0].q, rotation), v, Q1));
+      EXPECT_NEAR(unloaded.StrainEnergy(Rotated(solved[0].q, rotation)), energy[0], 1e-12 * energy[0]);
+      EXPECT_LE((Q1 - Rotated(Q0, rotation)).cwiseAbs().maxCoeff(), 1e-9 * Q0.cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_GT(energy[0], 0.0);
+  EXPECT_NEAR(energy[1], energy[0], 1e-8 * energy[0]);
+  const Eigen::VectorXd expected = Rotated(solved[0].q, rotation);
+  EXPECT_LE((solved[1].q - expected).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(CurvedBeam, BadCurvesNameTheirKey) {
+  const auto key_of = [](const TaperedBeamSpec& spec) {
+    try {
+      Model model;
+      model.AddTaperedBeam(spec);
+    } catch (const InvalidParameter& e) {
+      return e.key();
+    }
+    return std::string("(none)");
+  };
+  EXPECT_EQ(key_of(Helix(6, kPi)), "(none)");
+  TaperedBeamSpec spec = Helix(6, kPi);
+  spec.shape.positions[3] = spec.shape.positions[2];
+  EXPECT_EQ(key_of(spec), "shape.positions[3]");  // coincident points
+  spec = Helix(6, kPi);
+  spec.shape.tangents[4] *= -1.0;
+  EXPECT_EQ(key_of(spec), "shape.tangents[4]");  // a tangent that reverses
+  spec = Helix(6, kPi);
+  spec.shape.tangents.pop_back();
+  EXPECT_EQ(key_of(spec), "shape.tangents");  // not one per point
+  spec = Helix(6, kPi);
+  spec.shape.tangents.clear();
+  spec.shape.positions[3] = spec.shape.positions[1];  // the spline through them turns back
+  spec.shape.positions[3].z() += 1e-3;
+  EXPECT_EQ(key_of(spec), "shape.positions[2]");
+  spec = Helix(6, kPi);
+  spec.elements = 5;
+  EXPECT_EQ(key_of(spec), "elements");
+  spec = Helix(6, kPi);
+  spec.section = {0.9, 0.9, 2.2, 2.2};  // deeper than the curvature radius 1.04 allows
+  EXPECT_EQ(key_of(spec), "shape");
+  spec = Helix(6, kPi);
+  spec.shape.y_axes.assign(7, Vec3::UnitX());
+  spec.shape.y_axes[0] = spec.shape.tangents[0];
+  EXPECT_EQ(key_of(spec), "shape.y_axes[0]");
+  spec = Helix(6, kPi);
+  spec.y_axis = spec.shape.tangents[0];
+  EXPECT_EQ(key_of(spec), "y_axis");
 }
 
 }  // namespace
