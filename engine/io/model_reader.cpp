@@ -265,6 +265,7 @@ BodyEntry BodyEntry::Beam(TaperedBeamSpec spec, std::string material) {
   BodyEntry b;
   b.spec = std::move(spec);
   b.material = std::move(material);
+  b.has_length = b.spec.shape.kind == BeamShape::Kind::kLine;  // a curve's follows from its shape
   return b;
 }
 

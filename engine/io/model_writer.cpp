@@ -61,6 +61,7 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
       jb.erase("length");
       jb["shape"] = {
           {"type", "arc"}, {"radius", s.shape.radius}, {"angle", s.shape.angle}, {"normal", Values(s.shape.normal)}};
+      if (b.has_center) jb["shape"]["center"] = Values(b.center);
     } else if (s.shape.kind == BeamShape::Kind::kNodes) {
       for (const char* key : {"start", "axis", "length"}) jb.erase(key);
       jb["shape"] = {{"type", "nodes"}};

@@ -87,7 +87,7 @@ std::string EditMultibody(const std::string& from, const std::string& to) { retu
 
 struct Row {
   std::string name;      // the test's name
-  std::string exe;       // clamped_beam, pendulum, modal, element or ancfdae
+  std::string exe;       // a scenario's executable or ancfdae
   std::string args;      // {MODEL} is replaced by the model file's path, {OUT} by a scratch folder
   std::string model;     // model-file text, written to {MODEL} when not empty
   int exit_code;         // 2 bad input, 3 solver failure
@@ -98,6 +98,12 @@ std::vector<Row> Catalogue() {
   const std::string validate = "validate {MODEL}", run = "run {MODEL} --out {OUT}";
   return {
       // ---- Numbers: non-numeric, NaN, infinite, negative and zero lengths and sides ----
+      {"BendLoadNan", "bent_cantilever", "--load nan", "", 2, "--load = nan lb: must be finite"},
+      {"BendLoadNotANumber", "bent_cantilever", "--load 300,abc", "", 2, "Could not convert: --load = 300,abc"},
+      {"BendElementsZero", "bent_cantilever", "--elements 0", "", 2,
+       "beam 'bend' elements = 0: must be in [1, 100000]"},
+      {"BendDiverges", "bent_cantilever", "--elements 4 --load 1e9 --max-iterations 3", "", 3,
+       "failed: 4 elements, P = 1e+09: statics did not converge"},
       {"LengthNonNumeric", "clamped_beam", "--length abc", "", 2, "--length = abc"},
       {"LengthNan", "clamped_beam", "--length nan", "", 2, "--length: nan is not a finite number"},
       {"LengthInfinite", "clamped_beam", "--length inf", "", 2, "--length: inf is not a finite number"},
