@@ -137,9 +137,13 @@ std::unique_ptr<Constraint> MakeJoint(const JointSpec& spec) {
   const auto spherical = [&] {
     for (int k = 0; k < 3; ++k) rows.push_back(Dot(separation, Constant(Vec3::Unit(k))));
   };
+  // The axis on the beam side when only to is a beam (its section direction, not its tangent).
+  const bool to_carries = j.beam && !i.beam;
+  const JointSide& on_axis = to_carries ? j : i;
+  const JointSide& across = to_carries ? i : j;
   const auto axis_rows = [&] {
-    rows.push_back(Dot(direction(i, a), direction(j, b1)));
-    rows.push_back(Dot(direction(i, a), direction(j, b2)));
+    rows.push_back(Dot(direction(on_axis, a), direction(across, b1)));
+    rows.push_back(Dot(direction(on_axis, a), direction(across, b2)));
   };
   const auto lateral = [&] {
     rows.push_back(Dot(separation, direction(j, b1)));
@@ -177,12 +181,19 @@ std::unique_ptr<Constraint> MakeJoint(const JointSpec& spec) {
       geometry += " axes " + FormatVector(a) + ", " + FormatVector(a2);
       break;
     }
-    case JointType::kFixed:
+    case JointType::kFixed: {
+      // The section side's reference r_y, r_z (its section plane) against directions on the
+      // other side perpendicular to them at the reference.
       spherical();
-      rows.push_back(Dot(direction(i, Vec3::UnitX()), direction(j, Vec3::UnitY())));
-      rows.push_back(Dot(direction(i, Vec3::UnitX()), direction(j, Vec3::UnitZ())));
-      rows.push_back(Dot(direction(i, Vec3::UnitY()), direction(j, Vec3::UnitZ())));
+      const JointSide& s = to_carries ? j : i;
+      const JointSide& o = to_carries ? i : j;
+      const Vec3 y = s.q0.segment<3>(kSlopeY).normalized(), z = s.q0.segment<3>(kSlopeZ).normalized();
+      const Vec3 t = y.cross(z).normalized(), y_o = z.cross(t);
+      rows.push_back(Dot(direction(s, y), direction(o, t)));
+      rows.push_back(Dot(direction(s, z), direction(o, t)));
+      rows.push_back(Dot(direction(s, z), direction(o, y_o)));
       break;
+    }
     case JointType::kDistance: {
       // The node's own point (its reference position) at the given length from `point` on `to`.
       const NodalCombination own = MarkerPoint(i, i.q0.head<3>(), 0);

@@ -11,13 +11,20 @@
 //                a_i . b1_j = 0, a_i . b2_j = 0                           4
 //   prismatic    cylindrical, b1_i . b2_j = 0                             5
 //   universal    spherical, a_i . a2_j = 0 (a on i, a2 on j, perpendicular at the reference) 4
-//   fixed        spherical, x_i . y_j = 0, x_i . z_j = 0, y_i . z_j = 0 (global x, y, z)   6
+//   fixed        spherical, y_s . t_o = 0, z_s . t_o = 0, z_s . y_o = 0                 6
+//                (s the section side: node, unless only to is a beam; o the other; y, z the
+//                directions of s's reference r_y, r_z, t = y x z, y_o = z x t)
 //   distance     (|p_i - p_j|^2 - l^2) / (2 l) = 0, p_i the node's own point, p_j = point  1 [m]
 // Drives add one rheonomic row: a revolute's angle theta(t) [rad], the rotation of i relative to
 // j about a from the reference, -sin theta (c_i . b1_j) + cos theta (c_i . b2_j) = 0 with c_i = b1
 // fixed on i; a prismatic's distance s(t) [m], the displacement of i relative to j along a,
 // (p_i - p_j) . a_j - s(t) = 0. On a beam node the gradients stretch and shear, so the rows
-// constrain directions of the cross-section frame, not an orthonormal frame.
+// constrain directions of the cross-section frame, not an orthonormal frame; its r_x, the
+// tangent of the axis, is not the section's normal once the beam shears, so where one side is a
+// beam and the other is not, the beam carries the rows' section directions (a revolute's axis,
+// a fixed joint's y and z) and the other side the rest. (Rows on a beam's r_x would leave its
+// section free to turn against the tangent: a weld that transmits the bending moment only
+// through the shear of the first element, softer the finer the mesh.)
 #pragma once
 
 #include <memory>
@@ -35,6 +42,9 @@ struct JointSide {
   int node = -1;
   NodeVector q0 = NodeVector::Zero();
   std::string name = "ground";  // for descriptions: "beam:3", "crank", "ground"
+  // A beam node: its r_x (the axis' tangent) shears away from its section (r_y, r_z), so the
+  // rotation rows use its section directions where they can (see MakeJoint).
+  bool beam = false;
   bool is_ground() const { return node < 0; }
 };
 

@@ -24,6 +24,7 @@ add_executable(ancfdae_tests
   scenarios/pendulum_cli_test.cpp
   scenarios/slider_crank_cli_test.cpp
   scenarios/bent_cantilever_cli_test.cpp
+  scenarios/spin_up_cli_test.cpp
   scenarios/modal_cli_test.cpp
   scenarios/vtk_output_test.cpp
   scenarios/determinism_test.cpp
@@ -52,7 +53,7 @@ target_compile_definitions(ancfdae_tests PRIVATE
   ANCFDAE_BUILD_ID="${CMAKE_CXX_COMPILER_ID} ${CMAKE_BUILD_TYPE} native=${ANCFDAE_NATIVE}")
 target_link_libraries(ancfdae_tests PRIVATE ancfdae::engine GTest::gtest_main nlohmann_json::nlohmann_json
   ancfdae_warnings)
-add_dependencies(ancfdae_tests element clamped_beam pendulum modal slider_crank bent_cantilever ancfdae)
+add_dependencies(ancfdae_tests element clamped_beam pendulum modal slider_crank bent_cantilever spin_up ancfdae)
 add_subdirectory(constraints)
 gtest_discover_tests(ancfdae_tests DISCOVERY_TIMEOUT 60)
 # The include graph points down the layers (scripts/check-layers.sh).

@@ -844,10 +844,12 @@ const std::vector<AnalysisKind>& AnalysisTable() {
 
 }  // namespace
 
-JointSide JointContext::Node() const { return {node, model.node_reference(node), node_name}; }
+JointSide JointContext::Node() const {
+  return {node, model.node_reference(node), node_name, !model.IsRigidBodyNode(node)};
+}
 JointSide JointContext::Other() const {
   if (other < 0) return {};
-  return {other, model.node_reference(other), other_name};
+  return {other, model.node_reference(other), other_name, !model.IsRigidBodyNode(other)};
 }
 
 TimeFunction ReadTimeFunction(const ObjectReader& parent, std::string_view key) {

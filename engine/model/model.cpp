@@ -236,6 +236,10 @@ int Model::AddForceElement(std::unique_ptr<ForceElement> element) {
   return static_cast<int>(force_elements_.size()) - 1;
 }
 
+bool Model::IsRigidBodyNode(int node) const {
+  return std::any_of(rigid_bodies_.begin(), rigid_bodies_.end(), [node](const RigidBody& b) { return b.node == node; });
+}
+
 double Model::mass() const {
   double m = 0.0;
   for (const ModelElement& e : elements_) m += e.element.mass();

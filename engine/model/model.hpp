@@ -128,6 +128,8 @@ class Model {
   const std::vector<NodalForce>& forces() const { return forces_; }
   const std::vector<NodalMoment>& moments() const { return moments_; }
   const std::vector<DistributedForce>& distributed_forces() const { return distributed_; }
+  // Whether node is a rigid body's (else it is a beam's).
+  bool IsRigidBodyNode(int node) const;
   // Sum of the element, rigid-body and point masses [kg].
   double mass() const;
 

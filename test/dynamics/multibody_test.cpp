@@ -1,8 +1,9 @@
 // Multibody models against closed forms: the compound pendulum's period at small and large
 // amplitude and its pivot reaction, the spring-damper oscillator's period and logarithmic
 // decrement, the spinning hub's drive, a point mass and a welded rigid body at a cantilever's tip
-// against the frequency equation of a beam with a tip mass and rotary inertia, and the welded
-// body's weight against a tip force. The multibody examples in examples/ are the models.
+// against the frequency equation of a beam with a tip mass and rotary inertia, the welded
+// body's weight against a tip force, and a beam welded to a rigid body as stiff as a clamped one
+// on every mesh. The multibody examples in examples/ are the models.
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -439,6 +440,38 @@ TEST(TipMass, WeldedRigidBodyWeighsAsATipForce) {
   // Both solved to the statics tolerance (1e-10 relative residual).
   EXPECT_LE((tip_a - tip_b).norm(), 1e-9 * kLength);
   EXPECT_GT((tip_b - NodePosition(with_force.reference(), Tip(with_force))).norm(), 1e-3);
+}
+
+TEST(FixedJoint, BeamWeldedToARigidBodyIsAsStiffAsAClampOnEveryMesh) {
+  // A deep cantilever (10 m, 77.46 x 5.164 mm: the spin-up's blade) welded at its root to a rigid
+  // body that is welded to the ground, under a tip force in its stiff plane: the weld holds the
+  // root section as a clamp does, written either way round. (A weld on the beam's tangent r_x
+  // instead of its section left the section free to turn, held only by the shear of the first
+  // element: 2 % softer at 80 elements, more the finer the mesh.) The clamp also fixes the root's
+  // stretch and shear; their effect is below 1e-5 here.
+  for (int elements : {10, 80}) {
+    for (const char* weld :
+         {R"({"type": "fixed", "node": "beam:start", "to": "hub"})",
+          R"({"type": "fixed", "node": "hub", "to": "beam:start"})", R"({"type": "clamp", "node": "beam:start"})"}) {
+      SCOPED_TRACE(std::to_string(elements) + " elements, " + weld);
+      const std::string text = R"({"version": 2,
+        "materials": [{"name": "al", "E": 7e10, "nu": 0, "rho": 3000}],
+        "bodies": [{"name": "hub", "type": "rigid", "mass": 1, "inertia": [0.1, 0.1, 0.1, 0, 0, 0]},
+                   {"name": "beam", "material": "al", "length": 10, "elements": )" +
+                               std::to_string(elements) + R"(,
+                    "section": {"a0": 0.07746, "a1": 0.07746, "b0": 0.005164, "b1": 0.005164}}],
+        "joints": [{"type": "fixed", "node": "hub", "to": "ground"}, )" +
+                               weld + R"(],
+        "loads": [{"type": "force", "node": "beam:end", "force": [0, 1, 0]}],
+        "analysis": {"type": "static"}})";
+      const auto run = RunFile(ReadModelFileText(text));
+      const Model& model = run->built.model;
+      const double tip = NodePosition(run->result.statics.q, model.bodies().front().nodes.back()).y();
+      // Timoshenko: P L^3 / (3 E I) + P L / (k G A) = 0.02381 m; the mesh's own error at 10
+      // elements is -2.5e-3, at 80 below 1e-5.
+      EXPECT_NEAR(tip, 0.02381, (elements == 10 ? 3e-3 : 1e-4) * 0.02381);
+    }
+  }
 }
 
 }  // namespace

@@ -28,22 +28,6 @@ double RigidSliderX(double phi) {
 }
 double RigidRodAngle(double phi) { return -std::asin(kCrank * std::sin(phi) / kRod); }
 
-// A CSV with a header as columns by name.
-std::map<std::string, std::vector<double>> ReadCsv(const fs::path& path) {
-  std::istringstream in(test::ReadFile(path));
-  std::string line, cell;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  for (std::istringstream header(line); std::getline(header, cell, ',');) names.push_back(cell);
-  std::map<std::string, std::vector<double>> columns;
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    for (std::size_t i = 0; i < names.size() && std::getline(row, cell, ','); ++i)
-      columns[names[i]].push_back(std::stod(cell));
-  }
-  return columns;
-}
-
 fs::path Scratch(const std::string& name) { return fs::temp_directory_path() / ("ancfdae_slider_crank_" + name); }
 
 TEST(SliderCrankExecutable, NearRigidRodFollowsTheRigidMechanism) {
@@ -59,7 +43,7 @@ TEST(SliderCrankExecutable, NearRigidRodFollowsTheRigidMechanism) {
        {"input", "stats", "final", "max_constraint_violation", "redundant_removed", "reason", "flag"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
-  const auto c = ReadCsv(csv);
+  const auto c = test::ReadCsv(csv);
   ASSERT_EQ(c.at("t").size(), 501u);  // t = 0, 1e-4, ..., 0.05: more than a crank turn
   for (std::size_t k = 0; k < c.at("t").size(); ++k) {
     const double phi = kOmega * c.at("t")[k];
@@ -81,7 +65,7 @@ TEST(SliderCrankExecutable, IdaAndGeneralizedAlphaAgree) {
       test::RunExecutable("slider_crank", "--quiet --t-end 0.05 --integrator generalized-alpha --csv " + alpha.string())
           .exit_code,
       0);
-  const auto a = ReadCsv(ida), b = ReadCsv(alpha);
+  const auto a = test::ReadCsv(ida), b = test::ReadCsv(alpha);
   ASSERT_EQ(a.at("t").size(), b.at("t").size());
   double deflection = 0.0;
   for (std::size_t k = 0; k < a.at("t").size(); ++k) {
@@ -102,7 +86,7 @@ TEST(SliderCrankExecutable, DriverWorkIsTheChangeOfKineticPlusElasticEnergy) {
       test::RunExecutable("slider_crank", "--quiet --t-end 0.01 --output-dt 1e-6 --rtol 1e-7 --csv " + csv.string())
           .exit_code,
       0);
-  const auto c = ReadCsv(csv);
+  const auto c = test::ReadCsv(csv);
   const std::vector<double>& t = c.at("t");
   double work = 0.0;
   for (std::size_t k = 1; k < t.size(); ++k) {
@@ -159,7 +143,7 @@ TEST(SliderCrankModelFile, RigidLoopsRedundantEquationsAreRemovedAndReported) {
   EXPECT_EQ(j["redundant_removed"], 3);
   EXPECT_EQ(j["redundant"].size(), 3u);
   // The mechanism still moves as the rigid slider-crank (IDA at rtol 1e-9).
-  const auto c = ReadCsv(dir / "probes.csv");
+  const auto c = test::ReadCsv(dir / "probes.csv");
   for (std::size_t k = 0; k < c.at("t").size(); ++k) {
     EXPECT_NEAR(c.at("slider_x")[k], RigidSliderX(kOmega * c.at("t")[k]), 1e-7) << c.at("t")[k];
   }

@@ -5,10 +5,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 namespace ancf::test {
 
@@ -26,6 +28,22 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// A CSV with a header (as the executables write it) as columns by name.
+inline std::map<std::string, std::vector<double>> ReadCsv(const std::filesystem::path& path) {
+  std::istringstream in(ReadFile(path));
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::istringstream header(line); std::getline(header, cell, ',');) names.push_back(cell);
+  std::map<std::string, std::vector<double>> columns;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    for (std::size_t i = 0; i < names.size() && std::getline(row, cell, ','); ++i)
+      columns[names[i]].push_back(std::stod(cell));
+  }
+  return columns;
 }
 
 // Runs "<kBinDir>/<exe> <args>" through the shell; args must be shell-quoted by the caller.
