@@ -61,7 +61,8 @@ Mat3 ReadInertia(const ObjectReader& r) {
 
 BodyEntry ReadRigidBody(const json& j, const std::string& path) {
   const ObjectReader r(
-      j, path, {"name", "type", "mass", "inertia", "position", "x_axis", "y_axis", "velocity", "angular_velocity"});
+      j, path,
+      {"name", "type", "mass", "inertia", "position", "x_axis", "y_axis", "velocity", "angular_velocity", "visual"});
   BodyEntry b;
   b.type = BodyType::kRigid;
   RigidBodySpec& s = b.rigid;
@@ -74,6 +75,14 @@ BodyEntry ReadRigidBody(const json& j, const std::string& path) {
   s.y_axis = r.Vector("y_axis", "-", Vec3::UnitY());
   b.velocity = r.Vector("velocity", "m/s", Vec3::Zero());
   b.angular_velocity = r.Vector("angular_velocity", "rad/s", Vec3::Zero());
+  // The box drawn in ParaView (the only visual shape).
+  if (r.Has("visual")) {
+    const std::string visual = r.Path("visual");
+    PeekChoice(r.Required("visual", ""), visual, "type", {"box"});
+    const ObjectReader v(r.Required("visual", ""), visual, {"type", "size", "center"});
+    s.visual_size = v.Vector("size", "m");
+    s.visual_center = v.Vector("center", "m", Vec3::Zero());
+  }
   return b;
 }
 

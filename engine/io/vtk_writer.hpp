@@ -1,13 +1,18 @@
-// ParaView output (VTK XML): each beam as its deformed volume, hexahedra between slices of each
-// element; a slice at xi carries the four section corners r(xi, +-1/2, +-1/2) = S e (docs/theory.md §2.2).
-// Point data: displacement [m] (and velocity [m/s] when given); cell data: von Mises stress of
-// the second Piola-Kirchhoff stress at the cell centre on the axis [Pa]. A time series is one
-// .vtu per output time plus a .pvd collection, rewritten after every frame so that an
-// interrupted run leaves valid files. Modal results: one .vtu per mode with the mode shape as
-// the displacement field and the frequency as field data.
+// ParaView output (VTK XML) of a whole mechanism, one dataset per frame: each beam as its
+// deformed volume, hexahedra between slices of each element whose points the neighbouring
+// slices and elements of the body share (a slice at xi carries the four section corners
+// r(xi, +-1/2, +-1/2) = S e, docs/theory.md §2.2); each rigid body as a box moving with its frame
+// (its visual box, or the box of its mass and second moments). Point data: displacement [m]
+// (and velocity [m/s] when given); cell data: von Mises stress of the second Piola-Kirchhoff
+// stress at the cell centre on the axis [Pa] (0 on rigid bodies), body_id (beams in model order,
+// then rigid bodies) and element_id (-1 on rigid bodies). A time series is one .vtu per output
+// time plus a .pvd collection, rewritten after every frame so that an interrupted run leaves
+// valid files. Modal results: one .vtu per mode with the mode shape as the displacement field and
+// the frequency as field data.
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,10 +38,12 @@ class VtkSeries {
 
  private:
   void WritePvd() const;
+  struct Geometry;  // the points as combinations of nodal vectors, the cells
 
   const Model& model_;
   std::filesystem::path dir_;
   std::string name_;
+  std::shared_ptr<const Geometry> geometry_;
   std::vector<double> times_;
 };
 

@@ -78,6 +78,16 @@ void CheckFields(const RigidBodySpec& spec) {
     throw InvalidParameter("y_axis", "y_axis = " + FormatVector(spec.y_axis) +
                                          " is parallel to x_axis = " + FormatVector(spec.x_axis) + ": must not be");
   }
+  const Vec3& size = spec.visual_size;
+  if (!size.allFinite() || !(size.isZero(0.0) || size.minCoeff() > 0.0)) {
+    throw InvalidParameter("visual.size",
+                           "visual.size = " + FormatVector(size) +
+                               " m: must be three sides > 0 (or left out: the box of the body's inertia)");
+  }
+  if (!spec.visual_center.allFinite()) {
+    throw InvalidParameter("visual.center",
+                           "visual.center = " + FormatVector(spec.visual_center) + " m: must be finite");
+  }
 }
 
 }  // namespace
@@ -103,6 +113,11 @@ Eigen::Matrix4d RigidBodyMassBlock(const RigidBodySpec& spec) {
   block(0, 0) = spec.mass;
   block.bottomRightCorner<3, 3>() = 0.5 * spec.inertia.trace() * Mat3::Identity() - spec.inertia;
   return block;
+}
+
+Vec3 RigidBodyBox(const RigidBodySpec& spec) {
+  if (!spec.visual_size.isZero(0.0)) return spec.visual_size;
+  return (12.0 / spec.mass * RigidBodyMassBlock(spec).bottomRightCorner<3, 3>().diagonal()).cwiseSqrt();
 }
 
 double RigidBodyLength(const RigidBodySpec& spec) {

@@ -28,12 +28,22 @@ struct RigidBodySpec {
   Vec3 position = Vec3::Zero();     // centre of mass at the reference [m]
   Vec3 x_axis = Vec3::UnitX();      // body x axis at the reference [-], nonzero
   Vec3 y_axis = Vec3::UnitY();      // body y axis [-], made perpendicular to x; z = x cross y
+  // The box drawn for the body in ParaView, along the body axes: its sides [m] (zero: the box of
+  // the body's mass and second moments, sides sqrt(12 J_kk / m)) and its centre in body
+  // coordinates [m]. No effect on the dynamics.
+  Vec3 visual_size = Vec3::Zero();
+  Vec3 visual_center = Vec3::Zero();
 };
 
-// Throws InvalidParameter (keys mass, inertia, position, x_axis, y_axis) unless the mass is
+// The drawn box's sides [m]: visual_size, or the box of equal mass and second moments.
+Vec3 RigidBodyBox(const RigidBodySpec& spec);
+
+// Throws InvalidParameter (keys mass, inertia, position, x_axis, y_axis, visual.size,
+// visual.center) unless the mass is
 // positive, the inertia finite, symmetric and positive definite with principal moments that
 // satisfy the strict triangle inequalities (I3 < I1 + I2: otherwise J is not positive definite
-// and a rotation would carry no mass), and the axes nonzero and not parallel.
+// and a rotation would carry no mass), the axes nonzero and not parallel, and the visual box's
+// sides zero (all three) or positive.
 void Validate(const RigidBodySpec& spec);
 
 // The body axes (x, y, z) as columns of an orthonormal frame; spec validated first.

@@ -345,6 +345,13 @@ std::vector<Row> Catalogue() {
        2, "loads[0].body: 'hub': no beam of that name (beams: beam)"},
       // ---- Multibody model files (format version 2) ----
       {"MultibodyValid", "ancfdae", run, kMultibody, 0, ""},
+      {"VisualBoxSideZero", "ancfdae", validate,
+       EditMultibody(R"("position": [0, 0, 0]})",
+                     R"("position": [0, 0, 0], "visual": {"type": "box", "size": [0.1, 0, 0.1]}})"),
+       2, "bodies[0].visual.size: rigid body 'hub' visual.size = (0.1,0,0.1) m: must be three sides > 0"},
+      {"VisualShapeUnknown", "ancfdae", validate,
+       EditMultibody(R"("position": [0, 0, 0]})", R"("position": [0, 0, 0], "visual": {"type": "sphere"}})"), 2,
+       "bodies[0].visual.type: 'sphere', expected one of: box"},
       {"BodyTypeUnknown", "ancfdae", validate, EditMultibody(R"("type": "rigid")", R"("type": "flexible")"), 2,
        "bodies[0].type: 'flexible', expected one of: beam, rigid"},
       {"RigidMassZero", "ancfdae", validate, EditMultibody(R"("mass": 2)", R"("mass": 0)"), 2,
