@@ -64,3 +64,6 @@ find_program(ANCFDAE_CLANG_FORMAT clang-format)
 if(ANCFDAE_CLANG_FORMAT)
   add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 endif()
+# tools/plot.py plots any CSV by column names (python3-matplotlib from scripts/install-deps.sh).
+add_test(NAME plot_columns COMMAND bash ${PROJECT_SOURCE_DIR}/test/io/plot_columns_test.sh
+  $<TARGET_FILE_DIR:ancfdae> ${PROJECT_SOURCE_DIR})
