@@ -1,18 +1,23 @@
 // Curved beams: an arc's reference geometry (nodes on the circle, unit tangents, the section
 // frame turned with the tangent), its stress-free reference for every taper variant and both
 // formulations, a quarter circle under a tip load against Castigliano's closed form, a free
-// ring's in-plane modes against the thin-ring closed form, curves through points (a circle
-// through its points, a helix whose energy a rigid rotation leaves unchanged, loaded or not),
-// and the shapes' bad parameters.
+// ring's in-plane modes against the thin-ring closed form, both integrators on a swinging
+// quarter circle, curves through points (a circle through its points, a helix whose energy a
+// rigid rotation leaves unchanged, loaded or not), and the shapes' bad parameters.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "constraints/clamp.hpp"
+#include "engine/analysis/analysis.hpp"
 #include "engine/assembly/assembly.hpp"
 #include "engine/base/errors.hpp"
+#include "engine/io/model_file.hpp"
 #include "engine/modal/modal.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/model/kinematics.hpp"
@@ -342,6 +347,51 @@ TEST(CurvedBeam, BadCurvesNameTheirKey) {
   spec = Helix(6, kPi);
   spec.y_axis = spec.shape.tangents[0];
   EXPECT_EQ(key_of(spec), "y_axis");
+}
+
+TEST(CurvedBeam, QuarterCircleSwingsAlikeWithBothIntegratorsAndKeepsItsEnergy) {
+  // Every analysis works on curved bodies: the clamped quarter circle (R = 1 m, 20 mm square,
+  // 16 enhanced elements) released from rest under gravity out of its plane. Without damping
+  // IDA keeps the total energy to 1e-5 of the largest kinetic energy (rtol 1e-8; measured
+  // 5.6e-7), and HHT (alpha = -0.05, dt = 0.1 ms) follows IDA's tip within 1e-3 of its 12 mm
+  // swing after 0.1 s (measured 8.5e-5).
+  const std::string text = R"({"version": 2,
+    "materials": [{"name": "steel", "E": 2.1e11, "nu": 0.3, "rho": 7850}],
+    "bodies": [{"name": "arc", "material": "steel", "start": [1, 0, 0], "axis": [0, 1, 0], "y_axis": [-1, 0, 0],
+                "shape": {"type": "arc", "radius": 1, "angle": 1.5707963267948966, "normal": [0, 0, 1]},
+                "elements": 16, "formulation": "enhanced",
+                "section": {"a0": 0.02, "a1": 0.02, "b0": 0.02, "b1": 0.02}}],
+    "joints": [{"type": "clamp", "node": "arc:start"}],
+    "loads": [{"type": "gravity", "g": [0, 0, -9.81]}],
+    "analysis": ANALYSIS})";
+  const auto run = [&](const std::string& analysis) {
+    std::string t = text;
+    t.replace(t.find("ANALYSIS"), 8, analysis);
+    const ModelFile file = ReadModelFileText(t);
+    BuiltModel built = BuildModel(file);
+    const Assembly assembly(built.model);
+    const AnalysisResult result = RunAnalysis(assembly, file.analysis);
+    EXPECT_TRUE(result.report().ok()) << result.report().message;
+    return std::make_pair(std::move(built), result.trajectory);
+  };
+  const auto [ida_model, ida] =
+      run(R"({"type": "dynamic", "integrator": "ida", "t_end": 0.1, "output_dt": 0.005, "rtol": 1e-8})");
+  const auto [hht_model, hht] =
+      run(R"({"type": "dynamic", "integrator": "hht", "alpha": -0.05, "t_end": 0.1, "output_dt": 0.005, "dt": 1e-4})");
+  ASSERT_FALSE(ida.samples.empty());
+  ASSERT_FALSE(hht.samples.empty());
+  double kinetic = 0.0, drift = 0.0;
+  for (const Sample& s : ida.samples) {
+    kinetic = std::max(kinetic, s.kinetic);
+    drift = std::max(drift, std::abs(s.total - ida.samples.front().total));
+  }
+  EXPECT_GT(kinetic, 0.0);
+  EXPECT_LE(drift, 1e-5 * kinetic);
+  const int tip = ida_model.model.bodies().front().nodes.back();
+  const Vec3 a = NodePosition(ida.samples.back().q, tip), b = NodePosition(hht.samples.back().q, tip);
+  const double swing = std::abs(a.z());
+  EXPECT_GT(swing, 0.005);
+  EXPECT_LE((a - b).norm(), 1e-3 * swing);
 }
 
 }  // namespace
