@@ -40,6 +40,7 @@ add_library(ancfdae_engine
   io/model_reader.cpp
   io/model_writer.cpp
   io/model_builder.cpp
+  io/output_file.cpp
   io/vtk_writer.cpp
 )
 add_library(ancfdae::engine ALIAS ancfdae_engine)

@@ -26,11 +26,13 @@ cd "$build"
 start=$SECONDS
 status=0
 # The slider_crank executable's three long physics runs (IDA over thousands of steps, about
-# 130 s of the suite under the sanitizers) run in the Release suite only; the code they execute
-# (rigid bodies, joints, drives, both integrators, the scenario) is covered here by the shorter
-# multibody tests and the examples.
+# 130 s of the suite under the sanitizers) and spin_up's default 30 s run (100 s) run in the
+# Release suite only; the code they execute (rigid bodies, joints, drives, both integrators, the
+# scenarios) is covered here by the shorter multibody tests, spin_up's integrator cross-check
+# and the examples.
 ctest --output-on-failure --parallel "${CTEST_PARALLEL_LEVEL:-$(nproc)}" --timeout 900 \
-  -E '^SliderCrankExecutable\.(NearRigidRod|IdaAndGeneralizedAlpha|DriverWork)' || status=$?
+  -E '^(SliderCrankExecutable\.(NearRigidRod|IdaAndGeneralizedAlpha|DriverWork)|SpinUpExecutable\.TipStays)' ||
+  status=$?
 echo "test-sanitizers: tests ran in $((SECONDS - start)) s"
 if [ -n "$(ls -A "$reports")" ]; then
   echo "test-sanitizers: sanitizer reports:" >&2

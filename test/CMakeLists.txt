@@ -38,6 +38,7 @@ add_executable(ancfdae_tests
   modal/modal_test.cpp
   analysis/analysis_test.cpp
   io/model_file_test.cpp
+  io/output_file_test.cpp
   io/model_file_fuzz_test.cpp
   scenarios/element_fuzz_test.cpp
   scenarios/ancfdae_cli_test.cpp

@@ -27,6 +27,7 @@ void Validate(const Analysis& a) {
         Validate(a.alpha);
         RequireParameter(a.alpha.dt <= a.dynamic.t_end - a.dynamic.t0, "dt", a.alpha.dt, "s",
                          "<= t_end - t0 = " + FormatNumber(a.dynamic.t_end - a.dynamic.t0) + " s");
+        RequireResolvable(a.dynamic, a.alpha.dt, "dt");
       }
       return;
     case AnalysisType::kModal:

@@ -16,8 +16,14 @@ namespace ancf {
 inline constexpr int kMinParallelElements = 64;
 inline constexpr int kChunkElements = 32;
 
+// At most this many threads per hardware thread: more only oversubscribe, and libgomp fails
+// (segfaults, aborts or hangs) far above it.
+inline constexpr int kThreadsPerHardwareThread = 4;
+// kThreadsPerHardwareThread x the hardware threads (at least 1).
+int MaxElementThreads();
 // Sets the process-wide thread count for assemblies constructed afterwards; throws
-// std::invalid_argument for n < 0.
+// std::invalid_argument for n < 0 or n > MaxElementThreads(). Automatic (0) takes the OpenMP
+// default (OMP_NUM_THREADS, else the hardware threads), capped at MaxElementThreads().
 void SetElementThreads(int n);
 // The requested count (0 = automatic).
 int RequestedElementThreads();

@@ -2,6 +2,7 @@
 #include "engine/dynamics/trajectory.hpp"
 #include "engine/base/errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,15 @@ void Validate(const DynamicSettings& s, int num_q) {
   RequireParameter(true, "t0", s.t0, "s", "finite");
   RequireParameter(s.t_end > s.t0, "t_end", s.t_end, "s", "finite and > t0 = " + FormatNumber(s.t0) + " s");
   RequireParameter(s.output_dt > 0.0, "output_dt", s.output_dt, "s", "> 0");
+  // The output times are held (and sampled) one by one: bounded, before anything is allocated.
+  const double outputs = std::ceil((s.t_end - s.t0) / s.output_dt);
+  if (!(outputs <= static_cast<double>(kMaxOutputTimes))) {
+    throw InvalidParameter("output_dt", "output_dt = " + FormatNumber(s.output_dt) + " s: gives " +
+                                            FormatNumber(outputs) + " output times over [" + FormatNumber(s.t0) + ", " +
+                                            FormatNumber(s.t_end) + "] s, more than the limit " +
+                                            std::to_string(kMaxOutputTimes));
+  }
+  RequireResolvable(s, s.output_dt, "output_dt");
   if (s.q0.size() != 0 && ((num_q >= 0 && s.q0.size() != num_q) || !s.q0.allFinite())) {
     throw std::invalid_argument("initial coordinates: " + std::to_string(s.q0.size()) + " values, expected " +
                                 std::to_string(num_q) + " finite ones");
@@ -24,6 +34,17 @@ void Validate(const DynamicSettings& s, int num_q) {
   }
   RequireParameter(s.max_seconds > 0.0, "max_seconds", s.max_seconds, "s", "> 0", true);
   RequireCount(s.max_steps >= 1, "max_steps", s.max_steps, ">= 1");
+}
+
+void RequireResolvable(const DynamicSettings& s, double dt, const std::string& key) {
+  const double t = std::max(std::abs(s.t0), std::abs(s.t_end));
+  const double resolution = kTimeResolutionUlps * (std::nextafter(t, INFINITY) - t);
+  if (!(dt >= resolution)) {
+    throw InvalidParameter(
+        key, key + " = " + FormatNumber(dt) + " s: below the time resolution at t = " + FormatNumber(t) + " s (" +
+                 FormatNumber(resolution) + " s, " + std::to_string(static_cast<long>(kTimeResolutionUlps)) +
+                 " units in the last place of t): t + dt would not advance t accurately");
+  }
 }
 
 std::vector<double> OutputTimes(const DynamicSettings& s) {

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -87,6 +88,15 @@ void Validate(const DynamicSettings& settings, int num_q = -1);
 
 // Output times t0 + k output_dt up to t_end (t_end always included, last interval may be short).
 std::vector<double> OutputTimes(const DynamicSettings& settings);
+
+// At most this many output times per run (docs/reliability.md, section 3): about 10 MB of times,
+// and a CSV of that many rows is already far larger than anyone reads.
+inline constexpr long kMaxOutputTimes = 10'000'000;
+// A step or output interval must span this many units in the last place of the largest |t| of
+// the run, so that t0 + k dt advances t with a relative round-off of at most 1e-3 per step.
+inline constexpr double kTimeResolutionUlps = 1024.0;
+// Throws InvalidParameter(key) when dt [s] is below that resolution over [t0, t_end].
+void RequireResolvable(const DynamicSettings& settings, double dt, const std::string& key);
 
 // Sample of (t, q, v, lambda) with energies and constraint violations.
 Sample MakeSample(const Assembly& assembly, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,

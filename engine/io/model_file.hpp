@@ -166,8 +166,10 @@ ModelFile LoadModelFile(const std::string& path);
 
 // Write a description as JSON (keys in the documented order); reading it gives f back.
 nlohmann::ordered_json WriteModelFile(const ModelFile& file);
-// Write it to path (pretty-printed); throws std::invalid_argument when it cannot be written.
-void SaveModelFile(const ModelFile& file, const std::string& path);
+// Write it to path (pretty-printed) as one whole file (engine/io/output_file.hpp: "-" stdout, a
+// regular file via a temporary renamed into place, a device written through); throws
+// OutputError naming option and path when it cannot be written.
+void SaveModelFile(const ModelFile& file, const std::string& path, const std::string& option = "--dump-model");
 
 // Checks that need the whole description: names unique and resolvable, node indices in range,
 // probes valid for the analysis, the analysis' settings in range. Throws as ReadModelFile.

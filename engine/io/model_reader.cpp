@@ -500,6 +500,17 @@ void ValidateModelFile(const ModelFile& f) {
     }
     const std::string name = ProbeName(p, static_cast<int>(i));
     if (!probe_names.insert(name).second) Fail(path + ".name", "'" + name + "' is used twice");
+    // The name heads CSV columns: no separator, quote or control character in it.
+    const bool plain = std::none_of(name.begin(), name.end(), [](char c) {
+      return c == ',' || c == '"' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+    });
+    if (!plain) {
+      std::string shown;
+      for (char c : name) shown += static_cast<unsigned char>(c) < 0x20 ? std::string("?") : std::string(1, c);
+      Fail(path + ".name", "'" + shown +
+                               "': a CSV column name, it must not contain a comma, a quote or a control "
+                               "character (give the probe a \"name\")");
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_file.hpp"
 #include "engine/io/model_kinds.hpp"
+#include "engine/io/output_file.hpp"
 
 namespace ancf {
 
@@ -115,19 +116,8 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
   return j;
 }
 
-void SaveModelFile(const ModelFile& file, const std::string& path) {
-  // Next to the target, then renamed into place: an interrupted write never leaves a truncated file.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::invalid_argument(path + ": cannot open the file for writing");
-    out << WriteModelFile(file).dump(2) << "\n";
-    out.flush();
-    if (!out) throw std::invalid_argument(path + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::invalid_argument(path + ": cannot rename the temporary file: " + ec.message());
+void SaveModelFile(const ModelFile& file, const std::string& path, const std::string& option) {
+  WriteOutput(path, WriteModelFile(file).dump(2) + "\n", option);
 }
 
 }  // namespace ancf

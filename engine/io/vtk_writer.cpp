@@ -10,6 +10,7 @@
 
 #include "engine/base/format.hpp"
 #include "engine/element/shape_functions.hpp"
+#include "engine/io/output_file.hpp"
 #include "engine/modal/modal.hpp"
 #include "engine/model/dofs.hpp"
 #include "engine/model/rigid_body.hpp"
@@ -124,8 +125,12 @@ double VonMises(const Mat3& S) {
 
 void WriteVectors(std::ostream& out, const char* name, const Layout& layout, const Eigen::VectorXd& x) {
   out << "        <DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const PointMap& m : layout.points) {
-    const Vec3 p = m.At(x);
+  for (std::size_t k = 0; k < layout.points.size(); ++k) {
+    const Vec3 p = layout.points[k].At(x);
+    if (!p.allFinite()) {
+      throw OutputError("--vtk: " + std::string(name) + " at point " + std::to_string(k) + " = " + FormatVector(p) +
+                        ": not finite; nothing non-finite is written");
+    }
     out << "          " << p.x() << " " << p.y() << " " << p.z() << "\n";
   }
   out << "        </DataArray>\n";
@@ -134,7 +139,14 @@ void WriteVectors(std::ostream& out, const char* name, const Layout& layout, con
 template <class F>
 void WriteCellArray(std::ostream& out, const char* type, const char* name, const Layout& layout, F value) {
   out << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" format=\"ascii\">\n";
-  for (const Cell& c : layout.cells) out << "          " << value(c) << "\n";
+  for (std::size_t k = 0; k < layout.cells.size(); ++k) {
+    const auto v = value(layout.cells[k]);
+    if (!std::isfinite(static_cast<double>(v))) {
+      throw OutputError("--vtk: " + std::string(name) + " of cell " + std::to_string(k) + " = " +
+                        FormatNumber(static_cast<double>(v)) + ": not finite; nothing non-finite is written");
+    }
+    out << "          " << v << "\n";
+  }
   out << "        </DataArray>\n";
 }
 
@@ -172,26 +184,12 @@ void WriteVtu(const Model& model, const Layout& layout, const std::filesystem::p
   out << "        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
   for (std::size_t c = 0; c < layout.cells.size(); ++c) out << "          " << kVtkHexahedron << "\n";
   out << "        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  // Written to a temporary and renamed: an interrupted run never leaves a truncated frame.
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream file(tmp);
-    file << out.str();
-    file.flush();
-    if (!file) throw std::invalid_argument("--vtk: cannot write " + path.string());
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::invalid_argument("--vtk: cannot rename " + tmp.string() + ": " + ec.message());
+  // One whole file (a temporary renamed into place): an interrupted run never leaves a
+  // truncated frame.
+  WriteOutput(path.string(), out.str(), "--vtk");
 }
 
-void EnsureFolder(const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    throw std::invalid_argument("--vtk " + dir.string() + ": cannot create the folder (" + ec.message() + ")");
-  }
-}
+void EnsureFolder(const std::filesystem::path& dir) { CheckOutputFolder(dir, "--vtk"); }
 
 }  // namespace
 
@@ -216,21 +214,14 @@ void VtkSeries::Write(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&
 }
 
 void VtkSeries::WritePvd() const {
-  // Written to a temporary and renamed: the collection is always complete.
-  const std::filesystem::path path = dir_ / (name_ + ".pvd"), tmp = dir_ / (name_ + ".pvd.tmp");
-  {
-    std::ofstream out(tmp);
-    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
-    for (std::size_t k = 0; k < times_.size(); ++k) {
-      out << "    <DataSet timestep=\"" << FormatNumber(times_[k]) << "\" file=\"" << name_ << "_" << k << ".vtu\"/>\n";
-    }
-    out << "  </Collection>\n</VTKFile>\n";
-    out.flush();
-    if (!out) throw std::invalid_argument("--vtk: cannot write " + path.string());
+  // One whole file: the collection is always complete.
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+  for (std::size_t k = 0; k < times_.size(); ++k) {
+    out << "    <DataSet timestep=\"" << FormatNumber(times_[k]) << "\" file=\"" << name_ << "_" << k << ".vtu\"/>\n";
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::invalid_argument("--vtk: cannot rename " + tmp.string() + ": " + ec.message());
+  out << "  </Collection>\n</VTKFile>\n";
+  WriteOutput((dir_ / (name_ + ".pvd")).string(), out.str(), "--vtk");
 }
 
 void WriteModeShapes(const Model& model, const ModalResult& modes, const std::filesystem::path& dir,

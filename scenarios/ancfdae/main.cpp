@@ -95,24 +95,26 @@ class ProbeOutput {
               const std::filesystem::path& path, const std::string& first_column)
       : file_(file), built_(built), assembly_(assembly) {
     if (size() == 0) return;
-    csv_.open(path);
-    if (!csv_) throw std::invalid_argument(path.string() + ": cannot open the file for writing");
-    csv_ << first_column;
+    csv_ = ancf::OutputStream(path.string(), "outputs.csv");
+    ancf::CsvRow header;
+    header << first_column;
     for (int p = 0; p < size(); ++p) {
-      for (const std::string& c : ancf::ProbeColumns(file_, Context(p))) csv_ << "," << c;
+      for (const std::string& c : ancf::ProbeColumns(file_, Context(p))) header << c;
     }
-    csv_ << "\n" << std::setprecision(17);
+    csv_.Write(header.str());
   }
 
+  // One row, written whole; a non-finite value or a failed write is an OutputError.
   void Write(const ancf::ProbeSnapshot& s) {
     if (size() == 0) return;
-    csv_ << s.t;
+    ancf::CsvRow row;
+    row << s.t;
     last_.clear();
     for (int p = 0; p < size(); ++p) {
       last_.push_back(ancf::ProbeValues(file_, Context(p), s));
-      for (double value : last_.back()) csv_ << "," << value;
+      for (double value : last_.back()) row << value;
     }
-    csv_ << "\n" << std::flush;
+    csv_.Write(row.str());
   }
 
   // {name: [values]} of the last snapshot written.
@@ -131,7 +133,7 @@ class ProbeOutput {
   const ancf::ModelFile& file_;
   const ancf::BuiltModel& built_;
   const ancf::Assembly& assembly_;
-  std::ofstream csv_;
+  ancf::OutputStream csv_;
   std::vector<std::vector<double>> last_;
 };
 
@@ -167,9 +169,11 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw std::invalid_argument("--out " + out_dir + ": cannot create the folder: " + ec.message());
   const std::filesystem::path dir(out_dir);
-  // The summary's path before any work: a bad one is bad input, not a lost run.
+  // Every output before any work: a bad one is bad input, not a lost run.
   const std::string summary_path = (dir / file.outputs.summary).string();
-  ancf::cli::CheckWritable(summary_path, "outputs.summary");
+  const std::string csv_path = file.outputs.probes.empty() ? "" : (dir / file.outputs.csv).string();
+  ancf::cli::CheckOutputs({{"outputs.summary", summary_path}, {"outputs.csv", csv_path}},
+                          file.outputs.vtk.empty() ? "" : (dir / file.outputs.vtk).string(), "outputs.vtk");
   const ancf::Analysis& a = file.analysis;
 
   json j;
@@ -185,97 +189,109 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
     j["redundant"].push_back({{"constraint", r.constraint}, {"equation", r.row}, {"description", r.description}});
   }
   j["analysis"] = std::string(ancf::ToString(a.type));
-  // One probe row per dynamic sample, streamed; one at the end of statics and modal analyses.
-  ProbeOutput out(file, built, assembly, dir / file.outputs.csv,
-                  a.type == ancf::AnalysisType::kDynamic ? "t" : "load_factor");
-  std::unique_ptr<ancf::VtkSeries> vtk;
-  if (!file.outputs.vtk.empty() && a.type == ancf::AnalysisType::kDynamic) {
-    vtk = std::make_unique<ancf::VtkSeries>(model, dir / file.outputs.vtk, "dynamic");
-  }
-  const ancf::DynamicSettings& dyn = a.dynamic;
-  auto on_sample = [&](const ancf::Sample& sample) {
-    out.Write({sample.t, &sample.q, &sample.v, &sample.lambda, {sample.t, 1.0}, sample.kinetic});
-    if (vtk) vtk->Write(sample.t, sample.q, sample.v);
-    if (verbosity.progress()) {
-      std::cerr << "\rancfdae: " << std::fixed << std::setprecision(1)
-                << 100.0 * (sample.t - dyn.t0) / (dyn.t_end - dyn.t0) << " %  t = " << std::setprecision(4) << sample.t
-                << " s   " << std::defaultfloat << std::flush;
+  // A failed write (CSV row, VTK frame) or a non-finite value stops the run: the summary then
+  // says so, and the rows written before it stay.
+  bool ok = false;
+  try {
+    // One probe row per dynamic sample, streamed; one at the end of statics and modal analyses.
+    ProbeOutput out(file, built, assembly, dir / file.outputs.csv,
+                    a.type == ancf::AnalysisType::kDynamic ? "t" : "load_factor");
+    std::unique_ptr<ancf::VtkSeries> vtk;
+    if (!file.outputs.vtk.empty() && a.type == ancf::AnalysisType::kDynamic) {
+      vtk = std::make_unique<ancf::VtkSeries>(model, dir / file.outputs.vtk, "dynamic");
     }
-  };
-  const ancf::AnalysisResult r = ancf::RunAnalysis(assembly, a, on_sample);
-  const bool ok = r.report().ok();
-  if (a.type == ancf::AnalysisType::kStatic) {
-    // Statics: the probes at the last converged load factor; ParaView: the reference (load
-    // factor 0) and the solution.
-    const ancf::StaticResult& s = r.statics;
-    out.Write({s.load_factor, &s.q, nullptr, &s.lambda, {a.statics.time, s.load_factor}, 0.0});
-    if (!file.outputs.vtk.empty()) {
-      ancf::VtkSeries series(model, dir / file.outputs.vtk, "static");
-      series.Write(0.0, model.reference(), Eigen::VectorXd());
-      series.Write(s.load_factor, s.q, Eigen::VectorXd());
-    }
-    j["report"] = ReportJson(s.report);
-    j["load_factor"] = s.load_factor;
-    j["load_steps"] = s.steps.size();
-    j["newton_iterations"] = s.report.iterations;
-    j["probes"] = out.Last();
-    std::cout << "ancfdae: static, " << (ok ? "converged" : "failed: " + s.report.message) << ", load factor "
-              << s.load_factor << ", " << s.report.iterations << " Newton iterations in " << s.steps.size()
-              << " load steps\n";
-  } else if (a.type == ancf::AnalysisType::kDynamic) {
-    if (verbosity.progress()) std::cerr << "\r" << std::string(50, ' ') << "\r" << std::flush;
-    const ancf::Trajectory& traj = r.trajectory;
-    j["integrator"] = std::string(ancf::ToString(a.integrator));
-    j["report"] = ReportJson(traj.report);
-    j["t_reached"] = traj.t_reached;
-    j["start"] = {{"position_move", traj.start.position_move}, {"velocity_change", traj.start.velocity_change}};
-    j["samples"] = traj.samples.size();
-    j["stats"] = ancf::cli::StatsJson(traj.stats);
-    j["final_time"] = traj.samples.empty() ? 0.0 : traj.samples.back().t;
-    j["probes"] = out.Last();
-    std::cout << "ancfdae: dynamic (" << ancf::ToString(a.integrator) << "), "
-              << (ok ? "success" : "failed: " + traj.report.message) << ", t = " << j["final_time"].get<double>()
-              << " s, " << traj.stats.steps << " steps, " << traj.stats.newton_iterations << " Newton iterations\n";
-  } else {
-    // Modes about the reference, or about the static equilibrium under the loads (prestress);
-    // the probes at that configuration.
-    const Eigen::VectorXd q = a.prestress ? r.statics.q : model.reference();
-    const Eigen::VectorXd lambda = a.prestress ? r.statics.lambda : Eigen::VectorXd::Zero(assembly.num_lambda());
-    const double load_factor = a.prestress ? r.statics.load_factor : 0.0;
-    if (a.prestress) {
-      j["prestress"] = ReportJson(r.statics.report);
-      j["prestress"]["load_factor"] = r.statics.load_factor;
-      std::cout << "ancfdae: prestress "
-                << (r.statics.report.ok() ? "converged" : "failed: " + r.statics.report.message) << ", "
-                << r.statics.report.iterations << " Newton iterations\n";
-    }
-    out.Write({load_factor, &q, nullptr, &lambda, {a.statics.time, load_factor}, 0.0});
-    j["probes"] = out.Last();
-    if (!a.prestress || r.statics.report.ok()) {
-      const ancf::ModalResult& m = r.modes;
-      if (!file.outputs.vtk.empty()) ancf::WriteModeShapes(model, m, dir / file.outputs.vtk, "modal");
-      j["report"] = ReportJson(m.report);
-      j["modes"] = json::array();
-      std::cout << "ancfdae: modal (" << m.report.message << ")\n  index  kind          f [Hz]\n";
-      for (const ancf::Mode& mode : m.modes) {
-        j["modes"].push_back(ancf::cli::ModeJson(mode));
-        std::cout << std::setw(7) << mode.index << "  " << std::left << std::setw(10) << ancf::ToString(mode.kind)
-                  << std::right << std::setw(12) << std::setprecision(6) << mode.frequency_hz << "\n";
+    const ancf::DynamicSettings& dyn = a.dynamic;
+    auto on_sample = [&](const ancf::Sample& sample) {
+      out.Write({sample.t, &sample.q, &sample.v, &sample.lambda, {sample.t, 1.0}, sample.kinetic});
+      if (vtk) vtk->Write(sample.t, sample.q, sample.v);
+      if (verbosity.progress()) {
+        std::cerr << "\rancfdae: " << std::fixed << std::setprecision(1)
+                  << 100.0 * (sample.t - dyn.t0) / (dyn.t_end - dyn.t0) << " %  t = " << std::setprecision(4)
+                  << sample.t << " s   " << std::defaultfloat << std::flush;
       }
+    };
+    const ancf::AnalysisResult r = ancf::RunAnalysis(assembly, a, on_sample);
+    ok = r.report().ok();
+    if (a.type == ancf::AnalysisType::kStatic) {
+      // Statics: the probes at the last converged load factor; ParaView: the reference (load
+      // factor 0) and the solution.
+      const ancf::StaticResult& s = r.statics;
+      out.Write({s.load_factor, &s.q, nullptr, &s.lambda, {a.statics.time, s.load_factor}, 0.0});
+      if (!file.outputs.vtk.empty()) {
+        ancf::VtkSeries series(model, dir / file.outputs.vtk, "static");
+        series.Write(0.0, model.reference(), Eigen::VectorXd());
+        series.Write(s.load_factor, s.q, Eigen::VectorXd());
+      }
+      j["report"] = ReportJson(s.report);
+      j["load_factor"] = s.load_factor;
+      j["load_steps"] = s.steps.size();
+      j["newton_iterations"] = s.report.iterations;
+      j["probes"] = out.Last();
+      std::cout << "ancfdae: static, " << (ok ? "converged" : "failed: " + s.report.message) << ", load factor "
+                << s.load_factor << ", " << s.report.iterations << " Newton iterations in " << s.steps.size()
+                << " load steps\n";
+    } else if (a.type == ancf::AnalysisType::kDynamic) {
+      if (verbosity.progress()) std::cerr << "\r" << std::string(50, ' ') << "\r" << std::flush;
+      const ancf::Trajectory& traj = r.trajectory;
+      j["integrator"] = std::string(ancf::ToString(a.integrator));
+      j["report"] = ReportJson(traj.report);
+      j["t_reached"] = traj.t_reached;
+      j["start"] = {{"position_move", traj.start.position_move}, {"velocity_change", traj.start.velocity_change}};
+      j["samples"] = traj.samples.size();
+      j["stats"] = ancf::cli::StatsJson(traj.stats);
+      j["final_time"] = traj.samples.empty() ? 0.0 : traj.samples.back().t;
+      j["probes"] = out.Last();
+      std::cout << "ancfdae: dynamic (" << ancf::ToString(a.integrator) << "), "
+                << (ok ? "success" : "failed: " + traj.report.message) << ", t = " << j["final_time"].get<double>()
+                << " s, " << traj.stats.steps << " steps, " << traj.stats.newton_iterations << " Newton iterations\n";
     } else {
-      j["report"] = j["prestress"];
+      // Modes about the reference, or about the static equilibrium under the loads (prestress);
+      // the probes at that configuration.
+      const Eigen::VectorXd q = a.prestress ? r.statics.q : model.reference();
+      const Eigen::VectorXd lambda = a.prestress ? r.statics.lambda : Eigen::VectorXd::Zero(assembly.num_lambda());
+      const double load_factor = a.prestress ? r.statics.load_factor : 0.0;
+      if (a.prestress) {
+        j["prestress"] = ReportJson(r.statics.report);
+        j["prestress"]["load_factor"] = r.statics.load_factor;
+        std::cout << "ancfdae: prestress "
+                  << (r.statics.report.ok() ? "converged" : "failed: " + r.statics.report.message) << ", "
+                  << r.statics.report.iterations << " Newton iterations\n";
+      }
+      out.Write({load_factor, &q, nullptr, &lambda, {a.statics.time, load_factor}, 0.0});
+      j["probes"] = out.Last();
+      if (!a.prestress || r.statics.report.ok()) {
+        const ancf::ModalResult& m = r.modes;
+        if (!file.outputs.vtk.empty()) ancf::WriteModeShapes(model, m, dir / file.outputs.vtk, "modal");
+        j["report"] = ReportJson(m.report);
+        j["modes"] = json::array();
+        std::cout << "ancfdae: modal (" << m.report.message << ")\n  index  kind          f [Hz]\n";
+        for (const ancf::Mode& mode : m.modes) {
+          j["modes"].push_back(ancf::cli::ModeJson(mode));
+          std::cout << std::setw(7) << mode.index << "  " << std::left << std::setw(10) << ancf::ToString(mode.kind)
+                    << std::right << std::setw(12) << std::setprecision(6) << mode.frequency_hz << "\n";
+        }
+      } else {
+        j["report"] = j["prestress"];
+      }
     }
+    j["status"] = ok ? "success" : "failed";
+    j["reason"] = ok ? json() : j["report"]["message"];
+    j["flag"] = j["report"]["flag"];
+    // --verbose: the solver's report and statistics.
+    if (verbosity.verbose) {
+      std::cerr << "ancfdae: report " << j["report"].dump();
+      if (j.contains("stats")) std::cerr << ", stats " << j["stats"].dump();
+      std::cerr << "\n";
+    }
+    PrintProbes(j["probes"]);
+  } catch (const ancf::OutputError& e) {
+    if (verbosity.progress()) std::cerr << "\n";
+    std::cerr << "ancfdae: output failure: " << e.what() << "\n";
+    ok = false;
+    j["status"] = "failed";
+    j["reason"] = std::string("output failure: ") + e.what();
+    j["flag"] = "OUTPUT_FAILED";
   }
-  j["status"] = ok ? "success" : "failed";
-  j["reason"] = ok ? json() : j["report"]["message"];
-  j["flag"] = j["report"]["flag"];
-  // --verbose: the solver's report and statistics.
-  if (verbosity.verbose) {
-    std::cerr << "ancfdae: report " << j["report"].dump();
-    if (j.contains("stats")) std::cerr << ", stats " << j["stats"].dump();
-    std::cerr << "\n";
-  }
-  PrintProbes(j["probes"]);
   ancf::cli::WriteJson(j, summary_path, "outputs.summary");
   return ok ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
 }

@@ -218,25 +218,21 @@ void PrintTable(const Options& o, const std::vector<LoadRun>& runs) {
 // CSV, one row per run, each flushed as soon as its run is done.
 class CsvOutput {
  public:
-  explicit CsvOutput(const std::string& path) {
-    if (path.empty()) return;
-    out_.open(path);
-    if (!out_) throw std::invalid_argument("--csv " + path + ": cannot open the file for writing");
-    out_ << "elements,load,tip_x,tip_y,tip_z,ux,uy,uz,newton_iterations,load_steps,seconds,status\n"
-         << std::setprecision(17) << std::flush;
+  explicit CsvOutput(const std::string& path) : out_(path, "--csv") {
+    out_.Write("elements,load,tip_x,tip_y,tip_z,ux,uy,uz,newton_iterations,load_steps,seconds,status\n");
   }
 
   void Write(const LoadRun& r) {
     if (!out_.is_open()) return;
-    out_ << r.elements << "," << r.load << "," << r.tip_position.x() << "," << r.tip_position.y() << ","
-         << r.tip_position.z() << "," << r.tip_displacement.x() << "," << r.tip_displacement.y() << ","
-         << r.tip_displacement.z() << "," << r.newton_iterations << "," << r.load_steps << "," << r.seconds << ","
-         << (r.report.ok() ? "converged" : "failed") << "\n"
-         << std::flush;
+    ancf::CsvRow row;
+    row << r.elements << r.load << r.tip_position.x() << r.tip_position.y() << r.tip_position.z()
+        << r.tip_displacement.x() << r.tip_displacement.y() << r.tip_displacement.z() << r.newton_iterations
+        << r.load_steps << r.seconds << (r.report.ok() ? "converged" : "failed");
+    out_.Write(row.str());
   }
 
  private:
-  std::ofstream out_;
+  ancf::OutputStream out_;
 };
 
 int Run(Options& o) {
@@ -245,8 +241,7 @@ int Run(Options& o) {
   for (double p : o.loads) ancf::RequireParameter(std::isfinite(p), "--load", p, "lb", "finite");
   ancf::Validate(o.statics);
   // Output paths before any work: a bad one is bad input, not a lost run.
-  ancf::cli::CheckWritable(o.json_path, "--json");
-  ancf::cli::CheckWritable(o.dump_path, "--dump-model");
+  ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   CsvOutput csv(o.csv_path);
   if (!o.dump_path.empty()) {
     ancf::SaveModelFile(ModelOf(o, o.elements.front(), o.loads.front(), o.statics), o.dump_path);

@@ -228,28 +228,25 @@ nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<
 // CSV, one row per run, each flushed as soon as its run is done.
 class CsvOutput {
  public:
-  explicit CsvOutput(const std::string& path) {
-    if (path.empty()) return;
-    out_.open(path);
-    if (!out_) throw std::invalid_argument("--csv " + path + ": cannot open the file for writing");
-    out_ << "elements,dofs,tip_x,tip_y,tip_z,ux,uy,uz,rx,ry,rz,relative_error,newton_iterations,load_steps,seconds,"
-            "status\n"
-         << std::setprecision(17) << std::flush;
+  explicit CsvOutput(const std::string& path) : out_(path, "--csv") {
+    out_.Write(
+        "elements,dofs,tip_x,tip_y,tip_z,ux,uy,uz,rx,ry,rz,relative_error,newton_iterations,load_steps,seconds,"
+        "status\n");
   }
 
   void Write(const MeshRun& r) {
     if (!out_.is_open()) return;
-    out_ << r.elements << "," << r.dofs << "," << r.tip_position.x() << "," << r.tip_position.y() << ","
-         << r.tip_position.z() << "," << r.tip_displacement.x() << "," << r.tip_displacement.y() << ","
-         << r.tip_displacement.z() << "," << r.tip_rotation.x() << "," << r.tip_rotation.y() << ","
-         << r.tip_rotation.z() << "," << (std::isfinite(r.relative_error) ? ancf::FormatNumber(r.relative_error) : "")
-         << "," << r.newton_iterations << "," << r.load_steps << "," << r.seconds << ","
-         << (r.report.ok() ? "converged" : "failed") << "\n"
-         << std::flush;
+    ancf::CsvRow row;
+    row << r.elements << r.dofs << r.tip_position.x() << r.tip_position.y() << r.tip_position.z()
+        << r.tip_displacement.x() << r.tip_displacement.y() << r.tip_displacement.z() << r.tip_rotation.x()
+        << r.tip_rotation.y() << r.tip_rotation.z()
+        << (std::isfinite(r.relative_error) ? ancf::FormatNumber(r.relative_error) : "") << r.newton_iterations
+        << r.load_steps << r.seconds << (r.report.ok() ? "converged" : "failed");
+    out_.Write(row.str());
   }
 
  private:
-  std::ofstream out_;
+  ancf::OutputStream out_;
 };
 
 // The options, with the tip loads' presence recorded by Run.
@@ -296,8 +293,7 @@ int Run(Options& o) {
   ancf::cli::ValidateMeshes(o.beam, o.elements);
   ancf::Validate(o.statics);
   // Output paths before any work: a bad one is bad input, not a lost run.
-  ancf::cli::CheckWritable(o.json_path, "--json");
-  ancf::cli::CheckWritable(o.dump_path, "--dump-model");
+  ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   CsvOutput csv(o.csv_path);
   if (!o.dump_path.empty()) ancf::SaveModelFile(ModelOf(o, o.elements.front(), o.statics), o.dump_path);
   const Reference ref = ComputeReference(o);

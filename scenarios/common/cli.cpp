@@ -14,6 +14,7 @@
 
 #include "engine/assembly/threads.hpp"
 #include "engine/base/version.hpp"
+#include "engine/io/output_file.hpp"
 
 namespace ancf::cli {
 namespace {
@@ -61,6 +62,10 @@ int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   } catch (const std::invalid_argument& e) {
     std::cerr << app.get_name() << ": error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const OutputError& e) {
+    // A write that failed during the run: what was written before it stays.
+    std::cerr << app.get_name() << ": output failure: " << e.what() << "\n";
+    return kExitSolverFailure;
   } catch (const std::exception& e) {
     // Anything else is a failure of the solver machinery (SUNDIALS setup, KLU, memory).
     std::cerr << app.get_name() << ": solver failure: " << e.what() << "\n";
@@ -177,17 +182,13 @@ CLI::Option* AddMaxIterations(CLI::App& app, int& value, const std::string& text
       ->type_name("N");
 }
 
-void CheckWritable(const std::string& path, const std::string& option) {
-  if (path.empty() || path == "-") return;
-  // Probe with the temporary name WriteJson uses, unless the file itself already exists.
-  std::error_code ec;
-  const bool existed = std::filesystem::exists(path, ec);
-  const std::string probe = existed ? path : path + ".tmp";
-  {
-    std::ofstream out(probe, std::ios::binary | std::ios::app);
-    if (!out) throw std::invalid_argument(option + " " + path + ": cannot open the file for writing");
+void CheckOutputs(const std::vector<std::pair<std::string, std::string>>& files, const std::string& vtk_dir,
+                  const std::string& vtk_option) {
+  for (const auto& [option, path] : files) {
+    if (!path.empty()) CheckOutput(path, option);
   }
-  if (!existed) std::filesystem::remove(probe, ec);
+  CheckDistinctOutputs(files);
+  if (!vtk_dir.empty()) CheckOutputFolder(vtk_dir, vtk_option);
 }
 
 bool Verbosity::progress() const { return !quiet && isatty(STDERR_FILENO) != 0; }
@@ -198,23 +199,8 @@ void AddVerbosity(CLI::App& app, Verbosity& verbosity) {
 }
 
 void WriteJson(const nlohmann::json& json, const std::string& path, const std::string& option) {
-  const std::string text = json.dump(2) + "\n";
-  if (path == "-") {
-    std::cout << text << std::flush;
-    return;
-  }
-  // Write next to the target, then rename: an interrupted run never leaves a truncated file.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::invalid_argument(option + " " + path + ": cannot open the file for writing");
-    out << text;
-    out.flush();
-    if (!out) throw std::invalid_argument(option + " " + path + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::invalid_argument(option + " " + path + ": cannot rename the temporary file: " + ec.message());
+  if (path == "-") std::cout << std::flush;  // keep the order with what went through std::cout
+  WriteOutput(path, json.dump(2) + "\n", option);
 }
 
 nlohmann::json StatsJson(const IntegratorStats& stats) {

@@ -6,6 +6,8 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -16,6 +18,7 @@
 #include "engine/element/material.hpp"
 #include "engine/element/quadrature.hpp"
 #include "engine/element/shape_functions.hpp"
+#include "engine/io/output_file.hpp"
 #include "engine/modal/modal.hpp"
 #include "engine/model/model.hpp"
 
@@ -67,10 +70,13 @@ CLI::Option* AddMaxSteps(CLI::App& app, long& value, const std::string& text);
 CLI::Option* AddMaxSeconds(CLI::App& app, double& value);
 CLI::Option* AddMaxIterations(CLI::App& app, int& value, const std::string& text);
 
-// Throws std::invalid_argument "<option> <path>: cannot open the file for writing" unless path
-// can be created or overwritten ("-" and "" pass): checked before solving, so that bad output
-// paths are bad input (exit 2) and never cost a run. Leaves no file behind.
-void CheckWritable(const std::string& path, const std::string& option);
+// Every output of a run, checked before any work so that a bad one is bad input (exit 2) and
+// never costs a run (engine/io/output_file.hpp): the files as (option, path), "" for none, each
+// writable (a FIFO or a folder refused, a regular file's folder able to take its temporary),
+// no two on one file; and the VTK folder (when not empty) created and writable. Leaves no file
+// behind.
+void CheckOutputs(const std::vector<std::pair<std::string, std::string>>& files, const std::string& vtk_dir = "",
+                  const std::string& vtk_option = "--vtk");
 
 // The integrator statistics as the JSON object "stats" of the dynamic summaries (pendulum,
 // ancfdae run): steps, residual_evaluations, jacobian_evaluations, newton_iterations,
@@ -93,7 +99,9 @@ nlohmann::json BeamInputJson(Taper taper, Formulation formulation, double length
 // omega_rad_s [rad/s], energy_split {axial, bending_y, bending_z, torsion}.
 nlohmann::json ModeJson(const Mode& mode);
 
-// Write json to path ("-" = stdout), via a temporary file renamed into place; errors name option.
+// Write json to path ("-" = stdout) as one whole file (WriteOutput: a regular file via a
+// temporary renamed into place, a device written through); a failure is an OutputError naming
+// option, the path and the system's reason.
 void WriteJson(const nlohmann::json& json, const std::string& path, const std::string& option = "--json");
 
 }  // namespace ancf::cli

@@ -128,6 +128,7 @@ Result Compute(const Options& o) {
 }
 
 int Run(const Options& o) {
+  cli::CheckOutputs({{"--json", o.json_path}}, o.vtk_dir);
   const Result r = Compute(o);
 
   // ParaView: the element as a one-element model (same reference), then the perturbed state.

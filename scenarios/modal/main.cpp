@@ -151,9 +151,7 @@ int Run(Options& o) {
   ancf::Validate(settings);
   ModelOf(beam, elements.front(), supports, settings);
   // Output paths before any work: a bad one is bad input, not a lost run.
-  ancf::cli::CheckWritable(json_path, "--json");
-  ancf::cli::CheckWritable(csv_path, "--csv");
-  ancf::cli::CheckWritable(dump_path, "--dump-model");
+  ancf::cli::CheckOutputs({{"--json", json_path}, {"--csv", csv_path}, {"--dump-model", dump_path}}, vtk_dir);
   if (!dump_path.empty()) ancf::SaveModelFile(ModelOf(beam, elements.front(), supports, settings), dump_path);
   // The paper's geometry and material: compare by default.
   const ancf::Section& s = beam.section;
@@ -293,17 +291,17 @@ int Run(Options& o) {
   if (human && !all_ok) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
   if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);
   if (!csv_path.empty()) {
-    std::ofstream csv(csv_path);
-    if (!csv) throw std::invalid_argument("--csv " + csv_path + ": cannot open the file for writing");
-    csv << "elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion\n"
-        << std::setprecision(17);
+    std::string text = "elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion\n";
     for (const MeshRun& run : runs) {
       for (const ancf::Mode& m : run.result.modes) {
-        csv << run.elements << "," << ancf::ToString(beam.taper) << "," << m.index << "," << ancf::ToString(m.kind)
-            << "," << m.frequency_hz << "," << m.omega_rad_s << "," << m.energy_split.axial << ","
-            << m.energy_split.bending_y << "," << m.energy_split.bending_z << "," << m.energy_split.torsion << "\n";
+        ancf::CsvRow row;
+        row << run.elements << ancf::ToString(beam.taper) << m.index << ancf::ToString(m.kind) << m.frequency_hz
+            << m.omega_rad_s << m.energy_split.axial << m.energy_split.bending_y << m.energy_split.bending_z
+            << m.energy_split.torsion;
+        text += row.str();
       }
     }
+    ancf::WriteOutput(csv_path, text, "--csv");
   }
   return all_ok ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
 }

@@ -140,8 +140,7 @@ ancf::ModelFile ModelOf(const Options& o) {
 int Run(Options& o) {
   Resolve(o);
   // Output paths before any work: a bad one is bad input, not a lost run.
-  ancf::cli::CheckWritable(o.json_path, "--json");
-  ancf::cli::CheckWritable(o.dump_path, "--dump-model");
+  ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   const ancf::ModelFile file = ModelOf(o);
   if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
 
@@ -158,13 +157,8 @@ int Run(Options& o) {
   const double mgd =
       model.mass() * o.gravity.norm() * (ancf::CenterOfMass(model, model.reference()) - pin_position).norm();
 
-  std::ofstream csv;
-  if (!o.csv_path.empty()) {
-    csv.open(o.csv_path);
-    if (!csv) throw std::invalid_argument("--csv " + o.csv_path + ": cannot open the file for writing");
-    csv << "t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n"
-        << std::setprecision(17);
-  }
+  ancf::OutputStream csv(o.csv_path, "--csv");
+  csv.Write("t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n");
   const bool progress = o.verbosity.progress();
   const auto start = std::chrono::steady_clock::now();
   double e0 = std::nan(""), drift = 0.0, phi_max = 0.0, phi_dot_max = 0.0;
@@ -179,10 +173,10 @@ int Run(Options& o) {
     phi_max = std::max(phi_max, s.phi_max);
     phi_dot_max = std::max(phi_dot_max, s.phi_dot_max);
     if (csv.is_open()) {
-      csv << s.t << "," << tip_position.x() << "," << tip_position.y() << "," << tip_position.z() << ","
-          << ChordAngle(ancf::NodePosition(s.q, pin), tip_position) << "," << s.kinetic << "," << s.potential << ","
-          << s.elastic << "," << s.total << "," << s.phi_max << "," << s.phi_dot_max << "\n"
-          << std::flush;
+      csv.Write((ancf::CsvRow() << s.t << tip_position.x() << tip_position.y() << tip_position.z()
+                                << ChordAngle(ancf::NodePosition(s.q, pin), tip_position) << s.kinetic << s.potential
+                                << s.elastic << s.total << s.phi_max << s.phi_dot_max)
+                    .str());
     }
     if (progress) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

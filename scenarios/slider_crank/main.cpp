@@ -169,9 +169,7 @@ int Run(Options& o) {
                                 " s: must not exceed --t-end = " + ancf::FormatNumber(a.dynamic.t_end) + " s");
   }
   ancf::Validate(a);
-  ancf::cli::CheckWritable(o.json_path, "--json");
-  ancf::cli::CheckWritable(o.dump_path, "--dump-model");
-  ancf::cli::CheckWritable(o.csv_path, "--csv");
+  ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   const ancf::ModelFile file = ModelOf(o);
   if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
 
@@ -184,13 +182,8 @@ int Run(Options& o) {
   const int rod_a = model.bodies().front().nodes.front(), rod_b = model.bodies().front().nodes.back();
   const int driver_probe = 2;
 
-  std::ofstream csv;
-  if (!o.csv_path.empty()) {
-    csv.open(o.csv_path);
-    if (!csv) throw std::invalid_argument("--csv " + o.csv_path + ": cannot open the file for writing");
-    csv << "t,crank_angle,rod_angle,slider_x,slider_v,midspan_deflection,kinetic,elastic,driver_torque,phi_max\n"
-        << std::setprecision(17);
-  }
+  ancf::OutputStream csv(o.csv_path, "--csv");
+  csv.Write("t,crank_angle,rod_angle,slider_x,slider_v,midspan_deflection,kinetic,elastic,driver_torque,phi_max\n");
   std::unique_ptr<ancf::VtkSeries> vtk;
   if (!o.vtk_dir.empty()) vtk = std::make_unique<ancf::VtkSeries>(model, o.vtk_dir, "slider_crank");
   struct Row {
@@ -215,9 +208,9 @@ int Run(Options& o) {
     if (csv.is_open()) {
       const ancf::ProbeSnapshot snapshot{s.t, &s.q, &s.v, &s.lambda, {s.t, 1.0}, s.kinetic};
       const double torque = ancf::ProbeValues(file, {built, assembly, driver_probe}, snapshot)[0];
-      csv << s.t << "," << last.crank_angle << "," << last.rod_angle << "," << last.slider_x << "," << s.v(12 * slider)
-          << "," << last.deflection << "," << s.kinetic << "," << s.elastic << "," << torque << "," << s.phi_max << "\n"
-          << std::flush;
+      csv.Write((ancf::CsvRow() << s.t << last.crank_angle << last.rod_angle << last.slider_x << s.v(12 * slider)
+                                << last.deflection << s.kinetic << s.elastic << torque << s.phi_max)
+                    .str());
     }
   };
   const ancf::Trajectory traj = ancf::RunAnalysis(assembly, analysis, on_sample).trajectory;

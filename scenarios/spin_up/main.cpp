@@ -147,9 +147,7 @@ int Run(Options& o) {
                                 " s: must not exceed --t-end = " + ancf::FormatNumber(a.dynamic.t_end) + " s");
   }
   ancf::Validate(a);
-  ancf::cli::CheckWritable(o.json_path, "--json");
-  ancf::cli::CheckWritable(o.dump_path, "--dump-model");
-  ancf::cli::CheckWritable(o.csv_path, "--csv");
+  ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   const ancf::ModelFile file = ModelOf(o);
   if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
 
@@ -160,12 +158,8 @@ int Run(Options& o) {
   const int tip = model.bodies().front().nodes.back();
   const std::size_t driver_probe = 2;
 
-  std::ofstream csv;
-  if (!o.csv_path.empty()) {
-    csv.open(o.csv_path);
-    if (!csv) throw std::invalid_argument("--csv " + o.csv_path + ": cannot open the file for writing");
-    csv << "t,hub_angle,tip_axial,tip_transverse,kinetic,elastic,driver_torque\n" << std::setprecision(17);
-  }
+  ancf::OutputStream csv(o.csv_path, "--csv");
+  csv.Write("t,hub_angle,tip_axial,tip_transverse,kinetic,elastic,driver_torque\n");
   std::unique_ptr<ancf::VtkSeries> vtk;
   if (!o.vtk_dir.empty()) vtk = std::make_unique<ancf::VtkSeries>(model, o.vtk_dir, "spin_up");
   struct Row {
@@ -188,9 +182,9 @@ int Run(Options& o) {
     if (csv.is_open()) {
       const ancf::ProbeSnapshot snapshot{s.t, &s.q, &s.v, &s.lambda, {s.t, 1.0}, s.kinetic};
       const double torque = ancf::ProbeValues(file, {built, assembly, driver_probe}, snapshot)[0];
-      csv << s.t << "," << last.hub_angle << "," << last.axial << "," << last.transverse << "," << s.kinetic << ","
-          << s.elastic << "," << torque << "\n"
-          << std::flush;
+      csv.Write(
+          (ancf::CsvRow() << s.t << last.hub_angle << last.axial << last.transverse << s.kinetic << s.elastic << torque)
+              .str());
     }
   };
   ancf::Analysis analysis = file.analysis;

@@ -91,7 +91,7 @@ struct Row {
   std::string args;      // {MODEL} is replaced by the model file's path, {OUT} by a scratch folder
   std::string model;     // model-file text, written to {MODEL} when not empty
   int exit_code;         // 2 bad input, 3 solver failure
-  std::string fragment;  // part of the stderr line (exit 2) or of stdout (exit 3)
+  std::string fragment;  // part of the stderr line (exit 2) or of stdout or stderr (exit 3)
 };
 
 std::vector<Row> Catalogue() {
@@ -172,20 +172,55 @@ std::vector<Row> Catalogue() {
       {"RunnerMaxSecondsZero", "ancfdae", run + " --max-seconds 0", kModel, 2, "--max-seconds = 0 s: must be > 0"},
       // ---- Unwritable output paths (found before any solver runs) ----
       {"JsonPathUnwritable", "clamped_beam", "--elements 2 --json /nonexistent/dir/out.json", "", 2,
-       "--json /nonexistent/dir/out.json: cannot open the file for writing"},
+       "--json /nonexistent/dir/out.json: the folder /nonexistent/dir does not exist"},
       {"CsvPathUnwritable", "pendulum", "--csv /nonexistent/dir/out.csv", "", 2,
-       "--csv /nonexistent/dir/out.csv: cannot open the file for writing"},
+       "--csv /nonexistent/dir/out.csv: the folder /nonexistent/dir does not exist"},
       {"PendulumJsonPathUnwritable", "pendulum", "--json /nonexistent/dir/out.json", "", 2,
-       "--json /nonexistent/dir/out.json: cannot open the file for writing"},
+       "--json /nonexistent/dir/out.json: the folder /nonexistent/dir does not exist"},
       {"ModalCsvPathUnwritable", "modal", "--csv /nonexistent/dir/modes.csv", "", 2,
-       "--csv /nonexistent/dir/modes.csv: cannot open the file for writing"},
+       "--csv /nonexistent/dir/modes.csv: the folder /nonexistent/dir does not exist"},
       {"DumpModelPathUnwritable", "clamped_beam", "--elements 2 --dump-model /nonexistent/dir/m.json", "", 2,
-       "--dump-model /nonexistent/dir/m.json: cannot open the file for writing"},
+       "--dump-model /nonexistent/dir/m.json: the folder /nonexistent/dir does not exist"},
+      // ---- Outputs (docs/reliability.md, section 4.2) ----
+      {"CsvAndJsonOneFile", "pendulum", "--t-end 0.01 --csv /tmp/ancfdae_same.x --json /tmp/./ancfdae_same.x", "", 2,
+       "--csv /tmp/ancfdae_same.x: the same file as --json; give each output its own file"},
+      {"DumpAndCsvOneFile", "slider_crank", "--csv /tmp/ancfdae_same.json --dump-model /tmp/ancfdae_same.json", "", 2,
+       "--dump-model /tmp/ancfdae_same.json: the same file as --csv"},
+      {"JsonAndCsvToStdout", "spin_up", "--json - --csv -", "", 2,
+       "--csv -: the same file as --json (standard output)"},
+      {"OutputIsAFolder", "clamped_beam", "--elements 2 --json /tmp", "", 2,
+       "--json /tmp: is a folder, expected a file"},
+      {"VtkFolderUnwritable", "clamped_beam", "--elements 2 --vtk /proc/ancfdae_vtk", "", 2,
+       "--vtk /proc/ancfdae_vtk: cannot create the folder"},
+      {"ModalVtkFolderUnwritable", "modal", "--elements 2 --vtk /proc/ancfdae_vtk", "", 2,
+       "--vtk /proc/ancfdae_vtk: cannot create the folder"},
+      {"CsvToAFullDisk", "pendulum", "--t-end 0.01 --csv /dev/full", "", 3,
+       "pendulum: output failure: --csv /dev/full: write failed: No space left on device"},
+      {"JsonToAFullDisk", "bent_cantilever", "--elements 2 --load 1 --json /dev/full", "", 3,
+       "bent_cantilever: output failure: --json /dev/full: write failed: No space left on device"},
+      {"ThreadsAboveTheBound", "pendulum", "--threads 100000", "", 2, "threads = 100000: must be <= "},
+      {"SummaryAndCsvOneFile", "ancfdae", run,
+       Edit(R"("outputs": {)", R"("outputs": {"summary": "same.csv", "csv": "same.csv", )"), 2,
+       "same.csv: the same file as outputs.summary"},
+      {"ProbesToAFullDisk", "ancfdae", run,
+       Edit(R"("outputs": {)", R"("outputs": {"csv": "/dev/full", )", Analysis(kAlpha)), 3,
+       "ancfdae: output failure: outputs.csv /dev/full: write failed: No space left on device"},
+      {"ProbeNameWithAComma", "ancfdae", validate,
+       Edit(R"({"type": "position", "name": "tip", "node": "beam:end"})",
+            R"({"type": "position", "name": "tip,x", "node": "beam:end"})"),
+       2, "outputs.probes[0].name: 'tip,x': a CSV column name, it must not contain a comma"},
+      {"OutputTimesAboveTheLimit", "ancfdae", validate,
+       Analysis(R"("analysis": {"type": "dynamic", "integrator": "hht", "t_end": 1e9, "output_dt": 1e-9)"), 2,
+       "output_dt = 1e-09 s: gives 1e+18 output times over [0, 1e+09] s, more than the limit 10000000"},
+      {"StepBelowTheTimeResolution", "ancfdae", validate,
+       Analysis(
+           R"("analysis": {"type": "dynamic", "integrator": "hht", "t0": 1e15, "t_end": 1.000000000001e15, "output_dt": 500, "dt": 1e-3)"),
+       2, "dt = 0.001 s: below the time resolution at t = 1000000000001000 s (128 s"},
       {"RunnerOutFolderUncreatable", "ancfdae", "run {MODEL} --out /dev/null/out", kModel, 2,
        "--out /dev/null/out: cannot create the folder"},
       {"RunnerSummaryUnwritable", "ancfdae", run,
        Edit(R"("outputs": {)", R"("outputs": {"summary": "/nonexistent/dir/s.json", )"), 2,
-       "outputs.summary /nonexistent/dir/s.json: cannot open the file for writing"},
+       "outputs.summary /nonexistent/dir/s.json: the folder /nonexistent/dir does not exist"},
       // ---- Model files: JSON syntax and types ----
       {"ModelFileMissing", "ancfdae", "validate /nonexistent/model.json", "", 2,
        "/nonexistent/model.json: cannot open the file for reading"},
@@ -473,8 +508,9 @@ TEST_P(BadInputCatalogue, ExitsWithItsCodeAndMessage) {
     EXPECT_EQ(r.err.rfind(row.exe + ": error: ", 0), 0u) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
   } else {
-    // Solver failure: the reason in the summary on stdout.
-    EXPECT_NE(r.out.find(row.fragment), std::string::npos) << row.exe << " " << args << " -> " << r.out << r.err;
+    // Solver failure: the reason in the summary on stdout; output failure: on stderr.
+    EXPECT_NE((r.out + r.err).find(row.fragment), std::string::npos)
+        << row.exe << " " << args << " -> " << r.out << r.err;
   }
   EXPECT_FALSE(HasNonFiniteToken(r.out)) << r.out;
   fs::remove_all(dir);

@@ -1,0 +1,258 @@
+// Output files: regular files replaced atomically, devices and standard output written through,
+// every write checked (see output_file.hpp).
+#include "engine/io/output_file.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <set>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace ancf {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Symlink hops followed before a path is taken as a loop (as the kernel's ELOOP limit).
+constexpr int kMaxSymlinkHops = 40;
+
+std::string SystemError(int error) { return std::strerror(error); }
+
+// path with every symlink of its last component followed (a dangling link: its target, to be
+// created); the folders on the way are left as they are.
+fs::path FollowLinks(const fs::path& path) {
+  fs::path p = path;
+  for (int hop = 0; hop < kMaxSymlinkHops; ++hop) {
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) return p;
+    const fs::path target = fs::read_symlink(p, ec);
+    if (ec) return p;
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  return p;
+}
+
+fs::path Folder(const fs::path& file) { return file.has_parent_path() ? file.parent_path() : fs::path("."); }
+
+// The file's kind as stat(2) sees it (symlinks followed); false when it does not exist.
+bool Stat(const fs::path& p, struct stat& st) { return ::stat(p.c_str(), &st) == 0; }
+
+[[noreturn]] void Bad(const std::string& option, const std::string& path, const std::string& reason) {
+  throw std::invalid_argument(option + " " + path + ": " + reason);
+}
+
+[[noreturn]] void Failed(const std::string& option, const std::string& path, const std::string& what, int error) {
+  throw OutputError(option + " " + path + ": " + what + ": " + SystemError(error));
+}
+
+// Writes all of text to fd, retrying short writes and interruptions; false with errno set on
+// failure.
+bool WriteAll(int fd, const char* data, std::size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// Opens a device or a regular target for writing; -1 with errno set on failure.
+int OpenForWriting(const fs::path& p, int flags) { return ::open(p.c_str(), O_WRONLY | O_CLOEXEC | flags, 0666); }
+
+}  // namespace
+
+OutputKind CheckOutput(const std::string& path, const std::string& option) {
+  if (path.empty()) Bad(option, path, "must not be empty");
+  if (path == "-") return OutputKind::kStdout;
+  const fs::path target = FollowLinks(path);
+  struct stat st {};
+  if (Stat(target, st)) {
+    if (S_ISCHR(st.st_mode)) {
+      if (::access(target.c_str(), W_OK) != 0) Bad(option, path, "cannot write the device: " + SystemError(errno));
+      return OutputKind::kDevice;
+    }
+    if (S_ISFIFO(st.st_mode)) Bad(option, path, "is a FIFO, not a file: opening it would wait for a reader");
+    if (S_ISDIR(st.st_mode)) Bad(option, path, "is a folder, expected a file");
+    if (!S_ISREG(st.st_mode)) Bad(option, path, "is neither a regular file nor a character device");
+    if (::access(target.c_str(), W_OK) != 0) Bad(option, path, "cannot write the file: " + SystemError(errno));
+  }
+  // A regular file is replaced by "<target>.tmp" renamed over it: its folder must take a new
+  // file. Probed with that very name, removed again unless it was there before.
+  const fs::path folder = Folder(target);
+  struct stat dir {};
+  if (!Stat(folder, dir) || !S_ISDIR(dir.st_mode))
+    Bad(option, path, "the folder " + folder.string() + " does not exist");
+  const fs::path tmp = target.string() + ".tmp";
+  const int fd = OpenForWriting(tmp, O_CREAT | O_EXCL);
+  if (fd < 0) {
+    if (errno != EEXIST) {
+      Bad(option, path, "cannot create files in the folder " + folder.string() + ": " + SystemError(errno));
+    }
+    if (::access(tmp.c_str(), W_OK) != 0)
+      Bad(option, path, "cannot replace " + tmp.string() + ": " + SystemError(errno));
+  } else {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+  }
+  return OutputKind::kRegular;
+}
+
+void CheckOutputFolder(const fs::path& dir, const std::string& option) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    Bad(option, dir.string(), "cannot create the folder" + (ec ? " (" + ec.message() + ")" : std::string()));
+  }
+  const fs::path probe = dir / ".ancfdae-write-probe";
+  const int fd = OpenForWriting(probe, O_CREAT | O_TRUNC);
+  if (fd < 0) Bad(option, dir.string(), "cannot create files in the folder: " + SystemError(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+void CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
+  std::vector<std::pair<std::string, std::string>> seen;  // (identity, option)
+  for (const auto& [option, path] : outputs) {
+    if (path.empty()) continue;
+    std::string identity;
+    if (path == "-") {
+      identity = "-";
+    } else {
+      const fs::path target = FollowLinks(path);
+      struct stat st {};
+      if (Stat(target, st) && S_ISCHR(st.st_mode)) continue;  // /dev/null and the like may be shared
+      std::error_code ec;
+      identity = fs::weakly_canonical(target, ec).string();
+      if (ec) identity = fs::absolute(target, ec).lexically_normal().string();
+    }
+    for (const auto& [other, other_option] : seen) {
+      if (other == identity) {
+        throw std::invalid_argument(option + " " + path + ": the same file as " + other_option +
+                                    (identity == "-" ? " (standard output)" : "") + "; give each output its own file");
+      }
+    }
+    seen.emplace_back(identity, option);
+  }
+}
+
+void WriteOutput(const std::string& path, const std::string& text, const std::string& option) {
+  if (path == "-") {
+    if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0) {
+      Failed(option, path, "cannot write standard output", errno);
+    }
+    return;
+  }
+  const fs::path target = FollowLinks(path);
+  struct stat st {};
+  const bool exists = Stat(target, st);
+  if (exists && !S_ISREG(st.st_mode)) {
+    // A device: written through (never replaced by a regular file).
+    if (!S_ISCHR(st.st_mode))
+      throw OutputError(option + " " + path + ": neither a regular file nor a character device");
+    const int fd = OpenForWriting(target, 0);
+    if (fd < 0) Failed(option, path, "cannot open", errno);
+    const bool written = WriteAll(fd, text.data(), text.size());
+    const int error = errno;
+    if (::close(fd) != 0 && written) Failed(option, path, "cannot close", errno);
+    if (!written) Failed(option, path, "write failed", error);
+    return;
+  }
+  // A regular file: "<target>.tmp", then renamed over the target (keeping its permissions).
+  const fs::path tmp = target.string() + ".tmp";
+  const int fd = OpenForWriting(tmp, O_CREAT | O_TRUNC);
+  if (fd < 0) Failed(option, path, "cannot create " + tmp.string(), errno);
+  if (exists) (void)::fchmod(fd, st.st_mode & 07777);
+  const auto fail = [&](const std::string& what, int error) {
+    ::unlink(tmp.c_str());
+    Failed(option, path, what, error);
+  };
+  if (!WriteAll(fd, text.data(), text.size())) {
+    const int error = errno;
+    ::close(fd);
+    fail("write failed", error);
+  }
+  if (::close(fd) != 0) fail("cannot close " + tmp.string(), errno);
+  if (::rename(tmp.c_str(), target.c_str()) != 0) fail("cannot rename " + tmp.string() + " over it", errno);
+}
+
+OutputStream::OutputStream(const std::string& path, const std::string& option) : path_(path), option_(option) {
+  if (path.empty()) return;
+  if (path == "-") {
+    fd_ = STDOUT_FILENO;
+    return;
+  }
+  const fs::path target = FollowLinks(path);
+  struct stat st {};
+  if (Stat(target, st) && !S_ISREG(st.st_mode) && !S_ISCHR(st.st_mode)) {
+    throw OutputError(option + " " + path + ": neither a regular file nor a character device");
+  }
+  fd_ = OpenForWriting(target, O_CREAT | O_TRUNC);
+  if (fd_ < 0) Failed(option, path, "cannot open", errno);
+  owned_ = true;
+}
+
+OutputStream::OutputStream(OutputStream&& other) noexcept { *this = std::move(other); }
+
+OutputStream& OutputStream::operator=(OutputStream&& other) noexcept {
+  if (this != &other) {
+    if (owned_ && fd_ >= 0) ::close(fd_);
+    fd_ = std::exchange(other.fd_, -1);
+    owned_ = std::exchange(other.owned_, false);
+    path_ = std::move(other.path_);
+    option_ = std::move(other.option_);
+  }
+  return *this;
+}
+
+OutputStream::~OutputStream() {
+  if (owned_ && fd_ >= 0) ::close(fd_);
+}
+
+void OutputStream::Write(const std::string& text) {
+  if (fd_ < 0) return;
+  if (fd_ == STDOUT_FILENO) std::fflush(stdout);  // keep the order with what went through stdio
+  // The rows so far, to cut a partial row back to when a write fails (a regular file).
+  const off_t before = owned_ ? ::lseek(fd_, 0, SEEK_CUR) : -1;
+  if (!WriteAll(fd_, text.data(), text.size())) {
+    const int error = errno;
+    if (before >= 0) (void)::ftruncate(fd_, before);
+    Failed(option_, path_, "write failed", error);
+  }
+}
+
+void OutputStream::Close() {
+  if (!owned_ || fd_ < 0) return;
+  const int fd = std::exchange(fd_, -1);
+  owned_ = false;
+  if (::close(fd) != 0) Failed(option_, path_, "cannot close", errno);
+}
+
+std::string CsvNumber(double v, const std::string& what) {
+  if (!std::isfinite(v)) {
+    throw OutputError(what + " = " +
+                      (std::isnan(v) ? "nan"
+                       : v > 0       ? "inf"
+                                     : "-inf") +
+                      ": not a finite number; nothing non-finite is written");
+  }
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+CsvRow& CsvRow::operator<<(double v) { return Cell(CsvNumber(v, "CSV column " + std::to_string(cells_ + 1))); }
+
+CsvRow& CsvRow::Cell(std::string_view text) {
+  if (cells_++ > 0) text_ += ',';
+  text_ += text;
+  return *this;
+}
+
+}  // namespace ancf
