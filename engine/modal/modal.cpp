@@ -268,12 +268,15 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     mode.index = i + 1;
     const double w2 = eigenvalues(i);
     const bool rigid = std::abs(w2) <= settings.rigid_threshold * largest;
-    mode.omega_rad_s = std::sqrt(std::max(w2, 0.0));  // rigid modes keep their round-off value
+    const bool unstable = !rigid && w2 < 0.0;
+    // Rigid modes keep their round-off value; an unstable one is reported negative.
+    mode.omega_rad_s = unstable ? -std::sqrt(-w2) : std::sqrt(std::max(w2, 0.0));
+    mode.growth_rate = unstable ? std::sqrt(-w2) : 0.0;
     mode.frequency_hz = mode.omega_rad_s / (2.0 * std::numbers::pi);
     mode.shape = vectors.col(i);
     mode.shape /= std::sqrt(mode.shape.dot(M * mode.shape));
     mode.energy_split = Split(assembly.model(), M, mode.shape);
-    mode.kind = rigid ? ModeKind::kRigid : Kind(mode.energy_split);
+    mode.kind = rigid ? ModeKind::kRigid : unstable ? ModeKind::kUnstable : Kind(mode.energy_split);
     result.modes.push_back(std::move(mode));
   }
   result.report.status = SolveReport::Status::kSuccess;

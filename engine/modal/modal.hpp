@@ -30,20 +30,24 @@ struct EnergySplit {
 };
 
 // What a mode's motion mostly is: the kind with more than half of its modal kinetic energy,
-// rigid for a zero frequency, mixed otherwise.
-enum class ModeKind { kAxial, kBendingY, kBendingZ, kTorsion, kRigid, kMixed };
-inline constexpr std::array<Named<ModeKind>, 6> kModeKindNames{{{ModeKind::kAxial, "axial"},
+// rigid for a zero frequency, unstable for omega^2 < 0 (about a configuration past a stability
+// limit: the mode grows as exp(growth_rate t)), mixed otherwise.
+enum class ModeKind { kAxial, kBendingY, kBendingZ, kTorsion, kRigid, kUnstable, kMixed };
+inline constexpr std::array<Named<ModeKind>, 7> kModeKindNames{{{ModeKind::kAxial, "axial"},
                                                                 {ModeKind::kBendingY, "bending-y"},
                                                                 {ModeKind::kBendingZ, "bending-z"},
                                                                 {ModeKind::kTorsion, "torsion"},
                                                                 {ModeKind::kRigid, "rigid"},
+                                                                {ModeKind::kUnstable, "unstable"},
                                                                 {ModeKind::kMixed, "mixed"}}};
 inline std::string_view ToString(ModeKind kind) { return NameOf(kModeKindNames, kind); }
 
 struct Mode {
-  int index = 0;              // 1-based, ascending frequency
-  double omega_rad_s = 0.0;   // [rad/s] (rigid modes: the computed round-off value)
-  double frequency_hz = 0.0;  // [Hz]
+  int index = 0;              // 1-based, ascending omega^2
+  double omega_rad_s = 0.0;   // [rad/s] (rigid modes: the computed round-off value); an unstable
+                              // mode's is negative, -sqrt(-omega^2), as ANSYS reports it
+  double frequency_hz = 0.0;  // [Hz] omega / (2 pi), negative for an unstable mode
+  double growth_rate = 0.0;   // [1/s] sqrt(-omega^2) of an unstable mode, else 0
   Eigen::VectorXd shape;      // full coordinates, phi^T M phi = 1
   EnergySplit energy_split;
   ModeKind kind = ModeKind::kMixed;

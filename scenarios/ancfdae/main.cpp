@@ -263,6 +263,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
         const ancf::ModalResult& m = r.modes;
         if (!file.outputs.vtk.empty()) ancf::WriteModeShapes(model, m, dir / file.outputs.vtk, "modal");
         j["report"] = ReportJson(m.report);
+        ancf::cli::WarnUnstable("ancfdae", m.modes);
         j["modes"] = json::array();
         std::cout << "ancfdae: modal (" << m.report.message << ")\n  index  kind          f [Hz]\n";
         for (const ancf::Mode& mode : m.modes) {

@@ -219,11 +219,27 @@ nlohmann::json ModeJson(const Mode& m) {
           {"kind", std::string(ToString(m.kind))},
           {"frequency_hz", m.frequency_hz},
           {"omega_rad_s", m.omega_rad_s},
+          {"growth_rate", m.growth_rate},
           {"energy_split",
            {{"axial", m.energy_split.axial},
             {"bending_y", m.energy_split.bending_y},
             {"bending_z", m.energy_split.bending_z},
             {"torsion", m.energy_split.torsion}}}};
+}
+
+void WarnUnstable(const std::string& executable, const std::vector<Mode>& modes) {
+  std::string rates;
+  int count = 0;
+  for (const Mode& m : modes) {
+    if (m.kind != ModeKind::kUnstable) continue;
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.4g", m.growth_rate);
+    rates += (count++ > 0 ? ", " : "") + std::string(rate);
+  }
+  if (count == 0) return;
+  std::cerr << executable << ": warning: " << count << " unstable mode" << (count > 1 ? "s" : "")
+            << " (omega^2 < 0, growth rates " << rates
+            << " 1/s): the configuration is past a stability limit (a buckling load?)\n";
 }
 
 void ValidateMeshes(const TaperedBeamSpec& beam, const std::vector<int>& elements) {

@@ -96,8 +96,12 @@ nlohmann::json BeamInputJson(Taper taper, Formulation formulation, double length
                              const Material& material, bool with_damping);
 
 // A mode as the JSON of the modal summaries (modal, ancfdae run): index, kind, frequency_hz [Hz],
-// omega_rad_s [rad/s], energy_split {axial, bending_y, bending_z, torsion}.
+// omega_rad_s [rad/s] (both negative for an unstable mode), growth_rate [1/s] (0 unless
+// unstable), energy_split {axial, bending_y, bending_z, torsion}.
 nlohmann::json ModeJson(const Mode& mode);
+// One warning line on stderr, "<executable>: warning: ...", when some modes are unstable
+// (omega^2 < 0: the configuration is past a stability limit); nothing otherwise.
+void WarnUnstable(const std::string& executable, const std::vector<Mode>& modes);
 
 // Write json to path ("-" = stdout) as one whole file (WriteOutput: a regular file via a
 // temporary renamed into place, a device written through); a failure is an OutputError naming

@@ -239,5 +239,36 @@ TEST(ModalPrestress, TensionStiffensAndCompressionApproachesEulerBuckling) {
   EXPECT_NEAR(estimate / P_cr, 1.0, 2e-2);
 }
 
+TEST(ModalPrestress, PastEulerBucklingTheFirstPairIsUnstable) {
+  // Past the buckling load statics still finds the straight equilibrium (by symmetry), which is
+  // unstable: the first bending pair has omega^2 = omega0^2 (1 - P / P_cr) < 0. It is reported
+  // as kind unstable, with the growth rate sqrt(-omega^2) and a negative frequency (ANSYS's
+  // convention), the modes ordered by omega^2. P_cr is this mesh's own, from f^2 at P = 0 and
+  // at 0.5 P_Euler, so the growth rate is predicted to the mesh's accuracy (1e-2).
+  const double P_euler = std::numbers::pi * std::numbers::pi * kE * std::pow(kSide, 4) / 12.0;  // L = 1 m
+  const double f0 = PrestressedFirstBending(0.0), f_half = PrestressedFirstBending(-0.5 * P_euler);
+  const double P_cr = 0.5 * P_euler / (1.0 - (f_half * f_half) / (f0 * f0));
+  const double P = 1.2 * P_euler;
+  Model model = UniformBeam(20, "simply");
+  model.AddNodalForce({model.num_nodes() - 1, Vec3(-P, 0.0, 0.0), {}});
+  const Assembly assembly(model);
+  const StaticResult eq = SolveStatics(assembly);
+  ASSERT_TRUE(eq.report.ok()) << eq.report.message;
+  ModalSettings settings;
+  settings.modes = 4;
+  const ModalResult r = ComputeModes(assembly, eq.q, eq.lambda, settings);
+  ASSERT_TRUE(r.report.ok()) << r.report.message;
+  const double expected = 2.0 * std::numbers::pi * f0 * std::sqrt(P / P_cr - 1.0);
+  for (int k = 0; k < 2; ++k) {
+    const Mode& m = r.modes[static_cast<std::size_t>(k)];
+    EXPECT_EQ(m.kind, ModeKind::kUnstable);
+    EXPECT_NEAR(m.growth_rate, expected, 1e-2 * expected);
+    EXPECT_EQ(m.omega_rad_s, -m.growth_rate);
+    EXPECT_LT(m.frequency_hz, 0.0);
+  }
+  EXPECT_NE(r.modes[2].kind, ModeKind::kUnstable);
+  EXPECT_GT(r.modes[2].omega_rad_s, 0.0);
+}
+
 }  // namespace
 }  // namespace ancf

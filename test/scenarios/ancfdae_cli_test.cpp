@@ -89,6 +89,31 @@ TEST(AncfdaeCli, BadInputExitsTwoWithOneLine) {
   EXPECT_EQ(test::RunExecutable("ancfdae", "frobnicate x.json").exit_code, 2);
 }
 
+TEST(AncfdaeCli, ModesPastBucklingAreReportedUnstableWithAWarning) {
+  // examples/clamped_clamped_prestressed_modal.json under 100 kN instead of 20 kN, beyond its
+  // buckling load (about 71 kN): the first bending pair is unstable, reported with a negative
+  // frequency and its growth rate, and one warning line.
+  const fs::path dir = fs::temp_directory_path() / "ancfdae_cli_unstable";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string text =
+      test::ReadFile(fs::path(ANCFDAE_SOURCE_DIR) / "examples" / "clamped_clamped_prestressed_modal.json");
+  const std::string load = "[-20000, 0, 0]";
+  ASSERT_NE(text.find(load), std::string::npos);
+  text.replace(text.find(load), load.size(), "[-100000, 0, 0]");
+  std::ofstream(dir / "m.json") << text;
+  const test::CommandResult r =
+      test::RunExecutable("ancfdae", "run " + (dir / "m.json").string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("ancfdae: warning: 2 unstable modes (omega^2 < 0, growth rates"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(test::ReadFile(dir / "out" / "summary.json"));
+  EXPECT_EQ(j["modes"][0]["kind"], "unstable");
+  EXPECT_LT(j["modes"][0]["frequency_hz"].get<double>(), 0.0);
+  EXPECT_NEAR(j["modes"][0]["growth_rate"].get<double>(), -j["modes"][0]["omega_rad_s"].get<double>(), 1e-12);
+  EXPECT_GT(j["modes"][2]["frequency_hz"].get<double>(), 0.0);
+  fs::remove_all(dir);
+}
+
 TEST(AncfdaeCli, SolverFailureExitsThreeAfterWritingTheSummary) {
   const fs::path dir = Scratch("fail");
   WriteText(dir / "m.json", kSmall);
