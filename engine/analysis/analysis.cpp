@@ -1,6 +1,9 @@
 // Validation and dispatch of an analysis (see analysis.hpp).
 #include "engine/analysis/analysis.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "engine/base/errors.hpp"
 #include "engine/base/format.hpp"
 
@@ -46,6 +49,24 @@ const SolveReport& AnalysisResult::report() const {
   return prestress && !statics.report.ok() ? statics.report : modes.report;
 }
 
+Stability CheckStability(const Assembly& assembly, const StaticResult& equilibrium) {
+  Stability s;
+  ModalSettings settings;
+  settings.modes = std::min(kStabilityModes, std::max(1, assembly.num_q() - assembly.num_lambda()));
+  // Rigid modes (an unsupported direction that statics still solved) count as neutral, not
+  // unstable; only omega^2 clearly below zero does.
+  const ModalResult modes = ComputeModes(assembly, equilibrium.q, equilibrium.lambda, settings);
+  if (!modes.report.ok() || modes.modes.empty()) {
+    s.message = "stability not checked: " + modes.report.message;
+    return s;
+  }
+  s.checked = true;
+  s.lowest_omega2 = modes.modes.front().omega_rad_s * std::abs(modes.modes.front().omega_rad_s);
+  for (const Mode& m : modes.modes) s.negative_eigenvalues += m.kind == ModeKind::kUnstable ? 1 : 0;
+  s.stable = s.negative_eigenvalues == 0;
+  return s;
+}
+
 AnalysisResult RunAnalysis(const Assembly& assembly, const Analysis& a, const SampleCallback& on_sample) {
   Validate(a);
   AnalysisResult result;
@@ -53,7 +74,10 @@ AnalysisResult RunAnalysis(const Assembly& assembly, const Analysis& a, const Sa
   result.prestress = a.type == AnalysisType::kModal && a.prestress;
   const Model& model = assembly.model();
   switch (a.type) {
-    case AnalysisType::kStatic: result.statics = SolveStatics(assembly, a.statics); break;
+    case AnalysisType::kStatic:
+      result.statics = SolveStatics(assembly, a.statics);
+      if (result.statics.report.ok()) result.stability = CheckStability(assembly, result.statics);
+      break;
     case AnalysisType::kDynamic: {
       DynamicSettings dynamic = a.dynamic;
       dynamic.assemble = a.assemble;

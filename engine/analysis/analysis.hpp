@@ -7,6 +7,8 @@
 #include <array>
 #include <string_view>
 
+#include <string>
+
 #include "engine/base/names.hpp"
 #include "engine/dynamics/generalized_alpha.hpp"
 #include "engine/dynamics/ida_integrator.hpp"
@@ -63,8 +65,22 @@ struct Analysis {
 // "prestress.load_steps").
 void Validate(const Analysis& analysis);
 
+// Whether a converged static equilibrium is stable: the lowest kStabilityModes modes of the
+// constrained tangent about it (K phi = omega^2 M phi on the constraints' null space: M is
+// positive definite, so the signs of omega^2 are those of the constrained stiffness'
+// eigenvalues); negative ones are unstable directions (a compressive load past buckling).
+inline constexpr int kStabilityModes = 6;
+struct Stability {
+  bool checked = false;          // statics converged and the eigen solver succeeded
+  bool stable = true;            // no negative eigenvalue among the lowest kStabilityModes
+  int negative_eigenvalues = 0;  // among them
+  double lowest_omega2 = 0.0;    // [1/s^2] the lowest omega^2
+  std::string message;           // when not checked: why
+};
+
 struct AnalysisResult {
   AnalysisType type = AnalysisType::kStatic;
+  Stability stability;     // static, after convergence
   bool prestress = false;  // a modal analysis about a static equilibrium
   StaticResult statics;    // static; the prestress of a prestressed modal analysis
   Trajectory trajectory;   // dynamic
@@ -77,5 +93,9 @@ struct AnalysisResult {
 // rest, unless analysis.dynamic gives q0, v0). on_sample receives each dynamic sample as it is
 // computed.
 AnalysisResult RunAnalysis(const Assembly& assembly, const Analysis& analysis, const SampleCallback& on_sample = {});
+
+// The stability of a converged static equilibrium (see Stability); RunAnalysis calls it after
+// every converged static analysis.
+Stability CheckStability(const Assembly& assembly, const StaticResult& equilibrium);
 
 }  // namespace ancf

@@ -223,13 +223,23 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
         series.Write(s.load_factor, s.q, Eigen::VectorXd());
       }
       j["report"] = ReportJson(s.report);
+      const ancf::Stability& st = r.stability;
+      j["stability"] = {{"checked", st.checked},
+                        {"stable", st.checked ? json(st.stable) : json()},
+                        {"negative_eigenvalues", st.checked ? json(st.negative_eigenvalues) : json()},
+                        {"lowest_omega2", st.checked ? json(st.lowest_omega2) : json()}};
+      if (st.checked && !st.stable) {
+        std::cerr << "ancfdae: warning: the equilibrium is unstable (" << st.negative_eigenvalues
+                  << " negative eigenvalues of the constrained tangent among the lowest " << ancf::kStabilityModes
+                  << "): a compressive load past buckling?\n";
+      }
       j["load_factor"] = s.load_factor;
       j["load_steps"] = s.steps.size();
       j["newton_iterations"] = s.report.iterations;
       j["probes"] = out.Last();
       std::cout << "ancfdae: static, " << (ok ? "converged" : "failed: " + s.report.message) << ", load factor "
                 << s.load_factor << ", " << s.report.iterations << " Newton iterations in " << s.steps.size()
-                << " load steps\n";
+                << " load steps" << (st.checked ? (st.stable ? ", stable" : ", unstable") : "") << "\n";
     } else if (a.type == ancf::AnalysisType::kDynamic) {
       if (verbosity.progress()) std::cerr << "\r" << std::string(50, ' ') << "\r" << std::flush;
       const ancf::Trajectory& traj = r.trajectory;

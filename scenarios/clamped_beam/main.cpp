@@ -59,6 +59,7 @@ struct MeshRun {
   double seconds = 0.0, relative_error = std::nan("");
   double load_factor = 0.0;  // last converged load factor (1 on success)
   ancf::SolveReport report;
+  ancf::Stability stability;  // of a converged run
 };
 
 std::vector<double> Values(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
@@ -115,7 +116,8 @@ MeshRun Solve(const Options& o, int elements, const Reference& ref, const ancf::
   const ancf::Model& model = built.model;
   const int tip = ancf::ResolveNode(model, ancf::NodeRef::End(o.beam.name), "tip");
   const ancf::Assembly assembly(model);
-  const ancf::StaticResult result = ancf::RunAnalysis(assembly, file.analysis).statics;
+  const ancf::AnalysisResult analysis = ancf::RunAnalysis(assembly, file.analysis);
+  const ancf::StaticResult& result = analysis.statics;
   if (o.verbosity.verbose) {
     std::cerr << "clamped_beam: " << elements << " elements: " << result.report.message << "\n";
     for (const ancf::LoadStep& step : result.steps) {
@@ -140,6 +142,7 @@ MeshRun Solve(const Options& o, int elements, const Reference& ref, const ancf::
     vtk.Write(result.load_factor, result.q, Eigen::VectorXd());
   }
   run.report = result.report;
+  run.stability = analysis.stability;
   // The wall-time bound is shared by all runs: name the user's, not what was left of it.
   if (run.report.status == ancf::SolveReport::Status::kTimeLimit) {
     run.report.message = "statics stopped at load factor " + ancf::FormatNumber(result.load_factor) +
@@ -176,7 +179,9 @@ void PrintTable(const Options& o, const Reference& ref, const std::vector<MeshRu
               << r.tip_displacement.x() << std::setw(14) << r.tip_displacement.y() << std::setw(14)
               << r.tip_displacement.z() << std::setw(12) << r.tip_rotation.norm() << std::setw(12) << relative.str()
               << std::setw(8) << r.newton_iterations << std::setw(10) << std::setprecision(3) << r.seconds << "  "
-              << (r.report.ok() ? "converged" : "failed: " + r.report.message) << "\n";
+              << (r.report.ok() ? (r.stability.checked && !r.stability.stable ? "converged, UNSTABLE" : "converged")
+                                : "failed: " + r.report.message)
+              << "\n";
   }
 }
 
@@ -214,6 +219,9 @@ nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<
                           {"seconds", r.seconds},
                           {"status", r.report.ok() ? "converged" : "failed"},
                           {"flag", r.report.flag}};
+    run["stable"] = r.stability.checked ? nlohmann::json(r.stability.stable) : nlohmann::json();
+    run["negative_eigenvalues"] =
+        r.stability.checked ? nlohmann::json(r.stability.negative_eigenvalues) : nlohmann::json();
     run["relative_error"] = std::isfinite(r.relative_error) ? nlohmann::json(r.relative_error) : nlohmann::json();
     if (!r.report.ok()) run["message"] = r.report.message;
     j["runs"].push_back(run);
@@ -323,6 +331,12 @@ int Run(Options& o) {
     if (progress) std::cerr << "\rclamped_beam: " << runs.size() << "/" << o.elements.size() << " runs" << std::flush;
   }
   if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
+  for (const MeshRun& r : runs) {
+    if (r.stability.checked && !r.stability.stable) {
+      std::cerr << "clamped_beam: warning: " << r.elements << " elements: the equilibrium is unstable ("
+                << r.stability.negative_eigenvalues << " negative eigenvalues of the constrained tangent)\n";
+    }
+  }
   if (o.json_path != "-") {
     PrintTable(o, ref, runs);
     if (failure) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "constraints/all.hpp"
+#include "engine/analysis/analysis.hpp"
 #include "engine/statics/statics.hpp"
 
 namespace ancf {
@@ -268,6 +269,34 @@ TEST(ModalPrestress, PastEulerBucklingTheFirstPairIsUnstable) {
   }
   EXPECT_NE(r.modes[2].kind, ModeKind::kUnstable);
   EXPECT_GT(r.modes[2].omega_rad_s, 0.0);
+}
+
+TEST(StaticStability, ThePinnedColumnIsStableBelowBucklingAndUnstablePastIt) {
+  // The straight equilibrium of the simply supported column: stable at 0.5 P_Euler, unstable
+  // at 1.2 P_Euler with the bending pair (y and z on the square section) as its two negative
+  // eigenvalues; in tension the lowest omega^2 rises. The check is what RunAnalysis runs after
+  // every converged static analysis.
+  const double P_euler = std::numbers::pi * std::numbers::pi * kE * std::pow(kSide, 4) / 12.0;  // L = 1 m
+  const auto stability = [&](double axial_force) {
+    Model model = UniformBeam(20, "simply");
+    model.AddNodalForce({model.num_nodes() - 1, Vec3(axial_force, 0.0, 0.0), {}});
+    const Assembly assembly(model);
+    Analysis analysis;
+    analysis.type = AnalysisType::kStatic;
+    const AnalysisResult r = RunAnalysis(assembly, analysis);
+    EXPECT_TRUE(r.report().ok()) << r.report().message;
+    EXPECT_TRUE(r.stability.checked) << r.stability.message;
+    return r.stability;
+  };
+  const Stability below = stability(-0.5 * P_euler), past = stability(-1.2 * P_euler);
+  const Stability tension = stability(0.5 * P_euler), unloaded = stability(0.0);
+  EXPECT_TRUE(below.stable);
+  EXPECT_EQ(below.negative_eigenvalues, 0);
+  EXPECT_FALSE(past.stable);
+  EXPECT_EQ(past.negative_eigenvalues, 2);
+  EXPECT_LT(past.lowest_omega2, 0.0);
+  EXPECT_GT(tension.lowest_omega2, unloaded.lowest_omega2);
+  EXPECT_GT(unloaded.lowest_omega2, below.lowest_omega2);
 }
 
 }  // namespace

@@ -90,5 +90,22 @@ TEST(ClampedBeamExecutable, BadOptionsExitTwoNamingTheOption) {
   }
 }
 
+TEST(ClampedBeamExecutable, CompressionPastBucklingIsReportedUnstable) {
+  // 40 kN along -x on the tapered cantilever, past its buckling load: statics converges to the
+  // straight equilibrium, which the run reports unstable (a warning line, "stable": false); the
+  // default end moment's equilibrium is stable.
+  const test::CommandResult past = test::RunExecutable("clamped_beam", "--elements 8 --force=-40000,0,0 --json -");
+  ASSERT_EQ(past.exit_code, 0) << past.err;
+  const nlohmann::json j = nlohmann::json::parse(past.out);
+  EXPECT_EQ(j["runs"][0]["stable"], false);
+  EXPECT_GE(j["runs"][0]["negative_eigenvalues"].get<int>(), 2);
+  EXPECT_NE(past.err.find("clamped_beam: warning: 8 elements: the equilibrium is unstable"), std::string::npos)
+      << past.err;
+  const test::CommandResult moment = test::RunExecutable("clamped_beam", "--elements 4 --json -");
+  ASSERT_EQ(moment.exit_code, 0) << moment.err;
+  EXPECT_EQ(nlohmann::json::parse(moment.out)["runs"][0]["stable"], true);
+  EXPECT_EQ(moment.err.find("warning"), std::string::npos) << moment.err;
+}
+
 }  // namespace
 }  // namespace ancf
