@@ -13,6 +13,9 @@
 namespace ancf {
 namespace {
 
+// An axis runs along a beam's tangent when |cos| of their angle reaches this (60 degrees) [-].
+constexpr double kAlongTangentCosine = 0.5;
+
 // Largest |a . a2| of unit axes that counts as perpendicular [-]: the universal joint's row
 // a . a2 = 0 must hold at the reference.
 constexpr double kPerpendicularTolerance = 1e-9;
@@ -137,10 +140,17 @@ std::unique_ptr<Constraint> MakeJoint(const JointSpec& spec) {
   const auto spherical = [&] {
     for (int k = 0; k < 3; ++k) rows.push_back(Dot(separation, Constant(Vec3::Unit(k))));
   };
-  // The axis on the beam side when only to is a beam (its section direction, not its tangent).
-  const bool to_carries = j.beam && !i.beam;
-  const JointSide& on_axis = to_carries ? j : i;
-  const JointSide& across = to_carries ? i : j;
+  // One beam side and one rigid (or ground) side: the beam side carries section directions,
+  // never its tangent r_x. The section side of a fixed joint is that beam side (node by default).
+  // The axis a sits on the beam when it crosses the beam's tangent (a section direction there),
+  // on the other side when it runs along it (the beam then carries b1, b2, its section plane).
+  const bool only_to_is_beam = j.beam && !i.beam, only_node_is_beam = i.beam && !j.beam;
+  const auto along_tangent = [&](const JointSide& s) {
+    return std::abs(a.dot(s.q0.segment<3>(kSlopeX).normalized())) >= kAlongTangentCosine;
+  };
+  const bool swap = (only_to_is_beam && !along_tangent(j)) || (only_node_is_beam && along_tangent(i));
+  const JointSide& on_axis = swap ? j : i;
+  const JointSide& across = swap ? i : j;
   const auto axis_rows = [&] {
     rows.push_back(Dot(direction(on_axis, a), direction(across, b1)));
     rows.push_back(Dot(direction(on_axis, a), direction(across, b2)));
@@ -185,8 +195,8 @@ std::unique_ptr<Constraint> MakeJoint(const JointSpec& spec) {
       // The section side's reference r_y, r_z (its section plane) against directions on the
       // other side perpendicular to them at the reference.
       spherical();
-      const JointSide& s = to_carries ? j : i;
-      const JointSide& o = to_carries ? i : j;
+      const JointSide& s = only_to_is_beam ? j : i;
+      const JointSide& o = only_to_is_beam ? i : j;
       const Vec3 y = s.q0.segment<3>(kSlopeY).normalized(), z = s.q0.segment<3>(kSlopeZ).normalized();
       const Vec3 t = y.cross(z).normalized(), y_o = z.cross(t);
       rows.push_back(Dot(direction(s, y), direction(o, t)));

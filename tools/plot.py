@@ -229,13 +229,19 @@ def label_of(column, types):
     return f"{column} [{unit}]" if unit else column
 
 
+def number(cell):
+    """A CSV cell as a number; an empty one (no value) as NaN."""
+    return float(cell) if cell.strip() else float("nan")
+
+
 def read_columns(path):
+    """Header and columns as text; the plotted columns are converted with number()."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     if not rows:
         raise ValueError(f"{path}: empty")
     header = rows[0]
-    return header, {name: [float(r[i]) for r in rows[1:] if len(r) == len(header)] for i, name in enumerate(header)}
+    return header, {name: [r[i] for r in rows[1:] if len(r) == len(header)] for i, name in enumerate(header)}
 
 
 def columns(out, args):
@@ -275,12 +281,20 @@ def columns(out, args):
     for f, xc, cols, panels, types in data:
         p = pathlib.Path(f)
         tag = f"{p.parent.name}/{p.stem}" if len(files) > 1 else ""
-        for ax, chosen in zip(axes[:, 0], panels):
+        try:
+            x_values = [number(v) for v in cols[xc]]
+        except ValueError:
+            raise ValueError(f"--x {xc}: not a numeric column in {f}")
+        for k, (ax, chosen) in enumerate(zip(axes[:, 0], panels)):
             for c in chosen:
-                ax.plot(cols[xc], cols[c], label=f"{c} {tag}".strip())
+                try:
+                    values = [number(v) for v in cols[c]]
+                except ValueError:
+                    raise ValueError(f"--y {c}: not a numeric column in {f}")
+                ax.plot(x_values, values, label=f"{c} {tag}".strip())
             units = {unit_of(c, types) for c in chosen}
             ax.set_ylabel(label_of(chosen[0], types) if len(chosen) == 1 else
-                          f"{ys[panels.index(chosen)]} [{', '.join(sorted(u for u in units if u))}]")
+                          f"{ys[k]} [{', '.join(sorted(u for u in units if u))}]")
             ax.grid(True, alpha=0.3)
             ax.legend(fontsize=8)
         axes[-1, 0].set_xlabel(label_of(xc, types))

@@ -41,7 +41,7 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
                              {"y_axis", Values(r.y_axis)},
                              {"velocity", Values(b.velocity)},
                              {"angular_velocity", Values(b.angular_velocity)}});
-      if (!r.visual_size.isZero(0.0)) {
+      if (!r.visual_size.isZero(0.0) || !r.visual_center.isZero(0.0)) {
         j["bodies"].back()["visual"] = {
             {"type", "box"}, {"size", Values(r.visual_size)}, {"center", Values(r.visual_center)}};
       }

@@ -66,6 +66,36 @@ bool WriteAll(int fd, const char* data, std::size_t size) {
 // Opens a device or a regular target for writing; -1 with errno set on failure.
 int OpenForWriting(const fs::path& p, int flags) { return ::open(p.c_str(), O_WRONLY | O_CLOEXEC | flags, 0666); }
 
+// A new file of a unique name beside target ("<target>.XXXXXX.tmp", created exclusively, never
+// through a link) with the mode the target has (new: 0666 less the umask); -1 with errno set.
+int CreateTemporary(const fs::path& target, std::string& name) {
+  std::string pattern = target.string() + ".XXXXXX.tmp";
+  const int fd = ::mkostemps(pattern.data(), 4, O_CLOEXEC);
+  if (fd < 0) return -1;
+  name = pattern;
+  struct stat st {};
+  mode_t mode = 0;
+  if (::stat(target.c_str(), &st) == 0) {
+    mode = st.st_mode & 07777;
+  } else {
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    mode = 0666 & ~mask;
+  }
+  (void)::fchmod(fd, mode);
+  return fd;
+}
+
+// 0 when folder takes a new file (probed with a unique file, removed again), else the errno.
+int ProbeFolder(const fs::path& folder) {
+  std::string name;
+  const int fd = CreateTemporary(folder / ".ancfdae-probe", name);
+  if (fd < 0) return errno;
+  ::close(fd);
+  ::unlink(name.c_str());
+  return 0;
+}
+
 }  // namespace
 
 OutputKind CheckOutput(const std::string& path, const std::string& option) {
@@ -83,24 +113,13 @@ OutputKind CheckOutput(const std::string& path, const std::string& option) {
     if (!S_ISREG(st.st_mode)) Bad(option, path, "is neither a regular file nor a character device");
     if (::access(target.c_str(), W_OK) != 0) Bad(option, path, "cannot write the file: " + SystemError(errno));
   }
-  // A regular file is replaced by "<target>.tmp" renamed over it: its folder must take a new
-  // file. Probed with that very name, removed again unless it was there before.
+  // A regular file is replaced by a temporary renamed over it: its folder must take a new file.
   const fs::path folder = Folder(target);
   struct stat dir {};
   if (!Stat(folder, dir) || !S_ISDIR(dir.st_mode))
     Bad(option, path, "the folder " + folder.string() + " does not exist");
-  const fs::path tmp = target.string() + ".tmp";
-  const int fd = OpenForWriting(tmp, O_CREAT | O_EXCL);
-  if (fd < 0) {
-    if (errno != EEXIST) {
-      Bad(option, path, "cannot create files in the folder " + folder.string() + ": " + SystemError(errno));
-    }
-    if (::access(tmp.c_str(), W_OK) != 0)
-      Bad(option, path, "cannot replace " + tmp.string() + ": " + SystemError(errno));
-  } else {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-  }
+  const int error = ProbeFolder(folder);
+  if (error != 0) Bad(option, path, "cannot create files in the folder " + folder.string() + ": " + SystemError(error));
   return OutputKind::kRegular;
 }
 
@@ -110,11 +129,8 @@ void CheckOutputFolder(const fs::path& dir, const std::string& option) {
   if (ec || !fs::is_directory(dir)) {
     Bad(option, dir.string(), "cannot create the folder" + (ec ? " (" + ec.message() + ")" : std::string()));
   }
-  const fs::path probe = dir / ".ancfdae-write-probe";
-  const int fd = OpenForWriting(probe, O_CREAT | O_TRUNC);
-  if (fd < 0) Bad(option, dir.string(), "cannot create files in the folder: " + SystemError(errno));
-  ::close(fd);
-  ::unlink(probe.c_str());
+  const int error = ProbeFolder(dir);
+  if (error != 0) Bad(option, dir.string(), "cannot create files in the folder: " + SystemError(error));
 }
 
 void CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
@@ -164,11 +180,11 @@ void WriteOutput(const std::string& path, const std::string& text, const std::st
     if (!written) Failed(option, path, "write failed", error);
     return;
   }
-  // A regular file: "<target>.tmp", then renamed over the target (keeping its permissions).
-  const fs::path tmp = target.string() + ".tmp";
-  const int fd = OpenForWriting(tmp, O_CREAT | O_TRUNC);
-  if (fd < 0) Failed(option, path, "cannot create " + tmp.string(), errno);
-  if (exists) (void)::fchmod(fd, st.st_mode & 07777);
+  // A regular file: a temporary of a unique name beside it, then renamed over the target
+  // (keeping its permissions).
+  std::string tmp;
+  const int fd = CreateTemporary(target, tmp);
+  if (fd < 0) Failed(option, path, "cannot create a temporary file beside it", errno);
   const auto fail = [&](const std::string& what, int error) {
     ::unlink(tmp.c_str());
     Failed(option, path, what, error);
@@ -178,8 +194,8 @@ void WriteOutput(const std::string& path, const std::string& text, const std::st
     ::close(fd);
     fail("write failed", error);
   }
-  if (::close(fd) != 0) fail("cannot close " + tmp.string(), errno);
-  if (::rename(tmp.c_str(), target.c_str()) != 0) fail("cannot rename " + tmp.string() + " over it", errno);
+  if (::close(fd) != 0) fail("cannot close " + tmp, errno);
+  if (::rename(tmp.c_str(), target.c_str()) != 0) fail("cannot rename " + tmp + " over it", errno);
 }
 
 OutputStream::OutputStream(const std::string& path, const std::string& option) : path_(path), option_(option) {

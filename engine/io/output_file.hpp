@@ -1,8 +1,9 @@
 // Output files (docs/reliability.md, section 6): the one mechanism through which the executables
 // write every file. A path is standard output ("-"), a regular file (new or existing; a symlink
 // is followed to its target, which is replaced, not the link), or a character device such as
-// /dev/null (written through). A whole file (summary, dump, VTK frame) goes to "<target>.tmp"
-// next to the target and is renamed over it, so that an interrupted write never leaves a
+// /dev/null (written through). A whole file (summary, dump, VTK frame) goes to a temporary of a
+// unique name next to the target ("<target>.XXXXXX.tmp", created exclusively) and is renamed
+// over it, so that an interrupted write never leaves a
 // truncated file; a device or standard output is written through. A stream (CSV) is written in
 // place, each row by one write of the whole row, so that a kill leaves whole rows. Every write,
 // flush, close and rename is checked.
@@ -30,12 +31,12 @@ enum class OutputKind { kStdout, kRegular, kDevice };
 // The kind of output path names, checked before any work: throws std::invalid_argument
 // "<option> <path>: <reason>" (bad input) for an empty path, a FIFO (opening one would block
 // until a reader comes), a folder, a socket, a missing or unwritable parent folder (a regular
-// file is written as "<target>.tmp" beside it), or an existing file that cannot be written.
-// Leaves nothing behind.
+// file is written as a temporary beside it), or an existing file that cannot be written.
+// Leaves nothing behind (the folder is probed with a file of a unique name, removed again).
 OutputKind CheckOutput(const std::string& path, const std::string& option);
 
-// A folder of outputs (VTK frames): created when missing, and writable (probed with a file that
-// is removed again). Throws std::invalid_argument "<option> <dir>: <reason>".
+// A folder of outputs (VTK frames): created when missing, and writable (probed with a file of a
+// unique name that is removed again). Throws std::invalid_argument "<option> <dir>: <reason>".
 void CheckOutputFolder(const std::filesystem::path& dir, const std::string& option);
 
 // Throws std::invalid_argument when two of the (option, path) outputs name the same file (the
@@ -44,7 +45,7 @@ void CheckOutputFolder(const std::filesystem::path& dir, const std::string& opti
 void CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string>>& outputs);
 
 // Writes text as the whole content of path (see above); throws OutputError, leaving no
-// "<target>.tmp" behind.
+// temporary behind.
 void WriteOutput(const std::string& path, const std::string& text, const std::string& option);
 
 // A file written row by row (CSV). Closed (default constructed or empty path): writes nothing.

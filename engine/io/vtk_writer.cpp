@@ -189,7 +189,15 @@ void WriteVtu(const Model& model, const Layout& layout, const std::filesystem::p
   WriteOutput(path.string(), out.str(), "--vtk");
 }
 
-void EnsureFolder(const std::filesystem::path& dir) { CheckOutputFolder(dir, "--vtk"); }
+// The executables check their VTK folder before any work; one that fails later (removed
+// during the run) is an output failure.
+void EnsureFolder(const std::filesystem::path& dir) {
+  try {
+    CheckOutputFolder(dir, "--vtk");
+  } catch (const std::invalid_argument& e) {
+    throw OutputError(e.what());
+  }
+}
 
 }  // namespace
 

@@ -124,10 +124,15 @@ std::vector<Vec3> SplineTangents(const std::vector<Vec3>& p) {
   return t;
 }
 
-// Throws unless the section (half its larger side) fits inside the curvature of piece e.
-void CheckCurvature(const Hermite& piece, int e, int elements, const Section& section) {
-  const double x0 = static_cast<double>(e) / elements, x1 = static_cast<double>(e + 1) / elements;
-  const double half = 0.5 * std::max({section.a(x0), section.b(x0), section.a(x1), section.b(x1)});
+// Half the section's larger side over the part [x0, x1] of the length (the taper is linear).
+double HalfSide(const Section& section, double x0, double x1) {
+  return 0.5 * std::max({section.a(x0), section.b(x0), section.a(x1), section.b(x1)});
+}
+
+// Throws unless the section (half its larger side) fits inside the curvature of piece e, which
+// spans [x0, x1] of the length.
+void CheckCurvature(const Hermite& piece, int e, double x0, double x1, const Section& section) {
+  const double half = HalfSide(section, x0, x1);
   double kappa = 0.0;
   for (int k = 0; k <= kCurvatureSamples; ++k) {
     const double x = static_cast<double>(k) / kCurvatureSamples;
@@ -158,8 +163,7 @@ ShapeNodes Arc(const BeamShape& a, const Vec3& start, const Vec3& axis, const Ve
   // The section must fit inside the curvature: half its larger side below the radius at every
   // element (else the inner fibres fold over, det J0 <= 0).
   for (int e = 0; e < elements; ++e) {
-    const double x = static_cast<double>(e) / elements, x1 = static_cast<double>(e + 1) / elements;
-    const double half = 0.5 * std::max({section.a(x), section.b(x), section.a(x1), section.b(x1)});
+    const double half = HalfSide(section, static_cast<double>(e) / elements, static_cast<double>(e + 1) / elements);
     if (!(a.radius > half)) {
       throw InvalidParameter("shape.radius", "shape.radius = " + FormatNumber(a.radius) +
                                                  " m: must exceed half the section's larger side (" +
@@ -170,6 +174,15 @@ ShapeNodes Arc(const BeamShape& a, const Vec3& start, const Vec3& axis, const Ve
   // (the centre is start + R (normal x axis)).
   ShapeNodes s;
   s.closed = std::abs(a.angle - 2.0 * std::numbers::pi) <= kClosedArcTolerance * a.angle;
+  if (s.closed) {
+    // A ring: its last element ends on its first node, where the section must match.
+    RequireCount(elements >= 3, "elements", elements, ">= 3 for a closed ring (shape.angle = 2 pi)");
+    if (section.a0 != section.a1 || section.b0 != section.b1) {
+      throw InvalidParameter("section",
+                             "section: a closed ring (shape.angle = 2 pi) must not taper (a0 = a1, b0 = b1): "
+                             "its ends meet at one node");
+    }
+  }
   const double length = a.radius * a.angle;
   const Vec3 inward = a.normal.cross(axis);
   const Mat3 frame = Frame(axis, y);
@@ -237,7 +250,9 @@ ShapeNodes Curve(const BeamShape& c, const Vec3& y_start, int elements, const Se
     s.lengths.push_back(L);
     s.arc.push_back(s.arc.back() + L);
     pieces.push_back(Hermite{p[i], L * t[i], p[i + 1], L * t[i + 1]});
-    CheckCurvature(pieces.back(), static_cast<int>(i), elements, section);
+  }
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    CheckCurvature(pieces[i], static_cast<int>(i), s.arc[i] / s.arc.back(), s.arc[i + 1] / s.arc.back(), section);
   }
   // Section directions: given (made perpendicular to the tangent) or carried along the curve.
   RequireCount(c.y_axes.empty() || c.y_axes.size() == n, "shape.y_axes", static_cast<long long>(c.y_axes.size()),

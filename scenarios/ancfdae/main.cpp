@@ -117,6 +117,9 @@ class ProbeOutput {
     csv_.Write(row.str());
   }
 
+  // Closes the CSV, checking the close.
+  void Close() { csv_.Close(); }
+
   // {name: [values]} of the last snapshot written.
   json Last() const {
     json j = json::object();
@@ -294,6 +297,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
       if (j.contains("stats")) std::cerr << ", stats " << j["stats"].dump();
       std::cerr << "\n";
     }
+    out.Close();
     PrintProbes(j["probes"]);
   } catch (const ancf::OutputError& e) {
     if (verbosity.progress()) std::cerr << "\n";

@@ -230,6 +230,8 @@ class CsvOutput {
         << r.load_steps << r.seconds << (r.report.ok() ? "converged" : "failed");
     out_.Write(row.str());
   }
+  // Closes the file, checking the close.
+  void Close() { out_.Close(); }
 
  private:
   ancf::OutputStream out_;
@@ -275,6 +277,7 @@ int Run(Options& o) {
     }
     if (failure && failure->status == ancf::SolveReport::Status::kTimeLimit) break;
   }
+  csv.Close();
   if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
   if (o.json_path != "-") {
     PrintTable(o, runs);

@@ -252,6 +252,8 @@ class CsvOutput {
         << r.load_steps << r.seconds << (r.report.ok() ? "converged" : "failed");
     out_.Write(row.str());
   }
+  // Closes the file, checking the close.
+  void Close() { out_.Close(); }
 
  private:
   ancf::OutputStream out_;
@@ -330,6 +332,7 @@ int Run(Options& o) {
     }
     if (progress) std::cerr << "\rclamped_beam: " << runs.size() << "/" << o.elements.size() << " runs" << std::flush;
   }
+  csv.Close();
   if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
   for (const MeshRun& r : runs) {
     if (r.stability.checked && !r.stability.stable) {

@@ -74,7 +74,7 @@ CLI::Option* AddMaxIterations(CLI::App& app, int& value, const std::string& text
 // never costs a run (engine/io/output_file.hpp): the files as (option, path), "" for none, each
 // writable (a FIFO or a folder refused, a regular file's folder able to take its temporary),
 // no two on one file; and the VTK folder (when not empty) created and writable. Leaves no file
-// behind.
+// behind (but the VTK folder).
 void CheckOutputs(const std::vector<std::pair<std::string, std::string>>& files, const std::string& vtk_dir = "",
                   const std::string& vtk_option = "--vtk");
 

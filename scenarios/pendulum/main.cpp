@@ -186,6 +186,7 @@ int Run(Options& o) {
     }
   };
   const ancf::Trajectory traj = ancf::RunAnalysis(assembly, file.analysis, on_sample).trajectory;
+  csv.Close();
   if (progress) std::fprintf(stderr, "\r%70s\r", "");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (o.verbosity.verbose) {

@@ -214,6 +214,7 @@ int Run(Options& o) {
     }
   };
   const ancf::Trajectory traj = ancf::RunAnalysis(assembly, analysis, on_sample).trajectory;
+  csv.Close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string name(ancf::ToString(a.integrator));
 

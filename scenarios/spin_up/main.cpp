@@ -165,19 +165,19 @@ int Run(Options& o) {
   struct Row {
     double t = 0.0, hub_angle = 0.0, axial = 0.0, transverse = 0.0;
   } last;
-  double max_transverse = 0.0, turns = 0.0, previous = 0.0;
+  double max_transverse = 0.0;
+  const ancf::TimeFunction& drive = file.joints.front().drive;
   const auto start = std::chrono::steady_clock::now();
   auto on_sample = [&](const ancf::Sample& s) {
     if (vtk) vtk->Write(s.t, s.q, s.v);
-    // The hub's frame (its gradients u = x axis, v = y axis) and its angle from +x, continuous
-    // over the turns; the tip's displacement in that frame.
+    // The hub's frame (its gradients u = x axis, v = y axis) and its angle from +x, taken over
+    // the turns as the prescribed angle's (whatever the output interval); the tip's
+    // displacement in that frame.
     const Vec3 u = s.q.segment<3>(12 * hub + 3), v = s.q.segment<3>(12 * hub + 6);
-    const double wrapped = std::atan2(u.y(), u.x());
-    if (s.t > file.analysis.dynamic.t0 && wrapped - previous < -std::numbers::pi) turns += 1.0;
-    if (s.t > file.analysis.dynamic.t0 && wrapped - previous > std::numbers::pi) turns -= 1.0;
-    previous = wrapped;
+    const double prescribed = drive.Value(s.t);
+    const double angle = prescribed + std::remainder(std::atan2(u.y(), u.x()) - prescribed, 2.0 * std::numbers::pi);
     const Vec3 r = ancf::NodePosition(s.q, tip) - ancf::NodePosition(s.q, hub);
-    last = {s.t, wrapped + 2.0 * std::numbers::pi * turns, r.dot(u) - kLength, r.dot(v)};
+    last = {s.t, angle, r.dot(u) - kLength, r.dot(v)};
     max_transverse = std::max(max_transverse, std::abs(last.transverse));
     if (csv.is_open()) {
       const ancf::ProbeSnapshot snapshot{s.t, &s.q, &s.v, &s.lambda, {s.t, 1.0}, s.kinetic};
@@ -190,6 +190,7 @@ int Run(Options& o) {
   ancf::Analysis analysis = file.analysis;
   analysis.dynamic.v0 = built.v0;
   const ancf::Trajectory traj = ancf::RunAnalysis(assembly, analysis, on_sample).trajectory;
+  csv.Close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string name(ancf::ToString(a.integrator));
 

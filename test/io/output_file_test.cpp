@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <sys/stat.h>
@@ -40,7 +41,12 @@ TEST(OutputFile, RegularFileIsReplacedWholeAndNoTemporaryStays) {
   WriteOutput(path, "first\n", "--json");
   WriteOutput(path, "second\n", "--json");
   EXPECT_EQ(test::ReadFile(path), "second\n");
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  // Nothing but the file in its folder: no temporary stays, and a file named like the old
+  // temporary is not touched.
+  std::ofstream(path + ".tmp") << "a user's file\n";
+  WriteOutput(path, "third\n", "--json");
+  EXPECT_EQ(test::ReadFile(path + ".tmp"), "a user's file\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
   fs::remove_all(dir);
 }
 

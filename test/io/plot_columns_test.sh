@@ -13,6 +13,11 @@ test -s "$tmp/fig.png"
 /usr/bin/python3 "$src/tools/plot.py" columns "$tmp/two.png" --x t --y block_x "$tmp/run/probes.csv" \
   "$tmp/run/probes.csv"
 test -s "$tmp/two.png"
+# A scenario's CSV with text columns (status) and empty cells (relative_error): only the
+# plotted columns need numbers.
+"$bin/clamped_beam" --elements 1,2,4 --quiet --csv "$tmp/cb.csv" >/dev/null
+/usr/bin/python3 "$src/tools/plot.py" columns "$tmp/cb.png" --x elements --y uy,relative_error "$tmp/cb.csv"
+test -s "$tmp/cb.png"
 set +e
 message=$(/usr/bin/python3 "$src/tools/plot.py" columns "$tmp/bad.png" --y angle "$tmp/run/probes.csv" 2>&1)
 code=$?

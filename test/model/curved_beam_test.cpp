@@ -139,6 +139,13 @@ TEST(CurvedBeam, BadArcsNameTheirKey) {
   EXPECT_EQ(key_of(spec), "shape.normal");
   spec = QuarterCircle(0.004, 4, {0.01, 0.01, 0.01, 0.01});
   EXPECT_EQ(key_of(spec), "shape.radius");  // smaller than the section
+  // A closed ring: at least 3 elements, and no taper (its ends meet at one node).
+  spec = QuarterCircle(1.0, 2, {0.01, 0.01, 0.01, 0.01});
+  spec.shape.angle = 2.0 * kPi;
+  EXPECT_EQ(key_of(spec), "elements");
+  spec = QuarterCircle(1.0, 8, {0.01, 0.02, 0.01, 0.01});
+  spec.shape.angle = 2.0 * kPi;
+  EXPECT_EQ(key_of(spec), "section");
 }
 
 TEST(CurvedBeam, FreeRingInPlaneModesFollowTheThinRingClosedForm) {
