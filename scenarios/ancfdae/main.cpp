@@ -347,6 +347,9 @@ int main(int argc, char** argv) {
           "[-] Newton iterations per step or load step; overrides the file's max_iterations (default "
           "the file's)");
   CLI::App* validate = app.add_subcommand("validate", "read, check and build the model without running it");
+  // The executable's own options (--threads) are taken after the subcommand too.
+  run->fallthrough();
+  validate->fallthrough();
   validate->add_option("MODEL", validate_path, "model file")->required()->type_name("MODEL.json");
   return ancf::cli::Run(app, argc, argv, [&]() {
     return validate->parsed() ? ValidateModel(validate_path) : RunModel(run_path, out_dir, bounds, verbosity);

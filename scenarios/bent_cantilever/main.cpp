@@ -279,7 +279,7 @@ int Run(Options& o) {
   }
   csv.Close();
   if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
-  if (o.json_path != "-") {
+  if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path})) {
     PrintTable(o, runs);
     if (failure) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
   }

@@ -340,7 +340,7 @@ int Run(Options& o) {
                 << r.stability.negative_eigenvalues << " negative eigenvalues of the constrained tangent)\n";
     }
   }
-  if (o.json_path != "-") {
+  if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path})) {
     PrintTable(o, ref, runs);
     if (failure) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
   }

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -225,6 +226,10 @@ nlohmann::json ModeJson(const Mode& m) {
             {"bending_y", m.energy_split.bending_y},
             {"bending_z", m.energy_split.bending_z},
             {"torsion", m.energy_split.torsion}}}};
+}
+
+bool StdoutTaken(std::initializer_list<std::string_view> paths) {
+  return std::any_of(paths.begin(), paths.end(), [](std::string_view p) { return p == "-"; });
 }
 
 void WarnUnstable(const std::string& executable, const std::vector<Mode>& modes) {

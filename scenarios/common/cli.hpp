@@ -4,8 +4,10 @@
 #pragma once
 
 #include <functional>
+#include <initializer_list>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -99,6 +101,9 @@ nlohmann::json BeamInputJson(Taper taper, Formulation formulation, double length
 // omega_rad_s [rad/s] (both negative for an unstable mode), growth_rate [1/s] (0 unless
 // unstable), energy_split {axial, bending_y, bending_z, torsion}.
 nlohmann::json ModeJson(const Mode& mode);
+// Whether one of the outputs is standard output ("-"): the human summary is then not printed,
+// so that stdout carries that file alone.
+bool StdoutTaken(std::initializer_list<std::string_view> paths);
 // One warning line on stderr, "<executable>: warning: ...", when some modes are unstable
 // (omega^2 < 0: the configuration is past a stability limit); nothing otherwise.
 void WarnUnstable(const std::string& executable, const std::vector<Mode>& modes);

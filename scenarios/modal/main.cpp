@@ -226,7 +226,7 @@ int Run(Options& o) {
                      {"max_iterations", settings.max_iterations},
                      {"max_seconds", std::isfinite(max_seconds) ? nlohmann::json(max_seconds) : nlohmann::json()}});
   j["runs"] = nlohmann::json::array();
-  const bool human = json_path != "-";
+  const bool human = !ancf::cli::StdoutTaken({json_path, csv_path, dump_path});
   bool all_ok = !failure;
   for (const MeshRun& run : runs) {
     nlohmann::json modes = nlohmann::json::array();

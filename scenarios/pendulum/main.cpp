@@ -240,7 +240,7 @@ int Run(Options& o) {
   j["message"] = traj.report.message;
   j["flag"] = traj.report.flag;
   if (!o.json_path.empty()) ancf::cli::WriteJson(j, o.json_path);
-  if (o.json_path != "-") {
+  if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path})) {
     std::cout << "pendulum: " << name << ", " << beam.elements << " elements, taper " << ancf::ToString(beam.taper)
               << ", E = " << beam.material.E << " Pa\n"
               << "  status: " << j["status"].get<std::string>() << " (" << traj.report.message << ")\n"

@@ -224,7 +224,7 @@ int Run(Options& o) {
   j["reason"] = traj.report.ok() ? nlohmann::json() : nlohmann::json(traj.report.message);
   j["flag"] = traj.report.flag;
   if (!o.json_path.empty()) ancf::cli::WriteJson(j, o.json_path);
-  if (o.json_path != "-" && !o.verbosity.quiet) {
+  if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path}) && !o.verbosity.quiet) {
     std::cout << "spin_up: " << name << ", " << o.elements << " " << ancf::ToString(o.formulation)
               << " elements, spun up to " << o.omega << " rad/s in " << o.spin_time << " s\n"
               << "  status: " << j["status"].get<std::string>() << " (" << traj.report.message << ")\n"

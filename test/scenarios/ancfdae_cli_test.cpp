@@ -114,6 +114,17 @@ TEST(AncfdaeCli, ModesPastBucklingAreReportedUnstableWithAWarning) {
   fs::remove_all(dir);
 }
 
+TEST(AncfdaeCli, ExecutableOptionsAreTakenAfterTheSubcommand) {
+  const fs::path out = fs::temp_directory_path() / "ancfdae_cli_threads";
+  fs::remove_all(out);
+  const test::CommandResult r =
+      test::RunExecutable("ancfdae", "run " + std::string(ANCFDAE_SOURCE_DIR) + "/examples/spring_damper.json --out " +
+                                         out.string() + " --threads 1");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  fs::remove_all(out);
+}
+
 TEST(AncfdaeCli, SolverFailureExitsThreeAfterWritingTheSummary) {
   const fs::path dir = Scratch("fail");
   WriteText(dir / "m.json", kSmall);

@@ -1,6 +1,8 @@
 // The pendulum executable: JSON keys, CSV columns, both integrator families, a forced failure
 // (exit 3 with the CSV rows so far kept) and bad options (exit 2).
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -80,6 +82,23 @@ TEST(PendulumExecutable, BadOptionsExitTwoNamingTheOption) {
     EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
     EXPECT_NE(r.err.find(c.fragment), std::string::npos) << c.args << " -> " << r.err;
   }
+}
+
+TEST(PendulumExecutable, CsvToStandardOutputIsTheCsvAlone) {
+  // "-" is standard output for every file option; stdout then carries that file alone (no human
+  // summary), every row as long as the header.
+  const test::CommandResult r = test::RunExecutable("pendulum", "--t-end 0.005 --output-dt 0.001 --csv -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string header, line;
+  ASSERT_TRUE(std::getline(lines, header));
+  EXPECT_EQ(header.rfind("t,tip_x,", 0), 0u) << header;
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), std::count(header.begin(), header.end(), ',')) << line;
+  }
+  EXPECT_EQ(rows, 6);
 }
 
 }  // namespace
