@@ -231,6 +231,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
                         {"stable", st.checked ? json(st.stable) : json()},
                         {"negative_eigenvalues", st.checked ? json(st.negative_eigenvalues) : json()},
                         {"lowest_omega2", st.checked ? json(st.lowest_omega2) : json()}};
+      if (!st.message.empty()) j["stability"]["message"] = st.message;
       if (st.checked && !st.stable) {
         std::cerr << "ancfdae: warning: the equilibrium is unstable (" << st.negative_eigenvalues
                   << " negative eigenvalues of the constrained tangent among the lowest " << ancf::kStabilityModes

@@ -291,13 +291,14 @@ int Run(Options& o) {
   if (human && !all_ok) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
   if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);
   if (!csv_path.empty()) {
-    std::string text = "elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion\n";
+    std::string text =
+        "elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion,growth_rate\n";
     for (const MeshRun& run : runs) {
       for (const ancf::Mode& m : run.result.modes) {
         ancf::CsvRow row;
         row << run.elements << ancf::ToString(beam.taper) << m.index << ancf::ToString(m.kind) << m.frequency_hz
             << m.omega_rad_s << m.energy_split.axial << m.energy_split.bending_y << m.energy_split.bending_z
-            << m.energy_split.torsion;
+            << m.energy_split.torsion << m.growth_rate;
         text += row.str();
       }
     }

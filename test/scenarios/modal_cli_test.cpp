@@ -40,8 +40,10 @@ TEST(ModalExecutable, OtherSupportsAndCsv) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.find("paper Table 1"), std::string::npos) << "no comparison for other supports";
   const std::string text = test::ReadFile(csv);
-  EXPECT_EQ(text.rfind("elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion\n", 0),
-            0u);
+  EXPECT_EQ(
+      text.rfind("elements,taper,index,kind,frequency_hz,omega_rad_s,axial,bending_y,bending_z,torsion,growth_rate\n",
+                 0),
+      0u);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 9);
   EXPECT_NE(text.find(",rigid,"), std::string::npos);
   std::filesystem::remove(csv);
