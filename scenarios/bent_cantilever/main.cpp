@@ -85,11 +85,7 @@ void AddOptions(CLI::App& app, Options& o) {
       ->type_name("P[,P...]");
   ancf::cli::AddFormulation(app, o.beam.formulation)->description("continuum or enhanced (default enhanced)");
   ancf::cli::AddTaper(app, o.beam.taper);
-  app.add_option("--load-steps", o.statics.load_steps, "[-] load increments (default 10)");
-  ancf::cli::AddMaxIterations(app, o.statics.max_iterations, "per load step");
-  ancf::cli::AddMaxSteps(app, o.statics.max_steps, "load-step attempts per run, bisections included");
-  ancf::cli::AddMaxSeconds(app, o.statics.max_seconds)
-      ->description("[s] wall-time limit of all runs together (default none)");
+  ancf::cli::AddRunsOptions(app, o.statics);
   app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", o.csv_path, "CSV results file, one row per run")->type_name("FILE");
   app.add_option("--vtk", o.vtk_dir,
@@ -187,9 +183,7 @@ nlohmann::json ToJson(const Options& o, const std::vector<LoadRun>& runs, const 
     j["runs"].push_back(run);
   }
   j["runs_requested"] = o.elements.size() * o.loads.size();
-  j["status"] = status;
-  j["reason"] = status == "failed" && failure ? nlohmann::json(failure->message) : nlohmann::json();
-  j["flag"] = status == "failed" && failure ? nlohmann::json(failure->flag) : nlohmann::json();
+  ancf::cli::SetOutcome(j, status, failure);
   return j;
 }
 
@@ -215,27 +209,17 @@ void PrintTable(const Options& o, const std::vector<LoadRun>& runs) {
   }
 }
 
-// CSV, one row per run, each flushed as soon as its run is done.
-class CsvOutput {
- public:
-  explicit CsvOutput(const std::string& path) : out_(path, "--csv") {
-    out_.Write("elements,load,tip_x,tip_y,tip_z,ux,uy,uz,newton_iterations,load_steps,seconds,status\n");
-  }
+// CSV, one row per run, written as soon as its run is done.
+constexpr const char* kCsvHeader =
+    "elements,load,tip_x,tip_y,tip_z,ux,uy,uz,newton_iterations,load_steps,seconds,status\n";
 
-  void Write(const LoadRun& r) {
-    if (!out_.is_open()) return;
-    ancf::CsvRow row;
-    row << r.elements << r.load << r.tip_position.x() << r.tip_position.y() << r.tip_position.z()
-        << r.tip_displacement.x() << r.tip_displacement.y() << r.tip_displacement.z() << r.newton_iterations
-        << r.load_steps << r.seconds << (r.report.ok() ? "converged" : "failed");
-    out_.Write(row.str());
-  }
-  // Closes the file, checking the close.
-  void Close() { out_.Close(); }
-
- private:
-  ancf::OutputStream out_;
-};
+std::string CsvRowOf(const LoadRun& r) {
+  ancf::CsvRow row;
+  row << r.elements << r.load << r.tip_position.x() << r.tip_position.y() << r.tip_position.z()
+      << r.tip_displacement.x() << r.tip_displacement.y() << r.tip_displacement.z() << r.newton_iterations
+      << r.load_steps << r.seconds << (r.report.ok() ? "converged" : "failed");
+  return row.str();
+}
 
 int Run(Options& o) {
   ancf::cli::ValidateMeshes(o.beam, o.elements);
@@ -244,39 +228,33 @@ int Run(Options& o) {
   ancf::Validate(o.statics);
   // Output paths before any work: a bad one is bad input, not a lost run.
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
-  CsvOutput csv(o.csv_path);
+  ancf::OutputStream csv(o.csv_path, "--csv");
+  csv.Write(kCsvHeader);
   if (!o.dump_path.empty()) {
     ancf::SaveModelFile(ModelOf(o, o.elements.front(), o.loads.front(), o.statics), o.dump_path);
   }
   // Runs; the CSV row and the JSON file after each, so that an interrupted invocation keeps the
   // runs done. The wall-time limit is shared: each run gets what is left of it.
+  // Run k: mesh k / loads, load k % loads.
   const std::size_t total = o.elements.size() * o.loads.size();
+  const auto elements = [&](std::size_t k) { return o.elements[k / o.loads.size()]; };
+  const auto load = [&](std::size_t k) { return o.loads[k % o.loads.size()]; };
   const bool progress = o.verbosity.progress();
-  const auto start = std::chrono::steady_clock::now();
   std::vector<LoadRun> runs;
-  std::optional<ancf::SolveReport> failure;  // the first failure
-  for (int n : o.elements) {
-    for (double p : o.loads) {
-      ancf::StaticSettings settings = o.statics;
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (auto limit = ancf::cli::RunsTimeLimit(elapsed, o.statics.max_seconds, runs.size(), total)) {
-        if (!failure) failure = std::move(limit);
-        break;
-      }
-      settings.max_seconds = o.statics.max_seconds - elapsed;
-      runs.push_back(Solve(o, n, p, settings));
-      if (!runs.back().report.ok() && !failure) {
-        failure = runs.back().report;
-        failure->message = std::to_string(n) + " elements, P = " + ancf::FormatNumber(p) + ": " + failure->message;
-      }
-      csv.Write(runs.back());
-      if (!o.json_path.empty() && o.json_path != "-" && runs.size() < total) {
-        ancf::cli::WriteJson(ToJson(o, runs, "running", failure), o.json_path);
-      }
-      if (progress) std::cerr << "\rbent_cantilever: " << runs.size() << "/" << total << " runs" << std::flush;
-    }
-    if (failure && failure->status == ancf::SolveReport::Status::kTimeLimit) break;
-  }
+  const std::optional<ancf::SolveReport> failure = ancf::cli::RunSequence(
+      total, o.statics,
+      [&](std::size_t k, const ancf::StaticSettings& settings) {
+        runs.push_back(Solve(o, elements(k), load(k), settings));
+        return runs.back().report;
+      },
+      [&](std::size_t k) { return std::to_string(elements(k)) + " elements, P = " + ancf::FormatNumber(load(k)); },
+      [&](std::size_t, const std::optional<ancf::SolveReport>& first) {
+        csv.Write(CsvRowOf(runs.back()));
+        if (!o.json_path.empty() && o.json_path != "-" && runs.size() < total) {
+          ancf::cli::WriteJson(ToJson(o, runs, "running", first), o.json_path);
+        }
+        if (progress) std::cerr << "\rbent_cantilever: " << runs.size() << "/" << total << " runs" << std::flush;
+      });
   csv.Close();
   if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
   if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path})) {

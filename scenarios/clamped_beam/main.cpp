@@ -227,37 +227,23 @@ nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<
     j["runs"].push_back(run);
   }
   j["runs_requested"] = o.elements.size();
-  j["status"] = status;
-  j["reason"] = status == "failed" && failure ? nlohmann::json(failure->message) : nlohmann::json();
-  j["flag"] = status == "failed" && failure ? nlohmann::json(failure->flag) : nlohmann::json();
+  ancf::cli::SetOutcome(j, status, failure);
   return j;
 }
 
 // CSV, one row per run, each flushed as soon as its run is done.
-class CsvOutput {
- public:
-  explicit CsvOutput(const std::string& path) : out_(path, "--csv") {
-    out_.Write(
-        "elements,dofs,tip_x,tip_y,tip_z,ux,uy,uz,rx,ry,rz,relative_error,newton_iterations,load_steps,seconds,"
-        "status\n");
-  }
+constexpr const char* kCsvHeader =
+    "elements,dofs,tip_x,tip_y,tip_z,ux,uy,uz,rx,ry,rz,relative_error,newton_iterations,load_steps,seconds,status\n";
 
-  void Write(const MeshRun& r) {
-    if (!out_.is_open()) return;
-    ancf::CsvRow row;
-    row << r.elements << r.dofs << r.tip_position.x() << r.tip_position.y() << r.tip_position.z()
-        << r.tip_displacement.x() << r.tip_displacement.y() << r.tip_displacement.z() << r.tip_rotation.x()
-        << r.tip_rotation.y() << r.tip_rotation.z()
-        << (std::isfinite(r.relative_error) ? ancf::FormatNumber(r.relative_error) : "") << r.newton_iterations
-        << r.load_steps << r.seconds << (r.report.ok() ? "converged" : "failed");
-    out_.Write(row.str());
-  }
-  // Closes the file, checking the close.
-  void Close() { out_.Close(); }
-
- private:
-  ancf::OutputStream out_;
-};
+std::string CsvRowOf(const MeshRun& r) {
+  ancf::CsvRow row;
+  row << r.elements << r.dofs << r.tip_position.x() << r.tip_position.y() << r.tip_position.z()
+      << r.tip_displacement.x() << r.tip_displacement.y() << r.tip_displacement.z() << r.tip_rotation.x()
+      << r.tip_rotation.y() << r.tip_rotation.z()
+      << (std::isfinite(r.relative_error) ? ancf::FormatNumber(r.relative_error) : "") << r.newton_iterations
+      << r.load_steps << r.seconds << (r.report.ok() ? "converged" : "failed");
+  return row.str();
+}
 
 // The options, with the tip loads' presence recorded by Run.
 void AddOptions(CLI::App& app, Options& o) {
@@ -275,11 +261,7 @@ void AddOptions(CLI::App& app, Options& o) {
   o.moment_option = ancf::cli::AddVector3(app, "--moment", o.moment, "N m", "follower moment at the tip");
   o.force_option = ancf::cli::AddVector3(app, "--force", o.force, "N", "dead force at the tip");
   o.gravity_option = ancf::cli::AddVector3(app, "--gravity", o.gravity, "m/s2", "gravitational acceleration");
-  app.add_option("--load-steps", o.statics.load_steps, "[-] load increments (default 10)");
-  ancf::cli::AddMaxIterations(app, o.statics.max_iterations, "per load step");
-  ancf::cli::AddMaxSteps(app, o.statics.max_steps, "load-step attempts per run, bisections included");
-  ancf::cli::AddMaxSeconds(app, o.statics.max_seconds)
-      ->description("[s] wall-time limit of all runs together (default none)");
+  ancf::cli::AddRunsOptions(app, o.statics);
   app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
   app.add_option("--csv", o.csv_path, "CSV results file, one row per run")->type_name("FILE");
   ancf::cli::AddVerbosity(app, o.verbosity);
@@ -304,34 +286,29 @@ int Run(Options& o) {
   ancf::Validate(o.statics);
   // Output paths before any work: a bad one is bad input, not a lost run.
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
-  CsvOutput csv(o.csv_path);
+  ancf::OutputStream csv(o.csv_path, "--csv");
+  csv.Write(kCsvHeader);
   if (!o.dump_path.empty()) ancf::SaveModelFile(ModelOf(o, o.elements.front(), o.statics), o.dump_path);
   const Reference ref = ComputeReference(o);
   // Runs; the CSV row and the JSON file after each, so that an interrupted invocation keeps
   // the runs done. The wall-time limit is shared: each run gets what is left of it.
   const bool progress = o.verbosity.progress();
-  const auto start = std::chrono::steady_clock::now();
   std::vector<MeshRun> runs;
-  std::optional<ancf::SolveReport> failure;  // the first failure
-  for (int n : o.elements) {
-    ancf::StaticSettings settings = o.statics;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (auto limit = ancf::cli::RunsTimeLimit(elapsed, o.statics.max_seconds, runs.size(), o.elements.size())) {
-      if (!failure) failure = std::move(limit);
-      break;
-    }
-    settings.max_seconds = o.statics.max_seconds - elapsed;
-    runs.push_back(Solve(o, n, ref, settings));
-    if (!runs.back().report.ok() && !failure) {
-      failure = runs.back().report;
-      failure->message = std::to_string(n) + " elements: " + failure->message;
-    }
-    csv.Write(runs.back());
-    if (!o.json_path.empty() && o.json_path != "-" && runs.size() < o.elements.size()) {
-      ancf::cli::WriteJson(ToJson(o, ref, runs, "running", failure), o.json_path);
-    }
-    if (progress) std::cerr << "\rclamped_beam: " << runs.size() << "/" << o.elements.size() << " runs" << std::flush;
-  }
+  const std::size_t total = o.elements.size();
+  const std::optional<ancf::SolveReport> failure = ancf::cli::RunSequence(
+      total, o.statics,
+      [&](std::size_t k, const ancf::StaticSettings& settings) {
+        runs.push_back(Solve(o, o.elements[k], ref, settings));
+        return runs.back().report;
+      },
+      [&](std::size_t k) { return std::to_string(o.elements[k]) + " elements"; },
+      [&](std::size_t, const std::optional<ancf::SolveReport>& first) {
+        csv.Write(CsvRowOf(runs.back()));
+        if (!o.json_path.empty() && o.json_path != "-" && runs.size() < total) {
+          ancf::cli::WriteJson(ToJson(o, ref, runs, "running", first), o.json_path);
+        }
+        if (progress) std::cerr << "\rclamped_beam: " << runs.size() << "/" << total << " runs" << std::flush;
+      });
   csv.Close();
   if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
   for (const MeshRun& r : runs) {

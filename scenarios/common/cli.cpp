@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -254,6 +256,79 @@ void ValidateMeshes(const TaperedBeamSpec& beam, const std::vector<int>& element
     spec.elements = n;
     Validate(spec);
   }
+}
+
+void AddTimeOptions(CLI::App& app, Analysis& a) {
+  AddNumber(app, "--t-end", a.dynamic.t_end, "s", "end time");
+  AddNumber(app, "--dt", a.alpha.dt, "s", "step of the built-in stepper");
+  AddNumber(app, "--output-dt", a.dynamic.output_dt, "s", "output interval");
+  AddNumber(app, "--rtol", a.ida.rtol, "", "IDA relative tolerance");
+}
+
+void AddRunsOptions(CLI::App& app, StaticSettings& statics) {
+  app.add_option("--load-steps", statics.load_steps, "[-] load increments (default 10)");
+  AddMaxIterations(app, statics.max_iterations, "per load step");
+  AddMaxSteps(app, statics.max_steps, "load-step attempts per run, bisections included");
+  AddMaxSeconds(app, statics.max_seconds)->description("[s] wall-time limit of all runs together (default none)");
+}
+
+void AddDynamicRunJson(nlohmann::json& j, const Analysis& a, const Trajectory& traj, double wall) {
+  if (a.integrator == Integrator::kIda) {
+    j["input"]["rtol"] = a.ida.rtol;
+  } else {
+    j["input"]["dt"] = a.alpha.dt;
+  }
+  j["stats"] = StatsJson(traj.stats);
+  j["stats"]["wall_seconds"] = wall;
+  SetOutcome(j, traj.report);
+}
+
+void PrintDynamicRun(std::ostream& out, const Trajectory& traj, double wall) {
+  out << "  status: " << (traj.report.ok() ? "success" : "failed") << " (" << traj.report.message << ")\n"
+      << "  steps " << traj.stats.steps << ", Newton iterations " << traj.stats.newton_iterations << ", wall time "
+      << std::setprecision(3) << wall << " s\n";
+}
+
+void CheckStepFitsRun(const Analysis& a) {
+  if (a.integrator != Integrator::kIda && a.alpha.dt > a.dynamic.t_end) {
+    throw std::invalid_argument("--dt = " + FormatNumber(a.alpha.dt) +
+                                " s: must not exceed --t-end = " + FormatNumber(a.dynamic.t_end) + " s");
+  }
+}
+
+std::optional<SolveReport> RunSequence(
+    std::size_t total, const StaticSettings& statics,
+    const std::function<SolveReport(std::size_t, const StaticSettings&)>& run,
+    const std::function<std::string(std::size_t)>& label,
+    const std::function<void(std::size_t, const std::optional<SolveReport>&)>& after) {
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<SolveReport> failure;
+  for (std::size_t k = 0; k < total; ++k) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (auto limit = RunsTimeLimit(elapsed, statics.max_seconds, k, total)) return failure ? failure : limit;
+    StaticSettings settings = statics;
+    settings.max_seconds = statics.max_seconds - elapsed;
+    const SolveReport report = run(k, settings);
+    if (!report.ok() && !failure) {
+      failure = report;
+      failure->message = label(k) + ": " + failure->message;
+    }
+    after(k, failure);
+  }
+  return failure;
+}
+
+void SetOutcome(nlohmann::json& j, const SolveReport& report) {
+  j["status"] = report.ok() ? "success" : "failed";
+  j["reason"] = report.ok() ? nlohmann::json() : nlohmann::json(report.message);
+  j["flag"] = report.flag;
+}
+
+void SetOutcome(nlohmann::json& j, const std::string& status, const std::optional<SolveReport>& failure) {
+  const bool failed = status == "failed" && failure;
+  j["status"] = status;
+  j["reason"] = failed ? nlohmann::json(failure->message) : nlohmann::json();
+  j["flag"] = failed ? nlohmann::json(failure->flag) : nlohmann::json();
 }
 
 std::optional<SolveReport> RunsTimeLimit(double elapsed, double max_seconds, std::size_t done, std::size_t total) {

@@ -6,6 +6,7 @@
 #include <functional>
 #include <initializer_list>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -14,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "engine/analysis/analysis.hpp"
 #include "engine/base/format.hpp"
 #include "engine/base/types.hpp"
 #include "engine/dynamics/trajectory.hpp"
@@ -80,6 +82,16 @@ CLI::Option* AddMaxIterations(CLI::App& app, int& value, const std::string& text
 void CheckOutputs(const std::vector<std::pair<std::string, std::string>>& files, const std::string& vtk_dir = "",
                   const std::string& vtk_option = "--vtk");
 
+// The time options of the dynamic scenarios: --t-end, --dt (the built-in stepper's), --output-dt
+// and --rtol (IDA's), into a.
+void AddTimeOptions(CLI::App& app, Analysis& a);
+// The bounds of a sequence of static runs: --load-steps, --max-iterations (per load step),
+// --max-steps (load-step attempts per run) and --max-seconds (all runs together), into statics.
+void AddRunsOptions(CLI::App& app, StaticSettings& statics);
+// Throws std::invalid_argument naming --dt and --t-end when the built-in stepper's step exceeds
+// the run (the engine's Validate names the model-file keys).
+void CheckStepFitsRun(const Analysis& a);
+
 // The integrator statistics as the JSON object "stats" of the dynamic summaries (pendulum,
 // ancfdae run): steps, residual_evaluations, jacobian_evaluations, newton_iterations,
 // error_test_failures, convergence_failures, last_step [s], last_order.
@@ -91,6 +103,26 @@ void ValidateMeshes(const TaperedBeamSpec& beam, const std::vector<int>& element
 // The failure of a run sequence whose wall-time limit max_seconds [s] (infinite: none) is used up
 // after elapsed [s] with done of total runs: status time limit, flag MAX_SECONDS; nothing before.
 std::optional<SolveReport> RunsTimeLimit(double elapsed, double max_seconds, std::size_t done, std::size_t total);
+// A sequence of total static runs sharing one wall-time limit, statics.max_seconds: run(k,
+// settings) solves case k with settings.max_seconds what is left of the limit and returns its
+// report; after(k, failure) follows each run with the first failure so far (its CSV row, the
+// JSON with status "running", progress). Returns the first failure, its message prefixed by
+// label(k) + ": ", or the limit used up before a run (RunsTimeLimit); nothing when all succeed.
+std::optional<SolveReport> RunSequence(
+    std::size_t total, const StaticSettings& statics,
+    const std::function<SolveReport(std::size_t, const StaticSettings&)>& run,
+    const std::function<std::string(std::size_t)>& label,
+    const std::function<void(std::size_t, const std::optional<SolveReport>&)>& after);
+// A dynamic run's part of its summary: input's rtol (IDA) or dt (the built-in stepper), stats
+// with wall_seconds [s], and the outcome (SetOutcome). And its two lines on out, "  status: ..."
+// and "  steps ..., Newton iterations ..., wall time ... s" (leaving out's precision at 3).
+void AddDynamicRunJson(nlohmann::json& j, const Analysis& a, const Trajectory& traj, double wall);
+void PrintDynamicRun(std::ostream& out, const Trajectory& traj, double wall);
+// The summary's status, reason and flag: of one run (status success or failed, the reason and
+// the solver's flag; the flag also on success), or of a sequence with its status (running,
+// success, failed) and first failure (reason and flag only when failed).
+void SetOutcome(nlohmann::json& j, const SolveReport& report);
+void SetOutcome(nlohmann::json& j, const std::string& status, const std::optional<SolveReport>& failure);
 
 // The beam part of a summary's "input": taper, formulation, length [m], a0, a1, b0, b1 [m], E [Pa],
 // nu, rho [kg/m3], and damping [s] when with_damping.

@@ -285,9 +285,7 @@ int Run(Options& o) {
     }
     j["paper_comparison"] = {{"scale", value(scale)}, {"rows", jrows}};
   }
-  j["status"] = all_ok ? "success" : "failed";
-  j["reason"] = all_ok ? nlohmann::json() : nlohmann::json(failure->message);
-  j["flag"] = all_ok ? nlohmann::json() : nlohmann::json(failure->flag);
+  ancf::cli::SetOutcome(j, all_ok ? "success" : "failed", failure);
   if (human && !all_ok) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
   if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);
   if (!csv_path.empty()) {

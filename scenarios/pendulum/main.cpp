@@ -66,10 +66,7 @@ void AddOptions(CLI::App& app, Options& o) {
   ancf::cli::AddMaterial(app, o.beam.material, true);
   ancf::cli::AddQuadrature(app, o.beam.quadrature);
   ancf::cli::AddVector3(app, "--gravity", o.gravity, "m/s2", "gravitational acceleration");
-  ancf::cli::AddNumber(app, "--t-end", a.dynamic.t_end, "s", "end time");
-  ancf::cli::AddNumber(app, "--output-dt", a.dynamic.output_dt, "s", "output interval");
-  ancf::cli::AddNumber(app, "--dt", a.alpha.dt, "s", "step of the built-in stepper");
-  ancf::cli::AddNumber(app, "--rtol", a.ida.rtol, "", "IDA relative tolerance");
+  ancf::cli::AddTimeOptions(app, a);
   ancf::cli::AddNumber(app, "--atol", o.atol, "",
                        "IDA absolute tolerance for every variable (default derived per class)");
   ancf::cli::AddNumber(app, "--min-step", a.ida.min_step, "s",
@@ -107,10 +104,7 @@ void Resolve(Options& o) {
   a.ida.atol = o.atol;
   if (o.max_iterations > 0)
     (a.integrator == ancf::Integrator::kIda ? a.ida.max_iterations : a.alpha.max_iterations) = o.max_iterations;
-  if (a.integrator != ancf::Integrator::kIda && a.alpha.dt > a.dynamic.t_end) {
-    throw std::invalid_argument("--dt = " + ancf::FormatNumber(a.alpha.dt) +
-                                " s: must not exceed --t-end = " + ancf::FormatNumber(a.dynamic.t_end) + " s");
-  }
+  ancf::cli::CheckStepFitsRun(a);
   ancf::Validate(o.beam);
   ancf::Validate(a);
 }
@@ -229,24 +223,18 @@ int Run(Options& o) {
     j["input"]["alpha"] = a.alpha.alpha;
     j["input"]["max_iterations"] = a.alpha.max_iterations;
   }
-  j["stats"] = ancf::cli::StatsJson(traj.stats);
-  j["stats"]["wall_seconds"] = wall;
   j["final"] = {{"t", last.t}, {"tip_position", Values(tip_final)}};
   j["energy_drift_relative"] = mgd > 0.0 ? drift / mgd : 0.0;
   j["max_constraint_violation"] = {{"position", phi_max}, {"velocity", phi_dot_max}};
   j["t_reached"] = traj.t_reached;
-  j["status"] = traj.report.ok() ? "success" : "failed";
-  j["reason"] = traj.report.ok() ? nlohmann::json() : nlohmann::json(traj.report.message);
+  ancf::cli::AddDynamicRunJson(j, a, traj, wall);
   j["message"] = traj.report.message;
-  j["flag"] = traj.report.flag;
   if (!o.json_path.empty()) ancf::cli::WriteJson(j, o.json_path);
   if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path})) {
     std::cout << "pendulum: " << name << ", " << beam.elements << " elements, taper " << ancf::ToString(beam.taper)
-              << ", E = " << beam.material.E << " Pa\n"
-              << "  status: " << j["status"].get<std::string>() << " (" << traj.report.message << ")\n"
-              << "  steps " << traj.stats.steps << ", Newton iterations " << traj.stats.newton_iterations
-              << ", wall time " << std::setprecision(3) << wall << " s\n"
-              << "  energy drift " << std::setprecision(3) << j["energy_drift_relative"].get<double>()
+              << ", E = " << beam.material.E << " Pa\n";
+    ancf::cli::PrintDynamicRun(std::cout, traj, wall);
+    std::cout << "  energy drift " << std::setprecision(3) << j["energy_drift_relative"].get<double>()
               << " of m g d = " << mgd << " J\n"
               << "  max |Phi| " << phi_max << " m, max |Phi_q v| " << phi_dot_max << " m/s\n"
               << "  tip at t = " << last.t << " s: (" << std::setprecision(6) << tip_final.x() << ", " << tip_final.y()

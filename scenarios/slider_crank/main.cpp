@@ -65,10 +65,7 @@ void AddOptions(CLI::App& app, Options& o) {
   ancf::cli::AddNumber(app, "--E", o.material.E, "Pa", "the rod's Young's modulus");
   ancf::cli::AddNumber(app, "--rho", o.material.rho, "kg/m3", "the rod's density");
   ancf::cli::AddNumber(app, "--omega", o.omega, "rad/s", "crank speed of the drive");
-  ancf::cli::AddNumber(app, "--t-end", a.dynamic.t_end, "s", "end time");
-  ancf::cli::AddNumber(app, "--dt", a.alpha.dt, "s", "step of the built-in stepper");
-  ancf::cli::AddNumber(app, "--output-dt", a.dynamic.output_dt, "s", "output interval");
-  ancf::cli::AddNumber(app, "--rtol", a.ida.rtol, "", "IDA relative tolerance");
+  ancf::cli::AddTimeOptions(app, a);
   app.add_option("--csv", o.csv_path, "CSV time series (one row per output time)")->type_name("FILE");
   app.add_option("--json", o.json_path, "JSON summary, - for stdout")->type_name("FILE|-");
   app.add_option("--vtk", o.vtk_dir, "ParaView output folder: slider_crank_<k>.vtu per output time and a .pvd")
@@ -164,10 +161,7 @@ int Run(Options& o) {
   ancf::Analysis& a = o.analysis;
   a.integrator = ancf::ParseIntegrator(o.integrator, "--integrator");
   ancf::RequireParameter(std::isfinite(o.omega) && o.omega > 0.0, "--omega", o.omega, "rad/s", "> 0");
-  if (a.integrator != ancf::Integrator::kIda && a.alpha.dt > a.dynamic.t_end) {
-    throw std::invalid_argument("--dt = " + ancf::FormatNumber(a.alpha.dt) +
-                                " s: must not exceed --t-end = " + ancf::FormatNumber(a.dynamic.t_end) + " s");
-  }
+  ancf::cli::CheckStepFitsRun(a);
   ancf::Validate(a);
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   const ancf::ModelFile file = ModelOf(o);
@@ -224,13 +218,7 @@ int Run(Options& o) {
       {"integrator", name}, {"elements", o.elements},   {"formulation", std::string(ancf::ToString(o.formulation))},
       {"E", o.material.E},  {"nu", o.material.nu},      {"rho", o.material.rho},
       {"omega", o.omega},   {"t_end", a.dynamic.t_end}, {"output_dt", a.dynamic.output_dt}};
-  if (a.integrator == ancf::Integrator::kIda) {
-    j["input"]["rtol"] = a.ida.rtol;
-  } else {
-    j["input"]["dt"] = a.alpha.dt;
-  }
-  j["stats"] = ancf::cli::StatsJson(traj.stats);
-  j["stats"]["wall_seconds"] = wall;
+  ancf::cli::AddDynamicRunJson(j, a, traj, wall);
   j["final"] = {{"t", last.t},
                 {"crank_angle", last.crank_angle},
                 {"rod_angle", last.rod_angle},
@@ -238,17 +226,12 @@ int Run(Options& o) {
                 {"midspan_deflection", last.deflection}};
   j["max_constraint_violation"] = phi_max;
   j["redundant_removed"] = built.redundant.size();
-  j["status"] = traj.report.ok() ? "success" : "failed";
-  j["reason"] = traj.report.ok() ? nlohmann::json() : nlohmann::json(traj.report.message);
-  j["flag"] = traj.report.flag;
   if (!o.json_path.empty()) ancf::cli::WriteJson(j, o.json_path);
   if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path}) && !o.verbosity.quiet) {
     std::cout << "slider_crank: " << name << ", " << o.elements << " " << ancf::ToString(o.formulation)
-              << " elements, E = " << o.material.E << " Pa, omega = " << o.omega << " rad/s\n"
-              << "  status: " << j["status"].get<std::string>() << " (" << traj.report.message << ")\n"
-              << "  steps " << traj.stats.steps << ", Newton iterations " << traj.stats.newton_iterations
-              << ", wall time " << std::setprecision(3) << wall << " s\n"
-              << "  at t = " << last.t << " s: crank " << std::setprecision(6) << last.crank_angle << " rad, rod "
+              << " elements, E = " << o.material.E << " Pa, omega = " << o.omega << " rad/s\n";
+    ancf::cli::PrintDynamicRun(std::cout, traj, wall);
+    std::cout << "  at t = " << last.t << " s: crank " << std::setprecision(6) << last.crank_angle << " rad, rod "
               << last.rod_angle << " rad, slider x " << last.slider_x << " m, midspan deflection " << last.deflection
               << " m\n"
               << "  max |Phi| " << std::setprecision(3) << phi_max << ", redundant equations removed "

@@ -64,10 +64,7 @@ void AddOptions(CLI::App& app, Options& o) {
   ancf::cli::AddFormulation(app, o.formulation)->description("continuum or enhanced (default enhanced)");
   ancf::cli::AddNumber(app, "--omega", o.omega, "rad/s", "final spin rate w_s");
   ancf::cli::AddNumber(app, "--spin-time", o.spin_time, "s", "duration T_s of the spin-up");
-  ancf::cli::AddNumber(app, "--t-end", a.dynamic.t_end, "s", "end time");
-  ancf::cli::AddNumber(app, "--dt", a.alpha.dt, "s", "step of the built-in stepper");
-  ancf::cli::AddNumber(app, "--output-dt", a.dynamic.output_dt, "s", "output interval");
-  ancf::cli::AddNumber(app, "--rtol", a.ida.rtol, "", "IDA relative tolerance");
+  ancf::cli::AddTimeOptions(app, a);
   ancf::cli::AddSection(app, o.section);
   ancf::cli::AddNumber(app, "--E", o.material.E, "Pa", "Young's modulus");
   ancf::cli::AddNumber(app, "--rho", o.material.rho, "kg/m3", "density");
@@ -142,10 +139,7 @@ int Run(Options& o) {
   a.integrator = ancf::ParseIntegrator(o.integrator, "--integrator");
   ancf::RequireParameter(std::isfinite(o.omega), "--omega", o.omega, "rad/s", "finite");
   ancf::RequireParameter(std::isfinite(o.spin_time) && o.spin_time > 0.0, "--spin-time", o.spin_time, "s", "> 0");
-  if (a.integrator != ancf::Integrator::kIda && a.alpha.dt > a.dynamic.t_end) {
-    throw std::invalid_argument("--dt = " + ancf::FormatNumber(a.alpha.dt) +
-                                " s: must not exceed --t-end = " + ancf::FormatNumber(a.dynamic.t_end) + " s");
-  }
+  ancf::cli::CheckStepFitsRun(a);
   ancf::Validate(a);
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   const ancf::ModelFile file = ModelOf(o);
@@ -210,27 +204,16 @@ int Run(Options& o) {
                 {"spin_time", o.spin_time},
                 {"t_end", a.dynamic.t_end},
                 {"output_dt", a.dynamic.output_dt}};
-  if (a.integrator == ancf::Integrator::kIda) {
-    j["input"]["rtol"] = a.ida.rtol;
-  } else {
-    j["input"]["dt"] = a.alpha.dt;
-  }
-  j["stats"] = ancf::cli::StatsJson(traj.stats);
-  j["stats"]["wall_seconds"] = wall;
+  ancf::cli::AddDynamicRunJson(j, a, traj, wall);
   j["final"] = {
       {"t", last.t}, {"hub_angle", last.hub_angle}, {"tip_axial", last.axial}, {"tip_transverse", last.transverse}};
   j["max_abs_tip_transverse"] = max_transverse;
-  j["status"] = traj.report.ok() ? "success" : "failed";
-  j["reason"] = traj.report.ok() ? nlohmann::json() : nlohmann::json(traj.report.message);
-  j["flag"] = traj.report.flag;
   if (!o.json_path.empty()) ancf::cli::WriteJson(j, o.json_path);
   if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path}) && !o.verbosity.quiet) {
     std::cout << "spin_up: " << name << ", " << o.elements << " " << ancf::ToString(o.formulation)
-              << " elements, spun up to " << o.omega << " rad/s in " << o.spin_time << " s\n"
-              << "  status: " << j["status"].get<std::string>() << " (" << traj.report.message << ")\n"
-              << "  steps " << traj.stats.steps << ", Newton iterations " << traj.stats.newton_iterations
-              << ", wall time " << std::setprecision(3) << wall << " s\n"
-              << "  at t = " << last.t << " s: hub angle " << std::setprecision(6) << last.hub_angle
+              << " elements, spun up to " << o.omega << " rad/s in " << o.spin_time << " s\n";
+    ancf::cli::PrintDynamicRun(std::cout, traj, wall);
+    std::cout << "  at t = " << last.t << " s: hub angle " << std::setprecision(6) << last.hub_angle
               << " rad, tip axial " << last.axial << " m, transverse " << last.transverse << " m (max |transverse| "
               << max_transverse << " m)\n";
   }

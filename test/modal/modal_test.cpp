@@ -214,21 +214,34 @@ TEST(ModalSolvers, DenseAndSparseAgreeOnA64ElementBeam) {
       << ToString(free.modes[6].kind);
 }
 
-// First bending frequency of the simply supported beam under a tip axial force (tension > 0).
-double PrestressedFirstBending(double axial_force) {
+// Euler's load pi^2 E I / L^2 of the uniform beam (L = 1 m) [N].
+const double kEulerLoad = std::numbers::pi * std::numbers::pi * kE * std::pow(kSide, 4) / 12.0;
+
+// The simply supported 20-element beam under a tip axial force [N] (tension > 0).
+Model LoadedColumn(double axial_force) {
   Model model = UniformBeam(20, "simply");
   model.AddNodalForce({model.num_nodes() - 1, Vec3(axial_force, 0.0, 0.0), {}});
+  return model;
+}
+
+// Its 4 lowest modes about the static equilibrium under the force.
+ModalResult PrestressedModes(double axial_force) {
+  const Model model = LoadedColumn(axial_force);
   const Assembly assembly(model);
   const StaticResult eq = SolveStatics(assembly);
   EXPECT_TRUE(eq.report.ok()) << eq.report.message;
   ModalSettings settings;
   settings.modes = 4;
   const ModalResult r = ComputeModes(assembly, eq.q, eq.lambda, settings);
-  return GroupModes(r).bending.at(0);
+  EXPECT_TRUE(r.report.ok()) << r.report.message;
+  return r;
 }
 
+// The first bending frequency among them [Hz].
+double PrestressedFirstBending(double axial_force) { return GroupModes(PrestressedModes(axial_force)).bending.at(0); }
+
 TEST(ModalPrestress, TensionStiffensAndCompressionApproachesEulerBuckling) {
-  const double P_cr = std::numbers::pi * std::numbers::pi * kE * std::pow(kSide, 4) / 12.0;  // L = 1 m
+  const double P_cr = kEulerLoad;
   const double f0 = PrestressedFirstBending(0.0);
   EXPECT_GT(PrestressedFirstBending(0.5 * P_cr), f0 * 1.1);
   // f^2 = f0^2 (1 - P / P_cr) for a pinned-pinned beam: the buckling load from two points.
@@ -246,19 +259,11 @@ TEST(ModalPrestress, PastEulerBucklingTheFirstPairIsUnstable) {
   // as kind unstable, with the growth rate sqrt(-omega^2) and a negative frequency (ANSYS's
   // convention), the modes ordered by omega^2. P_cr is this mesh's own, from f^2 at P = 0 and
   // at 0.5 P_Euler, so the growth rate is predicted to the mesh's accuracy (1e-2).
-  const double P_euler = std::numbers::pi * std::numbers::pi * kE * std::pow(kSide, 4) / 12.0;  // L = 1 m
-  const double f0 = PrestressedFirstBending(0.0), f_half = PrestressedFirstBending(-0.5 * P_euler);
-  const double P_cr = 0.5 * P_euler / (1.0 - (f_half * f_half) / (f0 * f0));
-  const double P = 1.2 * P_euler;
-  Model model = UniformBeam(20, "simply");
-  model.AddNodalForce({model.num_nodes() - 1, Vec3(-P, 0.0, 0.0), {}});
-  const Assembly assembly(model);
-  const StaticResult eq = SolveStatics(assembly);
-  ASSERT_TRUE(eq.report.ok()) << eq.report.message;
-  ModalSettings settings;
-  settings.modes = 4;
-  const ModalResult r = ComputeModes(assembly, eq.q, eq.lambda, settings);
-  ASSERT_TRUE(r.report.ok()) << r.report.message;
+  const double f0 = PrestressedFirstBending(0.0), f_half = PrestressedFirstBending(-0.5 * kEulerLoad);
+  const double P_cr = 0.5 * kEulerLoad / (1.0 - (f_half * f_half) / (f0 * f0));
+  const double P = 1.2 * kEulerLoad;
+  const ModalResult r = PrestressedModes(-P);
+  ASSERT_EQ(r.modes.size(), 4u);
   const double expected = 2.0 * std::numbers::pi * f0 * std::sqrt(P / P_cr - 1.0);
   for (int k = 0; k < 2; ++k) {
     const Mode& m = r.modes[static_cast<std::size_t>(k)];
@@ -276,10 +281,8 @@ TEST(StaticStability, ThePinnedColumnIsStableBelowBucklingAndUnstablePastIt) {
   // at 1.2 P_Euler with the bending pair (y and z on the square section) as its two negative
   // eigenvalues; in tension the lowest omega^2 rises. The check is what RunAnalysis runs after
   // every converged static analysis.
-  const double P_euler = std::numbers::pi * std::numbers::pi * kE * std::pow(kSide, 4) / 12.0;  // L = 1 m
   const auto stability = [&](double axial_force) {
-    Model model = UniformBeam(20, "simply");
-    model.AddNodalForce({model.num_nodes() - 1, Vec3(axial_force, 0.0, 0.0), {}});
+    const Model model = LoadedColumn(axial_force);
     const Assembly assembly(model);
     Analysis analysis;
     analysis.type = AnalysisType::kStatic;
@@ -288,8 +291,8 @@ TEST(StaticStability, ThePinnedColumnIsStableBelowBucklingAndUnstablePastIt) {
     EXPECT_TRUE(r.stability.checked) << r.stability.message;
     return r.stability;
   };
-  const Stability below = stability(-0.5 * P_euler), past = stability(-1.2 * P_euler);
-  const Stability tension = stability(0.5 * P_euler), unloaded = stability(0.0);
+  const Stability below = stability(-0.5 * kEulerLoad), past = stability(-1.2 * kEulerLoad);
+  const Stability tension = stability(0.5 * kEulerLoad), unloaded = stability(0.0);
   EXPECT_TRUE(below.stable);
   EXPECT_EQ(below.negative_eigenvalues, 0);
   EXPECT_FALSE(past.stable);

@@ -118,34 +118,36 @@ TEST(CurvedBeam, QuarterCircleUnderATipLoadFollowsCastigliano) {
   }
 }
 
+// The key of the InvalidParameter that building spec throws, "(none)" when it builds.
+std::string KeyOf(const TaperedBeamSpec& spec) {
+  try {
+    Model model;
+    model.AddTaperedBeam(spec);
+  } catch (const InvalidParameter& e) {
+    return e.key();
+  }
+  return "(none)";
+}
+
 TEST(CurvedBeam, BadArcsNameTheirKey) {
-  const auto key_of = [](TaperedBeamSpec spec) {
-    try {
-      Model model;
-      model.AddTaperedBeam(spec);
-    } catch (const InvalidParameter& e) {
-      return e.key();
-    }
-    return std::string("(none)");
-  };
   TaperedBeamSpec spec = QuarterCircle(1.0, 4, {0.01, 0.01, 0.01, 0.01});
   spec.shape.radius = 0.0;
-  EXPECT_EQ(key_of(spec), "shape.radius");
+  EXPECT_EQ(KeyOf(spec), "shape.radius");
   spec = QuarterCircle(1.0, 4, {0.01, 0.01, 0.01, 0.01});
   spec.shape.angle = 7.0;
-  EXPECT_EQ(key_of(spec), "shape.angle");
+  EXPECT_EQ(KeyOf(spec), "shape.angle");
   spec = QuarterCircle(1.0, 4, {0.01, 0.01, 0.01, 0.01});
   spec.shape.normal = Vec3(0.0, 1.0, 1.0);
-  EXPECT_EQ(key_of(spec), "shape.normal");
+  EXPECT_EQ(KeyOf(spec), "shape.normal");
   spec = QuarterCircle(0.004, 4, {0.01, 0.01, 0.01, 0.01});
-  EXPECT_EQ(key_of(spec), "shape.radius");  // smaller than the section
+  EXPECT_EQ(KeyOf(spec), "shape.radius");  // smaller than the section
   // A closed ring: at least 3 elements, and no taper (its ends meet at one node).
   spec = QuarterCircle(1.0, 2, {0.01, 0.01, 0.01, 0.01});
   spec.shape.angle = 2.0 * kPi;
-  EXPECT_EQ(key_of(spec), "elements");
+  EXPECT_EQ(KeyOf(spec), "elements");
   spec = QuarterCircle(1.0, 8, {0.01, 0.02, 0.01, 0.01});
   spec.shape.angle = 2.0 * kPi;
-  EXPECT_EQ(key_of(spec), "section");
+  EXPECT_EQ(KeyOf(spec), "section");
 }
 
 TEST(CurvedBeam, FreeRingInPlaneModesFollowTheThinRingClosedForm) {
@@ -317,43 +319,34 @@ TEST(CurvedBeam, HelixEnergyIsUnchangedByARigidRotation) {
 }
 
 TEST(CurvedBeam, BadCurvesNameTheirKey) {
-  const auto key_of = [](const TaperedBeamSpec& spec) {
-    try {
-      Model model;
-      model.AddTaperedBeam(spec);
-    } catch (const InvalidParameter& e) {
-      return e.key();
-    }
-    return std::string("(none)");
-  };
-  EXPECT_EQ(key_of(Helix(6, kPi)), "(none)");
+  EXPECT_EQ(KeyOf(Helix(6, kPi)), "(none)");
   TaperedBeamSpec spec = Helix(6, kPi);
   spec.shape.positions[3] = spec.shape.positions[2];
-  EXPECT_EQ(key_of(spec), "shape.positions[3]");  // coincident points
+  EXPECT_EQ(KeyOf(spec), "shape.positions[3]");  // coincident points
   spec = Helix(6, kPi);
   spec.shape.tangents[4] *= -1.0;
-  EXPECT_EQ(key_of(spec), "shape.tangents[4]");  // a tangent that reverses
+  EXPECT_EQ(KeyOf(spec), "shape.tangents[4]");  // a tangent that reverses
   spec = Helix(6, kPi);
   spec.shape.tangents.pop_back();
-  EXPECT_EQ(key_of(spec), "shape.tangents");  // not one per point
+  EXPECT_EQ(KeyOf(spec), "shape.tangents");  // not one per point
   spec = Helix(6, kPi);
   spec.shape.tangents.clear();
   spec.shape.positions[3] = spec.shape.positions[1];  // the spline through them turns back
   spec.shape.positions[3].z() += 1e-3;
-  EXPECT_EQ(key_of(spec), "shape.positions[2]");
+  EXPECT_EQ(KeyOf(spec), "shape.positions[2]");
   spec = Helix(6, kPi);
   spec.elements = 5;
-  EXPECT_EQ(key_of(spec), "elements");
+  EXPECT_EQ(KeyOf(spec), "elements");
   spec = Helix(6, kPi);
   spec.section = {0.9, 0.9, 2.2, 2.2};  // deeper than the curvature radius 1.04 allows
-  EXPECT_EQ(key_of(spec), "shape");
+  EXPECT_EQ(KeyOf(spec), "shape");
   spec = Helix(6, kPi);
   spec.shape.y_axes.assign(7, Vec3::UnitX());
   spec.shape.y_axes[0] = spec.shape.tangents[0];
-  EXPECT_EQ(key_of(spec), "shape.y_axes[0]");
+  EXPECT_EQ(KeyOf(spec), "shape.y_axes[0]");
   spec = Helix(6, kPi);
   spec.y_axis = spec.shape.tangents[0];
-  EXPECT_EQ(key_of(spec), "y_axis");
+  EXPECT_EQ(KeyOf(spec), "y_axis");
 }
 
 TEST(CurvedBeam, QuarterCircleSwingsAlikeWithBothIntegratorsAndKeepsItsEnergy) {
