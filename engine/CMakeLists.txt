@@ -4,6 +4,7 @@ add_library(ancfdae_engine
   base/format.cpp
   base/errors.cpp
   base/names.cpp
+  base/stop.cpp
   linalg/pattern.cpp
   linalg/klu_solver.cpp
   linalg/kkt_system.cpp

@@ -28,6 +28,7 @@ add_executable(ancfdae_tests
   scenarios/modal_cli_test.cpp
   scenarios/vtk_output_test.cpp
   scenarios/determinism_test.cpp
+  scenarios/interruption_test.cpp
   scenarios/golden_output_test.cpp
   dynamics/generalized_alpha_test.cpp
   dynamics/ggl_residual_test.cpp
@@ -37,6 +38,7 @@ add_executable(ancfdae_tests
   dynamics/integrator_crosscheck_test.cpp
   modal/modal_test.cpp
   analysis/analysis_test.cpp
+  analysis/stop_test.cpp
   io/model_file_test.cpp
   io/output_file_test.cpp
   io/model_file_fuzz_test.cpp

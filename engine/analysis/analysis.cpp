@@ -99,6 +99,13 @@ AnalysisResult RunAnalysis(const Assembly& assembly, const Analysis& a, const Sa
         q = result.statics.q;
         lambda = result.statics.lambda;
       }
+      // The wall-time limit and the stop request between the prestress and the eigen solve (which
+      // is not interrupted once begun).
+      const Deadline deadline(a.statics.max_seconds, a.statics.started);
+      if (const StopCause cause = deadline.Check(); cause != StopCause::kNone) {
+        result.modes.report = StoppedReport(deadline, cause, "modal analysis not begun: ", "");
+        break;
+      }
       result.modes = ComputeModes(assembly, q, lambda, a.modal);
       break;
     }

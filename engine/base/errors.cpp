@@ -1,7 +1,10 @@
 // Parameter checks (see errors.hpp).
 #include "engine/base/errors.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
 
 #include "engine/base/format.hpp"
 
@@ -21,6 +24,24 @@ void RequireLabelled(bool ok, std::string_view label, std::string_view key, doub
   }
   message += ": must be ";
   message += requirement;
+  throw InvalidParameter(std::string(key), message);
+}
+
+void RequireDenseFits(std::string_view key, long long n, int matrices, std::string_view what,
+                      std::string_view alternative) {
+  const double bytes = static_cast<double>(matrices) * static_cast<double>(n) * static_cast<double>(n) * 8.0;
+  const long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page_size <= 0) return;  // unknown: let the allocation decide
+  const double memory = static_cast<double>(pages) * static_cast<double>(page_size);
+  if (bytes <= memory) return;
+  char amounts[64];
+  std::snprintf(amounts, sizeof amounts, "%.3g GB, more than the %.3g GB", bytes / 1e9, memory / 1e9);
+  const std::string size = std::to_string(n) + " x " + std::to_string(n);
+  std::string message(key);
+  message += " = dense: " + std::string(what) + " as " +
+             (matrices == 1 ? "a dense " + size + " matrix needs "
+                            : std::to_string(matrices) + " dense " + size + " matrices needs ") +
+             amounts + " of memory of this machine; use " + std::string(alternative);
   throw InvalidParameter(std::string(key), message);
 }
 

@@ -34,6 +34,13 @@ void RequireLabelled(bool ok, std::string_view label, std::string_view key, doub
 // The same for an integer parameter.
 void RequireCount(bool ok, std::string_view key, long long value, std::string_view requirement);
 
+// Throws InvalidParameter(key, "<key> = dense: <what> as a dense n x n matrix needs X GB, more
+// than the Y GB of memory of this machine; use <alternative>") when `matrices` dense n x n
+// matrices do not fit in its physical memory: a request that cannot succeed is bad input,
+// refused before any allocation.
+void RequireDenseFits(std::string_view key, long long n, int matrices, std::string_view what,
+                      std::string_view alternative);
+
 // Runs check; an InvalidParameter it throws gets "<object>." in front of its key (its message is
 // kept), so a nested object's keys read as the enclosing object's ("section" + "a0").
 void WithinObject(std::string_view object, const std::function<void()>& check);

@@ -376,7 +376,7 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   Validate(settings);
   const Model& model = assembly.model();
   const Coefficients c = MakeCoefficients(settings);
-  const auto clock_start = std::chrono::steady_clock::now();
+  const Deadline deadline(dyn.max_seconds, dyn.started);
 
   // Consistent initial state at t0 (a_0 = qdd_0).
   const Eigen::VectorXd q_start = dyn.q0.size() != 0 ? dyn.q0 : model.reference();
@@ -401,11 +401,10 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   trajectory.stats.last_order = 2;
   trajectory.t_reached = dyn.t0;
   // The first sample, before anything can fail.
-  const std::vector<double> output_times = OutputTimes(dyn);
-  trajectory.samples.reserve(output_times.size() + 1);
+  const OutputTimes output_times(dyn);
+  if (dyn.keep_samples) trajectory.samples.reserve(static_cast<std::size_t>(output_times.size()) + 1);
   const auto emit = [&](double t) {
-    trajectory.samples.push_back(MakeSample(assembly, t, ws.q_n, ws.v_n, ws.lambda_n));
-    if (on_sample) on_sample(trajectory.samples.back());
+    trajectory.Add(MakeSample(assembly, t, ws.q_n, ws.v_n, ws.lambda_n), dyn.keep_samples, on_sample);
   };
   emit(dyn.t0);
   if (!ws.eom.Evaluate(Instant{dyn.t0, 1.0}, ws.q_n, ws.v_n)) {
@@ -425,16 +424,14 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   const double h_min = std::ldexp(settings.dt, -settings.max_halvings);
   int successes = 0;
   IntegratorStats& stats = trajectory.stats;
-  for (double t_out : output_times) {
+  for (long k = 0; k < output_times.size(); ++k) {
+    const double t_out = output_times[k];
     while (t < t_out) {
-      // Wall-time and step-count bounds.
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-      if (elapsed > dyn.max_seconds) {
-        Fail(trajectory, t,
-             {SolveReport::Status::kTimeLimit,
-              "wall-time limit max_seconds = " + FormatNumber(dyn.max_seconds) +
-                  " s reached at t = " + FormatNumber(t) + " s after " + std::to_string(stats.steps) + " steps",
-              "MAX_SECONDS"});
+      // The stop request, the wall-time and step-count bounds.
+      if (const StopCause cause = deadline.Check(); cause != StopCause::kNone) {
+        const SolveReport stopped = StoppedReport(
+            deadline, cause, "", " at t = " + FormatNumber(t) + " s after " + std::to_string(stats.steps) + " steps");
+        Fail(trajectory, t, {stopped.status, stopped.message, stopped.flag});
         return trajectory;
       }
       if (stats.steps >= dyn.max_steps) {

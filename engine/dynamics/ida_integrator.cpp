@@ -38,20 +38,21 @@ struct IdaProblem {
   std::vector<double> values;  // Jacobian values in ggl.pattern() order
   bool dense = false;
   std::string last_error;
-  // Wall-time bound: the residual callback ends the run (returns -1) once it has passed.
-  std::chrono::steady_clock::time_point start;
-  double max_seconds = std::numeric_limits<double>::infinity();  // [s]
-  bool out_of_time = false;
+  // The wall-time bound and the stop request: the residual callback ends the run (returns -1)
+  // once one has come, and records why.
+  Deadline deadline;
+  StopCause stopped = StopCause::kNone;
 
-  explicit IdaProblem(const Assembly& a) : ggl(a), values(static_cast<std::size_t>(ggl.pattern().nnz())) {}
+  IdaProblem(const Assembly& a, const Deadline& d)
+      : ggl(a), values(static_cast<std::size_t>(ggl.pattern().nnz())), deadline(d) {}
 };
 
 // The callbacks never throw (docs/reliability.md, section 5): anything unexpected is fatal (-1) for IDA.
 int ResidualCallback(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r, void* data) {
   try {
     auto* p = static_cast<IdaProblem*>(data);
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - p->start).count() > p->max_seconds) {
-      p->out_of_time = true;
+    if (const StopCause cause = p->deadline.Check(); cause != StopCause::kNone) {
+      p->stopped = cause;
       return -1;
     }
     return p->ggl.Residual(t, sundials::AsEigen(y), sundials::AsEigen(yp), sundials::AsEigen(r)) ? 0 : 1;
@@ -165,7 +166,15 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   const Model& model = assembly.model();
   const int n = assembly.num_q(), m = assembly.num_lambda();
   Validate(dyn, n);
-  const auto start = std::chrono::steady_clock::now();
+  const Deadline deadline(dyn.max_seconds, dyn.started);
+  // The GGL system has 2 (n + m) unknowns; a dense Jacobian of them must fit (checked first).
+  const bool dense =
+      settings.linear_solver == IdaSettings::LinearSolver::kDense ||
+      (settings.linear_solver == IdaSettings::LinearSolver::kAuto && 2 * (n + m) <= settings.dense_threshold);
+  if (dense) {
+    RequireDenseFits("linear_solver", 2 * (n + m), 1, "the GGL Jacobian",
+                     "klu (--linear-solver klu; linear_solver: \"klu\" in a model file)");
+  }
 
   // Consistent initial values: y = [q, v, lambda, mu = 0], y' = [v, a, 0, 0].
   const Eigen::VectorXd q0 = dyn.q0.size() ? dyn.q0 : model.reference();
@@ -175,12 +184,9 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   StartCorrection correction;
   const State s0 = ConsistentState(assembly, dyn.t0, q0, v0, start_settings, &correction);
 
-  IdaProblem problem(assembly);
-  problem.start = start;
-  problem.max_seconds = dyn.max_seconds;
+  IdaProblem problem(assembly, deadline);
   const int N = problem.ggl.size();
-  problem.dense = settings.linear_solver == IdaSettings::LinearSolver::kDense ||
-                  (settings.linear_solver == IdaSettings::LinearSolver::kAuto && N <= settings.dense_threshold);
+  problem.dense = dense;
 
   sundials::Context ctx;
   sundials::Vector y = sundials::MakeVector(N, ctx), yp = sundials::MakeVector(N, ctx);
@@ -279,8 +285,8 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   sundials::Vector y_interp = sundials::MakeVector(N, ctx);
   auto emit = [&](double t, N_Vector state) {
     const auto ye = sundials::AsEigen(state);
-    traj.samples.push_back(MakeSample(assembly, t, ye.segment(0, n), ye.segment(n, n), ye.segment(2 * n, m)));
-    if (on_sample) on_sample(traj.samples.back());
+    traj.Add(MakeSample(assembly, t, ye.segment(0, n), ye.segment(n, n), ye.segment(2 * n, m)), dyn.keep_samples,
+             on_sample);
     traj.t_reached = t;
   };
   emit(dyn.t0, y.get());
@@ -289,8 +295,8 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   // one internal step per call; the output times it passed are interpolated (IDAGetDky into a
   // separate vector), then the step itself is sampled. Before each call IDA's step limit is set
   // to what is left of dyn.max_steps, so the bound holds over the whole run.
-  const std::vector<double> outputs = OutputTimes(dyn);
-  std::size_t next = 0;
+  const OutputTimes outputs(dyn);
+  long next = 0;
   int flag = IDA_SUCCESS;
   double t = dyn.t0;
   long steps = 0;
@@ -317,8 +323,8 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
       flag = IDA_TOO_MUCH_WORK;
       break;
     }
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > dyn.max_seconds) {
-      problem.out_of_time = true;
+    if (const StopCause cause = deadline.Check(); cause != StopCause::kNone) {
+      problem.stopped = cause;
       break;
     }
   }
@@ -344,11 +350,10 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   IDAGetCurrentTime(ida.get(), &t_fail);
   const std::string where =
       " at t = " + FormatNumber(t_fail) + " s (last output t = " + FormatNumber(traj.t_reached) + " s)";
-  if (problem.out_of_time) {
-    traj.report.status = SolveReport::Status::kTimeLimit;
-    traj.report.flag = "MAX_SECONDS";
-    traj.report.message = "IDA failed" + where + ": wall-time limit max_seconds = " + FormatNumber(dyn.max_seconds) +
-                          " s reached after " + std::to_string(nst) + " steps";
+  if (problem.stopped != StopCause::kNone) {
+    traj.report = StoppedReport(deadline, problem.stopped, "IDA stopped" + where + ": ",
+                                " after " + std::to_string(nst) + " steps");
+    traj.report.iterations = nni;
   } else if (flag == IDA_TOO_MUCH_WORK) {
     traj.report.status = SolveReport::Status::kStepLimit;
     traj.report.flag = FlagName(flag);

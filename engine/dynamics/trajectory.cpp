@@ -47,17 +47,22 @@ void RequireResolvable(const DynamicSettings& s, double dt, const std::string& k
   }
 }
 
-std::vector<double> OutputTimes(const DynamicSettings& s) {
-  std::vector<double> times;
-  // Times are computed as t0 + k dt (no accumulated round-off); one closer than dt / 1e6 to
-  // t_end is merged with it.
-  for (long k = 1;; ++k) {
-    const double t = s.t0 + k * s.output_dt;
-    if (t >= s.t_end - 1e-6 * s.output_dt) break;
-    times.push_back(t);
-  }
-  times.push_back(s.t_end);
-  return times;
+OutputTimes::OutputTimes(const DynamicSettings& s) : t0_(s.t0), t_end_(s.t_end), dt_(s.output_dt) {
+  // k = 1 .. k_last with t0 + k dt < t_end - 1e-6 dt, then t_end: k_last estimated, then moved
+  // onto the exact test (Validate bounds the count, so the estimate fits a long).
+  const double limit = s.t_end - 1e-6 * s.output_dt;
+  const auto below = [&](long k) { return s.t0 + static_cast<double>(k) * s.output_dt < limit; };
+  long k = std::max(0L, static_cast<long>(std::ceil((limit - s.t0) / s.output_dt)) - 1);
+  while (k > 0 && !below(k)) --k;
+  while (below(k + 1)) ++k;
+  count_ = k + 1;
+}
+
+void Trajectory::Add(Sample s, bool keep_all, const std::function<void(const Sample&)>& on_sample) {
+  if (!keep_all) samples.clear();
+  samples.push_back(std::move(s));
+  ++sample_count;
+  if (on_sample) on_sample(samples.back());
 }
 
 Sample MakeSample(const Assembly& assembly, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,

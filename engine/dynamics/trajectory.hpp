@@ -12,6 +12,7 @@
 
 #include "engine/assembly/assembly.hpp"
 #include "engine/base/solve_report.hpp"
+#include "engine/base/stop.hpp"
 
 namespace ancf {
 
@@ -55,10 +56,16 @@ struct StartCorrection {
 
 struct Trajectory {
   StartCorrection start;
-  std::vector<Sample> samples;  // at t0 and each output time reached
+  // At t0 and each output time reached: all of them, or only the last one when the settings do
+  // not keep samples.
+  std::vector<Sample> samples;
+  long sample_count = 0;  // samples produced (passed to on_sample)
   IntegratorStats stats;
   SolveReport report;
   double t_reached = 0.0;  // last time with a valid state [s]
+
+  // Adds s (keeping only it unless keep_all) and passes it to on_sample.
+  void Add(Sample s, bool keep_all, const std::function<void(const Sample&)>& on_sample);
 };
 
 // Called with each sample as soon as it exists (progress, streaming output); may be empty.
@@ -74,20 +81,37 @@ struct DynamicSettings {
   // A start that violates a constraint by more than kStartTolerance: move it to the nearest
   // consistent configuration (true) or reject it as bad input (false).
   bool assemble = false;
-  // Bounds of the run, both enforced by both integrators: the wall time [s] (checked between
-  // steps, default none) and the number of time steps over the whole run [-] (default 1e7).
-  // Reaching either ends the run as a failure (flags MAX_SECONDS; MAX_STEPS, IDA_TOO_MUCH_WORK
-  // for IDA) with the samples so far kept.
+  // Bounds of the run, both enforced by both integrators: the wall time [s] (default none),
+  // counted from started (default: the integrator's own start; an executable gives its own
+  // start so that the model build counts) and checked between steps with the stop request
+  // (engine/base/stop.hpp), and the number of time steps over the whole run [-] (default 1e7).
+  // Reaching one ends the run as a failure (flags MAX_SECONDS, INTERRUPTED; MAX_STEPS,
+  // IDA_TOO_MUCH_WORK for IDA) with the samples so far kept.
   double max_seconds = std::numeric_limits<double>::infinity();
+  Clock::time_point started{};
   long max_steps = 10000000;
+  // Whether the Trajectory keeps every sample (true) or only the last one (false: a long run
+  // whose samples go to on_sample as they come, written by the caller, holds no history).
+  bool keep_samples = true;
 };
 
 // Throws InvalidParameter naming a setting out of range, and std::invalid_argument when q0 or v0
 // is given without num_q finite values (num_q < 0: their sizes are not checked).
 void Validate(const DynamicSettings& settings, int num_q = -1);
 
-// Output times t0 + k output_dt up to t_end (t_end always included, last interval may be short).
-std::vector<double> OutputTimes(const DynamicSettings& settings);
+// The output times t0 + k output_dt (k = 1, 2, ...) below t_end, then t_end itself (the last
+// interval may be short; a time closer than 1e-6 output_dt to t_end is merged with it),
+// computed one by one: none is stored.
+class OutputTimes {
+ public:
+  explicit OutputTimes(const DynamicSettings& settings);
+  long size() const { return count_; }
+  double operator[](long k) const { return k + 1 < count_ ? t0_ + static_cast<double>(k + 1) * dt_ : t_end_; }
+
+ private:
+  double t0_, t_end_, dt_;
+  long count_;
+};
 
 // At most this many output times per run (docs/reliability.md, section 3): about 10 MB of times,
 // and a CSV of that many rows is already far larger than anyone reads.

@@ -2,11 +2,13 @@
 // every write checked (see output_file.hpp).
 #include "engine/io/output_file.hpp"
 
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <optional>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -64,6 +66,25 @@ bool WriteAll(int fd, const char* data, std::size_t size) {
 
 // Opens a device or a regular target for writing; -1 with errno set on failure.
 int OpenForWriting(const fs::path& p, int flags) { return ::open(p.c_str(), O_WRONLY | O_CLOEXEC | flags, 0666); }
+
+// The temporary being written, for RemovePendingTemporary (a signal handler): the name is copied
+// in before the flag is set and the flag cleared before the file is renamed or removed.
+char pending_name[4096];
+std::atomic<bool> pending{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+// Registers name as the pending temporary for its lifetime.
+class PendingTemporary {
+ public:
+  explicit PendingTemporary(const std::string& name) {
+    if (name.size() >= sizeof pending_name) return;
+    std::memcpy(pending_name, name.c_str(), name.size() + 1);
+    pending.store(true);
+  }
+  ~PendingTemporary() { pending.store(false); }
+  PendingTemporary(const PendingTemporary&) = delete;
+  PendingTemporary& operator=(const PendingTemporary&) = delete;
+};
 
 // A new file of a unique name beside target ("<target>.XXXXXX.tmp", created exclusively, never
 // through a link) with the mode the target has (new: 0666 less the umask); -1 with errno set.
@@ -184,7 +205,9 @@ void WriteOutput(const std::string& path, const std::string& text, const std::st
   std::string tmp;
   const int fd = CreateTemporary(target, tmp);
   if (fd < 0) Failed(option, path, "cannot create a temporary file beside it", errno);
+  std::optional<PendingTemporary> registered(std::in_place, tmp);
   const auto fail = [&](const std::string& what, int error) {
+    registered.reset();
     ::unlink(tmp.c_str());
     Failed(option, path, what, error);
   };
@@ -194,7 +217,16 @@ void WriteOutput(const std::string& path, const std::string& text, const std::st
     fail("write failed", error);
   }
   if (::close(fd) != 0) fail("cannot close " + tmp, errno);
-  if (::rename(tmp.c_str(), target.c_str()) != 0) fail("cannot rename " + tmp + " over it", errno);
+  registered.reset();
+  if (::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(tmp.c_str());
+    Failed(option, path, "cannot rename " + tmp + " over it", error);
+  }
+}
+
+void RemovePendingTemporary() noexcept {
+  if (pending.load()) ::unlink(pending_name);
 }
 
 OutputStream::OutputStream(const std::string& path, const std::string& option) : path_(path), option_(option) {

@@ -48,6 +48,10 @@ void CheckDistinctOutputs(const std::vector<std::pair<std::string, std::string>>
 // temporary behind.
 void WriteOutput(const std::string& path, const std::string& text, const std::string& option);
 
+// Removes the temporary of a WriteOutput in progress, if any: async-signal-safe, for a signal
+// handler that ends the process at once (no temporary survives any exit).
+void RemovePendingTemporary() noexcept;
+
 // A file written row by row (CSV). Closed (default constructed or empty path): writes nothing.
 class OutputStream {
  public:

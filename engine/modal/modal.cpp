@@ -191,6 +191,9 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
   double largest = 0.0;         // scale of the reduced spectrum for the rigid test
   long null_dimension = n;
   if (dense) {
+    // K, the null-space basis T, the reduced pencil and its eigenvectors: about six n x n.
+    RequireDenseFits("solver", n, 6, "the modal problem",
+                     "sparse (--solver sparse; solver: \"sparse\" in a model file)");
     // Null-space basis of Phi_q (linearized constraints), then the reduced dense problem.
     const Eigen::MatrixXd K(View(p, k));
     Eigen::MatrixXd T = Eigen::MatrixXd::Identity(n, n);

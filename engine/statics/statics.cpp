@@ -221,7 +221,7 @@ void Validate(const StaticSettings& s) {
 
 StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settings, const Eigen::VectorXd* q_start) {
   Validate(settings);
-  const auto clock_start = std::chrono::steady_clock::now();
+  const Deadline deadline(settings.max_seconds, settings.started);
   const Model& model = assembly.model();
   const int n = assembly.num_q(), m = assembly.num_lambda();
   StaticProblem problem(assembly, settings.time);
@@ -278,17 +278,20 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
   // Load steps: s -> min(s + ds, 1); a failed step restores the last state and halves ds.
   long attempts = 0;
   while (s < 1.0) {
-    // Bounds: load-step attempts and wall time.
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-    if (attempts >= settings.max_steps || elapsed > settings.max_seconds) {
-      const bool steps = attempts >= settings.max_steps;
-      result.report.status = steps ? SolveReport::Status::kStepLimit : SolveReport::Status::kTimeLimit;
-      result.report.flag = steps ? "MAX_STEPS" : "MAX_SECONDS";
+    // Bounds: the stop request, wall time and load-step attempts.
+    const std::string stopped = "statics stopped at load factor " + FormatNumber(s) + ": ";
+    if (const StopCause cause = deadline.Check(); cause != StopCause::kNone) {
+      const long iterations = result.report.iterations;
+      result.report =
+          StoppedReport(deadline, cause, stopped, " after " + std::to_string(attempts) + " load-step attempts");
+      result.report.iterations = iterations;
+      break;
+    }
+    if (attempts >= settings.max_steps) {
+      result.report.status = SolveReport::Status::kStepLimit;
+      result.report.flag = "MAX_STEPS";
       result.report.message =
-          "statics stopped at load factor " + FormatNumber(s) + ": " +
-          (steps ? "step limit max_steps = " + std::to_string(settings.max_steps) + " load-step attempts reached"
-                 : "wall-time limit max_seconds = " + FormatNumber(settings.max_seconds) + " s reached after " +
-                       std::to_string(attempts) + " load-step attempts");
+          stopped + "step limit max_steps = " + std::to_string(settings.max_steps) + " load-step attempts reached";
       break;
     }
     ++attempts;

@@ -16,6 +16,7 @@
 
 #include "engine/assembly/assembly.hpp"
 #include "engine/base/solve_report.hpp"
+#include "engine/base/stop.hpp"
 
 namespace ancf {
 
@@ -24,11 +25,14 @@ struct StaticSettings {
   double min_step_fraction = 1.0 / 1024.0;  // smallest increment of s after bisection, in (0, 1]
   int max_iterations = 50;                  // Newton iterations per load step, >= 1
   // Bounds of the whole solve: load-step attempts (KINSOL solves, the failed and bisected ones
-  // included) [-], >= 1, default 10000; wall time [s], > 0, default none (checked before each
-  // attempt). Reaching either ends the solve as a failure (flags MAX_STEPS, MAX_SECONDS) at the
-  // last converged load factor.
+  // included) [-], >= 1, default 10000; wall time [s], > 0, default none, counted from started
+  // (default: the solve's own start; an executable gives its own start so that the model build
+  // counts), checked before each attempt, as is the stop request (engine/base/stop.hpp).
+  // Reaching either ends the solve as a failure (flags MAX_STEPS, MAX_SECONDS, INTERRUPTED) at
+  // the last converged load factor.
   long max_steps = 10000;
   double max_seconds = std::numeric_limits<double>::infinity();
+  Clock::time_point started{};
   // Relative tolerance on the scaled residual max-norm: |R_q|_inf <= tolerance * F_ref (F_ref
   // the model's reference force, at least 1e-4 of the largest element E A; docs/theory.md §6.5) and
   // |Phi|_inf <= tolerance (m); KINSOL's fnormtol. Default 1e-10. A Newton iteration whose

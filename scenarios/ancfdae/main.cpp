@@ -69,8 +69,11 @@ struct Bounds {
   double max_seconds = std::numeric_limits<double>::quiet_NaN();
   int max_iterations = 0;
 
-  // Into the analysis: statics (static, and the prestress of modal) or the integrator.
+  // Into the analysis: statics (static, and the prestress of modal) or the integrator; the
+  // wall-time limit counts from the executable's start.
   void Apply(ancf::Analysis& a) const {
+    a.statics.started = ancf::cli::Started();
+    a.dynamic.started = ancf::cli::Started();
     if (max_steps > 0) {
       a.statics.max_steps = max_steps;
       a.dynamic.max_steps = max_steps;
@@ -144,12 +147,15 @@ class ProbeOutput {
 // no-convergence, evaluation-failed, singular, step-limit, time-limit, interrupted), the reason,
 // the solver's flag and its Newton iterations.
 json ReportJson(const ancf::SolveReport& r) {
-  return {{"status", r.ok() ? "success" : "failed"},
+  return {{"status", ancf::cli::StatusWord(r)},
           {"outcome", std::string(ancf::ToString(r.status))},
           {"message", r.message},
           {"flag", r.flag},
           {"iterations", r.iterations}};
 }
+
+// "  reason: ...\n" for a failed report, nothing for a successful one.
+std::string Reason(const ancf::SolveReport& r) { return r.ok() ? "" : "  reason: " + r.message + "\n"; }
 
 void PrintProbes(const json& probes) {
   for (auto it = probes.begin(); it != probes.end(); ++it) {
@@ -163,6 +169,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
              const ancf::cli::Verbosity& verbosity) {
   ancf::ModelFile file = Load(path);
   bounds.Apply(file.analysis);
+  file.analysis.dynamic.keep_samples = false;  // streamed to the CSV and VTK writers as they come
   const ancf::BuiltModel built = Build(file, path);
   const ancf::Model& model = built.model;
   const ancf::Assembly assembly(model);
@@ -192,6 +199,8 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
     j["redundant"].push_back({{"constraint", r.constraint}, {"equation", r.row}, {"description", r.description}});
   }
   j["analysis"] = std::string(ancf::ToString(a.type));
+  // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
+  ancf::cli::SetFailureSummary(summary_path, "outputs.summary", j);
   // A failed write (CSV row, VTK frame) or a non-finite value stops the run: the summary then
   // says so, and the rows written before it stay.
   bool ok = false;
@@ -241,9 +250,10 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
       j["load_steps"] = s.steps.size();
       j["newton_iterations"] = s.report.iterations;
       j["probes"] = out.Last();
-      std::cout << "ancfdae: static, " << (ok ? "converged" : "failed: " + s.report.message) << ", load factor "
+      std::cout << "ancfdae: static, " << (ok ? "converged" : ancf::cli::StatusWord(s.report)) << ", load factor "
                 << s.load_factor << ", " << s.report.iterations << " Newton iterations in " << s.steps.size()
-                << " load steps" << (st.checked ? (st.stable ? ", stable" : ", unstable") : "") << "\n";
+                << " load steps" << (st.checked ? (st.stable ? ", stable" : ", unstable") : "") << "\n"
+                << Reason(s.report);
     } else if (a.type == ancf::AnalysisType::kDynamic) {
       if (verbosity.progress()) std::cerr << "\r" << std::string(50, ' ') << "\r" << std::flush;
       const ancf::Trajectory& traj = r.trajectory;
@@ -251,13 +261,14 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
       j["report"] = ReportJson(traj.report);
       j["t_reached"] = traj.t_reached;
       j["start"] = {{"position_move", traj.start.position_move}, {"velocity_change", traj.start.velocity_change}};
-      j["samples"] = traj.samples.size();
+      j["samples"] = traj.sample_count;
       j["stats"] = ancf::cli::StatsJson(traj.stats);
       j["final_time"] = traj.samples.empty() ? 0.0 : traj.samples.back().t;
       j["probes"] = out.Last();
-      std::cout << "ancfdae: dynamic (" << ancf::ToString(a.integrator) << "), "
-                << (ok ? "success" : "failed: " + traj.report.message) << ", t = " << j["final_time"].get<double>()
-                << " s, " << traj.stats.steps << " steps, " << traj.stats.newton_iterations << " Newton iterations\n";
+      std::cout << "ancfdae: dynamic (" << ancf::ToString(a.integrator) << "), " << ancf::cli::StatusWord(traj.report)
+                << ", t = " << j["final_time"].get<double>() << " s, " << traj.stats.steps << " steps, "
+                << traj.stats.newton_iterations << " Newton iterations\n"
+                << Reason(traj.report);
     } else {
       // Modes about the reference, or about the static equilibrium under the loads (prestress);
       // the probes at that configuration.
@@ -268,8 +279,9 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
         j["prestress"] = ReportJson(r.statics.report);
         j["prestress"]["load_factor"] = r.statics.load_factor;
         std::cout << "ancfdae: prestress "
-                  << (r.statics.report.ok() ? "converged" : "failed: " + r.statics.report.message) << ", "
-                  << r.statics.report.iterations << " Newton iterations\n";
+                  << (r.statics.report.ok() ? "converged" : ancf::cli::StatusWord(r.statics.report)) << ", "
+                  << r.statics.report.iterations << " Newton iterations\n"
+                  << Reason(r.statics.report);
       }
       out.Write({load_factor, &q, nullptr, &lambda, {a.statics.time, load_factor}, 0.0});
       j["probes"] = out.Last();
@@ -289,7 +301,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
         j["report"] = j["prestress"];
       }
     }
-    j["status"] = ok ? "success" : "failed";
+    j["status"] = ancf::cli::StatusWord(r.report());
     j["reason"] = ok ? json() : j["report"]["message"];
     j["flag"] = j["report"]["flag"];
     // --verbose: the solver's report and statistics.

@@ -178,7 +178,7 @@ nlohmann::json ToJson(const Options& o, const std::vector<LoadRun>& runs, const 
                           {"newton_iterations", r.newton_iterations},
                           {"load_steps", r.load_steps},
                           {"seconds", r.seconds},
-                          {"status", r.report.ok() ? "converged" : "failed"}};
+                          {"status", r.report.ok() ? std::string("converged") : ancf::cli::StatusWord(r.report)}};
     if (!r.report.ok()) run["message"] = r.report.message;
     j["runs"].push_back(run);
   }
@@ -200,7 +200,7 @@ void PrintTable(const Options& o, const std::vector<LoadRun>& runs) {
               << std::setw(12) << r.tip_position.x() << std::setw(12) << r.tip_position.y() << std::setw(12)
               << r.tip_position.z() << std::defaultfloat << std::setw(8) << r.newton_iterations << std::setw(10)
               << std::setprecision(3) << r.seconds << "  "
-              << (r.report.ok() ? "converged" : "failed: " + r.report.message) << "\n";
+              << (r.report.ok() ? "converged" : ancf::cli::StatusWord(r.report) + ": " + r.report.message) << "\n";
   }
   for (const Published& p : kPublished) {
     std::cout << std::setw(8) << "" << std::setw(8) << p.load << std::fixed << std::setprecision(3) << std::setw(12)
@@ -217,7 +217,7 @@ std::string CsvRowOf(const LoadRun& r) {
   ancf::CsvRow row;
   row << r.elements << r.load << r.tip_position.x() << r.tip_position.y() << r.tip_position.z()
       << r.tip_displacement.x() << r.tip_displacement.y() << r.tip_displacement.z() << r.newton_iterations
-      << r.load_steps << r.seconds << (r.report.ok() ? "converged" : "failed");
+      << r.load_steps << r.seconds << (r.report.ok() ? std::string("converged") : ancf::cli::StatusWord(r.report));
   return row.str();
 }
 
@@ -228,6 +228,8 @@ int Run(Options& o) {
   ancf::Validate(o.statics);
   // Output paths before any work: a bad one is bad input, not a lost run.
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
+  // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
+  ancf::cli::SetFailureSummary(o.json_path, "--json", {{"scenario", "bent_cantilever"}});
   ancf::OutputStream csv(o.csv_path, "--csv");
   csv.Write(kCsvHeader);
   if (!o.dump_path.empty()) {
@@ -259,7 +261,8 @@ int Run(Options& o) {
   if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
   if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path})) {
     PrintTable(o, runs);
-    if (failure) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
+    if (failure)
+      std::cout << ancf::cli::StatusWord(*failure) << ": " << failure->message << " (" << failure->flag << ")\n";
   }
   if (!o.json_path.empty()) ancf::cli::WriteJson(ToJson(o, runs, failure ? "failed" : "success", failure), o.json_path);
   return failure ? ancf::cli::kExitSolverFailure : ancf::cli::kExitSuccess;

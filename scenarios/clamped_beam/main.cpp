@@ -143,12 +143,6 @@ MeshRun Solve(const Options& o, int elements, const Reference& ref, const ancf::
   }
   run.report = result.report;
   run.stability = analysis.stability;
-  // The wall-time bound is shared by all runs: name the user's, not what was left of it.
-  if (run.report.status == ancf::SolveReport::Status::kTimeLimit) {
-    run.report.message = "statics stopped at load factor " + ancf::FormatNumber(result.load_factor) +
-                         ": wall-time limit max_seconds = " + ancf::FormatNumber(o.statics.max_seconds) +
-                         " s of all runs reached";
-  }
   // The error against the reference only for a converged run (a failed one stopped short).
   if (run.report.ok() && ref.model != "none" && ref.tip_displacement.norm() > 0.0) {
     run.relative_error = (run.tip_displacement - ref.tip_displacement).norm() / ref.tip_displacement.norm();
@@ -180,7 +174,7 @@ void PrintTable(const Options& o, const Reference& ref, const std::vector<MeshRu
               << r.tip_displacement.z() << std::setw(12) << r.tip_rotation.norm() << std::setw(12) << relative.str()
               << std::setw(8) << r.newton_iterations << std::setw(10) << std::setprecision(3) << r.seconds << "  "
               << (r.report.ok() ? (r.stability.checked && !r.stability.stable ? "converged, UNSTABLE" : "converged")
-                                : "failed: " + r.report.message)
+                                : ancf::cli::StatusWord(r.report) + ": " + r.report.message)
               << "\n";
   }
 }
@@ -217,7 +211,7 @@ nlohmann::json ToJson(const Options& o, const Reference& ref, const std::vector<
                           {"load_steps", r.load_steps},
                           {"load_factor", r.load_factor},
                           {"seconds", r.seconds},
-                          {"status", r.report.ok() ? "converged" : "failed"},
+                          {"status", r.report.ok() ? std::string("converged") : ancf::cli::StatusWord(r.report)},
                           {"flag", r.report.flag}};
     run["stable"] = r.stability.checked ? nlohmann::json(r.stability.stable) : nlohmann::json();
     run["negative_eigenvalues"] =
@@ -241,7 +235,7 @@ std::string CsvRowOf(const MeshRun& r) {
       << r.tip_displacement.x() << r.tip_displacement.y() << r.tip_displacement.z() << r.tip_rotation.x()
       << r.tip_rotation.y() << r.tip_rotation.z()
       << (std::isfinite(r.relative_error) ? ancf::FormatNumber(r.relative_error) : "") << r.newton_iterations
-      << r.load_steps << r.seconds << (r.report.ok() ? "converged" : "failed");
+      << r.load_steps << r.seconds << (r.report.ok() ? std::string("converged") : ancf::cli::StatusWord(r.report));
   return row.str();
 }
 
@@ -286,6 +280,8 @@ int Run(Options& o) {
   ancf::Validate(o.statics);
   // Output paths before any work: a bad one is bad input, not a lost run.
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
+  // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
+  ancf::cli::SetFailureSummary(o.json_path, "--json", {{"scenario", "clamped_beam"}});
   ancf::OutputStream csv(o.csv_path, "--csv");
   csv.Write(kCsvHeader);
   if (!o.dump_path.empty()) ancf::SaveModelFile(ModelOf(o, o.elements.front(), o.statics), o.dump_path);
@@ -319,7 +315,8 @@ int Run(Options& o) {
   }
   if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path})) {
     PrintTable(o, ref, runs);
-    if (failure) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
+    if (failure)
+      std::cout << ancf::cli::StatusWord(*failure) << ": " << failure->message << " (" << failure->flag << ")\n";
   }
   if (!o.json_path.empty())
     ancf::cli::WriteJson(ToJson(o, ref, runs, failure ? "failed" : "success", failure), o.json_path);

@@ -3,6 +3,9 @@
 
 #include <unistd.h>
 
+#include <csignal>
+#include <new>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +16,7 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "engine/assembly/threads.hpp"
@@ -36,7 +40,58 @@ const CLI::Validator kFinite(
 // --threads of the running executable (one per process, like OMP_NUM_THREADS).
 int requested_threads = 0;
 
+Clock::time_point started = Clock::now();
+
+// The failure summary (SetFailureSummary).
+struct FailureSummary {
+  std::string path, option;
+  nlohmann::json base;
+} failure_summary;
+
+// Writes the failure summary, if one is pending, with reason and flag; a failure to write it
+// is reported on stderr.
+void WriteFailureSummary(const std::string& app, const std::string& reason, const std::string& flag) {
+  if (failure_summary.path.empty()) return;
+  const FailureSummary summary = std::exchange(failure_summary, {});
+  nlohmann::json j = summary.base;
+  j["status"] = "failed";
+  j["reason"] = reason;
+  j["flag"] = flag;
+  try {
+    WriteJson(j, summary.path, summary.option);
+  } catch (const OutputError& e) {
+    std::cerr << app << ": output failure: " << e.what() << "\n";
+  }
+}
+
+// SIGINT, SIGTERM: the first requests a stop, the second ends the process at once (by the
+// signal's default action, after removing a temporary being written).
+extern "C" void OnStopSignal(int signal) {
+  if (StopRequested() == 0) {
+    RequestStop(signal);
+    return;
+  }
+  RemovePendingTemporary();
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+}
+
+void InstallStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;  // no SA_RESTART: a blocking read or write returns EINTR
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
 }  // namespace
+
+Clock::time_point Started() { return started; }
+
+void SetFailureSummary(const std::string& path, const std::string& option, const nlohmann::json& base) {
+  failure_summary = {path, option, base};
+}
 
 void Configure(CLI::App& app) {
   app.set_version_flag("--version", std::string(kVersion));
@@ -49,10 +104,16 @@ void Configure(CLI::App& app) {
 }
 
 int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  started = Clock::now();
+  ClearStopRequest();
+  InstallStopHandlers();
+  const std::string name = app.get_name();
   try {
     app.parse(argc, argv);
     SetElementThreads(requested_threads);
-    return body();
+    const int code = body();
+    const int signal = StopRequested();
+    return signal != 0 ? 128 + signal : code;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -67,11 +128,17 @@ int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
     return kExitBadInput;
   } catch (const OutputError& e) {
     // A write that failed during the run: what was written before it stays.
-    std::cerr << app.get_name() << ": output failure: " << e.what() << "\n";
+    std::cerr << name << ": output failure: " << e.what() << "\n";
+    WriteFailureSummary(name, std::string("output failure: ") + e.what(), "OUTPUT_FAILED");
+    return kExitSolverFailure;
+  } catch (const std::bad_alloc& e) {
+    std::cerr << name << ": solver failure: out of memory (" << e.what() << ")\n";
+    WriteFailureSummary(name, std::string("out of memory (") + e.what() + ")", "OUT_OF_MEMORY");
     return kExitSolverFailure;
   } catch (const std::exception& e) {
-    // Anything else is a failure of the solver machinery (SUNDIALS setup, KLU, memory).
-    std::cerr << app.get_name() << ": solver failure: " << e.what() << "\n";
+    // Anything else is a failure of the solver machinery (SUNDIALS setup, KLU).
+    std::cerr << name << ": solver failure: " << e.what() << "\n";
+    WriteFailureSummary(name, std::string("solver failure: ") + e.what(), "SOLVER_ERROR");
     return kExitSolverFailure;
   }
 }
@@ -202,6 +269,7 @@ void AddVerbosity(CLI::App& app, Verbosity& verbosity) {
 }
 
 void WriteJson(const nlohmann::json& json, const std::string& path, const std::string& option) {
+  if (path == failure_summary.path) failure_summary = {};
   if (path == "-") std::cout << std::flush;  // keep the order with what went through std::cout
   WriteOutput(path, json.dump(2) + "\n", option);
 }
@@ -284,7 +352,7 @@ void AddDynamicRunJson(nlohmann::json& j, const Analysis& a, const Trajectory& t
 }
 
 void PrintDynamicRun(std::ostream& out, const Trajectory& traj, double wall) {
-  out << "  status: " << (traj.report.ok() ? "success" : "failed") << " (" << traj.report.message << ")\n"
+  out << "  status: " << StatusWord(traj.report) << (traj.report.ok() ? "" : " (" + traj.report.message + ")") << "\n"
       << "  steps " << traj.stats.steps << ", Newton iterations " << traj.stats.newton_iterations << ", wall time "
       << std::setprecision(3) << wall << " s\n";
 }
@@ -301,44 +369,46 @@ std::optional<SolveReport> RunSequence(
     const std::function<SolveReport(std::size_t, const StaticSettings&)>& run,
     const std::function<std::string(std::size_t)>& label,
     const std::function<void(std::size_t, const std::optional<SolveReport>&)>& after) {
-  const auto start = std::chrono::steady_clock::now();
+  StaticSettings settings = statics;
+  if (settings.started == Clock::time_point{}) settings.started = Started();
+  const Deadline deadline(settings.max_seconds, settings.started);
   std::optional<SolveReport> failure;
   for (std::size_t k = 0; k < total; ++k) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (auto limit = RunsTimeLimit(elapsed, statics.max_seconds, k, total)) return failure ? failure : limit;
-    StaticSettings settings = statics;
-    settings.max_seconds = statics.max_seconds - elapsed;
+    if (auto stop = RunsStopped(deadline, k, total)) return failure ? failure : stop;
     const SolveReport report = run(k, settings);
     if (!report.ok() && !failure) {
       failure = report;
       failure->message = label(k) + ": " + failure->message;
     }
     after(k, failure);
+    if (report.status == SolveReport::Status::kInterrupted) break;
   }
   return failure;
 }
 
+std::string StatusWord(const SolveReport& report) {
+  if (report.ok()) return "success";
+  return report.status == SolveReport::Status::kInterrupted ? "interrupted" : "failed";
+}
+
 void SetOutcome(nlohmann::json& j, const SolveReport& report) {
-  j["status"] = report.ok() ? "success" : "failed";
+  j["status"] = StatusWord(report);
   j["reason"] = report.ok() ? nlohmann::json() : nlohmann::json(report.message);
   j["flag"] = report.flag;
 }
 
 void SetOutcome(nlohmann::json& j, const std::string& status, const std::optional<SolveReport>& failure) {
   const bool failed = status == "failed" && failure;
-  j["status"] = status;
+  j["status"] = failed && failure->status == SolveReport::Status::kInterrupted ? "interrupted" : status;
   j["reason"] = failed ? nlohmann::json(failure->message) : nlohmann::json();
   j["flag"] = failed ? nlohmann::json(failure->flag) : nlohmann::json();
 }
 
-std::optional<SolveReport> RunsTimeLimit(double elapsed, double max_seconds, std::size_t done, std::size_t total) {
-  if (!(elapsed >= max_seconds)) return std::nullopt;
-  SolveReport report;
-  report.status = SolveReport::Status::kTimeLimit;
-  report.flag = "MAX_SECONDS";
-  report.message = "wall-time limit max_seconds = " + FormatNumber(max_seconds) + " s reached after " +
-                   std::to_string(done) + " of " + std::to_string(total) + " runs";
-  return report;
+std::optional<SolveReport> RunsStopped(const Deadline& deadline, std::size_t done, std::size_t total) {
+  const StopCause cause = deadline.Check();
+  if (cause == StopCause::kNone) return std::nullopt;
+  return StoppedReport(deadline, cause, "",
+                       " after " + std::to_string(done) + " of " + std::to_string(total) + " runs");
 }
 
 nlohmann::json BeamInputJson(Taper taper, Formulation formulation, double length, const Section& section,

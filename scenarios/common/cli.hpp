@@ -36,9 +36,22 @@ inline constexpr int kExitSolverFailure = 3;
 void Configure(CLI::App& app);
 
 // Parse argv and run body. Help and version exit 0; a parse error or a std::invalid_argument
-// from body prints one line "<app>: error: <message>" on stderr and returns kExitBadInput; any
-// other std::exception prints "<app>: solver failure: <message>" and returns kExitSolverFailure.
+// from body prints one line "<app>: error: <message>" on stderr and returns kExitBadInput; an
+// OutputError prints "<app>: output failure: ..." and any other std::exception "<app>: solver
+// failure: ...", both returning kExitSolverFailure after writing the failure summary (see
+// SetFailureSummary). SIGINT and SIGTERM request a stop (engine/base/stop.hpp): the solvers end
+// their run at the next step, the executable writes what it has, and Run returns 128 + the
+// signal (130, 143); a second signal ends the process at once (removing a temporary file being
+// written).
 int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+// When Run began (before parsing): the start of every wall-time limit (--max-seconds), so that
+// the model build counts too.
+Clock::time_point Started();
+// The summary that Run writes when body ends by an exception after this call: base (what the
+// summary knows before the run: scenario, input) with status "failed", the reason and a flag
+// (OUTPUT_FAILED, OUT_OF_MEMORY or SOLVER_ERROR), to path ("" none) as option. WriteJson to
+// that path, successful or not, cancels it.
+void SetFailureSummary(const std::string& path, const std::string& option, const nlohmann::json& base);
 
 // "--name [unit] text (default value)" for a double.
 CLI::Option* AddNumber(CLI::App& app, const std::string& name, double& value, const std::string& unit,
@@ -100,27 +113,32 @@ nlohmann::json StatsJson(const IntegratorStats& stats);
 // The meshes of a scenario that runs one beam at several element counts: at least one count,
 // each beam valid (Validate(TaperedBeamSpec)); throws std::invalid_argument otherwise.
 void ValidateMeshes(const TaperedBeamSpec& beam, const std::vector<int>& elements);
-// The failure of a run sequence whose wall-time limit max_seconds [s] (infinite: none) is used up
-// after elapsed [s] with done of total runs: status time limit, flag MAX_SECONDS; nothing before.
-std::optional<SolveReport> RunsTimeLimit(double elapsed, double max_seconds, std::size_t done, std::size_t total);
-// A sequence of total static runs sharing one wall-time limit, statics.max_seconds: run(k,
-// settings) solves case k with settings.max_seconds what is left of the limit and returns its
-// report; after(k, failure) follows each run with the first failure so far (its CSV row, the
-// JSON with status "running", progress). Returns the first failure, its message prefixed by
-// label(k) + ": ", or the limit used up before a run (RunsTimeLimit); nothing when all succeed.
+// The failure of a run sequence stopped before its next run, done of total runs being done: its
+// wall-time limit used up (status time limit, flag MAX_SECONDS) or a stop request
+// (interrupted, INTERRUPTED); nothing otherwise.
+std::optional<SolveReport> RunsStopped(const Deadline& deadline, std::size_t done, std::size_t total);
+// A sequence of total static runs sharing one wall-time limit, statics.max_seconds from
+// statics.started: run(k, settings) solves case k within that limit and returns its report;
+// after(k, failure) follows each run with the first failure so far (its CSV row, the JSON with
+// status "running", progress). An interrupted run ends the sequence. Returns the first failure,
+// its message prefixed by label(k) + ": ", or the stop before a run (RunsStopped); nothing when
+// all succeed.
 std::optional<SolveReport> RunSequence(
     std::size_t total, const StaticSettings& statics,
     const std::function<SolveReport(std::size_t, const StaticSettings&)>& run,
     const std::function<std::string(std::size_t)>& label,
     const std::function<void(std::size_t, const std::optional<SolveReport>&)>& after);
 // A dynamic run's part of its summary: input's rtol (IDA) or dt (the built-in stepper), stats
-// with wall_seconds [s], and the outcome (SetOutcome). And its two lines on out, "  status: ..."
-// and "  steps ..., Newton iterations ..., wall time ... s" (leaving out's precision at 3).
+// with wall_seconds [s], and the outcome (SetOutcome). And its two lines on out, "  status: <word>"
+// (with the reason in parentheses when not success) and "  steps ..., Newton iterations ..., wall time ... s" (leaving
+// out's precision at 3).
 void AddDynamicRunJson(nlohmann::json& j, const Analysis& a, const Trajectory& traj, double wall);
 void PrintDynamicRun(std::ostream& out, const Trajectory& traj, double wall);
 // The summary's status, reason and flag: of one run (status success or failed, the reason and
 // the solver's flag; the flag also on success), or of a sequence with its status (running,
 // success, failed) and first failure (reason and flag only when failed).
+// A run's status word: success, interrupted (a stop request ended it) or failed.
+std::string StatusWord(const SolveReport& report);
 void SetOutcome(nlohmann::json& j, const SolveReport& report);
 void SetOutcome(nlohmann::json& j, const std::string& status, const std::optional<SolveReport>& failure);
 

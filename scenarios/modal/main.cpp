@@ -152,6 +152,8 @@ int Run(Options& o) {
   ModelOf(beam, elements.front(), supports, settings);
   // Output paths before any work: a bad one is bad input, not a lost run.
   ancf::cli::CheckOutputs({{"--json", json_path}, {"--csv", csv_path}, {"--dump-model", dump_path}}, vtk_dir);
+  // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
+  ancf::cli::SetFailureSummary(json_path, "--json", {{"scenario", "modal"}});
   if (!dump_path.empty()) ancf::SaveModelFile(ModelOf(beam, elements.front(), supports, settings), dump_path);
   // The paper's geometry and material: compare by default.
   const ancf::Section& s = beam.section;
@@ -162,12 +164,12 @@ int Run(Options& o) {
 
   std::vector<MeshRun> runs;
   std::optional<ancf::SolveReport> failure;  // the first failure
-  const auto start = std::chrono::steady_clock::now();
+  const ancf::Deadline deadline(max_seconds, ancf::cli::Started());
   for (int n : elements) {
-    // Wall-time limit before each run (an eigen solve in progress is not interrupted).
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (auto limit = ancf::cli::RunsTimeLimit(elapsed, max_seconds, runs.size(), elements.size())) {
-      failure = std::move(limit);
+    // The wall-time limit and a stop request, before each run (an eigen solve in progress is
+    // not interrupted).
+    if (auto stop = ancf::cli::RunsStopped(deadline, runs.size(), elements.size())) {
+      if (!failure) failure = std::move(stop);
       break;
     }
     const ancf::ModelFile file = ModelOf(beam, n, supports, settings);
@@ -245,7 +247,7 @@ int Run(Options& o) {
     }
     nlohmann::json jrun = {{"elements", run.elements},
                            {"taper", std::string(ancf::ToString(beam.taper))},
-                           {"status", run.result.report.ok() ? "success" : "failed"},
+                           {"status", ancf::cli::StatusWord(run.result.report)},
                            {"flag", run.result.report.flag},
                            {"modes", modes}};
     if (!run.result.report.ok()) jrun["message"] = run.result.report.message;
@@ -286,7 +288,8 @@ int Run(Options& o) {
     j["paper_comparison"] = {{"scale", value(scale)}, {"rows", jrows}};
   }
   ancf::cli::SetOutcome(j, all_ok ? "success" : "failed", failure);
-  if (human && !all_ok) std::cout << "failed: " << failure->message << " (" << failure->flag << ")\n";
+  if (human && !all_ok)
+    std::cout << ancf::cli::StatusWord(*failure) << ": " << failure->message << " (" << failure->flag << ")\n";
   if (!json_path.empty()) ancf::cli::WriteJson(j, json_path);
   if (!csv_path.empty()) {
     std::string text =

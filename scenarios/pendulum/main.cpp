@@ -106,6 +106,8 @@ void Resolve(Options& o) {
     (a.integrator == ancf::Integrator::kIda ? a.ida.max_iterations : a.alpha.max_iterations) = o.max_iterations;
   ancf::cli::CheckStepFitsRun(a);
   ancf::Validate(o.beam);
+  a.dynamic.started = ancf::cli::Started();  // --max-seconds counts the model build too
+  a.dynamic.keep_samples = false;            // streamed to the writers as they come
   ancf::Validate(a);
 }
 
@@ -135,6 +137,8 @@ int Run(Options& o) {
   Resolve(o);
   // Output paths before any work: a bad one is bad input, not a lost run.
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
+  // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
+  ancf::cli::SetFailureSummary(o.json_path, "--json", {{"scenario", "pendulum"}});
   const ancf::ModelFile file = ModelOf(o);
   if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
 

@@ -140,8 +140,12 @@ int Run(Options& o) {
   ancf::RequireParameter(std::isfinite(o.omega), "--omega", o.omega, "rad/s", "finite");
   ancf::RequireParameter(std::isfinite(o.spin_time) && o.spin_time > 0.0, "--spin-time", o.spin_time, "s", "> 0");
   ancf::cli::CheckStepFitsRun(a);
+  a.dynamic.started = ancf::cli::Started();  // --max-seconds counts the model build too
+  a.dynamic.keep_samples = false;            // streamed to the writers as they come
   ancf::Validate(a);
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
+  // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
+  ancf::cli::SetFailureSummary(o.json_path, "--json", {{"scenario", "spin_up"}});
   const ancf::ModelFile file = ModelOf(o);
   if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
 

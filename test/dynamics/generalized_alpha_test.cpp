@@ -256,7 +256,8 @@ TEST(GeneralizedAlphaOutput, StepsLandOnOutputTimesAndStatisticsAddUp) {
   const Trajectory tr = Swing(kSteelE, 4, dyn, settings, [&](const Sample& s) { streamed.push_back(s.t); });
   ASSERT_TRUE(tr.report.ok()) << tr.report.message;
   std::vector<double> expected{dyn.t0};
-  for (double t : OutputTimes(dyn)) expected.push_back(t);
+  const OutputTimes times(dyn);
+  for (long k = 0; k < times.size(); ++k) expected.push_back(times[k]);
   ASSERT_EQ(tr.samples.size(), expected.size());
   ASSERT_EQ(streamed.size(), expected.size());
   for (std::size_t k = 0; k < expected.size(); ++k) {

@@ -119,6 +119,12 @@ std::vector<Row> Catalogue() {
       {"NewtonUpdateUnknown", "pendulum", "--integrator hht --newton lazy", "", 2,
        "--newton = 'lazy': must be one of full, per-step, reuse"},
       {"DampingNegative", "pendulum", "--damping -1", "", 2, "damping = -1 s: must be >= 0"},
+      // Dense matrices that cannot fit in this machine's memory (hundreds of GB): refused before
+      // any allocation, naming the option that asks for them and the alternative.
+      {"DenseJacobianThatCannotFit", "pendulum", "--elements 4000 --linear-solver dense", "", 2,
+       "linear_solver = dense: the GGL Jacobian as a dense 96030 x 96030 matrix needs"},
+      {"DenseModalProblemThatCannotFit", "modal", "--elements 4000 --solver dense", "", 2,
+       "solver = dense: the modal problem as 6 dense 48012 x 48012 matrices needs"},
       // ---- Poisson's ratio ----
       {"PoissonHalf", "clamped_beam", "--elements 2 --nu 0.5", "", 2, "nu = 0.5: must be in [0, 0.5)"},
       {"PoissonAboveHalf", "modal", "--nu 0.7", "", 2, "nu = 0.7: must be in [0, 0.5)"},
@@ -458,7 +464,7 @@ std::vector<Row> Catalogue() {
        2, "outputs.probes[1].joint: 'root' has no drive"},
       // ---- Solver failures from bad models: exit 3 with the reason, nothing lost ----
       {"UnsupportedBeamStatics", "ancfdae", run, Edit(R"({"type": "clamp", "name": "root", "node": "beam:start"})", ""),
-       3, "failed: statics did not converge beyond load factor 0"},
+       3, "reason: statics did not converge beyond load factor 0"},
       {"MechanismInStatics", "ancfdae", run,
        R"({"version": 2, "bodies": [{"name": "bar", "type": "rigid", "mass": 1, "inertia": [0.01, 0.02, 0.02, 0, 0, 0],
                                      "position": [0.5, 0, 0]}],
