@@ -23,11 +23,14 @@ void Validate(const Analysis& a) {
   switch (a.type) {
     case AnalysisType::kStatic: Validate(a.statics); return;
     case AnalysisType::kDynamic:
+      // Every integrator's settings, whichever runs: a value out of range is bad input even when
+      // this run ignores it (the executables warn about an option given for another integrator).
       Validate(a.dynamic);
-      if (a.integrator == Integrator::kIda) {
-        Validate(a.ida);
-      } else {
-        Validate(a.alpha);
+      Validate(a.ida);
+      Validate(a.alpha);
+      RequireParameter(a.ida.min_step <= a.dynamic.t_end - a.dynamic.t0, "min_step", a.ida.min_step, "s",
+                       "<= t_end - t0 = " + FormatNumber(a.dynamic.t_end - a.dynamic.t0) + " s");
+      if (a.integrator != Integrator::kIda) {
         RequireParameter(a.alpha.dt <= a.dynamic.t_end - a.dynamic.t0, "dt", a.alpha.dt, "s",
                          "<= t_end - t0 = " + FormatNumber(a.dynamic.t_end - a.dynamic.t0) + " s");
         RequireResolvable(a.dynamic, a.alpha.dt, "dt");

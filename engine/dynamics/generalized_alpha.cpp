@@ -362,9 +362,11 @@ void Validate(const GeneralizedAlphaSettings& s) {
   RequireLabelled(s.dt > 0.0, "time step", "dt", s.dt, "s", "finite and > 0");
   RequireLabelled(s.rho_inf >= 0.0 && s.rho_inf <= 1.0, "spectral radius", "rho_inf", s.rho_inf, "", "in [0, 1]");
   RequireLabelled(s.alpha >= -1.0 / 3.0 && s.alpha <= 0.0, "HHT", "alpha", s.alpha, "", "in [-1/3, 0]");
-  RequireLabelled(s.beta > 0.0, "Newmark", "beta", s.beta, "", "finite and > 0");
-  RequireLabelled(s.gamma >= 0.5, "Newmark", "gamma", s.gamma, "", "finite and >= 1/2");
-  RequireLabelled(s.rtol > 0.0 && s.rtol < 1.0, "relative tolerance", "rtol", s.rtol, "", "in (0, 1)");
+  // Newmark's parameters in the range of every published choice (beta up to (gamma + 1/2)^2 / 4
+  // <= 0.5625 with gamma <= 1): far beyond it the scheme only damps the motion into standstill.
+  RequireLabelled(s.beta > 0.0 && s.beta <= 1.0, "Newmark", "beta", s.beta, "", "in (0, 1]");
+  RequireLabelled(s.gamma >= 0.5 && s.gamma <= 1.0, "Newmark", "gamma", s.gamma, "", "in [1/2, 1]");
+  RequireLabelled(s.rtol > 0.0 && s.rtol < 1.0, "Newton tolerance", "rtol", s.rtol, "", "in (0, 1)");
   RequireCount(s.max_iterations >= 1, "max_iterations", s.max_iterations, ">= 1");
   RequireCount(s.max_halvings >= 0, "max_halvings", s.max_halvings, ">= 0");
 }

@@ -14,7 +14,8 @@ namespace ancf {
 void Validate(const DynamicSettings& s, int num_q) {
   RequireParameter(true, "t0", s.t0, "s", "finite");
   RequireParameter(s.t_end > s.t0, "t_end", s.t_end, "s", "finite and > t0 = " + FormatNumber(s.t0) + " s");
-  RequireParameter(s.output_dt > 0.0, "output_dt", s.output_dt, "s", "> 0");
+  RequireParameter(s.output_dt > 0.0 && s.output_dt <= s.t_end - s.t0, "output_dt", s.output_dt, "s",
+                   "> 0 and <= t_end - t0 = " + FormatNumber(s.t_end - s.t0) + " s");
   // The output times are held (and sampled) one by one: bounded, before anything is allocated.
   const double outputs = std::ceil((s.t_end - s.t0) / s.output_dt);
   if (!(outputs <= static_cast<double>(kMaxOutputTimes))) {

@@ -201,6 +201,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
   j["analysis"] = std::string(ancf::ToString(a.type));
   // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
   ancf::cli::SetFailureSummary(summary_path, "outputs.summary", j);
+  ancf::cli::WarnStepGrid("ancfdae", file.analysis, "analysis.dt", "analysis.output_dt");
   // A failed write (CSV row, VTK frame) or a non-finite value stops the run: the summary then
   // says so, and the rows written before it stay.
   bool ok = false;

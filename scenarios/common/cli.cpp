@@ -85,9 +85,53 @@ void InstallStopHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+// A comma-separated list option (--elements 1,,2, --quadrature 4,2,2,) with an empty item is
+// bad input: CLI11 would drop the item silently.
+void RejectEmptyListItems(const CLI::App& app, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0) continue;
+    const std::size_t equals = arg.find('=');
+    const std::string name = arg.substr(0, equals);
+    const CLI::Option* option = app.get_option_no_throw(name);
+    if (option == nullptr || option->get_delimiter() != ',') continue;
+    const bool inline_value = equals != std::string::npos;
+    if (!inline_value && i + 1 >= argc) continue;
+    const std::string value = inline_value ? arg.substr(equals + 1) : argv[i + 1];
+    if (value.empty() || value.front() == ',' || value.back() == ',' || value.find(",,") != std::string::npos) {
+      throw std::invalid_argument(name + " " + value + ": an empty item in the comma-separated list");
+    }
+  }
+}
+
 }  // namespace
 
 Clock::time_point Started() { return started; }
+
+void WarnIgnored(const CLI::App& app, const std::vector<std::string>& options, const std::string& why) {
+  std::string given;
+  int count = 0;
+  for (const std::string& name : options) {
+    const CLI::Option* option = app.get_option_no_throw(name);
+    if (option == nullptr || option->count() == 0) continue;
+    given += (count++ > 0 ? ", " : "") + name;
+  }
+  if (count == 0) return;
+  std::cerr << app.get_name() << ": warning: " << given << (count > 1 ? " do" : " does") << " not apply " << why
+            << (count > 1 ? " and are" : " and is") << " ignored\n";
+}
+
+void WarnIgnoredIntegratorOptions(const CLI::App& app, const Analysis& a) {
+  const std::string integrator(ToString(a.integrator));
+  if (a.integrator == Integrator::kIda) {
+    WarnIgnored(app, {"--dt", "--newton-tol", "--newton", "--rho-inf", "--alpha"}, "to --integrator ida");
+    return;
+  }
+  std::vector<std::string> ignored{"--rtol", "--atol", "--min-step", "--max-order", "--linear-solver"};
+  if (a.integrator != Integrator::kGeneralizedAlpha) ignored.push_back("--rho-inf");
+  if (a.integrator != Integrator::kHht) ignored.push_back("--alpha");
+  WarnIgnored(app, ignored, "to --integrator " + integrator);
+}
 
 void SetFailureSummary(const std::string& path, const std::string& option, const nlohmann::json& base) {
   failure_summary = {path, option, base};
@@ -109,6 +153,7 @@ int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   InstallStopHandlers();
   const std::string name = app.get_name();
   try {
+    RejectEmptyListItems(app, argc, argv);
     app.parse(argc, argv);
     SetElementThreads(requested_threads);
     const int code = body();
@@ -146,7 +191,9 @@ int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
 CLI::Option* AddNumber(CLI::App& app, const std::string& name, double& value, const std::string& unit,
                        const std::string& text) {
   const std::string unit_text = unit.empty() ? "[-] " : "[" + unit + "] ";
-  return app.add_option(name, value, unit_text + text + " (default " + FormatNumber(value) + ")")
+  // One default per line: a text that states its own (a derived one, in words) keeps it.
+  const bool own_default = text.find("(default ") != std::string::npos;
+  return app.add_option(name, value, unit_text + text + (own_default ? "" : " (default " + FormatNumber(value) + ")"))
       ->check(kFinite)
       ->type_name("FLOAT");
 }
@@ -326,11 +373,22 @@ void ValidateMeshes(const TaperedBeamSpec& beam, const std::vector<int>& element
   }
 }
 
+void WarnStepGrid(const std::string& app, const Analysis& a, const std::string& dt, const std::string& output_dt) {
+  if (a.type != AnalysisType::kDynamic || a.integrator == Integrator::kIda) return;
+  const double ratio = a.dynamic.output_dt / a.alpha.dt;
+  if (std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio) return;
+  std::cerr << app << ": warning: " << dt << " = " << FormatNumber(a.alpha.dt) << " s does not divide " << output_dt
+            << " = " << FormatNumber(a.dynamic.output_dt) << " s: each output interval takes "
+            << static_cast<long>(std::ceil(ratio)) << " steps, the last one shorter\n";
+}
+
 void AddTimeOptions(CLI::App& app, Analysis& a) {
   AddNumber(app, "--t-end", a.dynamic.t_end, "s", "end time");
   AddNumber(app, "--dt", a.alpha.dt, "s", "step of the built-in stepper");
   AddNumber(app, "--output-dt", a.dynamic.output_dt, "s", "output interval");
   AddNumber(app, "--rtol", a.ida.rtol, "", "IDA relative tolerance");
+  AddNumber(app, "--newton-tol", a.alpha.rtol, "",
+            "the built-in stepper's Newton tolerance (relative, on the weighted increment)");
 }
 
 void AddRunsOptions(CLI::App& app, StaticSettings& statics) {

@@ -53,7 +53,8 @@ Clock::time_point Started();
 // that path, successful or not, cancels it.
 void SetFailureSummary(const std::string& path, const std::string& option, const nlohmann::json& base);
 
-// "--name [unit] text (default value)" for a double.
+// "--name [unit] text (default value)" for a double; a text with its own "(default ...)" (a
+// derived default, in words) shows that one only.
 CLI::Option* AddNumber(CLI::App& app, const std::string& name, double& value, const std::string& unit,
                        const std::string& text);
 // A 3-vector given as "x,y,z".
@@ -95,9 +96,21 @@ CLI::Option* AddMaxIterations(CLI::App& app, int& value, const std::string& text
 void CheckOutputs(const std::vector<std::pair<std::string, std::string>>& files, const std::string& vtk_dir = "",
                   const std::string& vtk_option = "--vtk");
 
-// The time options of the dynamic scenarios: --t-end, --dt (the built-in stepper's), --output-dt
-// and --rtol (IDA's), into a.
+// The time options of the dynamic scenarios: --t-end, --dt (the built-in stepper's), --output-dt,
+// --rtol (IDA's) and --newton-tol (the built-in stepper's rtol), into a.
 void AddTimeOptions(CLI::App& app, Analysis& a);
+// One warning line on stderr, "<app>: warning: --a, --b do not apply <why> and are ignored",
+// naming those of options (the app's own) that were given; nothing when none was.
+void WarnIgnored(const CLI::App& app, const std::vector<std::string>& options, const std::string& why);
+// The same for the integrator options a's integrator ignores: IDA's (--rtol, --atol, --min-step,
+// --max-order, --linear-solver) with the built-in stepper and the stepper's (--dt, --newton-tol,
+// --newton, --rho-inf, --alpha) with IDA; --rho-inf but with generalized-alpha, --alpha but with
+// hht. Their values are still validated (Validate(Analysis) checks every integrator's settings).
+void WarnIgnoredIntegratorOptions(const CLI::App& app, const Analysis& a);
+// One warning line on stderr when the built-in stepper's step (named dt) does not divide the
+// output interval (named output_dt): every interval then ends with a shorter step, so the run
+// takes more steps than the interval over dt.
+void WarnStepGrid(const std::string& app, const Analysis& a, const std::string& dt, const std::string& output_dt);
 // The bounds of a sequence of static runs: --load-steps, --max-iterations (per load step),
 // --max-steps (load-step attempts per run) and --max-seconds (all runs together), into statics.
 void AddRunsOptions(CLI::App& app, StaticSettings& statics);

@@ -9,5 +9,10 @@ int main(int argc, char** argv) {
   CLI::App app{"Matrices of one tapered ANCF beam element, as JSON", "element"};
   ancf::element_cli::Options o;
   ancf::element_cli::AddOptions(app, o);
-  return ancf::cli::Run(app, argc, argv, [&]() { return ancf::element_cli::Run(o); });
+  return ancf::cli::Run(app, argc, argv, [&]() {
+    const int code = ancf::element_cli::Run(o);
+    // The element's forces are evaluated at rest: the material's damping never acts.
+    ancf::cli::WarnIgnored(app, {"--damping"}, "to the element at rest (no velocities)");
+    return code;
+  });
 }

@@ -119,9 +119,15 @@ void AddOptions(CLI::App& app, Options& o) {
       ->type_name("NAME");
   app.add_option("--modes", o.settings.modes, "[-] number of lowest modes (default 12)")->type_name("K");
   app.add_option("--solver", o.solver, "eigen solver: auto, dense or sparse (default auto)")->type_name("NAME");
-  ancf::cli::AddMaxIterations(app, o.settings.max_iterations, "")
-      ->description("[-] iterations (restarts) of the sparse shift-invert Lanczos solver (default " +
-                    std::to_string(o.settings.max_iterations) + ")");
+  app.add_option_function<int>(
+         "--max-restarts",
+         [&o](int n) {
+           if (n < 1) throw std::invalid_argument("--max-restarts = " + std::to_string(n) + ": must be >= 1");
+           o.settings.max_iterations = n;
+         },
+         "[-] restarts of the sparse shift-invert Lanczos solver (default " +
+             std::to_string(o.settings.max_iterations) + ")")
+      ->type_name("N");
   ancf::cli::AddMaxSeconds(app, o.max_seconds)
       ->description("[s] wall-time limit of all runs together, checked before each run (default none)");
   app.add_flag("--compare-paper", o.compare_paper,
@@ -225,7 +231,7 @@ int Run(Options& o) {
                      {"supports", supports},
                      {"modes", settings.modes},
                      {"solver", o.solver},
-                     {"max_iterations", settings.max_iterations},
+                     {"max_restarts", settings.max_iterations},
                      {"max_seconds", std::isfinite(max_seconds) ? nlohmann::json(max_seconds) : nlohmann::json()}});
   j["runs"] = nlohmann::json::array();
   const bool human = !ancf::cli::StdoutTaken({json_path, csv_path, dump_path});

@@ -133,12 +133,14 @@ ancf::ModelFile ModelOf(const Options& o) {
   return f;
 }
 
-int Run(Options& o) {
+int Run(Options& o, const CLI::App& app) {
   Resolve(o);
   // Output paths before any work: a bad one is bad input, not a lost run.
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
   ancf::cli::SetFailureSummary(o.json_path, "--json", {{"scenario", "pendulum"}});
+  ancf::cli::WarnIgnoredIntegratorOptions(app, o.analysis);
+  ancf::cli::WarnStepGrid(app.get_name(), o.analysis, "--dt", "--output-dt");
   const ancf::ModelFile file = ModelOf(o);
   if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
 
@@ -255,5 +257,5 @@ int main(int argc, char** argv) {
   ancf::cli::Configure(app);
   Options o;
   AddOptions(app, o);
-  return ancf::cli::Run(app, argc, argv, [&]() { return Run(o); });
+  return ancf::cli::Run(app, argc, argv, [&]() { return Run(o, app); });
 }

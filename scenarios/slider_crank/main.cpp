@@ -157,7 +157,7 @@ Vec3 RodMiddle(const ancf::Model& model, const Eigen::VectorXd& q) {
          le / 8.0 * (q.segment<3>(12 * a + 3) - q.segment<3>(12 * b + 3));
 }
 
-int Run(Options& o) {
+int Run(Options& o, const CLI::App& app) {
   ancf::Analysis& a = o.analysis;
   a.integrator = ancf::ParseIntegrator(o.integrator, "--integrator");
   ancf::RequireParameter(std::isfinite(o.omega) && o.omega > 0.0, "--omega", o.omega, "rad/s", "> 0");
@@ -168,6 +168,8 @@ int Run(Options& o) {
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
   ancf::cli::SetFailureSummary(o.json_path, "--json", {{"scenario", "slider_crank"}});
+  ancf::cli::WarnIgnoredIntegratorOptions(app, a);
+  ancf::cli::WarnStepGrid(app.get_name(), a, "--dt", "--output-dt");
   const ancf::ModelFile file = ModelOf(o);
   if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
 
@@ -251,5 +253,5 @@ int main(int argc, char** argv) {
   ancf::cli::Configure(app);
   Options o;
   AddOptions(app, o);
-  return ancf::cli::Run(app, argc, argv, [&]() { return Run(o); });
+  return ancf::cli::Run(app, argc, argv, [&]() { return Run(o, app); });
 }

@@ -134,7 +134,7 @@ ancf::ModelFile ModelOf(const Options& o) {
   return f;
 }
 
-int Run(Options& o) {
+int Run(Options& o, const CLI::App& app) {
   ancf::Analysis& a = o.analysis;
   a.integrator = ancf::ParseIntegrator(o.integrator, "--integrator");
   ancf::RequireParameter(std::isfinite(o.omega), "--omega", o.omega, "rad/s", "finite");
@@ -146,6 +146,8 @@ int Run(Options& o) {
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
   ancf::cli::SetFailureSummary(o.json_path, "--json", {{"scenario", "spin_up"}});
+  ancf::cli::WarnIgnoredIntegratorOptions(app, a);
+  ancf::cli::WarnStepGrid(app.get_name(), a, "--dt", "--output-dt");
   const ancf::ModelFile file = ModelOf(o);
   if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
 
@@ -231,5 +233,5 @@ int main(int argc, char** argv) {
   ancf::cli::Configure(app);
   Options o;
   AddOptions(app, o);
-  return ancf::cli::Run(app, argc, argv, [&]() { return Run(o); });
+  return ancf::cli::Run(app, argc, argv, [&]() { return Run(o, app); });
 }

@@ -62,6 +62,44 @@ TEST(PendulumExecutable, NewtonFailureExitsThreeAndKeepsTheRows) {
   std::filesystem::remove(csv);
 }
 
+TEST(PendulumExecutable, OptionsTheIntegratorIgnoresAreNamedInOneWarning) {
+  // Valid values for the other integrator: the run succeeds, one warning names them.
+  const test::CommandResult hht =
+      test::RunExecutable("pendulum", "--integrator hht --t-end 0.02 --rtol 1e-8 --max-order 3 --rho-inf 0.5");
+  ASSERT_EQ(hht.exit_code, 0) << hht.err;
+  EXPECT_EQ(hht.err,
+            "pendulum: warning: --rtol, --max-order, --rho-inf do not apply to --integrator hht and are ignored\n");
+  const test::CommandResult ida = test::RunExecutable("pendulum", "--t-end 0.02 --dt 1e-4");
+  ASSERT_EQ(ida.exit_code, 0) << ida.err;
+  EXPECT_EQ(ida.err, "pendulum: warning: --dt does not apply to --integrator ida and is ignored\n");
+  // The built-in stepper's own Newton tolerance reaches it (and is reported).
+  const test::CommandResult tol = test::RunExecutable("pendulum", "--integrator hht --t-end 0.02 --newton-tol 1e-9");
+  ASSERT_EQ(tol.exit_code, 0) << tol.err;
+  EXPECT_EQ(tol.err, "");
+}
+
+TEST(PendulumExecutable, StepThatDoesNotDivideTheOutputIntervalIsNamed) {
+  const test::CommandResult r =
+      test::RunExecutable("pendulum", "--integrator hht --t-end 0.02 --dt 0.003 --output-dt 0.01 --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err,
+            "pendulum: warning: --dt = 0.003 s does not divide --output-dt = 0.01 s: each output interval takes 4 "
+            "steps, the last one shorter\n");
+  EXPECT_EQ(nlohmann::json::parse(r.out)["stats"]["steps"], 8);
+}
+
+TEST(PendulumExecutable, HelpShowsOneDefaultPerOption) {
+  const test::CommandResult r = test::RunExecutable("pendulum", "--help");
+  ASSERT_EQ(r.exit_code, 0);
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    const std::size_t first = line.find("(default ");
+    EXPECT_TRUE(first == std::string::npos || line.find("(default ", first + 1) == std::string::npos) << line;
+    EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+  }
+  EXPECT_NE(r.out.find("--newton-tol"), std::string::npos);
+}
+
 TEST(PendulumExecutable, BadOptionsExitTwoNamingTheOption) {
   struct Case {
     const char* args;
