@@ -14,6 +14,16 @@ std::string FormatNumber(double value) {
   return std::string(buffer, r.ptr);
 }
 
+std::string FormatRounded(double value, int digits) {
+  if (!std::isfinite(value)) return FormatNumber(value);
+  char buffer[32];
+  const std::to_chars_result r =
+      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, digits);
+  double rounded = value;
+  std::from_chars(buffer, r.ptr, rounded);
+  return FormatNumber(rounded);
+}
+
 std::string FormatVector(const Vec3& v) {
   // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "(" + std::string&&.
   std::string text(1, '(');

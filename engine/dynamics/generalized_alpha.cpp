@@ -290,17 +290,6 @@ StepResult TryStep(const Coefficients& c, const GeneralizedAlphaSettings& settin
   return result;
 }
 
-// A value rounded to a number of significant digits for messages ("3.2e+02", "0.02").
-std::string Rounded(double value, int digits = 3) {
-  if (!std::isfinite(value)) return FormatNumber(value);
-  char buffer[32];
-  const std::to_chars_result r =
-      std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::general, digits);
-  double rounded = value;
-  std::from_chars(buffer, r.ptr, rounded);
-  return FormatNumber(rounded);
-}
-
 // How a step or the run failed: status, the reason in words and the short flag.
 struct Failure {
   SolveReport::Status status;
@@ -312,9 +301,9 @@ struct Failure {
 Failure DescribeFailure(AlphaScheme scheme, const StepResult& step, double t_new, double h, int halvings) {
   // Where: " at t = ... s (step ... s[ after N halvings])", without round-off digits.
   std::string where(" at t = ");
-  where += Rounded(t_new, 12);
+  where += FormatRounded(t_new, 12);
   where += " s (step ";
-  where += Rounded(h, 6);
+  where += FormatRounded(h, 6);
   where += " s";
   if (halvings > 0) {
     where += " after ";
@@ -333,7 +322,7 @@ Failure DescribeFailure(AlphaScheme scheme, const StepResult& step, double t_new
       return {SolveReport::Status::kEvaluationFailed, message, "FORCE_FAIL"};
     case StepFailure::kNonFinite:
       message += " step failed" + where + ": non-finite residual or increment" + iteration + " (max residual " +
-                 Rounded(step.residual_norm) + ")";
+                 FormatRounded(step.residual_norm) + ")";
       return {SolveReport::Status::kEvaluationFailed, message, "NON_FINITE"};
     case StepFailure::kSingular:
       message += " step failed" + where + ": singular iteration matrix" + iteration;
@@ -341,9 +330,9 @@ Failure DescribeFailure(AlphaScheme scheme, const StepResult& step, double t_new
     case StepFailure::kNoConvergence:
     case StepFailure::kNone: break;
   }
-  message += " Newton iteration did not converge" + where + ": WRMS increment " + Rounded(step.increment_norm) +
-             " after " + std::to_string(step.iterations) + " iterations (max residual " + Rounded(step.residual_norm) +
-             ")";
+  message += " Newton iteration did not converge" + where + ": WRMS increment " + FormatRounded(step.increment_norm) +
+             " after " + std::to_string(step.iterations) + " iterations (max residual " +
+             FormatRounded(step.residual_norm) + ")";
   return {SolveReport::Status::kNoConvergence, message, "NEWTON_FAIL"};
 }
 
@@ -462,9 +451,18 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
         }
         if (step.failure == StepFailure::kNone) {
           last_residual = step.residual_norm;
+          if (dyn.log) {
+            dyn.log("t = " + FormatRounded(t_new, 12) + " s: step " + FormatRounded(h, 6) + " s, " +
+                    std::to_string(step.iterations) + " Newton iterations, max residual " +
+                    FormatRounded(step.residual_norm));
+          }
           break;
         }
         ++stats.convergence_failures;
+        if (dyn.log) {
+          dyn.log("t = " + FormatNumber(t_new) + " s: step " + FormatNumber(h) +
+                  " s failed: " + DescribeFailure(settings.scheme, step, t_new, h, halvings).message);
+        }
         // Halve while h/2 >= h_min (relative slack kLandingFraction: a landing step carries the
         // round-off of t).
         if (settings.halve_on_failure && 0.5 * h >= (1.0 - kLandingFraction) * h_min) {

@@ -316,6 +316,17 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
       if (t > traj.t_reached) emit(t, y.get());
     }
     Check(IDAGetNumSteps(ida.get(), &steps), "IDAGetNumSteps");
+    if (dyn.log) {
+      long iterations = 0;
+      int order = 0;
+      double h = 0.0;
+      Check(IDAGetNumNonlinSolvIters(ida.get(), &iterations), "IDAGetNumNonlinSolvIters");
+      Check(IDAGetLastOrder(ida.get(), &order), "IDAGetLastOrder");
+      Check(IDAGetLastStep(ida.get(), &h), "IDAGetLastStep");
+      dyn.log("t = " + FormatRounded(t, 12) + " s: " + std::to_string(steps) + " steps, order " +
+              std::to_string(order) + ", last step " + FormatRounded(h) + " s, " + std::to_string(iterations) +
+              " Newton iterations so far");
+    }
     if (next == outputs.size()) break;
     // Both bounds between calls too: the budget may be used up exactly, the clock may have run
     // out after the last residual.

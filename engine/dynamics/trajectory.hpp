@@ -93,6 +93,10 @@ struct DynamicSettings {
   // Whether the Trajectory keeps every sample (true) or only the last one (false: a long run
   // whose samples go to on_sample as they come, written by the caller, holds no history).
   bool keep_samples = true;
+  // The integrator's history in words, one line per event (empty: none): the built-in stepper
+  // each step (its size, Newton iterations and residual) and each failed attempt, IDA each
+  // output time (its steps, order, step size and Newton iterations so far).
+  std::function<void(const std::string&)> log;
 };
 
 // Throws InvalidParameter naming a setting out of range, and std::invalid_argument when q0 or v0

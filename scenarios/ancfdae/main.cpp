@@ -170,6 +170,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
   ancf::ModelFile file = Load(path);
   bounds.Apply(file.analysis);
   file.analysis.dynamic.keep_samples = false;  // streamed to the CSV and VTK writers as they come
+  if (verbosity.verbose) file.analysis.dynamic.log = ancf::cli::StderrLog("ancfdae");
   const ancf::BuiltModel built = Build(file, path);
   const ancf::Model& model = built.model;
   const ancf::Assembly assembly(model);
@@ -214,14 +215,11 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
       vtk = std::make_unique<ancf::VtkSeries>(model, dir / file.outputs.vtk, "dynamic");
     }
     const ancf::DynamicSettings& dyn = a.dynamic;
+    ancf::cli::Progress progress("ancfdae", verbosity);
     auto on_sample = [&](const ancf::Sample& sample) {
       out.Write({sample.t, &sample.q, &sample.v, &sample.lambda, {sample.t, 1.0}, sample.kinetic});
       if (vtk) vtk->Write(sample.t, sample.q, sample.v);
-      if (verbosity.progress()) {
-        std::cerr << "\rancfdae: " << std::fixed << std::setprecision(1)
-                  << 100.0 * (sample.t - dyn.t0) / (dyn.t_end - dyn.t0) << " %  t = " << std::setprecision(4)
-                  << sample.t << " s   " << std::defaultfloat << std::flush;
-      }
+      progress.Update((sample.t - dyn.t0) / (dyn.t_end - dyn.t0), "t = " + ancf::FormatRounded(sample.t, 4) + " s");
     };
     const ancf::AnalysisResult r = ancf::RunAnalysis(assembly, a, on_sample);
     ok = r.report().ok();
@@ -256,14 +254,14 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
                 << " load steps" << (st.checked ? (st.stable ? ", stable" : ", unstable") : "") << "\n"
                 << Reason(s.report);
     } else if (a.type == ancf::AnalysisType::kDynamic) {
-      if (verbosity.progress()) std::cerr << "\r" << std::string(50, ' ') << "\r" << std::flush;
+      progress.Finish();
       const ancf::Trajectory& traj = r.trajectory;
       j["integrator"] = std::string(ancf::ToString(a.integrator));
       j["report"] = ReportJson(traj.report);
       j["t_reached"] = traj.t_reached;
       j["start"] = {{"position_move", traj.start.position_move}, {"velocity_change", traj.start.velocity_change}};
       j["samples"] = traj.sample_count;
-      j["stats"] = ancf::cli::StatsJson(traj.stats);
+      j["stats"] = ancf::cli::StatsJson(traj.stats, a.integrator);
       j["final_time"] = traj.samples.empty() ? 0.0 : traj.samples.back().t;
       j["probes"] = out.Last();
       std::cout << "ancfdae: dynamic (" << ancf::ToString(a.integrator) << "), " << ancf::cli::StatusWord(traj.report)
@@ -305,16 +303,13 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
     j["status"] = ancf::cli::StatusWord(r.report());
     j["reason"] = ok ? json() : j["report"]["message"];
     j["flag"] = j["report"]["flag"];
-    // --verbose: the solver's report and statistics.
-    if (verbosity.verbose) {
-      std::cerr << "ancfdae: report " << j["report"].dump();
-      if (j.contains("stats")) std::cerr << ", stats " << j["stats"].dump();
-      std::cerr << "\n";
+    // --verbose: the integrator's statistics in words (the history went to stderr as it came).
+    if (verbosity.verbose && a.type == ancf::AnalysisType::kDynamic) {
+      std::cerr << ancf::cli::StatsLine("ancfdae", a.integrator, r.trajectory.stats) << "\n";
     }
     out.Close();
     PrintProbes(j["probes"]);
   } catch (const ancf::OutputError& e) {
-    if (verbosity.progress()) std::cerr << "\n";
     std::cerr << "ancfdae: output failure: " << e.what() << "\n";
     ok = false;
     j["status"] = "failed";

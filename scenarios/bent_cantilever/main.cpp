@@ -241,7 +241,7 @@ int Run(Options& o) {
   const std::size_t total = o.elements.size() * o.loads.size();
   const auto elements = [&](std::size_t k) { return o.elements[k / o.loads.size()]; };
   const auto load = [&](std::size_t k) { return o.loads[k % o.loads.size()]; };
-  const bool progress = o.verbosity.progress();
+  ancf::cli::Progress progress("bent_cantilever", o.verbosity);
   std::vector<LoadRun> runs;
   const std::optional<ancf::SolveReport> failure = ancf::cli::RunSequence(
       total, o.statics,
@@ -255,10 +255,11 @@ int Run(Options& o) {
         if (!o.json_path.empty() && o.json_path != "-" && runs.size() < total) {
           ancf::cli::WriteJson(ToJson(o, runs, "running", first), o.json_path);
         }
-        if (progress) std::cerr << "\rbent_cantilever: " << runs.size() << "/" << total << " runs" << std::flush;
+        progress.Update(static_cast<double>(runs.size()) / static_cast<double>(total),
+                        std::to_string(runs.size()) + "/" + std::to_string(total) + " runs");
       });
   csv.Close();
-  if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
+  progress.Finish();
   if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path})) {
     PrintTable(o, runs);
     if (failure)

@@ -288,7 +288,7 @@ int Run(Options& o) {
   const Reference ref = ComputeReference(o);
   // Runs; the CSV row and the JSON file after each, so that an interrupted invocation keeps
   // the runs done. The wall-time limit is shared: each run gets what is left of it.
-  const bool progress = o.verbosity.progress();
+  ancf::cli::Progress progress("clamped_beam", o.verbosity);
   std::vector<MeshRun> runs;
   const std::size_t total = o.elements.size();
   const std::optional<ancf::SolveReport> failure = ancf::cli::RunSequence(
@@ -303,10 +303,11 @@ int Run(Options& o) {
         if (!o.json_path.empty() && o.json_path != "-" && runs.size() < total) {
           ancf::cli::WriteJson(ToJson(o, ref, runs, "running", first), o.json_path);
         }
-        if (progress) std::cerr << "\rclamped_beam: " << runs.size() << "/" << total << " runs" << std::flush;
+        progress.Update(static_cast<double>(runs.size()) / static_cast<double>(total),
+                        std::to_string(runs.size()) + "/" + std::to_string(total) + " runs");
       });
   csv.Close();
-  if (progress) std::cerr << "\r" << std::string(40, ' ') << "\r" << std::flush;
+  progress.Finish();
   for (const MeshRun& r : runs) {
     if (r.stability.checked && !r.stability.stable) {
       std::cerr << "clamped_beam: warning: " << r.elements << " elements: the equilibrium is unstable ("

@@ -308,11 +308,42 @@ void CheckOutputs(const std::vector<std::pair<std::string, std::string>>& files,
   if (!vtk_dir.empty()) CheckOutputFolder(vtk_dir, vtk_option);
 }
 
-bool Verbosity::progress() const { return !quiet && isatty(STDERR_FILENO) != 0; }
+bool Verbosity::progress() const { return !quiet && !log_progress && isatty(STDERR_FILENO) != 0; }
 
 void AddVerbosity(CLI::App& app, Verbosity& verbosity) {
-  app.add_flag("--quiet", verbosity.quiet, "no progress on stderr");
-  app.add_flag("--verbose", verbosity.verbose, "solver iterations and statistics on stderr");
+  CLI::Option* quiet = app.add_flag("--quiet", verbosity.quiet, "no progress on stderr");
+  app.add_flag("--progress", verbosity.log_progress,
+               "progress on stderr as log lines, one per percent with the ETA, also when it is not a terminal")
+      ->excludes(quiet);
+  app.add_flag("--verbose", verbosity.verbose, "solver history (per step) and statistics on stderr");
+}
+
+Progress::Progress(std::string app, const Verbosity& verbosity)
+    : app_(std::move(app)), terminal_(verbosity.progress()), log_(verbosity.log_progress), start_(Clock::now()) {}
+
+void Progress::Update(double fraction, const std::string& where) {
+  if (!terminal_ && !log_) return;
+  const Clock::time_point now = Clock::now();
+  fraction = std::clamp(fraction, 0.0, 1.0);
+  const int percent = static_cast<int>(std::floor(100.0 * fraction));
+  if (log_ ? percent <= last_percent_ : shown_ && now - last_shown_ < std::chrono::milliseconds(100)) return;
+  last_percent_ = percent;
+  last_shown_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  char line[256];
+  std::snprintf(line, sizeof line, "%s: %3d %%  %s  elapsed %.1f s", app_.c_str(), percent, where.c_str(), elapsed);
+  std::string text = line;
+  if (fraction > 0.0) {
+    std::snprintf(line, sizeof line, "  ETA %.1f s", elapsed * (1.0 / fraction - 1.0));
+    text += line;
+  }
+  std::cerr << (log_ ? text + "\n" : "\r" + text + "   ") << std::flush;
+  shown_ = true;
+}
+
+void Progress::Finish() {
+  if (terminal_ && shown_) std::cerr << "\r" << std::string(80, ' ') << "\r" << std::flush;
+  shown_ = false;
 }
 
 void WriteJson(const nlohmann::json& json, const std::string& path, const std::string& option) {
@@ -321,15 +352,33 @@ void WriteJson(const nlohmann::json& json, const std::string& path, const std::s
   WriteOutput(path, json.dump(2) + "\n", option);
 }
 
-nlohmann::json StatsJson(const IntegratorStats& stats) {
-  return {{"steps", stats.steps},
-          {"residual_evaluations", stats.residual_evaluations},
-          {"jacobian_evaluations", stats.jacobian_evaluations},
-          {"newton_iterations", stats.newton_iterations},
-          {"error_test_failures", stats.error_test_failures},
-          {"convergence_failures", stats.convergence_failures},
-          {"last_step", stats.last_step},
-          {"last_order", stats.last_order}};
+nlohmann::json StatsJson(const IntegratorStats& stats, Integrator integrator) {
+  nlohmann::json j = {{"steps", stats.steps},
+                      {"residual_evaluations", stats.residual_evaluations},
+                      {"jacobian_evaluations", stats.jacobian_evaluations},
+                      {"newton_iterations", stats.newton_iterations},
+                      {"convergence_failures", stats.convergence_failures},
+                      {"last_step", stats.last_step}};
+  if (integrator == Integrator::kIda) {
+    j["error_test_failures"] = stats.error_test_failures;
+    j["last_order"] = stats.last_order;
+  }
+  return j;
+}
+
+std::string StatsLine(const std::string& app, Integrator integrator, const IntegratorStats& st) {
+  std::ostringstream line;
+  line << app << ": " << ToString(integrator) << ": " << st.steps << " steps, " << st.residual_evaluations
+       << " residual evaluations, " << st.jacobian_evaluations << " Jacobian evaluations, " << st.newton_iterations
+       << " Newton iterations, " << st.convergence_failures << " convergence failures";
+  if (integrator == Integrator::kIda) line << ", " << st.error_test_failures << " error-test failures";
+  line << ", last step " << FormatRounded(st.last_step) << " s";
+  if (integrator == Integrator::kIda) line << ", last order " << st.last_order;
+  return line.str();
+}
+
+std::function<void(const std::string&)> StderrLog(const std::string& app) {
+  return [app](const std::string& line) { std::cerr << app << ": " << line << "\n"; };
 }
 
 nlohmann::json ModeJson(const Mode& m) {
@@ -404,7 +453,7 @@ void AddDynamicRunJson(nlohmann::json& j, const Analysis& a, const Trajectory& t
   } else {
     j["input"]["dt"] = a.alpha.dt;
   }
-  j["stats"] = StatsJson(traj.stats);
+  j["stats"] = StatsJson(traj.stats, a.integrator);
   j["stats"]["wall_seconds"] = wall;
   SetOutcome(j, traj.report);
 }

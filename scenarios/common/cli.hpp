@@ -71,14 +71,39 @@ void AddMaterial(CLI::App& app, Material& material, bool with_damping);
 // --quadrature nx,ny,nz.
 CLI::Option* AddQuadrature(CLI::App& app, Quadrature& quadrature);
 
-// --quiet (no progress) and --verbose (solver iterations and statistics on stderr).
+// --quiet (no progress), --progress (progress as log lines) and --verbose (solver history and
+// statistics on stderr).
 struct Verbosity {
   bool quiet = false;
+  bool log_progress = false;
   bool verbose = false;
-  // Progress lines go to stderr only when it is a terminal and not --quiet.
+  // A progress line rewritten in place on stderr: when it is a terminal and not --quiet or
+  // --progress.
   bool progress() const;
 };
 void AddVerbosity(CLI::App& app, Verbosity& verbosity);
+
+// Progress on stderr with the elapsed time and the ETA, "<app>: 42 %  t = 0.84 s  elapsed 1.2 s
+// ETA 1.6 s": one line rewritten in place on a terminal (at most ten times a second), or with
+// --progress one line per percent (for a log); nothing otherwise. The terminal line is cleared
+// by Finish or the destructor.
+class Progress {
+ public:
+  Progress(std::string app, const Verbosity& verbosity);
+  ~Progress() { Finish(); }
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+  // fraction of the work done, in [0, 1], and where it is in words ("t = 0.84 s", "3/6 runs").
+  void Update(double fraction, const std::string& where);
+  void Finish();
+
+ private:
+  std::string app_;
+  bool terminal_, log_;
+  int last_percent_ = -1;
+  bool shown_ = false;
+  Clock::time_point start_, last_shown_;
+};
 
 // The bounds of every solver run, one vocabulary for all executables (docs/reliability.md, section 3):
 // --max-steps N (>= 1), --max-seconds s (> 0, default none), --max-iterations N (>= 1). text says
@@ -119,9 +144,14 @@ void AddRunsOptions(CLI::App& app, StaticSettings& statics);
 void CheckStepFitsRun(const Analysis& a);
 
 // The integrator statistics as the JSON object "stats" of the dynamic summaries (pendulum,
-// ancfdae run): steps, residual_evaluations, jacobian_evaluations, newton_iterations,
-// error_test_failures, convergence_failures, last_step [s], last_order.
-nlohmann::json StatsJson(const IntegratorStats& stats);
+// ancfdae run), those the integrator has: steps, residual_evaluations, jacobian_evaluations,
+// newton_iterations, convergence_failures, last_step [s], and for IDA error_test_failures and
+// last_order (its BDF order).
+nlohmann::json StatsJson(const IntegratorStats& stats, Integrator integrator);
+// The same in words, one line "<app>: <integrator>: 500 steps, ..." (--verbose).
+std::string StatsLine(const std::string& app, Integrator integrator, const IntegratorStats& stats);
+// A history log (DynamicSettings::log) printing each line as "<app>: <line>" on stderr.
+std::function<void(const std::string&)> StderrLog(const std::string& app);
 
 // The meshes of a scenario that runs one beam at several element counts: at least one count,
 // each beam valid (Validate(TaperedBeamSpec)); throws std::invalid_argument otherwise.

@@ -171,7 +171,10 @@ int Run(Options& o) {
   std::vector<MeshRun> runs;
   std::optional<ancf::SolveReport> failure;  // the first failure
   const ancf::Deadline deadline(max_seconds, ancf::cli::Started());
+  ancf::cli::Progress progress("modal", o.verbosity);
   for (int n : elements) {
+    progress.Update(static_cast<double>(runs.size()) / static_cast<double>(elements.size()),
+                    std::to_string(runs.size()) + "/" + std::to_string(elements.size()) + " runs");
     // The wall-time limit and a stop request, before each run (an eigen solve in progress is
     // not interrupted).
     if (auto stop = ancf::cli::RunsStopped(deadline, runs.size(), elements.size())) {

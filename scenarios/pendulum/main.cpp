@@ -108,6 +108,7 @@ void Resolve(Options& o) {
   ancf::Validate(o.beam);
   a.dynamic.started = ancf::cli::Started();  // --max-seconds counts the model build too
   a.dynamic.keep_samples = false;            // streamed to the writers as they come
+  if (o.verbosity.verbose) a.dynamic.log = ancf::cli::StderrLog("pendulum");
   ancf::Validate(a);
 }
 
@@ -159,7 +160,7 @@ int Run(Options& o, const CLI::App& app) {
 
   ancf::OutputStream csv(o.csv_path, "--csv");
   csv.Write("t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n");
-  const bool progress = o.verbosity.progress();
+  ancf::cli::Progress progress("pendulum", o.verbosity);
   const auto start = std::chrono::steady_clock::now();
   double e0 = std::nan(""), drift = 0.0, phi_max = 0.0, phi_dot_max = 0.0;
   // Each sample: CSV row (flushed), energy drift, constraint violations, progress.
@@ -178,26 +179,13 @@ int Run(Options& o, const CLI::App& app) {
                                 << s.elastic << s.total << s.phi_max << s.phi_dot_max)
                     .str());
     }
-    if (progress) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double fraction = (s.t - dyn.t0) / (dyn.t_end - dyn.t0);
-      std::fprintf(stderr, "\rpendulum: %5.1f %%  t = %.4f s  elapsed %.1f s  ETA %.1f s   ", 100.0 * fraction, s.t,
-                   elapsed, fraction > 0 ? elapsed * (1.0 / fraction - 1.0) : 0.0);
-    }
+    progress.Update((s.t - dyn.t0) / (dyn.t_end - dyn.t0), "t = " + ancf::FormatRounded(s.t, 4) + " s");
   };
   const ancf::Trajectory traj = ancf::RunAnalysis(assembly, file.analysis, on_sample).trajectory;
   csv.Close();
-  if (progress) std::fprintf(stderr, "\r%70s\r", "");
+  progress.Finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (o.verbosity.verbose) {
-    const ancf::IntegratorStats& st = traj.stats;
-    std::fprintf(stderr,
-                 "pendulum: %ld steps, %ld residual evaluations, %ld Jacobian evaluations, %ld Newton iterations, "
-                 "%ld error-test failures, %ld convergence failures, last step %g s, last order %d; %s\n",
-                 st.steps, st.residual_evaluations, st.jacobian_evaluations, st.newton_iterations,
-                 st.error_test_failures, st.convergence_failures, st.last_step, st.last_order,
-                 traj.report.message.c_str());
-  }
+  if (o.verbosity.verbose) std::cerr << ancf::cli::StatsLine("pendulum", o.analysis.integrator, traj.stats) << "\n";
   const ancf::Sample& last = traj.samples.back();
   const Vec3 tip_final = ancf::NodePosition(last.q, tip);
   const bool ida = o.analysis.integrator == ancf::Integrator::kIda;

@@ -164,6 +164,7 @@ int Run(Options& o, const CLI::App& app) {
   ancf::cli::CheckStepFitsRun(a);
   a.dynamic.started = ancf::cli::Started();  // --max-seconds counts the model build too
   a.dynamic.keep_samples = false;            // streamed to the writers as they come
+  if (o.verbosity.verbose) a.dynamic.log = ancf::cli::StderrLog("slider_crank");
   ancf::Validate(a);
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
@@ -191,7 +192,10 @@ int Run(Options& o, const CLI::App& app) {
   } last{};
   double phi_max = 0.0, turns = 0.0, previous = 0.0;
   const auto start = std::chrono::steady_clock::now();
+  ancf::cli::Progress progress("slider_crank", o.verbosity);
   auto on_sample = [&](const ancf::Sample& s) {
+    progress.Update((s.t - analysis.dynamic.t0) / (analysis.dynamic.t_end - analysis.dynamic.t0),
+                    "t = " + ancf::FormatRounded(s.t, 4) + " s");
     if (vtk) vtk->Write(s.t, s.q, s.v);
     // The crank's angle from +x, continuous over the turns.
     const Vec3 u = s.q.segment<3>(12 * crank + 3);
@@ -214,6 +218,8 @@ int Run(Options& o, const CLI::App& app) {
     }
   };
   const ancf::Trajectory traj = ancf::RunAnalysis(assembly, analysis, on_sample).trajectory;
+  progress.Finish();
+  if (o.verbosity.verbose) std::cerr << ancf::cli::StatsLine("slider_crank", a.integrator, traj.stats) << "\n";
   csv.Close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string name(ancf::ToString(a.integrator));

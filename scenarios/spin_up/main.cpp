@@ -142,6 +142,7 @@ int Run(Options& o, const CLI::App& app) {
   ancf::cli::CheckStepFitsRun(a);
   a.dynamic.started = ancf::cli::Started();  // --max-seconds counts the model build too
   a.dynamic.keep_samples = false;            // streamed to the writers as they come
+  if (o.verbosity.verbose) a.dynamic.log = ancf::cli::StderrLog("spin_up");
   ancf::Validate(a);
   ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
   // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
@@ -168,7 +169,10 @@ int Run(Options& o, const CLI::App& app) {
   double max_transverse = 0.0;
   const ancf::TimeFunction& drive = file.joints.front().drive;
   const auto start = std::chrono::steady_clock::now();
+  ancf::cli::Progress progress("spin_up", o.verbosity);
   auto on_sample = [&](const ancf::Sample& s) {
+    progress.Update((s.t - file.analysis.dynamic.t0) / (file.analysis.dynamic.t_end - file.analysis.dynamic.t0),
+                    "t = " + ancf::FormatRounded(s.t, 4) + " s");
     if (vtk) vtk->Write(s.t, s.q, s.v);
     // The hub's frame (its gradients u = x axis, v = y axis) and its angle from +x, taken over
     // the turns as the prescribed angle's (whatever the output interval); the tip's
@@ -190,6 +194,8 @@ int Run(Options& o, const CLI::App& app) {
   ancf::Analysis analysis = file.analysis;
   analysis.dynamic.v0 = built.v0;
   const ancf::Trajectory traj = ancf::RunAnalysis(assembly, analysis, on_sample).trajectory;
+  progress.Finish();
+  if (o.verbosity.verbose) std::cerr << ancf::cli::StatsLine("spin_up", a.integrator, traj.stats) << "\n";
   csv.Close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string name(ancf::ToString(a.integrator));

@@ -88,6 +88,40 @@ TEST(PendulumExecutable, StepThatDoesNotDivideTheOutputIntervalIsNamed) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["stats"]["steps"], 8);
 }
 
+TEST(PendulumExecutable, ProgressGoesToALogOneLinePerPercentWithTheEta) {
+  const test::CommandResult r = test::RunExecutable("pendulum", "--integrator hht --t-end 0.05 --progress --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.err);
+  int last = -1, count = 0;
+  for (std::string line; std::getline(lines, line); ++count) {
+    ASSERT_EQ(line.rfind("pendulum: ", 0), 0u) << line;
+    const int percent = std::stoi(line.substr(10));
+    EXPECT_GT(percent, last) << line;
+    last = percent;
+    EXPECT_NE(line.find(" elapsed "), std::string::npos) << line;
+    EXPECT_TRUE(percent == 0 || line.find(" ETA ") != std::string::npos) << line;
+  }
+  EXPECT_EQ(last, 100);
+  EXPECT_EQ(count, 6);  // t = 0, 0.01, ..., 0.05
+  // The built-in stepper's statistics are its own: no BDF order, no error test.
+  const nlohmann::json stats = nlohmann::json::parse(r.out)["stats"];
+  EXPECT_FALSE(stats.contains("last_order"));
+  EXPECT_FALSE(stats.contains("error_test_failures"));
+  EXPECT_EQ(stats["steps"], 50);
+}
+
+TEST(PendulumExecutable, VerboseShowsTheNewtonHistoryPerStepInWords) {
+  const test::CommandResult r =
+      test::RunExecutable("pendulum", "--integrator hht --t-end 0.003 --output-dt 0.001 --verbose");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* t : {"0.001", "0.002", "0.003"}) {
+    EXPECT_NE(r.err.find(std::string("pendulum: t = ") + t + " s: step 0.001 s, "), std::string::npos) << r.err;
+  }
+  EXPECT_NE(r.err.find(" Newton iterations, max residual "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pendulum: hht: 3 steps, "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("last order"), std::string::npos) << r.err;
+}
+
 TEST(PendulumExecutable, HelpShowsOneDefaultPerOption) {
   const test::CommandResult r = test::RunExecutable("pendulum", "--help");
   ASSERT_EQ(r.exit_code, 0);
