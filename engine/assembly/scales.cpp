@@ -23,7 +23,8 @@ ReferenceScales Scales(const Assembly& assembly, const Instant& loads) {
   Eigen::VectorXd Q_ext(assembly.num_q());
   assembly.CalcExternalForces(loads, model.reference(), Q_ext);
   const double force = std::max(model.mass() * g_norm, Q_ext.size() ? Q_ext.cwiseAbs().maxCoeff() : 0.0);
-  s.force = force > 0.0 && std::isfinite(force) ? force : 1.0;
+  s.load = std::isfinite(force) ? force : 0.0;
+  s.force = s.load > 0.0 ? s.load : 1.0;
   // Axial stiffness: the largest E A at either end of an element.
   for (const ModelElement& e : model.elements()) {
     const Section& sec = e.element.section();

@@ -7,7 +7,8 @@
 //                           external load vector Q_ext(q0) at the given instant, else 1 N
 //   axial_stiffness EA [N]  the largest E A of the elements (the round-off floor of the
 //                           internal forces is a few eps EA)
-// Statics scales its residual and multipliers by max(F, 1e-4 EA); generalized-alpha and IDA
+// Statics scales its residual and multipliers by max(F, 1e-4 EA X_ref / L) (X_ref = max(L, the
+// largest position coordinate); engine/statics/statics.cpp); generalized-alpha and IDA
 // take their absolute tolerances as rtol L (positions), rtol V (velocities), rtol F
 // (multipliers).
 #pragma once
@@ -20,6 +21,7 @@ struct ReferenceScales {
   double length = 1.0;           // [m]
   double velocity = 1.0;         // [m/s]
   double force = 1.0;            // [N]
+  double load = 0.0;             // [N] the weight or largest load component itself, 0 when none
   double axial_stiffness = 0.0;  // [N]
 };
 

@@ -231,11 +231,22 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
                                 std::to_string(n));
   CheckConstraintRank(assembly, problem.at, q0);
 
-  // Reference scales: length L, force F_ref = max(F, kMinReferenceForce EA) with the loads at
-  // full value at the load time.
+  // Reference scales (docs/theory.md §6.5), scale-free: the length L, the start's largest
+  // position magnitude X (a coordinate carries a round-off of eps X into every strain), the
+  // load F at full value at the load time, and the residual floor
+  // F_floor = kMinReferenceForce E A max(1, X / L). The residual is scaled by
+  // F_ref = max(F, F_floor). A load so small that KINSOL would accept the start (its residual,
+  // the load itself, within the floor) gets one Newton step at its own scale first: the model
+  // moves by its linear response instead of not at all.
   const ReferenceScales scales = Scales(assembly, Instant{settings.time, 1.0});
-  const double L_ref = scales.length;
-  const double F_ref = std::max(scales.force, kMinReferenceForce * scales.axial_stiffness);
+  double X = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (!IsSlope(i)) X = std::max(X, std::abs(q0(i)));
+  }
+  const double L_ref = scales.length, X_ref = std::max(L_ref, X);
+  const double F_floor = kMinReferenceForce * scales.axial_stiffness * X_ref / L_ref;
+  const double F_ref = std::max(scales.force, F_floor);
+  const bool below_floor = scales.load > 0.0 && scales.load < kStallFactor * settings.tolerance * F_ref;
 
   // KINSOL objects.
   sundials::Context ctx;
@@ -244,7 +255,7 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
   sundials::Vector f_scale = sundials::MakeVector(n + m, ctx);
   {
     auto us = sundials::AsEigen(u_scale.get()), fs = sundials::AsEigen(f_scale.get());
-    for (int i = 0; i < n; ++i) us(i) = IsSlope(i) ? 1.0 : 1.0 / L_ref;
+    for (int i = 0; i < n; ++i) us(i) = IsSlope(i) ? 1.0 : 1.0 / X_ref;
     us.tail(m).setConstant(1.0 / F_ref);
     fs.head(n).setConstant(1.0 / F_ref);
     fs.tail(m).setConstant(1.0);
@@ -299,6 +310,19 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
     const double target = (1.0 - (s + ds) <= 1e-12) ? 1.0 : s + ds;
     problem.at.scale = target;
     problem.last_error.clear();
+    if (below_floor) {
+      // One Newton step with the residual scaled by the load (KINSOL ends it as
+      // KIN_MAXITER_REACHED with u at the Newton iterate; a failed evaluation leaves u as it was
+      // for the solve below to report).
+      sundials::AsEigen(f_scale.get()).head(n).setConstant(1.0 / (target * scales.load));
+      Check(KINSetNumMaxIters(kin.get(), 1), "KINSetNumMaxIters");
+      KINSol(kin.get(), u.get(), KIN_NONE, u_scale.get(), f_scale.get());
+      long iters = 0;
+      Check(KINGetNumNonlinSolvIters(kin.get(), &iters), "KINGetNumNonlinSolvIters");
+      result.report.iterations += iters;
+      sundials::AsEigen(f_scale.get()).head(n).setConstant(1.0 / F_ref);
+      Check(KINSetNumMaxIters(kin.get(), settings.max_iterations), "KINSetNumMaxIters");
+    }
     const int flag =
         KINSol(kin.get(), u.get(), settings.line_search ? KIN_LINESEARCH : KIN_NONE, u_scale.get(), f_scale.get());
     long iters = 0;

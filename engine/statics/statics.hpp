@@ -34,7 +34,8 @@ struct StaticSettings {
   double max_seconds = std::numeric_limits<double>::infinity();
   Clock::time_point started{};
   // Relative tolerance on the scaled residual max-norm: |R_q|_inf <= tolerance * F_ref (F_ref
-  // the model's reference force, at least 1e-4 of the largest element E A; docs/theory.md §6.5) and
+  // the model's reference force, at least 1e-4 of the largest element E A times X_ref / L, the
+  // distance of the model from the origin in lengths when that is more than one; docs/theory.md §6.5) and
   // |Phi|_inf <= tolerance (m); KINSOL's fnormtol. Default 1e-10. A Newton iteration whose
   // scaled step falls below 1e-12 (round-off) is accepted when the scaled residual is below
   // 1e3 tolerance.

@@ -302,3 +302,57 @@ TEST(StaticsSettings, RejectsOutOfRangeValues) {
 
 }  // namespace
 }  // namespace ancf
+
+namespace ancf {
+namespace {
+
+// ---- Scale-free convergence: the residual floor follows the coordinates and the load ----
+
+TEST(StaticsScale, ABeamFarFromTheOriginConvergesToTheSameAnswer) {
+  // The paper's cantilever under 1000 N m at the origin and 1 km and 10 km away: the round-off of
+  // coordinates of 1e4 m (about 2e-12 m) enters every strain, so the residual floor grows with
+  // them; the tip moves the same to that round-off (1e-12 m per m of distance, over the 0.66 m
+  // the tip moves: 1e-8 relative at 10 km).
+  constexpr double kRoundOffPerMeter = 1e-12;
+  const Tip here = SolveCantilever(Beam(8, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 1000.0));
+  ASSERT_TRUE(here.result.report.ok()) << here.result.report.message;
+  for (double distance : {1e3, 1e4}) {
+    TaperedBeamSpec far = Beam(8, kPaper);
+    far.start = Vec3(distance, 0.0, 0.0);
+    const Tip there = SolveCantilever(far, Vec3::Zero(), Vec3(0.0, 0.0, 1000.0));
+    ASSERT_TRUE(there.result.report.ok()) << distance << " m: " << there.result.report.message;
+    EXPECT_LT((there.displacement - here.displacement).norm(), kRoundOffPerMeter * distance * 1e3) << distance;
+    EXPECT_NEAR(there.rotation.z(), here.rotation.z(), 1e-6) << distance;
+  }
+}
+
+TEST(StaticsScale, ATinyLoadMovesTheBeamLinearly) {
+  // A load far below the round-off of the internal forces of a steel beam (1e-14 E A = 2e-7 N)
+  // still moves it: the response is linear in the load, 1e-6 N m against 1e-3 N m scaled (the
+  // nonlinear terms are a relative 1e-6 of the larger; the smaller one is resolved to the
+  // round-off of the slopes, 1e-16 against its 3e-9 rad: 1e-7 relative, and better than 1e-5).
+  constexpr double kLinearity = 1e-5;
+  const Tip small = SolveCantilever(Beam(4, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 1e-6));
+  const Tip larger = SolveCantilever(Beam(4, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 1e-3));
+  ASSERT_TRUE(small.result.report.ok()) << small.result.report.message;
+  ASSERT_TRUE(larger.result.report.ok()) << larger.result.report.message;
+  ASSERT_GT(small.rotation.z(), 0.0);
+  EXPECT_NEAR(small.rotation.z() / 1e-6, larger.rotation.z() / 1e-3, kLinearity * larger.rotation.z() / 1e-3);
+  EXPECT_NEAR(small.displacement.y() / 1e-6, larger.displacement.y() / 1e-3,
+              kLinearity * larger.displacement.y() / 1e-3);
+  // 1e-9 N m, below the floor (the tip turns 4e-13 rad, some 2000 units in the last place of a
+  // unit slope): not zero, and linear to that resolution (1e-2 with margin).
+  constexpr double kTinyResolution = 1e-2;
+  const Tip tiny = SolveCantilever(Beam(4, kPaper), Vec3::Zero(), Vec3(0.0, 0.0, 1e-9));
+  ASSERT_TRUE(tiny.result.report.ok()) << tiny.result.report.message;
+  EXPECT_NEAR(tiny.rotation.z() / 1e-9, larger.rotation.z() / 1e-3, kTinyResolution * larger.rotation.z() / 1e-3);
+  // A stiffer material in the same way: E = 1e18 Pa under 1 N m (strains of 1e-11).
+  TaperedBeamSpec stiff = Beam(4, kPaper);
+  stiff.material.E = 1e18;
+  const Tip hard = SolveCantilever(stiff, Vec3::Zero(), Vec3(0.0, 0.0, 1.0));
+  ASSERT_TRUE(hard.result.report.ok()) << hard.result.report.message;
+  EXPECT_NEAR(hard.rotation.z() / 1.0, larger.rotation.z() / 1e-3 * 2.1e11 / 1e18, 1e-3 * hard.rotation.z());
+}
+
+}  // namespace
+}  // namespace ancf
