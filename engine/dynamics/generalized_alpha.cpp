@@ -369,60 +369,99 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   const Coefficients c = MakeCoefficients(settings);
   const Deadline deadline(dyn.max_seconds, dyn.started);
 
-  // Consistent initial state at t0 (a_0 = qdd_0).
-  const Eigen::VectorXd q_start = dyn.q0.size() != 0 ? dyn.q0 : model.reference();
-  const Eigen::VectorXd v_start = dyn.v0.size() != 0 ? dyn.v0 : Eigen::VectorXd::Zero(n);
-  InitialConditionSettings start_settings;
-  start_settings.assemble = dyn.assemble;
+  // The start: a consistent initial state at t0 (a_0 = qdd_0), or the state a run stopped at.
+  const RunState* resume = dyn.resume;
+  if (resume) RequireResumable(*resume, n, assembly.num_lambda());
   StartCorrection correction;
-  const State initial = ConsistentState(assembly, dyn.t0, q_start, v_start, start_settings, &correction);
+  State initial;
+  if (!resume) {
+    const Eigen::VectorXd q_start = dyn.q0.size() != 0 ? dyn.q0 : model.reference();
+    const Eigen::VectorXd v_start = dyn.v0.size() != 0 ? dyn.v0 : Eigen::VectorXd::Zero(n);
+    InitialConditionSettings start_settings;
+    start_settings.assemble = dyn.assemble;
+    initial = ConsistentState(assembly, dyn.t0, q_start, v_start, start_settings, &correction);
+  }
 
   // Workspace, tolerances and the start values of the history.
   Workspace ws(assembly);
   const ReferenceScales scales = Scales(assembly, Instant{dyn.t0, 1.0});
   for (int i = 0; i < n; ++i) ws.atol_q(i) = IsSlope(i) ? settings.rtol : settings.rtol * scales.length;
   ws.atol_lambda.setConstant(settings.rtol * scales.force);
-  ws.q_n = initial.q;
-  ws.v_n = initial.v;
-  ws.qdd_n = initial.a;
-  ws.a_n = initial.a;
-  ws.lambda_n = initial.lambda;
+  ws.q_n = resume ? resume->q : initial.q;
+  ws.v_n = resume ? resume->v : initial.v;
+  ws.qdd_n = resume ? resume->qdd : initial.a;
+  ws.a_n = resume ? resume->a : initial.a;
+  ws.lambda_n = resume ? resume->lambda : initial.lambda;
   Trajectory trajectory;
-  trajectory.start = correction;
+  trajectory.start = resume ? resume->start : correction;
+  if (resume) {
+    trajectory.stats = resume->stats;
+    trajectory.sample_count = resume->sample_count;
+  }
   trajectory.stats.last_order = 2;
-  trajectory.t_reached = dyn.t0;
-  // The first sample, before anything can fail.
+  const double t_start = resume ? resume->t : dyn.t0;
+  trajectory.t_reached = t_start;
   const OutputTimes output_times(dyn);
   if (dyn.keep_samples) trajectory.samples.reserve(static_cast<std::size_t>(output_times.size()) + 1);
   const auto emit = [&](double t) {
     trajectory.Add(MakeSample(assembly, t, ws.q_n, ws.v_n, ws.lambda_n), dyn.keep_samples, on_sample);
   };
-  emit(dyn.t0);
-  if (!ws.eom.Evaluate(Instant{dyn.t0, 1.0}, ws.q_n, ws.v_n)) {
-    Fail(trajectory, dyn.t0,
+  // Nominal step [s] (dt unless reduced by halvings), its lower bound and the count of
+  // consecutive successful steps since the last change.
+  double h_run = resume ? resume->h_run : settings.dt;
+  const double h_min = std::ldexp(settings.dt, -settings.max_halvings);
+  int successes = resume ? resume->successes : 0;
+  double t = t_start;
+  long k = resume ? resume->next_output : 0;  // the output time being stepped to
+  IntegratorStats& stats = trajectory.stats;
+  // The state at the current step boundary, for a checkpoint and the trajectory's end.
+  const auto state = [&]() {
+    RunState r;
+    r.t = t;
+    r.next_output = k;
+    r.sample_count = trajectory.sample_count;
+    r.q = ws.q_n;
+    r.v = ws.v_n;
+    r.lambda = ws.lambda_n;
+    r.qdd = ws.qdd_n;
+    r.a = ws.a_n;
+    r.h_run = h_run;
+    r.successes = successes;
+    r.stats = stats;
+    r.start = trajectory.start;
+    return r;
+  };
+  Clock::time_point last_checkpoint = Clock::now();
+  // The first sample, before anything can fail (not again when resuming).
+  if (!resume) emit(dyn.t0);
+  if (!ws.eom.Evaluate(Instant{t_start, 1.0}, ws.q_n, ws.v_n)) {
+    Fail(trajectory, t_start,
          {SolveReport::Status::kEvaluationFailed,
-          "the forces at t0 could not be evaluated (non-finite value or inverted element frame)", "FORCE_FAIL"});
+          "the forces at t = " + FormatNumber(t_start) +
+              " s could not be evaluated (non-finite value or inverted element frame)",
+          "FORCE_FAIL"});
+    trajectory.end = state();
     return trajectory;
   }
   ws.eom.CalcForceResidual(ws.lambda_n, ws.history_n);
 
   // Time loop: steps of dt, shortened to land on every output time.
-  double t = dyn.t0;
   double last_residual = 0.0;
-  // Nominal step [s] (dt unless reduced by halvings), its lower bound and the count of
-  // consecutive successful steps since the last change.
-  double h_run = settings.dt;
-  const double h_min = std::ldexp(settings.dt, -settings.max_halvings);
-  int successes = 0;
-  IntegratorStats& stats = trajectory.stats;
-  for (long k = 0; k < output_times.size(); ++k) {
+  for (; k < output_times.size(); ++k) {
     const double t_out = output_times[k];
     while (t < t_out) {
+      // A checkpoint when due.
+      if (dyn.on_checkpoint &&
+          std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= dyn.checkpoint_every) {
+        dyn.on_checkpoint(state());
+        last_checkpoint = Clock::now();
+      }
       // The stop request, the wall-time and step-count bounds.
       if (const StopCause cause = deadline.Check(); cause != StopCause::kNone) {
         const SolveReport stopped = StoppedReport(
             deadline, cause, "", " at t = " + FormatNumber(t) + " s after " + std::to_string(stats.steps) + " steps");
         Fail(trajectory, t, {stopped.status, stopped.message, stopped.flag});
+        trajectory.end = state();
         return trajectory;
       }
       if (stats.steps >= dyn.max_steps) {
@@ -430,6 +469,7 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
              {SolveReport::Status::kStepLimit,
               "step limit max_steps = " + std::to_string(dyn.max_steps) + " reached at t = " + FormatNumber(t) + " s",
               "MAX_STEPS"});
+        trajectory.end = state();
         return trajectory;
       }
       // Step size: the nominal h_run, or exactly the time left when it is within the landing
@@ -472,6 +512,7 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
         }
         Fail(trajectory, t, DescribeFailure(settings.scheme, step, t_new, h, halvings));
         trajectory.report.residual_norm = step.residual_norm;
+        trajectory.end = state();
         return trajectory;
       }
       // Nominal step after halvings: keep the step that worked, double it again after
@@ -500,6 +541,7 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   }
 
   // Success report.
+  trajectory.end = state();
   trajectory.report.status = SolveReport::Status::kSuccess;
   trajectory.report.flag = "SUCCESS";
   trajectory.report.iterations = stats.newton_iterations;

@@ -176,13 +176,19 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
                      "klu (--linear-solver klu; linear_solver: \"klu\" in a model file)");
   }
 
-  // Consistent initial values: y = [q, v, lambda, mu = 0], y' = [v, a, 0, 0].
-  const Eigen::VectorXd q0 = dyn.q0.size() ? dyn.q0 : model.reference();
-  const Eigen::VectorXd v0 = dyn.v0.size() ? dyn.v0 : Eigen::VectorXd::Zero(n);
+  // Consistent initial values: y = [q, v, lambda, mu = 0], y' = [v, a, 0, 0], at t0 or at the
+  // state a run stopped at (IDA's history begins anew there; a and lambda are recomputed).
+  const RunState* resume = dyn.resume;
+  if (resume) RequireResumable(*resume, n, m);
+  const double t_start = resume ? resume->t : dyn.t0;
+  const Eigen::VectorXd q0 = resume ? resume->q : dyn.q0.size() ? dyn.q0 : model.reference();
+  const Eigen::VectorXd v0 = resume ? resume->v : dyn.v0.size() ? dyn.v0 : Eigen::VectorXd::Zero(n);
   InitialConditionSettings start_settings;
-  start_settings.assemble = dyn.assemble;
+  start_settings.assemble = dyn.assemble && !resume;
   StartCorrection correction;
-  const State s0 = ConsistentState(assembly, dyn.t0, q0, v0, start_settings, &correction);
+  const State s0 = ConsistentState(assembly, t_start, q0, v0, start_settings, &correction);
+  if (resume) correction = resume->start;
+  const IntegratorStats base = resume ? resume->stats : IntegratorStats{};
 
   IdaProblem problem(assembly, deadline);
   const int N = problem.ggl.size();
@@ -235,7 +241,7 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   std::unique_ptr<void, IdaDeleter> ida(IDACreate(ctx));
   if (!ida) throw std::runtime_error("IDACreate failed");
   Check(IDASetErrHandlerFn(ida.get(), ErrorHandler, &problem), "IDASetErrHandlerFn");
-  Check(IDAInit(ida.get(), ResidualCallback, dyn.t0, y.get(), yp.get()), "IDAInit");
+  Check(IDAInit(ida.get(), ResidualCallback, t_start, y.get(), yp.get()), "IDAInit");
   Check(IDASVtolerances(ida.get(), rtol, atol.get()), "IDASVtolerances");
   Check(IDASetUserData(ida.get(), &problem), "IDASetUserData");
   Check(IDASetId(ida.get(), id.get()), "IDASetId");
@@ -289,29 +295,75 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
              on_sample);
     traj.t_reached = t;
   };
-  emit(dyn.t0, y.get());
+  // The statistics so far (this run's IDA counters on top of the resumed run's) and the state at
+  // the last output time produced, where a resumed run would start.
+  const auto stats_now = [&]() {
+    IntegratorStats st = base;
+    long v = 0;
+    Check(IDAGetNumSteps(ida.get(), &v), "IDAGetNumSteps");
+    st.steps += v;
+    Check(IDAGetNumResEvals(ida.get(), &v), "IDAGetNumResEvals");
+    st.residual_evaluations += v;
+    CheckLs(IDAGetNumJacEvals(ida.get(), &v), "IDAGetNumJacEvals");
+    st.jacobian_evaluations += v;
+    Check(IDAGetNumNonlinSolvIters(ida.get(), &v), "IDAGetNumNonlinSolvIters");
+    st.newton_iterations += v;
+    Check(IDAGetNumErrTestFails(ida.get(), &v), "IDAGetNumErrTestFails");
+    st.error_test_failures += v;
+    Check(IDAGetNumNonlinSolvConvFails(ida.get(), &v), "IDAGetNumNonlinSolvConvFails");
+    st.convergence_failures += v;
+    return st;
+  };
+  RunState last_output;
+  const auto keep_output = [&](double t_out, long next_output, N_Vector state, N_Vector rate) {
+    const auto ye = sundials::AsEigen(state), ype = sundials::AsEigen(rate);
+    last_output.t = t_out;
+    last_output.next_output = next_output;
+    last_output.sample_count = traj.sample_count;
+    last_output.q = ye.segment(0, n);
+    last_output.v = ye.segment(n, n);
+    last_output.lambda = ye.segment(2 * n, m);
+    last_output.qdd = ype.segment(n, n);
+    last_output.a = last_output.qdd;
+    last_output.stats = stats_now();
+    last_output.start = correction;
+  };
+  if (resume) {
+    traj.sample_count = resume->sample_count;
+    traj.t_reached = t_start;
+  } else {
+    emit(dyn.t0, y.get());
+  }
+  keep_output(t_start, resume ? resume->next_output : 0, y.get(), yp.get());
+  sundials::Vector yp_interp = sundials::MakeVector(N, ctx);
+  Clock::time_point last_checkpoint = Clock::now();
 
   // Output loop. IDA_NORMAL interpolates to each output time. With output_every_step IDA takes
   // one internal step per call; the output times it passed are interpolated (IDAGetDky into a
   // separate vector), then the step itself is sampled. Before each call IDA's step limit is set
   // to what is left of dyn.max_steps, so the bound holds over the whole run.
   const OutputTimes outputs(dyn);
-  long next = 0;
+  long next = resume ? resume->next_output : 0;
   int flag = IDA_SUCCESS;
-  double t = dyn.t0;
+  double t = t_start;
   long steps = 0;
   while (next < outputs.size()) {
-    Check(IDASetMaxNumSteps(ida.get(), dyn.max_steps - steps), "IDASetMaxNumSteps");
+    Check(IDASetMaxNumSteps(ida.get(), dyn.max_steps - base.steps - steps), "IDASetMaxNumSteps");
     if (!settings.output_every_step) {
       flag = IDASolve(ida.get(), outputs[next], &t, y.get(), yp.get(), IDA_NORMAL);
       if (flag < 0) break;
-      emit(outputs[next++], y.get());
+      emit(outputs[next], y.get());
+      ++next;
+      keep_output(outputs[next - 1], next, y.get(), yp.get());
     } else {
       flag = IDASolve(ida.get(), dyn.t_end, &t, y.get(), yp.get(), IDA_ONE_STEP);
       if (flag < 0) break;
       while (next < outputs.size() && outputs[next] <= t) {
         Check(IDAGetDky(ida.get(), outputs[next], 0, y_interp.get()), "IDAGetDky");
-        emit(outputs[next++], y_interp.get());
+        Check(IDAGetDky(ida.get(), outputs[next], 1, yp_interp.get()), "IDAGetDky");
+        emit(outputs[next], y_interp.get());
+        ++next;
+        keep_output(outputs[next - 1], next, y_interp.get(), yp_interp.get());
       }
       if (t > traj.t_reached) emit(t, y.get());
     }
@@ -328,9 +380,14 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
               " Newton iterations so far");
     }
     if (next == outputs.size()) break;
+    if (dyn.on_checkpoint &&
+        std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= dyn.checkpoint_every) {
+      dyn.on_checkpoint(last_output);
+      last_checkpoint = Clock::now();
+    }
     // Both bounds between calls too: the budget may be used up exactly, the clock may have run
     // out after the last residual.
-    if (steps >= dyn.max_steps) {
+    if (base.steps + steps >= dyn.max_steps) {
       flag = IDA_TOO_MUCH_WORK;
       break;
     }
@@ -340,23 +397,13 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
     }
   }
 
-  // Statistics.
-  long nst = 0, nre = 0, nje = 0, nni = 0, netf = 0, ncfn = 0;
-  Check(IDAGetNumSteps(ida.get(), &nst), "IDAGetNumSteps");
-  Check(IDAGetNumResEvals(ida.get(), &nre), "IDAGetNumResEvals");
-  CheckLs(IDAGetNumJacEvals(ida.get(), &nje), "IDAGetNumJacEvals");
-  Check(IDAGetNumNonlinSolvIters(ida.get(), &nni), "IDAGetNumNonlinSolvIters");
-  Check(IDAGetNumErrTestFails(ida.get(), &netf), "IDAGetNumErrTestFails");
-  Check(IDAGetNumNonlinSolvConvFails(ida.get(), &ncfn), "IDAGetNumNonlinSolvConvFails");
+  // Statistics, over the resumed run too.
+  traj.stats = stats_now();
+  const long nst = traj.stats.steps, nni = traj.stats.newton_iterations;
   Check(IDAGetLastStep(ida.get(), &traj.stats.last_step), "IDAGetLastStep");
   Check(IDAGetLastOrder(ida.get(), &traj.stats.last_order), "IDAGetLastOrder");
-  traj.stats.steps = nst;
-  traj.stats.residual_evaluations = nre;
-  traj.stats.jacobian_evaluations = nje;
-  traj.stats.newton_iterations = nni;
-  traj.stats.error_test_failures = netf;
-  traj.stats.convergence_failures = ncfn;
   traj.report.iterations = nni;
+  traj.end = last_output;
   double t_fail = t;
   IDAGetCurrentTime(ida.get(), &t_fail);
   const std::string where =

@@ -59,6 +59,17 @@ OutputTimes::OutputTimes(const DynamicSettings& s) : t0_(s.t0), t_end_(s.t_end),
   count_ = k + 1;
 }
 
+void RequireResumable(const RunState& r, int n, int m) {
+  const bool fits = r.q.size() == n && r.v.size() == n && r.lambda.size() == m && r.qdd.size() == n &&
+                    r.a.size() == n && r.q.allFinite() && r.v.allFinite() && r.lambda.allFinite() &&
+                    r.qdd.allFinite() && r.a.allFinite() && std::isfinite(r.t) && r.next_output >= 0;
+  if (!fits) {
+    throw std::invalid_argument("resume: the state has " + std::to_string(r.q.size()) + " coordinates and " +
+                                std::to_string(r.lambda.size()) + " multipliers, expected " + std::to_string(n) +
+                                " and " + std::to_string(m) + " finite ones (a checkpoint of another model?)");
+  }
+}
+
 void Trajectory::Add(Sample s, bool keep_all, const std::function<void(const Sample&)>& on_sample) {
   if (!keep_all) samples.clear();
   samples.push_back(std::move(s));

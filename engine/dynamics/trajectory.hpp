@@ -54,6 +54,28 @@ struct StartCorrection {
   double velocity_change = 0.0;
 };
 
+// Everything a run needs to continue from a step boundary (docs/reliability.md, section 4.4):
+// the time and the state there, the index of the next output time, the samples produced and
+// the statistics so far, and the built-in stepper's recursion (its accelerations and nominal
+// step), with which it continues bitwise as if it had not stopped. IDA restarts from
+// (t, q, v) alone: its history (order, step size) begins anew, so a resumed IDA run agrees with
+// an uninterrupted one to its tolerance only.
+struct RunState {
+  double t = 0.0;         // [s]
+  long next_output = 0;   // index into OutputTimes of the next output time
+  long sample_count = 0;  // samples produced up to t (the start included)
+  Eigen::VectorXd q, v, lambda;
+  Eigen::VectorXd qdd, a;  // built-in stepper: the physical and the algorithmic accelerations
+  double h_run = 0.0;      // built-in stepper: the nominal step [s]
+  int successes = 0;       // built-in stepper: successful steps since the last step change
+  IntegratorStats stats;
+  StartCorrection start;
+};
+
+// Throws std::invalid_argument when state does not fit a model of n coordinates and m
+// multipliers (a checkpoint of another model).
+void RequireResumable(const RunState& state, int n, int m);
+
 struct Trajectory {
   StartCorrection start;
   // At t0 and each output time reached: all of them, or only the last one when the settings do
@@ -63,6 +85,9 @@ struct Trajectory {
   IntegratorStats stats;
   SolveReport report;
   double t_reached = 0.0;  // last time with a valid state [s]
+  // Where the run ended (its last step boundary; IDA: its last output time): what a checkpoint
+  // holds to continue it.
+  RunState end;
 
   // Adds s (keeping only it unless keep_all) and passes it to on_sample.
   void Add(Sample s, bool keep_all, const std::function<void(const Sample&)>& on_sample);
@@ -93,6 +118,13 @@ struct DynamicSettings {
   // Whether the Trajectory keeps every sample (true) or only the last one (false: a long run
   // whose samples go to on_sample as they come, written by the caller, holds no history).
   bool keep_samples = true;
+  // Continue from this state of the same model and settings instead of starting at t0
+  // (nullptr: start at t0); its samples up to resume->t are not produced again.
+  const RunState* resume = nullptr;
+  // Called with the run's state between steps every checkpoint_every seconds [s] of wall time
+  // (infinite: never), to write a checkpoint.
+  double checkpoint_every = std::numeric_limits<double>::infinity();
+  std::function<void(const RunState&)> on_checkpoint;
   // The integrator's history in words, one line per event (empty: none): the built-in stepper
   // each step (its size, Newton iterations and residual) and each failed attempt, IDA each
   // output time (its steps, order, step size and Newton iterations so far).

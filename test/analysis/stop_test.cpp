@@ -184,3 +184,106 @@ TEST(Trajectory, WithoutKeepingSamplesHoldsOnlyTheLastAndCountsThemAll) {
 
 }  // namespace
 }  // namespace ancf
+
+namespace ancf {
+namespace {
+
+// ---- Resuming a stopped run ----
+
+// The samples of the full run from index first on, against those of a resumed run.
+void ExpectSameSamples(const std::vector<Sample>& full, std::size_t first, const std::vector<Sample>& resumed) {
+  ASSERT_EQ(full.size(), first + resumed.size());
+  for (std::size_t k = 0; k < resumed.size(); ++k) {
+    EXPECT_EQ(resumed[k].t, full[first + k].t) << k;
+    EXPECT_EQ(resumed[k].q, full[first + k].q) << k;  // bitwise
+    EXPECT_EQ(resumed[k].v, full[first + k].v) << k;
+    EXPECT_EQ(resumed[k].lambda, full[first + k].lambda) << k;
+  }
+}
+
+TEST(Resume, TheBuiltInStepperContinuesBitwiseFromWhereItStopped) {
+  const Model pendulum = test::Pendulum(2.1e11, 4);
+  const Assembly assembly(pendulum);
+  for (Integrator integrator : {Integrator::kGeneralizedAlpha, Integrator::kHht, Integrator::kNewmark}) {
+    Analysis a = Dynamic(integrator);
+    a.alpha.dt = 3e-3;  // not dividing output_dt: landing steps and the nominal step both matter
+    const AnalysisResult full = RunAnalysis(assembly, a);
+    ASSERT_TRUE(full.report().ok()) << full.report().message;
+    // Stopped mid-interval by the step bound, then continued.
+    Analysis first = a;
+    first.dynamic.max_steps = 23;
+    const AnalysisResult stopped = RunAnalysis(assembly, first);
+    ASSERT_EQ(stopped.report().flag, "MAX_STEPS");
+    const RunState end = stopped.trajectory.end;
+    EXPECT_GT(end.t, stopped.trajectory.samples.back().t);  // between output times
+    Analysis second = a;
+    second.dynamic.resume = &end;
+    const AnalysisResult resumed = RunAnalysis(assembly, second);
+    ASSERT_TRUE(resumed.report().ok()) << resumed.report().message;
+    ExpectSameSamples(full.trajectory.samples, stopped.trajectory.samples.size(), resumed.trajectory.samples);
+    EXPECT_EQ(resumed.trajectory.stats.steps, full.trajectory.stats.steps);
+    EXPECT_EQ(resumed.trajectory.stats.newton_iterations, full.trajectory.stats.newton_iterations);
+    EXPECT_EQ(resumed.trajectory.sample_count, full.trajectory.sample_count);
+  }
+}
+
+TEST(Resume, ACheckpointTakenDuringTheRunContinuesIt) {
+  const Model pendulum = test::Pendulum(2.1e11, 4);
+  const Assembly assembly(pendulum);
+  Analysis a = Dynamic(Integrator::kHht);
+  std::vector<RunState> checkpoints;
+  a.dynamic.checkpoint_every = 0.0;  // at every step
+  a.dynamic.on_checkpoint = [&](const RunState& s) { checkpoints.push_back(s); };
+  const AnalysisResult full = RunAnalysis(assembly, a);
+  ASSERT_TRUE(full.report().ok());
+  ASSERT_EQ(checkpoints.size(), static_cast<std::size_t>(full.trajectory.stats.steps));
+  const RunState& middle = checkpoints[117];
+  Analysis again = Dynamic(Integrator::kHht);
+  again.dynamic.resume = &middle;
+  const AnalysisResult resumed = RunAnalysis(assembly, again);
+  ASSERT_TRUE(resumed.report().ok());
+  ExpectSameSamples(full.trajectory.samples, static_cast<std::size_t>(middle.sample_count), resumed.trajectory.samples);
+}
+
+TEST(Resume, IdaRestartsItsHistoryAndAgreesToItsTolerance) {
+  const Model pendulum = test::Pendulum(2.1e11, 4);
+  const Assembly assembly(pendulum);
+  const Analysis a = Dynamic(Integrator::kIda);
+  const AnalysisResult full = RunAnalysis(assembly, a);
+  ASSERT_TRUE(full.report().ok());
+  Analysis first = a;
+  first.dynamic.max_steps = 300;
+  const AnalysisResult stopped = RunAnalysis(assembly, first);
+  ASSERT_EQ(stopped.report().flag, "IDA_TOO_MUCH_WORK");
+  const RunState end = stopped.trajectory.end;
+  EXPECT_EQ(end.t, stopped.trajectory.samples.back().t);  // IDA ends at its last output time
+  Analysis second = a;
+  second.dynamic.resume = &end;
+  const AnalysisResult resumed = RunAnalysis(assembly, second);
+  ASSERT_TRUE(resumed.report().ok()) << resumed.report().message;
+  ASSERT_EQ(static_cast<std::size_t>(end.sample_count) + resumed.trajectory.samples.size(),
+            full.trajectory.samples.size());
+  // Against a reference at rtol 1e-8, the restarted run's error at t_end is of the order of the
+  // uninterrupted one's (IDA's own global error at rtol 1e-6): within twice it.
+  Analysis tight = a;
+  tight.ida.rtol = 1e-8;
+  const Eigen::VectorXd q_ref = RunAnalysis(assembly, tight).trajectory.samples.back().q;
+  const double error_full = (full.trajectory.samples.back().q - q_ref).cwiseAbs().maxCoeff();
+  const double error_resumed = (resumed.trajectory.samples.back().q - q_ref).cwiseAbs().maxCoeff();
+  EXPECT_LT(error_resumed, 2.0 * error_full);
+  EXPECT_GE(resumed.trajectory.stats.steps, 300);
+}
+
+TEST(Resume, AStateOfAnotherModelIsRefused) {
+  const Model pendulum = test::Pendulum(2.1e11, 4);
+  const Assembly assembly(pendulum);
+  const Model larger = test::Pendulum(2.1e11, 6);
+  const Assembly other(larger);
+  const AnalysisResult run = RunAnalysis(other, Dynamic(Integrator::kHht));
+  Analysis a = Dynamic(Integrator::kHht);
+  a.dynamic.resume = &run.trajectory.end;
+  EXPECT_THROW(RunAnalysis(assembly, a), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ancf
