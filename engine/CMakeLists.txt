@@ -39,6 +39,7 @@ add_library(ancfdae_engine
   io/json_reader.cpp
   io/model_kinds.cpp
   io/model_reader.cpp
+  io/checkpoint.cpp
   io/model_writer.cpp
   io/model_builder.cpp
   io/output_file.cpp

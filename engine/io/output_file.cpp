@@ -245,6 +245,47 @@ OutputStream::OutputStream(const std::string& path, const std::string& option) :
   owned_ = true;
 }
 
+OutputStream OutputStream::Continue(const std::string& path, const std::string& option, long keep_lines) {
+  OutputStream stream;
+  stream.path_ = path;
+  stream.option_ = option;
+  if (path.empty()) return stream;
+  if (path == "-") {
+    stream.fd_ = STDOUT_FILENO;
+    return stream;
+  }
+  const fs::path target = FollowLinks(path);
+  struct stat st {};
+  if (!Stat(target, st) || !S_ISREG(st.st_mode)) {
+    // A device is written through; a missing file cannot hold the rows to continue.
+    if (Stat(target, st) && S_ISCHR(st.st_mode)) return OutputStream(path, option);
+    throw std::invalid_argument(option + " " + path + ": missing, expected the file of the run to continue");
+  }
+  stream.fd_ = ::open(target.c_str(), O_RDWR | O_CLOEXEC);
+  if (stream.fd_ < 0) Failed(option, path, "cannot open", errno);
+  stream.owned_ = true;
+  // The offset after keep_lines newlines.
+  off_t base = 0, offset = 0;
+  long lines = 0;
+  char buffer[65536];
+  while (lines < keep_lines) {
+    const ssize_t got = ::read(stream.fd_, buffer, sizeof buffer);
+    if (got < 0) Failed(option, path, "cannot read", errno);
+    if (got == 0) break;
+    for (ssize_t i = 0; i < got && lines < keep_lines; ++i) {
+      if (buffer[i] == '\n' && ++lines == keep_lines) offset = base + i + 1;
+    }
+    base += got;
+  }
+  if (lines < keep_lines) {
+    throw std::invalid_argument(option + " " + path + ": " + std::to_string(lines) +
+                                " lines, the run to continue wrote " + std::to_string(keep_lines));
+  }
+  if (::ftruncate(stream.fd_, offset) != 0) Failed(option, path, "cannot cut back to the rows to continue", errno);
+  if (::lseek(stream.fd_, 0, SEEK_END) < 0) Failed(option, path, "cannot seek", errno);
+  return stream;
+}
+
 OutputStream::OutputStream(OutputStream&& other) noexcept { *this = std::move(other); }
 
 OutputStream& OutputStream::operator=(OutputStream&& other) noexcept {

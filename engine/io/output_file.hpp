@@ -58,6 +58,11 @@ class OutputStream {
   OutputStream() = default;
   // Opens path (truncating a regular file); throws OutputError when it cannot.
   OutputStream(const std::string& path, const std::string& option);
+  // Opens the file of a run to continue: keeps its first keep_lines lines (the rows up to a
+  // checkpoint; rows written after it are cut off) and writes after them. Throws
+  // std::invalid_argument when the file is missing or has fewer lines, OutputError when it
+  // cannot be read or cut. Standard output and devices are written through.
+  static OutputStream Continue(const std::string& path, const std::string& option, long keep_lines);
   OutputStream(OutputStream&& other) noexcept;
   OutputStream& operator=(OutputStream&& other) noexcept;
   OutputStream(const OutputStream&) = delete;

@@ -1,5 +1,6 @@
 // VTK XML UnstructuredGrid writer for mechanisms (see vtk_writer.hpp).
 #include "engine/io/vtk_writer.hpp"
+#include <cstdlib>
 
 #include <array>
 #include <cmath>
@@ -219,6 +220,25 @@ void VtkSeries::Write(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&
   WriteVtu(model_, geometry_->layout, dir_ / file, q, q - model_.reference(), v.size() ? &v : nullptr, field);
   times_.push_back(t);
   WritePvd();
+}
+
+void VtkSeries::Continue(long frames) {
+  const std::filesystem::path pvd = dir_ / (name_ + ".pvd");
+  std::ifstream in(pvd, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string collection = text.str();
+  times_.clear();
+  const std::string key = "timestep=\"";
+  for (std::size_t at = collection.find(key); at != std::string::npos && static_cast<long>(times_.size()) < frames;
+       at = collection.find(key, at + 1)) {
+    times_.push_back(std::strtod(collection.c_str() + at + key.size(), nullptr));
+  }
+  if (static_cast<long>(times_.size()) < frames) {
+    throw std::invalid_argument("--vtk " + dir_.string() + ": " + pvd.filename().string() + " holds " +
+                                std::to_string(times_.size()) + " frames, the run to continue wrote " +
+                                std::to_string(frames));
+  }
 }
 
 void VtkSeries::WritePvd() const {

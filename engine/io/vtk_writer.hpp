@@ -35,6 +35,10 @@ class VtkSeries {
 
   // Writes the frame at time t [s] for coordinates q and (when non-empty) velocities v.
   void Write(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+  // Continues the series of a run being resumed: its first `frames` frames (their times read
+  // from the .pvd) stay and the next Write is frame `frames`. Throws std::invalid_argument when
+  // the collection holds fewer.
+  void Continue(long frames);
 
  private:
   void WritePvd() const;

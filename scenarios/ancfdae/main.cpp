@@ -94,10 +94,15 @@ struct Bounds {
 // columns and values come from the probe kinds (engine/io/model_kinds.hpp).
 class ProbeOutput {
  public:
+  // keep_lines >= 0: continue a resumed run's CSV after its first keep_lines lines.
   ProbeOutput(const ancf::ModelFile& file, const ancf::BuiltModel& built, const ancf::Assembly& assembly,
-              const std::filesystem::path& path, const std::string& first_column)
+              const std::filesystem::path& path, const std::string& first_column, long keep_lines)
       : file_(file), built_(built), assembly_(assembly) {
     if (size() == 0) return;
+    if (keep_lines >= 0) {
+      csv_ = ancf::OutputStream::Continue(path.string(), "outputs.csv", keep_lines);
+      return;
+    }
     csv_ = ancf::OutputStream(path.string(), "outputs.csv");
     ancf::CsvRow header;
     header << first_column;
@@ -166,7 +171,7 @@ void PrintProbes(const json& probes) {
 }
 
 int RunModel(const std::string& path, const std::string& out_dir, const Bounds& bounds,
-             const ancf::cli::Verbosity& verbosity) {
+             const ancf::cli::CheckpointOptions& checkpoint, const ancf::cli::Verbosity& verbosity) {
   ancf::ModelFile file = Load(path);
   bounds.Apply(file.analysis);
   file.analysis.dynamic.keep_samples = false;  // streamed to the CSV and VTK writers as they come
@@ -183,8 +188,19 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
   // Every output before any work: a bad one is bad input, not a lost run.
   const std::string summary_path = (dir / file.outputs.summary).string();
   const std::string csv_path = file.outputs.probes.empty() ? "" : (dir / file.outputs.csv).string();
-  ancf::cli::CheckOutputs({{"outputs.summary", summary_path}, {"outputs.csv", csv_path}},
-                          file.outputs.vtk.empty() ? "" : (dir / file.outputs.vtk).string(), "outputs.vtk");
+  const std::string checkpoint_path = file.outputs.checkpoint.empty() ? "" : (dir / file.outputs.checkpoint).string();
+  const bool dynamic = file.analysis.type == ancf::AnalysisType::kDynamic;
+  if (!dynamic && (!checkpoint.resume.empty() || !checkpoint_path.empty())) {
+    throw std::invalid_argument(std::string(checkpoint.resume.empty() ? "outputs.checkpoint" : "--resume") +
+                                ": only a dynamic analysis has checkpoints");
+  }
+  ancf::cli::CheckOutputs(
+      {{"outputs.summary", summary_path}, {"outputs.csv", csv_path}, {"outputs.checkpoint", checkpoint_path}},
+      file.outputs.vtk.empty() ? "" : (dir / file.outputs.vtk).string(), "outputs.vtk");
+  // A run to continue: its checkpoint must be of this model and analysis.
+  ancf::cli::Checkpointing checkpoints(checkpoint, checkpoint_path, "outputs.checkpoint", file);
+  const ancf::Checkpoint* resumed = checkpoints.resumed();
+  checkpoints.Attach(file.analysis.dynamic, [] { return nlohmann::json::object(); });
   const ancf::Analysis& a = file.analysis;
 
   json j;
@@ -209,10 +225,11 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
   try {
     // One probe row per dynamic sample, streamed; one at the end of statics and modal analyses.
     ProbeOutput out(file, built, assembly, dir / file.outputs.csv,
-                    a.type == ancf::AnalysisType::kDynamic ? "t" : "load_factor");
+                    a.type == ancf::AnalysisType::kDynamic ? "t" : "load_factor", checkpoints.kept_lines());
     std::unique_ptr<ancf::VtkSeries> vtk;
     if (!file.outputs.vtk.empty() && a.type == ancf::AnalysisType::kDynamic) {
       vtk = std::make_unique<ancf::VtkSeries>(model, dir / file.outputs.vtk, "dynamic");
+      if (resumed) vtk->Continue(resumed->state.sample_count);
     }
     const ancf::DynamicSettings& dyn = a.dynamic;
     ancf::cli::Progress progress("ancfdae", verbosity);
@@ -222,6 +239,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
       progress.Update((sample.t - dyn.t0) / (dyn.t_end - dyn.t0), "t = " + ancf::FormatRounded(sample.t, 4) + " s");
     };
     const ancf::AnalysisResult r = ancf::RunAnalysis(assembly, a, on_sample);
+    if (dynamic) checkpoints.Finish(r.trajectory);
     ok = r.report().ok();
     if (a.type == ancf::AnalysisType::kStatic) {
       // Statics: the probes at the last converged load factor; ParaView: the reference (load
@@ -261,6 +279,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
       j["t_reached"] = traj.t_reached;
       j["start"] = {{"position_move", traj.start.position_move}, {"velocity_change", traj.start.velocity_change}};
       j["samples"] = traj.sample_count;
+      j["resumed_from"] = resumed ? nlohmann::json(resumed->state.t) : nlohmann::json();
       j["stats"] = ancf::cli::StatsJson(traj.stats, a.integrator);
       j["final_time"] = traj.samples.empty() ? 0.0 : traj.samples.back().t;
       j["probes"] = out.Last();
@@ -344,6 +363,8 @@ int main(int argc, char** argv) {
   ancf::cli::Verbosity verbosity;
   ancf::cli::AddVerbosity(*run, verbosity);
   Bounds bounds;
+  ancf::cli::CheckpointOptions checkpoint;
+  ancf::cli::AddCheckpointOptions(*run, checkpoint, false);
   ancf::cli::AddMaxSteps(*run, bounds.max_steps,
                          "steps: time steps (dynamic) or load-step attempts (static, prestress)")
       ->description(
@@ -361,6 +382,7 @@ int main(int argc, char** argv) {
   validate->fallthrough();
   validate->add_option("MODEL", validate_path, "model file")->required()->type_name("MODEL.json");
   return ancf::cli::Run(app, argc, argv, [&]() {
-    return validate->parsed() ? ValidateModel(validate_path) : RunModel(run_path, out_dir, bounds, verbosity);
+    return validate->parsed() ? ValidateModel(validate_path)
+                              : RunModel(run_path, out_dir, bounds, checkpoint, verbosity);
   });
 }

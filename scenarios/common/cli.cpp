@@ -346,6 +346,40 @@ void Progress::Finish() {
   shown_ = false;
 }
 
+void AddCheckpointOptions(CLI::App& app, CheckpointOptions& options, bool with_path) {
+  if (with_path) {
+    app.add_option("--checkpoint", options.path,
+                   "checkpoint file: the full state, written atomically every --checkpoint-every s and when the run "
+                   "stops before its end (a signal, a limit)")
+        ->type_name("FILE");
+  }
+  AddNumber(app, "--checkpoint-every", options.every, "s", "wall time between checkpoints")->check(CLI::PositiveNumber);
+  app.add_option("--resume", options.resume,
+                 "continue the run of this checkpoint (same model and options), appending to its CSV")
+      ->type_name("FILE");
+}
+
+Checkpointing::Checkpointing(const CheckpointOptions& options, std::string path, std::string option,
+                             const ModelFile& file)
+    : path_(std::move(path)), option_(std::move(option)), hash_(ModelHash(file)), every_(options.every) {
+  if (!options.resume.empty()) resumed_ = ReadCheckpoint(options.resume, "--resume", hash_);
+}
+
+void Checkpointing::Attach(DynamicSettings& dyn, std::function<nlohmann::json()> extra) {
+  extra_ = std::move(extra);
+  if (resumed_) dyn.resume = &resumed_->state;
+  if (path_.empty()) return;
+  dyn.checkpoint_every = every_;
+  dyn.on_checkpoint = [this](const RunState& state) { WriteCheckpoint(path_, option_, {state, extra_()}, hash_); };
+}
+
+void Checkpointing::Finish(const Trajectory& traj) const {
+  using Status = SolveReport::Status;
+  const Status s = traj.report.status;
+  if (path_.empty() || !(s == Status::kInterrupted || s == Status::kTimeLimit || s == Status::kStepLimit)) return;
+  WriteCheckpoint(path_, option_, {traj.end, extra_()}, hash_);
+}
+
 void WriteJson(const nlohmann::json& json, const std::string& path, const std::string& option) {
   if (path == failure_summary.path) failure_summary = {};
   if (path == "-") std::cout << std::flush;  // keep the order with what went through std::cout

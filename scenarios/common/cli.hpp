@@ -22,6 +22,7 @@
 #include "engine/element/material.hpp"
 #include "engine/element/quadrature.hpp"
 #include "engine/element/shape_functions.hpp"
+#include "engine/io/checkpoint.hpp"
 #include "engine/io/output_file.hpp"
 #include "engine/modal/modal.hpp"
 #include "engine/model/model.hpp"
@@ -200,6 +201,38 @@ bool StdoutTaken(std::initializer_list<std::string_view> paths);
 // One warning line on stderr, "<executable>: warning: ...", when some modes are unstable
 // (omega^2 < 0: the configuration is past a stability limit); nothing otherwise.
 void WarnUnstable(const std::string& executable, const std::vector<Mode>& modes);
+
+// --checkpoint FILE (when with_path; a model file names it in outputs.checkpoint),
+// --checkpoint-every s and --resume FILE (docs/reliability.md, section 4.4).
+struct CheckpointOptions {
+  std::string path;     // written every `every` seconds and when the run stops before its end
+  double every = 60.0;  // [s] of wall time, > 0
+  std::string resume;   // the checkpoint to continue from
+};
+void AddCheckpointOptions(CLI::App& app, CheckpointOptions& options, bool with_path);
+
+// The checkpoints of one dynamic run of `file`: reads the checkpoint to resume from (bad input
+// when it is not one of this model and analysis), gives the run the state to continue from and
+// the periodic writer (with extra() from the executable), and after the run writes where it
+// ended when it stopped before its end and can continue (interrupted, a wall-time or step
+// limit). path: the checkpoint file ("" none), option: its name in messages.
+class Checkpointing {
+ public:
+  Checkpointing(const CheckpointOptions& options, std::string path, std::string option, const ModelFile& file);
+  // The checkpoint resumed from, nullptr when the run starts at t0.
+  const Checkpoint* resumed() const { return resumed_ ? &*resumed_ : nullptr; }
+  // The lines of a CSV with a header to keep when resuming (the header and the samples up to
+  // the checkpoint), -1 when not resuming.
+  long kept_lines() const { return resumed_ ? 1 + resumed_->state.sample_count : -1; }
+  void Attach(DynamicSettings& dyn, std::function<nlohmann::json()> extra);
+  void Finish(const Trajectory& traj) const;
+
+ private:
+  std::string path_, option_, hash_;
+  double every_;
+  std::optional<Checkpoint> resumed_;
+  std::function<nlohmann::json()> extra_;
+};
 
 // Write json to path ("-" = stdout) as one whole file (WriteOutput: a regular file via a
 // temporary renamed into place, a device written through); a failure is an OutputError naming

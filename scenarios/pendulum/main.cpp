@@ -42,6 +42,7 @@ struct Options {
   double atol = std::nan("");
   int max_iterations = 0;  // 0: the integrator's default
   std::string csv_path, json_path, dump_path, vtk_dir;
+  ancf::cli::CheckpointOptions checkpoint;
   ancf::cli::Verbosity verbosity;
 
   Options() {
@@ -93,6 +94,7 @@ void AddOptions(CLI::App& app, Options& o) {
       ->type_name("DIR");
   app.add_option("--dump-model", o.dump_path, "also write the model and its settings as a model file")
       ->type_name("FILE");
+  ancf::cli::AddCheckpointOptions(app, o.checkpoint, true);
 }
 
 // The names given on the command line into the analysis, checked by the engine.
@@ -137,12 +139,19 @@ ancf::ModelFile ModelOf(const Options& o) {
 int Run(Options& o, const CLI::App& app) {
   Resolve(o);
   // Output paths before any work: a bad one is bad input, not a lost run.
-  ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
+  ancf::cli::CheckOutputs({{"--json", o.json_path},
+                           {"--csv", o.csv_path},
+                           {"--dump-model", o.dump_path},
+                           {"--checkpoint", o.checkpoint.path}},
+                          o.vtk_dir);
   // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
   ancf::cli::SetFailureSummary(o.json_path, "--json", {{"scenario", "pendulum"}});
   ancf::cli::WarnIgnoredIntegratorOptions(app, o.analysis);
   ancf::cli::WarnStepGrid(app.get_name(), o.analysis, "--dt", "--output-dt");
   const ancf::ModelFile file = ModelOf(o);
+  // A run to continue: its checkpoint must be of this model and these options.
+  ancf::cli::Checkpointing checkpoints(o.checkpoint, o.checkpoint.path, "--checkpoint", file);
+  const ancf::Checkpoint* resumed = checkpoints.resumed();
   if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
 
   // The model: the beam along +x from the origin, pinned at its start.
@@ -158,14 +167,23 @@ int Run(Options& o, const CLI::App& app) {
   const double mgd =
       model.mass() * o.gravity.norm() * (ancf::CenterOfMass(model, model.reference()) - pin_position).norm();
 
-  ancf::OutputStream csv(o.csv_path, "--csv");
-  csv.Write("t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n");
+  ancf::OutputStream csv = resumed ? ancf::OutputStream::Continue(o.csv_path, "--csv", checkpoints.kept_lines())
+                                   : ancf::OutputStream(o.csv_path, "--csv");
+  if (!resumed) csv.Write("t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n");
   ancf::cli::Progress progress("pendulum", o.verbosity);
   const auto start = std::chrono::steady_clock::now();
   double e0 = std::nan(""), drift = 0.0, phi_max = 0.0, phi_dot_max = 0.0;
+  if (resumed) {
+    const nlohmann::json& x = resumed->extra;
+    e0 = x.value("e0", e0);
+    drift = x.value("drift", drift);
+    phi_max = x.value("phi_max", phi_max);
+    phi_dot_max = x.value("phi_dot_max", phi_dot_max);
+  }
   // Each sample: CSV row (flushed), energy drift, constraint violations, progress.
   std::unique_ptr<ancf::VtkSeries> vtk;
   if (!o.vtk_dir.empty()) vtk = std::make_unique<ancf::VtkSeries>(model, o.vtk_dir, "pendulum");
+  if (vtk && resumed) vtk->Continue(resumed->state.sample_count);
   auto on_sample = [&](const ancf::Sample& s) {
     if (vtk) vtk->Write(s.t, s.q, s.v);
     const Vec3 tip_position = ancf::NodePosition(s.q, tip);
@@ -181,7 +199,12 @@ int Run(Options& o, const CLI::App& app) {
     }
     progress.Update((s.t - dyn.t0) / (dyn.t_end - dyn.t0), "t = " + ancf::FormatRounded(s.t, 4) + " s");
   };
-  const ancf::Trajectory traj = ancf::RunAnalysis(assembly, file.analysis, on_sample).trajectory;
+  ancf::Analysis analysis = file.analysis;
+  checkpoints.Attach(analysis.dynamic, [&]() {
+    return nlohmann::json{{"e0", e0}, {"drift", drift}, {"phi_max", phi_max}, {"phi_dot_max", phi_dot_max}};
+  });
+  const ancf::Trajectory traj = ancf::RunAnalysis(assembly, analysis, on_sample).trajectory;
+  checkpoints.Finish(traj);
   csv.Close();
   progress.Finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

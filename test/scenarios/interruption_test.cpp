@@ -263,3 +263,81 @@ TEST(SetUpFailure, ExhaustedMemoryStillWritesTheSummary) {
 
 }  // namespace
 }  // namespace ancf
+
+namespace ancf {
+namespace {
+
+// ---- Checkpoints and resuming ----
+
+TEST(ResumeExecutable, AnInterruptedPendulumResumesToTheUninterruptedCsvBitwise) {
+  const fs::path dir = Scratch("resume_pendulum");
+  const std::string run = "--integrator hht --elements 8 --t-end 10 --output-dt 0.01";
+  const test::CommandResult full = test::RunExecutable(
+      "pendulum", run + " --csv " + (dir / "full.csv").string() + " --json " + (dir / "full.json").string());
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  // Interrupted by SIGINT, then continued from its checkpoint into the same CSV and VTK folder.
+  const fs::path csv = dir / "r.csv", checkpoint = dir / "state.json", vtk = dir / "vtk";
+  std::vector<std::string> args{"--integrator", "hht",        "--elements",   "8",
+                                "--t-end",      "10",         "--output-dt",  "0.01",
+                                "--csv",        csv.string(), "--json",       (dir / "r.json").string(),
+                                "--vtk",        vtk.string(), "--checkpoint", checkpoint.string()};
+  {
+    Process p("pendulum", args, dir);
+    ASSERT_TRUE(p.started());
+    ASSERT_TRUE(WaitUntil([&] { return Lines(csv).size() >= 20; }));
+    p.Signal(SIGINT);
+    int status = 0;
+    ASSERT_TRUE(p.Wait(status));
+    ASSERT_EQ(ExitCode(status), 130) << test::ReadFile(dir / "stderr");
+  }
+  ASSERT_TRUE(fs::exists(checkpoint));
+  ASSERT_LT(Lines(csv).size(), Lines(dir / "full.csv").size());
+  const test::CommandResult resumed =
+      test::RunExecutable("pendulum", run + " --csv " + csv.string() + " --json " + (dir / "r.json").string() +
+                                          " --vtk " + vtk.string() + " --resume " + checkpoint.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(test::ReadFile(csv), test::ReadFile(dir / "full.csv"));
+  const json a = json::parse(test::ReadFile(dir / "full.json")), b = json::parse(test::ReadFile(dir / "r.json"));
+  EXPECT_EQ(b["energy_drift_relative"], a["energy_drift_relative"]);
+  EXPECT_EQ(b["final"], a["final"]);
+  EXPECT_EQ(b["stats"]["steps"], a["stats"]["steps"]);
+  EXPECT_EQ(Count(vtk, ".vtu"), Lines(csv).size() - 1);
+}
+
+TEST(ResumeExecutable, ACheckpointOfAnotherModelIsRefused) {
+  const fs::path dir = Scratch("resume_other");
+  const fs::path checkpoint = dir / "state.json";
+  const test::CommandResult stopped =
+      test::RunExecutable("pendulum", "--integrator hht --t-end 1 --max-steps 10 --checkpoint " + checkpoint.string());
+  ASSERT_EQ(stopped.exit_code, 3) << stopped.err;
+  ASSERT_TRUE(fs::exists(checkpoint));
+  const test::CommandResult other =
+      test::RunExecutable("pendulum", "--integrator hht --t-end 1 --elements 6 --resume " + checkpoint.string());
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("a checkpoint of another model or analysis"), std::string::npos) << other.err;
+  const test::CommandResult garbage = test::RunExecutable("pendulum", "--resume /dev/null");
+  EXPECT_EQ(garbage.exit_code, 2);
+  EXPECT_NE(garbage.err.find("--resume /dev/null: not a readable checkpoint"), std::string::npos) << garbage.err;
+}
+
+TEST(ResumeExecutable, TheRunnerContinuesAModelFileRunFromItsCheckpoint) {
+  const fs::path dir = Scratch("resume_runner");
+  std::string model = test::ReadFile(fs::path(ANCFDAE_SOURCE_DIR) / "examples" / "pendulum.json");
+  model.replace(model.find("\"csv\": \"probes.csv\","), 20, "\"csv\": \"probes.csv\", \"checkpoint\": \"state.json\",");
+  std::ofstream(dir / "model.json") << model;
+  const std::string m = (dir / "model.json").string();
+  ASSERT_EQ(test::RunExecutable("ancfdae", "run " + m + " --out " + (dir / "full").string()).exit_code, 0);
+  const test::CommandResult stopped =
+      test::RunExecutable("ancfdae", "run " + m + " --out " + (dir / "r").string() + " --max-steps 777");
+  ASSERT_EQ(stopped.exit_code, 3) << stopped.err;
+  const test::CommandResult resumed = test::RunExecutable(
+      "ancfdae", "run " + m + " --out " + (dir / "r").string() + " --resume " + (dir / "r" / "state.json").string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(test::ReadFile(dir / "r" / "probes.csv"), test::ReadFile(dir / "full" / "probes.csv"));
+  const json j = json::parse(test::ReadFile(dir / "r" / "summary.json"));
+  EXPECT_EQ(j["status"], "success");
+  EXPECT_GT(j["resumed_from"].get<double>(), 0.7);
+}
+
+}  // namespace
+}  // namespace ancf
