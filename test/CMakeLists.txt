@@ -29,6 +29,7 @@ add_executable(ancfdae_tests
   scenarios/vtk_output_test.cpp
   scenarios/determinism_test.cpp
   scenarios/interruption_test.cpp
+  scenarios/disk_full_test.cpp
   scenarios/golden_output_test.cpp
   dynamics/generalized_alpha_test.cpp
   dynamics/ggl_residual_test.cpp

@@ -371,7 +371,8 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
 
   // The start: a consistent initial state at t0 (a_0 = qdd_0), or the state a run stopped at.
   const RunState* resume = dyn.resume;
-  if (resume) RequireResumable(*resume, n, assembly.num_lambda());
+  if (resume) RequireResumable(*resume, dyn, n, assembly.num_lambda());
+  if (resume && !(resume->h_run > 0.0)) throw std::invalid_argument("resume: the state has no step size");
   StartCorrection correction;
   State initial;
   if (!resume) {

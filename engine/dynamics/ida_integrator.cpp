@@ -179,7 +179,7 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   // Consistent initial values: y = [q, v, lambda, mu = 0], y' = [v, a, 0, 0], at t0 or at the
   // state a run stopped at (IDA's history begins anew there; a and lambda are recomputed).
   const RunState* resume = dyn.resume;
-  if (resume) RequireResumable(*resume, n, m);
+  if (resume) RequireResumable(*resume, dyn, n, m);
   const double t_start = resume ? resume->t : dyn.t0;
   const Eigen::VectorXd q0 = resume ? resume->q : dyn.q0.size() ? dyn.q0 : model.reference();
   const Eigen::VectorXd v0 = resume ? resume->v : dyn.v0.size() ? dyn.v0 : Eigen::VectorXd::Zero(n);
@@ -347,8 +347,11 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   int flag = IDA_SUCCESS;
   double t = t_start;
   long steps = 0;
-  while (next < outputs.size()) {
-    Check(IDASetMaxNumSteps(ida.get(), dyn.max_steps - base.steps - steps), "IDASetMaxNumSteps");
+  // A resumed run whose step budget is used up stops before IDA starts (0 or less would mean
+  // IDA's default of 500 or none).
+  if (base.steps >= dyn.max_steps) flag = IDA_TOO_MUCH_WORK;
+  while (flag >= 0 && next < outputs.size()) {
+    Check(IDASetMaxNumSteps(ida.get(), std::max(1L, dyn.max_steps - base.steps - steps)), "IDASetMaxNumSteps");
     if (!settings.output_every_step) {
       flag = IDASolve(ida.get(), outputs[next], &t, y.get(), yp.get(), IDA_NORMAL);
       if (flag < 0) break;

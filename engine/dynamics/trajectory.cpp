@@ -59,14 +59,23 @@ OutputTimes::OutputTimes(const DynamicSettings& s) : t0_(s.t0), t_end_(s.t_end),
   count_ = k + 1;
 }
 
-void RequireResumable(const RunState& r, int n, int m) {
+void RequireResumable(const RunState& r, const DynamicSettings& s, int n, int m) {
   const bool fits = r.q.size() == n && r.v.size() == n && r.lambda.size() == m && r.qdd.size() == n &&
                     r.a.size() == n && r.q.allFinite() && r.v.allFinite() && r.lambda.allFinite() &&
-                    r.qdd.allFinite() && r.a.allFinite() && std::isfinite(r.t) && r.next_output >= 0;
+                    r.qdd.allFinite() && r.a.allFinite();
   if (!fits) {
     throw std::invalid_argument("resume: the state has " + std::to_string(r.q.size()) + " coordinates and " +
                                 std::to_string(r.lambda.size()) + " multipliers, expected " + std::to_string(n) +
                                 " and " + std::to_string(m) + " finite ones (a checkpoint of another model?)");
+  }
+  const bool in_run = r.t >= s.t0 && r.t <= s.t_end && r.next_output >= 0 && r.next_output <= OutputTimes(s).size() &&
+                      r.sample_count >= 1 && r.h_run >= 0.0 && std::isfinite(r.h_run) && r.successes >= 0 &&
+                      r.stats.steps >= 0;
+  if (!in_run) {
+    throw std::invalid_argument("resume: the state at t = " + FormatNumber(r.t) + " s (output " +
+                                std::to_string(r.next_output) + ", " + std::to_string(r.sample_count) +
+                                " samples) is not one of a run over [" + FormatNumber(s.t0) + ", " +
+                                FormatNumber(s.t_end) + "] s");
   }
 }
 

@@ -72,10 +72,6 @@ struct RunState {
   StartCorrection start;
 };
 
-// Throws std::invalid_argument when state does not fit a model of n coordinates and m
-// multipliers (a checkpoint of another model).
-void RequireResumable(const RunState& state, int n, int m);
-
 struct Trajectory {
   StartCorrection start;
   // At t0 and each output time reached: all of them, or only the last one when the settings do
@@ -157,6 +153,11 @@ inline constexpr long kMaxOutputTimes = 10'000'000;
 inline constexpr double kTimeResolutionUlps = 1024.0;
 // Throws InvalidParameter(key) when dt [s] is below that resolution over [t0, t_end].
 void RequireResolvable(const DynamicSettings& settings, double dt, const std::string& key);
+
+// Throws std::invalid_argument when state does not fit a model of n coordinates and m
+// multipliers (a checkpoint of another model) or the run of settings (a time outside
+// [t0, t_end], an output index beyond its output times, no sample, a step that is not positive).
+void RequireResumable(const RunState& state, const DynamicSettings& settings, int n, int m);
 
 // Sample of (t, q, v, lambda) with energies and constraint violations.
 Sample MakeSample(const Assembly& assembly, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,

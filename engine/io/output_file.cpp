@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
-#include <optional>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -67,24 +66,21 @@ bool WriteAll(int fd, const char* data, std::size_t size) {
 // Opens a device or a regular target for writing; -1 with errno set on failure.
 int OpenForWriting(const fs::path& p, int flags) { return ::open(p.c_str(), O_WRONLY | O_CLOEXEC | flags, 0666); }
 
-// The temporary being written, for RemovePendingTemporary (a signal handler): the name is copied
-// in before the flag is set and the flag cleared before the file is renamed or removed.
+// The temporary that exists, for RemovePendingTemporary (a signal handler): registered as soon
+// as it is created, its name copied in before the flag is set, and cleared once it is renamed or
+// removed (removing it again after a rename only finds no file).
 char pending_name[4096];
 std::atomic<bool> pending{false};
 static_assert(std::atomic<bool>::is_always_lock_free);
 
-// Registers name as the pending temporary for its lifetime.
-class PendingTemporary {
- public:
-  explicit PendingTemporary(const std::string& name) {
-    if (name.size() >= sizeof pending_name) return;
-    std::memcpy(pending_name, name.c_str(), name.size() + 1);
-    pending.store(true);
-  }
-  ~PendingTemporary() { pending.store(false); }
-  PendingTemporary(const PendingTemporary&) = delete;
-  PendingTemporary& operator=(const PendingTemporary&) = delete;
-};
+void RegisterPending(const std::string& name) noexcept {
+  pending.store(false);
+  if (name.size() >= sizeof pending_name) return;
+  std::memcpy(pending_name, name.c_str(), name.size() + 1);
+  pending.store(true);
+}
+
+void ClearPending() noexcept { pending.store(false); }
 
 // A new file of a unique name beside target ("<target>.XXXXXX.tmp", created exclusively, never
 // through a link) with the mode the target has (new: 0666 less the umask); -1 with errno set.
@@ -92,6 +88,7 @@ int CreateTemporary(const fs::path& target, std::string& name) {
   std::string pattern = target.string() + ".XXXXXX.tmp";
   const int fd = ::mkostemps(pattern.data(), 4, O_CLOEXEC);
   if (fd < 0) return -1;
+  RegisterPending(pattern);
   name = pattern;
   struct stat st {};
   mode_t mode = 0;
@@ -113,6 +110,7 @@ int ProbeFolder(const fs::path& folder) {
   if (fd < 0) return errno;
   ::close(fd);
   ::unlink(name.c_str());
+  ClearPending();
   return 0;
 }
 
@@ -205,10 +203,9 @@ void WriteOutput(const std::string& path, const std::string& text, const std::st
   std::string tmp;
   const int fd = CreateTemporary(target, tmp);
   if (fd < 0) Failed(option, path, "cannot create a temporary file beside it", errno);
-  std::optional<PendingTemporary> registered(std::in_place, tmp);
   const auto fail = [&](const std::string& what, int error) {
-    registered.reset();
     ::unlink(tmp.c_str());
+    ClearPending();
     Failed(option, path, what, error);
   };
   if (!WriteAll(fd, text.data(), text.size())) {
@@ -217,12 +214,8 @@ void WriteOutput(const std::string& path, const std::string& text, const std::st
     fail("write failed", error);
   }
   if (::close(fd) != 0) fail("cannot close " + tmp, errno);
-  registered.reset();
-  if (::rename(tmp.c_str(), target.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(tmp.c_str());
-    Failed(option, path, "cannot rename " + tmp + " over it", error);
-  }
+  if (::rename(tmp.c_str(), target.c_str()) != 0) fail("cannot rename " + tmp + " over it", errno);
+  ClearPending();
 }
 
 void RemovePendingTemporary() noexcept {

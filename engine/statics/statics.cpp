@@ -310,6 +310,7 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
     const double target = (1.0 - (s + ds) <= 1e-12) ? 1.0 : s + ds;
     problem.at.scale = target;
     problem.last_error.clear();
+    long pre_iterations = 0;  // the one Newton step at the load's scale
     if (below_floor) {
       // One Newton step with the residual scaled by the load (KINSOL ends it as
       // KIN_MAXITER_REACHED with u at the Newton iterate; a failed evaluation leaves u as it was
@@ -320,6 +321,7 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
       long iters = 0;
       Check(KINGetNumNonlinSolvIters(kin.get(), &iters), "KINGetNumNonlinSolvIters");
       result.report.iterations += iters;
+      pre_iterations = iters;
       sundials::AsEigen(f_scale.get()).head(n).setConstant(1.0 / F_ref);
       Check(KINSetNumMaxIters(kin.get(), settings.max_iterations), "KINSetNumMaxIters");
     }
@@ -338,7 +340,7 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
       problem.Residual(residual);
       s = target;
       accepted = sundials::AsEigen(u.get());
-      result.steps.push_back({s, iters, residual.cwiseAbs().maxCoeff()});
+      result.steps.push_back({s, iters + pre_iterations, residual.cwiseAbs().maxCoeff()});
       ds = std::min(nominal, 2.0 * ds);
       continue;
     }

@@ -233,6 +233,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
     }
     const ancf::DynamicSettings& dyn = a.dynamic;
     ancf::cli::Progress progress("ancfdae", verbosity);
+    if (resumed) progress.StartAt((resumed->state.t - dyn.t0) / (dyn.t_end - dyn.t0));
     auto on_sample = [&](const ancf::Sample& sample) {
       out.Write({sample.t, &sample.q, &sample.v, &sample.lambda, {sample.t, 1.0}, sample.kinetic});
       if (vtk) vtk->Write(sample.t, sample.q, sample.v);
@@ -281,7 +282,7 @@ int RunModel(const std::string& path, const std::string& out_dir, const Bounds& 
       j["samples"] = traj.sample_count;
       j["resumed_from"] = resumed ? nlohmann::json(resumed->state.t) : nlohmann::json();
       j["stats"] = ancf::cli::StatsJson(traj.stats, a.integrator);
-      j["final_time"] = traj.samples.empty() ? 0.0 : traj.samples.back().t;
+      j["final_time"] = traj.samples.empty() ? traj.end.t : traj.samples.back().t;
       j["probes"] = out.Last();
       std::cout << "ancfdae: dynamic (" << ancf::ToString(a.integrator) << "), " << ancf::cli::StatusWord(traj.report)
                 << ", t = " << j["final_time"].get<double>() << " s, " << traj.stats.steps << " steps, "

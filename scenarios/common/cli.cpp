@@ -59,7 +59,7 @@ void WriteFailureSummary(const std::string& app, const std::string& reason, cons
   j["flag"] = flag;
   try {
     WriteJson(j, summary.path, summary.option);
-  } catch (const OutputError& e) {
+  } catch (const std::exception& e) {
     std::cerr << app << ": output failure: " << e.what() << "\n";
   }
 }
@@ -80,7 +80,7 @@ void InstallStopHandlers() {
   struct sigaction action {};
   action.sa_handler = OnStopSignal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = 0;  // no SA_RESTART: a blocking read or write returns EINTR
+  action.sa_flags = SA_RESTART;  // the solvers poll the request; a blocking write just goes on
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 }
@@ -333,8 +333,8 @@ void Progress::Update(double fraction, const std::string& where) {
   char line[256];
   std::snprintf(line, sizeof line, "%s: %3d %%  %s  elapsed %.1f s", app_.c_str(), percent, where.c_str(), elapsed);
   std::string text = line;
-  if (fraction > 0.0) {
-    std::snprintf(line, sizeof line, "  ETA %.1f s", elapsed * (1.0 / fraction - 1.0));
+  if (fraction > start_fraction_) {
+    std::snprintf(line, sizeof line, "  ETA %.1f s", elapsed * (1.0 - fraction) / (fraction - start_fraction_));
     text += line;
   }
   std::cerr << (log_ ? text + "\n" : "\r" + text + "   ") << std::flush;
@@ -383,7 +383,8 @@ void Checkpointing::Finish(const Trajectory& traj) const {
 void WriteJson(const nlohmann::json& json, const std::string& path, const std::string& option) {
   if (path == failure_summary.path) failure_summary = {};
   if (path == "-") std::cout << std::flush;  // keep the order with what went through std::cout
-  WriteOutput(path, json.dump(2) + "\n", option);
+  // Invalid UTF-8 (a file name in a reason) is replaced, never an exception.
+  WriteOutput(path, json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", option);
 }
 
 nlohmann::json StatsJson(const IntegratorStats& stats, Integrator integrator) {
@@ -459,7 +460,13 @@ void ValidateMeshes(const TaperedBeamSpec& beam, const std::vector<int>& element
 void WarnStepGrid(const std::string& app, const Analysis& a, const std::string& dt, const std::string& output_dt) {
   if (a.type != AnalysisType::kDynamic || a.integrator == Integrator::kIda) return;
   const double ratio = a.dynamic.output_dt / a.alpha.dt;
-  if (std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio) return;
+  // Within the stepper's landing tolerance (a relative 1e-6 of the step) the step divides.
+  if (std::abs(ratio - std::round(ratio)) <= 1e-6 * std::max(1.0, ratio)) return;
+  if (ratio < 1.0) {
+    std::cerr << app << ": warning: " << dt << " = " << FormatNumber(a.alpha.dt) << " s exceeds " << output_dt << " = "
+              << FormatNumber(a.dynamic.output_dt) << " s: every step is shortened to the output interval\n";
+    return;
+  }
   std::cerr << app << ": warning: " << dt << " = " << FormatNumber(a.alpha.dt) << " s does not divide " << output_dt
             << " = " << FormatNumber(a.dynamic.output_dt) << " s: each output interval takes "
             << static_cast<long>(std::ceil(ratio)) << " steps, the last one shorter\n";

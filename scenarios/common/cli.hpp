@@ -96,12 +96,15 @@ class Progress {
   Progress& operator=(const Progress&) = delete;
   // fraction of the work done, in [0, 1], and where it is in words ("t = 0.84 s", "3/6 runs").
   void Update(double fraction, const std::string& where);
+  // The fraction done before this process began (a resumed run): the ETA counts from it.
+  void StartAt(double fraction) { start_fraction_ = fraction; }
   void Finish();
 
  private:
   std::string app_;
   bool terminal_, log_;
   int last_percent_ = -1;
+  double start_fraction_ = 0.0;
   bool shown_ = false;
   Clock::time_point start_, last_shown_;
 };

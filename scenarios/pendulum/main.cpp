@@ -171,6 +171,7 @@ int Run(Options& o, const CLI::App& app) {
                                    : ancf::OutputStream(o.csv_path, "--csv");
   if (!resumed) csv.Write("t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n");
   ancf::cli::Progress progress("pendulum", o.verbosity);
+  if (resumed) progress.StartAt((resumed->state.t - dyn.t0) / (dyn.t_end - dyn.t0));
   const auto start = std::chrono::steady_clock::now();
   double e0 = std::nan(""), drift = 0.0, phi_max = 0.0, phi_dot_max = 0.0;
   if (resumed) {
@@ -209,7 +210,13 @@ int Run(Options& o, const CLI::App& app) {
   progress.Finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (o.verbosity.verbose) std::cerr << ancf::cli::StatsLine("pendulum", o.analysis.integrator, traj.stats) << "\n";
-  const ancf::Sample& last = traj.samples.back();
+  // The last sample; a resumed run that stopped before its first new output time ends where it
+  // resumed.
+  struct {
+    double t;
+    Eigen::VectorXd q;
+  } last{traj.samples.empty() ? traj.end.t : traj.samples.back().t,
+         traj.samples.empty() ? traj.end.q : traj.samples.back().q};
   const Vec3 tip_final = ancf::NodePosition(last.q, tip);
   const bool ida = o.analysis.integrator == ancf::Integrator::kIda;
   const std::string name(ancf::ToString(o.analysis.integrator));

@@ -320,6 +320,26 @@ TEST(ResumeExecutable, ACheckpointOfAnotherModelIsRefused) {
   EXPECT_NE(garbage.err.find("--resume /dev/null: not a readable checkpoint"), std::string::npos) << garbage.err;
 }
 
+TEST(ResumeExecutable, AResumedRunThatStopsAtOnceEndsWhereItResumed) {
+  // The step budget (not part of the model's identity) used up by the first run: the resumed
+  // one stops before its first step, for either integrator, reporting the state it resumed.
+  for (const std::string integrator : {"hht", "ida"}) {
+    const fs::path dir = Scratch("resume_at_once_" + integrator);
+    const fs::path checkpoint = dir / "state.json";
+    const std::string run = "--integrator " + integrator + " --t-end 1 --max-steps 150 --json - --checkpoint ";
+    const test::CommandResult first = test::RunExecutable("pendulum", run + checkpoint.string());
+    ASSERT_EQ(first.exit_code, 3) << first.err;
+    const json stopped = json::parse(first.out);
+    const test::CommandResult second =
+        test::RunExecutable("pendulum", run + (dir / "again.json").string() + " --resume " + checkpoint.string());
+    ASSERT_EQ(second.exit_code, 3) << integrator << ": " << second.err;
+    const json again = json::parse(second.out);
+    EXPECT_EQ(again["stats"]["steps"], stopped["stats"]["steps"]) << integrator;
+    EXPECT_LE(again["final"]["t"].get<double>(), stopped["t_reached"].get<double>()) << integrator;
+    EXPECT_GT(again["final"]["t"].get<double>(), 0.0) << integrator;
+  }
+}
+
 TEST(ResumeExecutable, TheRunnerContinuesAModelFileRunFromItsCheckpoint) {
   const fs::path dir = Scratch("resume_runner");
   std::string model = test::ReadFile(fs::path(ANCFDAE_SOURCE_DIR) / "examples" / "pendulum.json");

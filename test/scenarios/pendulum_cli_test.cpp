@@ -86,6 +86,12 @@ TEST(PendulumExecutable, StepThatDoesNotDivideTheOutputIntervalIsNamed) {
             "pendulum: warning: --dt = 0.003 s does not divide --output-dt = 0.01 s: each output interval takes 4 "
             "steps, the last one shorter\n");
   EXPECT_EQ(nlohmann::json::parse(r.out)["stats"]["steps"], 8);
+  const test::CommandResult longer =
+      test::RunExecutable("pendulum", "--integrator hht --t-end 0.02 --dt 0.015 --output-dt 0.01");
+  ASSERT_EQ(longer.exit_code, 0) << longer.err;
+  EXPECT_EQ(longer.err,
+            "pendulum: warning: --dt = 0.015 s exceeds --output-dt = 0.01 s: every step is shortened to the output "
+            "interval\n");
 }
 
 TEST(PendulumExecutable, ProgressGoesToALogOneLinePerPercentWithTheEta) {
