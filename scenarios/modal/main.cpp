@@ -129,7 +129,8 @@ void AddOptions(CLI::App& app, Options& o) {
              std::to_string(o.settings.max_iterations) + ")")
       ->type_name("N");
   ancf::cli::AddMaxSeconds(app, o.max_seconds)
-      ->description("[s] wall-time limit of all runs together, checked before each run (default none)");
+      ->description(
+          "[s] wall-time limit of all runs together, checked before each run and its eigen solve (default none)");
   app.add_flag("--compare-paper", o.compare_paper,
                "compare with the paper's Table 1 (default when the geometry is the paper's)");
   app.add_option("--json", o.json_path, "JSON results file, - for stdout")->type_name("FILE|-");
@@ -181,7 +182,10 @@ int Run(Options& o) {
       if (!failure) failure = std::move(stop);
       break;
     }
-    const ancf::ModelFile file = ModelOf(beam, n, supports, settings);
+    ancf::ModelFile file = ModelOf(beam, n, supports, settings);
+    // Inside the run too: checked again before its eigen solve.
+    file.analysis.statics.max_seconds = max_seconds;
+    file.analysis.statics.started = ancf::cli::Started();
     const ancf::BuiltModel built = ancf::BuildModel(file);
     const ancf::Model& model = built.model;
     const ancf::Assembly assembly(model);

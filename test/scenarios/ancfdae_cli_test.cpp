@@ -19,14 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// A fresh scratch folder per test.
-fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ancfdae_cli_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 json ReadJson(const fs::path& path) { return json::parse(test::ReadFile(path)); }
 
 // The first n comma-separated fields of every line of a CSV text.
@@ -62,7 +54,7 @@ void WriteText(const fs::path& path, const std::string& text) {
 }
 
 TEST(AncfdaeCli, ValidatePrintsTheCounts) {
-  const fs::path dir = Scratch("validate");
+  const fs::path dir = test::ScratchDir("cli_validate");
   WriteText(dir / "m.json", kSmall);
   const test::CommandResult r = test::RunExecutable("ancfdae", "validate " + (dir / "m.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -71,7 +63,7 @@ TEST(AncfdaeCli, ValidatePrintsTheCounts) {
 }
 
 TEST(AncfdaeCli, BadInputExitsTwoWithOneLine) {
-  const fs::path dir = Scratch("bad");
+  const fs::path dir = test::ScratchDir("cli_bad");
   std::string text = kSmall;
   text.replace(text.find("\"a1\": 0.03"), 10, "\"a1\": -0.01");
   WriteText(dir / "m.json", text);
@@ -126,7 +118,7 @@ TEST(AncfdaeCli, ExecutableOptionsAreTakenAfterTheSubcommand) {
 }
 
 TEST(AncfdaeCli, SolverFailureExitsThreeAfterWritingTheSummary) {
-  const fs::path dir = Scratch("fail");
+  const fs::path dir = test::ScratchDir("cli_fail");
   WriteText(dir / "m.json", kSmall);
   const test::CommandResult r =
       test::RunExecutable("ancfdae", "run " + (dir / "m.json").string() + " --out " + (dir / "out").string());
@@ -138,7 +130,7 @@ TEST(AncfdaeCli, SolverFailureExitsThreeAfterWritingTheSummary) {
 }
 
 TEST(AncfdaeCli, ClampedBeamDumpReproducesTheScenario) {
-  const fs::path dir = Scratch("clamped");
+  const fs::path dir = test::ScratchDir("cli_clamped");
   const test::CommandResult s =
       test::RunExecutable("clamped_beam", "--elements 8,2 --moment 0,0,500 --force 0,-20,5 --json " +
                                               (dir / "s.json").string() + " --dump-model " + (dir / "m.json").string());
@@ -159,7 +151,7 @@ TEST(AncfdaeCli, ClampedBeamDumpReproducesTheScenario) {
 
 TEST(AncfdaeCli, PendulumDumpReproducesTheTrajectory) {
   for (const char* integrator : {"generalized-alpha", "ida"}) {
-    const fs::path dir = Scratch(std::string("pendulum_") + integrator);
+    const fs::path dir = test::ScratchDir(std::string("cli_pendulum_") + integrator);
     const test::CommandResult s =
         test::RunExecutable("pendulum", std::string("--integrator ") + integrator + " --t-end 0.1 --quiet --json " +
                                             (dir / "s.json").string() + " --csv " + (dir / "s.csv").string() +
@@ -185,7 +177,7 @@ TEST(AncfdaeCli, PendulumDumpReproducesTheTrajectory) {
 
 TEST(AncfdaeCli, ModalDumpReproducesTheFrequencies) {
   for (const char* supports : {"simply", "clamped-clamped"}) {
-    const fs::path dir = Scratch(std::string("modal_") + supports);
+    const fs::path dir = test::ScratchDir(std::string("cli_modal_") + supports);
     const test::CommandResult s =
         test::RunExecutable("modal", std::string("--elements 10 --taper I --supports ") + supports + " --json " +
                                          (dir / "s.json").string() + " --dump-model " + (dir / "m.json").string());
@@ -214,7 +206,7 @@ TEST(AncfdaeCli, EveryExampleValidatesAndRuns) {
   for (const fs::path& file : files) {
     const test::CommandResult v = test::RunExecutable("ancfdae", "validate " + file.string());
     EXPECT_EQ(v.exit_code, 0) << file << ": " << v.err;
-    const fs::path dir = Scratch("example_" + file.stem().string());
+    const fs::path dir = test::ScratchDir("cli_example_" + file.stem().string());
     const test::CommandResult r = test::RunExecutable("ancfdae", "run " + file.string() + " --out " + dir.string());
     EXPECT_EQ(r.exit_code, 0) << file << ": " << r.err;
     EXPECT_EQ(ReadJson(dir / "summary.json")["status"], "success") << file;

@@ -28,21 +28,6 @@ using nlohmann::json;
 // the wall-time bounds, within about the bound; more means a bound is not enforced.
 constexpr int kTimeLimit = 60;
 
-fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ancfdae_failure_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// The lines of a text file.
-std::vector<std::string> Lines(const fs::path& path) {
-  std::vector<std::string> lines;
-  std::istringstream in(test::ReadFile(path));
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 // The first comma-separated field of a CSV line as a number.
 double FirstField(const std::string& line) { return std::stod(line.substr(0, line.find(','))); }
 
@@ -57,7 +42,7 @@ void ExpectFailedSummary(const json& j, const std::string& flag, const std::stri
 // ---- clamped_beam: KINSOL statics ----
 
 TEST(StaticsFailure, NewtonLimitKeepsEveryRunInCsvAndJson) {
-  const fs::path dir = Scratch("newton_limit");
+  const fs::path dir = test::ScratchDir("failure_newton_limit");
   const test::CommandResult r =
       test::RunExecutable("clamped_beam",
                           "--elements 2,4 --load-steps 1 --max-iterations 1 --json " + (dir / "r.json").string() +
@@ -73,13 +58,13 @@ TEST(StaticsFailure, NewtonLimitKeepsEveryRunInCsvAndJson) {
     EXPECT_EQ(run["flag"], "KIN_MAXITER_REACHED");
     EXPECT_EQ(run["load_factor"], 0.0);
   }
-  const std::vector<std::string> csv = Lines(dir / "r.csv");
+  const std::vector<std::string> csv = test::Lines(dir / "r.csv");
   ASSERT_EQ(csv.size(), 3u);  // header and one row per run
   EXPECT_NE(csv[1].find(",failed"), std::string::npos) << csv[1];
 }
 
 TEST(StaticsFailure, MomentThatInvertsAnElementNamesIt) {
-  const fs::path dir = Scratch("inverted");
+  const fs::path dir = test::ScratchDir("failure_inverted");
   const test::CommandResult r = test::RunExecutable(
       "clamped_beam", "--elements 2 --moment 0,0,1e9 --json " + (dir / "r.json").string(), kTimeLimit);
   ASSERT_EQ(r.exit_code, 3) << r.out << r.err;
@@ -89,7 +74,7 @@ TEST(StaticsFailure, MomentThatInvertsAnElementNamesIt) {
 }
 
 TEST(StaticsFailure, MaxStepsStopsAtTheLoadFactorReached) {
-  const fs::path dir = Scratch("static_steps");
+  const fs::path dir = test::ScratchDir("failure_static_steps");
   const test::CommandResult r = test::RunExecutable(
       "clamped_beam", "--elements 4 --load-steps 10 --max-steps 3 --json " + (dir / "r.json").string(), kTimeLimit);
   ASSERT_EQ(r.exit_code, 3) << r.out << r.err;
@@ -101,7 +86,7 @@ TEST(StaticsFailure, MaxStepsStopsAtTheLoadFactorReached) {
 }
 
 TEST(StaticsFailure, MaxSecondsStopsTheRuns) {
-  const fs::path dir = Scratch("static_seconds");
+  const fs::path dir = test::ScratchDir("failure_static_seconds");
   const test::CommandResult r = test::RunExecutable(
       "clamped_beam", "--elements 8,8 --max-seconds 1e-6 --json " + (dir / "r.json").string(), kTimeLimit);
   ASSERT_EQ(r.exit_code, 3) << r.out << r.err;
@@ -125,7 +110,7 @@ TEST(StaticsFailure, MaxIterationsIsEnforcedNotJustAccepted) {
 
 // The pendulum's CSV: header, then rows at t = 0, output_dt, ... up to t_reached.
 void ExpectRowsUpTo(const fs::path& csv, double t_reached, double output_dt) {
-  const std::vector<std::string> lines = Lines(csv);
+  const std::vector<std::string> lines = test::Lines(csv);
   ASSERT_GE(lines.size(), 2u);
   EXPECT_EQ(lines[0].rfind("t,tip_x", 0), 0u);
   const std::size_t rows = static_cast<std::size_t>(std::floor(t_reached / output_dt + 1e-9)) + 1;
@@ -135,7 +120,7 @@ void ExpectRowsUpTo(const fs::path& csv, double t_reached, double output_dt) {
 }
 
 TEST(IdaFailure, MaxStepsEndsWithIdaTooMuchWork) {
-  const fs::path dir = Scratch("ida_steps");
+  const fs::path dir = test::ScratchDir("failure_ida_steps");
   const test::CommandResult r = test::RunExecutable(
       "pendulum",
       "--t-end 0.5 --max-steps 50 --json " + (dir / "r.json").string() + " --csv " + (dir / "r.csv").string(),
@@ -152,7 +137,7 @@ TEST(IdaFailure, MaxStepsEndsWithIdaTooMuchWork) {
 TEST(IdaFailure, MaxSecondsInterruptsALongOutputInterval) {
   // One output interval of 1 s at an impossible tolerance: without the bound inside the
   // interval this runs for minutes.
-  const fs::path dir = Scratch("ida_seconds");
+  const fs::path dir = test::ScratchDir("failure_ida_seconds");
   const auto start = std::chrono::steady_clock::now();
   const test::CommandResult r = test::RunExecutable(
       "pendulum", "--t-end 1 --output-dt 1 --rtol 1e-14 --max-seconds 0.5 --json " + (dir / "r.json").string(),
@@ -184,7 +169,7 @@ TEST(IdaFailure, EachStepFailureIsReportedWithIdasFlag) {
       {"res", "--gravity 0,-1e12,0 --min-step 1e-5", "IDA_REP_RES_ERR", "inverted element, det F <= 0"},
   };
   for (const IdaCase& c : cases) {
-    const fs::path dir = Scratch(std::string("ida_") + c.name);
+    const fs::path dir = test::ScratchDir(std::string("failure_ida_") + c.name);
     const test::CommandResult r =
         test::RunExecutable("pendulum",
                             std::string("--t-end 0.5 ") + c.args + " --json " + (dir / "r.json").string() + " --csv " +
@@ -201,7 +186,7 @@ TEST(IdaFailure, EachStepFailureIsReportedWithIdasFlag) {
 // ---- pendulum: the built-in stepper ----
 
 TEST(GeneralizedAlphaFailure, NewtonFailureKeepsRowsAndReportsTheTime) {
-  const fs::path dir = Scratch("alpha_newton");
+  const fs::path dir = test::ScratchDir("failure_alpha_newton");
   const test::CommandResult r = test::RunExecutable(
       "pendulum",
       "--integrator generalized-alpha --dt 0.02 --max-iterations 6 --output-dt 0.02 --t-end 1 --json " +
@@ -214,7 +199,7 @@ TEST(GeneralizedAlphaFailure, NewtonFailureKeepsRowsAndReportsTheTime) {
 }
 
 TEST(GeneralizedAlphaFailure, MaxStepsStopsAtTheStepLimit) {
-  const fs::path dir = Scratch("alpha_steps");
+  const fs::path dir = test::ScratchDir("failure_alpha_steps");
   const test::CommandResult r =
       test::RunExecutable("pendulum",
                           "--integrator hht --dt 1e-3 --t-end 0.5 --max-steps 100 --json " + (dir / "r.json").string() +
@@ -240,7 +225,7 @@ TEST(GeneralizedAlphaFailure, MaxSecondsStopsTheRun) {
 }
 
 TEST(GeneralizedAlphaFailure, GravityThatInvertsTheBeamEndsCleanly) {
-  const fs::path dir = Scratch("alpha_force");
+  const fs::path dir = test::ScratchDir("failure_alpha_force");
   const test::CommandResult r = test::RunExecutable(
       "pendulum",
       "--integrator newmark --dt 1e-2 --t-end 0.5 --gravity 0,-1e9,0 --json - --csv " + (dir / "r.csv").string(),
@@ -292,7 +277,7 @@ std::string WriteModel(const fs::path& dir, const std::string& analysis, const s
 }
 
 TEST(RunnerFailure, StaticNewtonLimitWritesSummaryAndTheLastConvergedRow) {
-  const fs::path dir = Scratch("runner_static");
+  const fs::path dir = test::ScratchDir("failure_runner_static");
   const std::string model = WriteModel(dir, R"({"type": "static", "load_steps": 1, "max_iterations": 1})");
   const test::CommandResult r =
       test::RunExecutable("ancfdae", "run " + model + " --out " + (dir / "out").string(), kTimeLimit);
@@ -300,14 +285,14 @@ TEST(RunnerFailure, StaticNewtonLimitWritesSummaryAndTheLastConvergedRow) {
   const json j = json::parse(test::ReadFile(dir / "out" / "summary.json"));
   ExpectFailedSummary(j, "KIN_MAXITER_REACHED", "did not converge beyond load factor 0");
   EXPECT_EQ(j["load_factor"], 0.0);
-  const std::vector<std::string> csv = Lines(dir / "out" / "probes.csv");
+  const std::vector<std::string> csv = test::Lines(dir / "out" / "probes.csv");
   ASSERT_EQ(csv.size(), 2u);  // header, the last converged state (the reference)
   EXPECT_EQ(FirstField(csv[1]), 0.0);
   EXPECT_TRUE(fs::exists(dir / "out" / "vtk" / "static.pvd"));
 }
 
 TEST(RunnerFailure, PrestressFailureEndsTheModalAnalysis) {
-  const fs::path dir = Scratch("runner_prestress");
+  const fs::path dir = test::ScratchDir("failure_runner_prestress");
   const std::string model =
       WriteModel(dir, R"({"type": "modal", "modes": 4, "prestress": {"load_steps": 1, "max_iterations": 1}})");
   const test::CommandResult r =
@@ -316,11 +301,11 @@ TEST(RunnerFailure, PrestressFailureEndsTheModalAnalysis) {
   const json j = json::parse(test::ReadFile(dir / "out" / "summary.json"));
   ExpectFailedSummary(j, "KIN_MAXITER_REACHED", "did not converge beyond load factor 0");
   EXPECT_FALSE(j.contains("modes"));  // no modes about an equilibrium that was not found
-  ASSERT_EQ(Lines(dir / "out" / "probes.csv").size(), 2u);
+  ASSERT_EQ(test::Lines(dir / "out" / "probes.csv").size(), 2u);
 }
 
 TEST(RunnerFailure, CommandLineBoundsOverrideTheFile) {
-  const fs::path dir = Scratch("runner_bounds");
+  const fs::path dir = test::ScratchDir("failure_runner_bounds");
   const std::string model =
       WriteModel(dir, R"({"type": "dynamic", "integrator": "hht", "t_end": 0.5, "output_dt": 0.01, "dt": 0.001})", "1");
   const std::string out = " --out " + (dir / "out").string();
@@ -331,7 +316,7 @@ TEST(RunnerFailure, CommandLineBoundsOverrideTheFile) {
   const json js = json::parse(test::ReadFile(dir / "out" / "summary.json"));
   ExpectFailedSummary(js, "MAX_STEPS", "step limit max_steps = 100");
   EXPECT_NEAR(js["t_reached"].get<double>(), 0.1, 1e-12);
-  const std::vector<std::string> csv = Lines(dir / "out" / "probes.csv");
+  const std::vector<std::string> csv = test::Lines(dir / "out" / "probes.csv");
   ASSERT_EQ(csv.size(), 12u);  // header, t = 0 ... 0.1
   EXPECT_NEAR(FirstField(csv.back()), 0.1, 1e-12);
   int frames = 0;
@@ -351,7 +336,7 @@ TEST(RunnerFailure, CommandLineBoundsOverrideTheFile) {
 }
 
 TEST(RunnerFailure, FileBoundsAreEnforced) {
-  const fs::path dir = Scratch("runner_file_bounds");
+  const fs::path dir = test::ScratchDir("failure_runner_file_bounds");
   const std::string out = " --out " + (dir / "out").string();
   const std::string ida = WriteModel(
       dir, R"({"type": "dynamic", "integrator": "ida", "t_end": 0.5, "output_dt": 0.01, "max_steps": 30})", "1");
@@ -377,14 +362,14 @@ void RunAndKill(const std::string& exe, const std::string& args, int seconds) {
 }
 
 TEST(InterruptedRun, KilledPendulumLeavesCompleteCsvRowsAndNoBrokenJson) {
-  const fs::path dir = Scratch("killed_pendulum");
+  const fs::path dir = test::ScratchDir("failure_killed_pendulum");
   const fs::path csv = dir / "r.csv", summary = dir / "r.json";
   // A run that needs far longer than the 3 s it gets.
   RunAndKill("pendulum",
              "--integrator hht --elements 8 --t-end 1000 --csv " + csv.string() + " --json " + summary.string(), 3);
   // Every row written is complete (flushed per output time); the JSON is written only at the end,
   // atomically, so it is absent rather than truncated.
-  const std::vector<std::string> lines = Lines(csv);
+  const std::vector<std::string> lines = test::Lines(csv);
   ASSERT_GE(lines.size(), 2u);
   for (const std::string& line : lines) EXPECT_EQ(std::count(line.begin(), line.end(), ','), 10) << line;
   EXPECT_EQ(test::ReadFile(csv).back(), '\n');
@@ -392,11 +377,11 @@ TEST(InterruptedRun, KilledPendulumLeavesCompleteCsvRowsAndNoBrokenJson) {
 }
 
 TEST(InterruptedRun, KilledClampedBeamKeepsTheRunsDone) {
-  const fs::path dir = Scratch("killed_clamped");
+  const fs::path dir = test::ScratchDir("failure_killed_clamped");
   const fs::path csv = dir / "r.csv", summary = dir / "r.json";
   // Two quick runs, then one of 20000 elements that cannot finish in the 5 s it gets.
   RunAndKill("clamped_beam", "--elements 1,2,20000 --csv " + csv.string() + " --json " + summary.string(), 5);
-  const std::vector<std::string> lines = Lines(csv);
+  const std::vector<std::string> lines = test::Lines(csv);
   ASSERT_EQ(lines.size(), 3u);  // header and the two runs done
   ASSERT_TRUE(fs::exists(summary));
   const json j = json::parse(test::ReadFile(summary));  // valid JSON, rewritten after each run

@@ -36,13 +36,6 @@ using nlohmann::json;
 // end [s]: each takes well under a second; more means a run does not stop.
 constexpr double kPatience = 60.0;
 
-fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ancfdae_interrupt_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 // A running executable, its output to files in dir.
 class Process {
  public:
@@ -72,6 +65,13 @@ class Process {
 
   bool started() const { return pid_ > 0; }
   void Signal(int signal) const { kill(pid_, signal); }
+  // Sends signal and returns the exit code once the process has ended (-1: it did not end
+  // normally, or not within kPatience).
+  int Interrupt(int signal) {
+    Signal(signal);
+    int status = 0;
+    return Wait(status) && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
   // The wait status once it has ended; false when it has not within kPatience.
   bool Wait(int& status) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(kPatience);
@@ -99,13 +99,6 @@ bool WaitUntil(const std::function<bool()>& ready) {
   return false;
 }
 
-std::vector<std::string> Lines(const fs::path& path) {
-  std::vector<std::string> lines;
-  std::istringstream in(test::ReadFile(path));
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 std::size_t Count(const fs::path& dir, const std::string& extension) {
   std::size_t n = 0;
   for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == extension ? 1 : 0;
@@ -123,22 +116,19 @@ void ExpectInterrupted(const json& j, const std::string& signal) {
 }
 
 TEST(Interruption, PendulumStopsAtTheNextStepWithCsvAndVtkInStep) {
-  const fs::path dir = Scratch("pendulum");
+  const fs::path dir = test::ScratchDir("interrupt_pendulum");
   const fs::path csv = dir / "r.csv", summary = dir / "r.json", vtk = dir / "vtk";
   Process p("pendulum",
             {"--integrator", "hht", "--elements", "8", "--t-end", "1000", "--csv", csv.string(), "--json",
              summary.string(), "--vtk", vtk.string()},
             dir);
   ASSERT_TRUE(p.started());
-  ASSERT_TRUE(WaitUntil([&] { return Lines(csv).size() >= 5; }));
-  p.Signal(SIGINT);
-  int status = 0;
-  ASSERT_TRUE(p.Wait(status));
-  EXPECT_EQ(ExitCode(status), 130) << test::ReadFile(dir / "stderr");
+  ASSERT_TRUE(WaitUntil([&] { return test::Lines(csv).size() >= 5; }));
+  EXPECT_EQ(p.Interrupt(SIGINT), 130) << test::ReadFile(dir / "stderr");
   const json j = json::parse(test::ReadFile(summary));
   ExpectInterrupted(j, "SIGINT");
   // Every sample is a CSV row and a VTK frame; the last one is the time reached.
-  const std::vector<std::string> rows = Lines(csv);
+  const std::vector<std::string> rows = test::Lines(csv);
   EXPECT_EQ(Count(vtk, ".vtu"), rows.size() - 1);
   EXPECT_EQ(std::stod(rows.back().substr(0, rows.back().find(','))), j["final"]["t"].get<double>());
   EXPECT_GE(j["t_reached"].get<double>(), j["final"]["t"].get<double>());
@@ -146,30 +136,27 @@ TEST(Interruption, PendulumStopsAtTheNextStepWithCsvAndVtkInStep) {
 }
 
 TEST(Interruption, StaticRunsEndWithTheRunInProgress) {
-  const fs::path dir = Scratch("clamped");
+  const fs::path dir = test::ScratchDir("interrupt_clamped");
   const fs::path csv = dir / "r.csv", summary = dir / "r.json";
   // Two quick runs, then one of many short load steps (seconds in all).
   Process p("clamped_beam",
             {"--elements", "1,2,200", "--load-steps", "9000", "--csv", csv.string(), "--json", summary.string()}, dir);
   ASSERT_TRUE(p.started());
-  ASSERT_TRUE(WaitUntil([&] { return Lines(csv).size() >= 3; }));
+  ASSERT_TRUE(WaitUntil([&] { return test::Lines(csv).size() >= 3; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  p.Signal(SIGTERM);
-  int status = 0;
-  ASSERT_TRUE(p.Wait(status));
-  EXPECT_EQ(ExitCode(status), 143) << test::ReadFile(dir / "stderr");
+  EXPECT_EQ(p.Interrupt(SIGTERM), 143) << test::ReadFile(dir / "stderr");
   const json j = json::parse(test::ReadFile(summary));
   ExpectInterrupted(j, "SIGTERM");
   ASSERT_EQ(j["runs"].size(), 3u);
   EXPECT_EQ(j["runs"][2]["status"], "interrupted");
   EXPECT_GT(j["runs"][2]["load_factor"].get<double>(), 0.0);  // the load steps done are kept
-  const std::vector<std::string> rows = Lines(csv);
+  const std::vector<std::string> rows = test::Lines(csv);
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_NE(rows[3].find(",interrupted"), std::string::npos) << rows[3];
 }
 
 TEST(Interruption, ModalRunsStopBeforeTheNextRun) {
-  const fs::path dir = Scratch("modal");
+  const fs::path dir = test::ScratchDir("interrupt_modal");
   const fs::path summary = dir / "r.json";
   Process p("modal",
             {"--elements", "1000,1000,1000,1000,1000,1000,1000,1000,1000,1000,1000,1000,1000,1000,1000,1000",
@@ -177,36 +164,30 @@ TEST(Interruption, ModalRunsStopBeforeTheNextRun) {
             dir);
   ASSERT_TRUE(p.started());
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
-  p.Signal(SIGINT);
-  int status = 0;
-  ASSERT_TRUE(p.Wait(status));
-  EXPECT_EQ(ExitCode(status), 130) << test::ReadFile(dir / "stderr");
+  EXPECT_EQ(p.Interrupt(SIGINT), 130) << test::ReadFile(dir / "stderr");
   const json j = json::parse(test::ReadFile(summary));
   ExpectInterrupted(j, "SIGINT");
   EXPECT_LT(j["runs"].size(), 16u);
 }
 
 TEST(Interruption, RunnerKeepsItsProbesAndSummary) {
-  const fs::path dir = Scratch("runner");
+  const fs::path dir = test::ScratchDir("interrupt_runner");
   std::string model = test::ReadFile(fs::path(ANCFDAE_SOURCE_DIR) / "examples" / "pendulum.json");
   model.replace(model.find("\"t_end\": 2"), 10, "\"t_end\": 1000");
   std::ofstream(dir / "model.json") << model;
   const fs::path out = dir / "out";
   Process p("ancfdae", {"run", (dir / "model.json").string(), "--out", out.string()}, dir);
   ASSERT_TRUE(p.started());
-  ASSERT_TRUE(WaitUntil([&] { return Lines(out / "probes.csv").size() >= 5; }));
-  p.Signal(SIGINT);
-  int status = 0;
-  ASSERT_TRUE(p.Wait(status));
-  EXPECT_EQ(ExitCode(status), 130) << test::ReadFile(dir / "stderr");
+  ASSERT_TRUE(WaitUntil([&] { return test::Lines(out / "probes.csv").size() >= 5; }));
+  EXPECT_EQ(p.Interrupt(SIGINT), 130) << test::ReadFile(dir / "stderr");
   const json j = json::parse(test::ReadFile(out / "summary.json"));
   ExpectInterrupted(j, "SIGINT");
   EXPECT_EQ(j["report"]["status"], "interrupted");
-  EXPECT_EQ(j["samples"].get<std::size_t>(), Lines(out / "probes.csv").size() - 1);
+  EXPECT_EQ(j["samples"].get<std::size_t>(), test::Lines(out / "probes.csv").size() - 1);
 }
 
 TEST(Interruption, SecondSignalEndsAtOnceLeavingNoTemporary) {
-  const fs::path dir = Scratch("second");
+  const fs::path dir = test::ScratchDir("interrupt_second");
   // A model build long enough (seconds) that the first signal waits for the first load step.
   Process p("clamped_beam", {"--elements", "30000", "--json", (dir / "r.json").string()}, dir);
   ASSERT_TRUE(p.started());
@@ -235,7 +216,7 @@ TEST(SetUpFailure, ExhaustedMemoryStillWritesTheSummary) {
 #ifdef ANCFDAE_UNDER_ASAN
   GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
 #else
-  const fs::path dir = Scratch("memory");
+  const fs::path dir = test::ScratchDir("interrupt_memory");
   // 1 GB of address space: the dense modal problem of 12012 coordinates (about 7 GB, which
   // fits this machine's memory and passes the size check) and the dense IDA Jacobian of 14430
   // unknowns (1.7 GB) cannot be allocated.
@@ -270,7 +251,7 @@ namespace {
 // ---- Checkpoints and resuming ----
 
 TEST(ResumeExecutable, AnInterruptedPendulumResumesToTheUninterruptedCsvBitwise) {
-  const fs::path dir = Scratch("resume_pendulum");
+  const fs::path dir = test::ScratchDir("interrupt_resume_pendulum");
   const std::string run = "--integrator hht --elements 8 --t-end 10 --output-dt 0.01";
   const test::CommandResult full = test::RunExecutable(
       "pendulum", run + " --csv " + (dir / "full.csv").string() + " --json " + (dir / "full.json").string());
@@ -284,14 +265,11 @@ TEST(ResumeExecutable, AnInterruptedPendulumResumesToTheUninterruptedCsvBitwise)
   {
     Process p("pendulum", args, dir);
     ASSERT_TRUE(p.started());
-    ASSERT_TRUE(WaitUntil([&] { return Lines(csv).size() >= 20; }));
-    p.Signal(SIGINT);
-    int status = 0;
-    ASSERT_TRUE(p.Wait(status));
-    ASSERT_EQ(ExitCode(status), 130) << test::ReadFile(dir / "stderr");
+    ASSERT_TRUE(WaitUntil([&] { return test::Lines(csv).size() >= 20; }));
+    ASSERT_EQ(p.Interrupt(SIGINT), 130) << test::ReadFile(dir / "stderr");
   }
   ASSERT_TRUE(fs::exists(checkpoint));
-  ASSERT_LT(Lines(csv).size(), Lines(dir / "full.csv").size());
+  ASSERT_LT(test::Lines(csv).size(), test::Lines(dir / "full.csv").size());
   const test::CommandResult resumed =
       test::RunExecutable("pendulum", run + " --csv " + csv.string() + " --json " + (dir / "r.json").string() +
                                           " --vtk " + vtk.string() + " --resume " + checkpoint.string());
@@ -301,11 +279,11 @@ TEST(ResumeExecutable, AnInterruptedPendulumResumesToTheUninterruptedCsvBitwise)
   EXPECT_EQ(b["energy_drift_relative"], a["energy_drift_relative"]);
   EXPECT_EQ(b["final"], a["final"]);
   EXPECT_EQ(b["stats"]["steps"], a["stats"]["steps"]);
-  EXPECT_EQ(Count(vtk, ".vtu"), Lines(csv).size() - 1);
+  EXPECT_EQ(Count(vtk, ".vtu"), test::Lines(csv).size() - 1);
 }
 
 TEST(ResumeExecutable, ACheckpointOfAnotherModelIsRefused) {
-  const fs::path dir = Scratch("resume_other");
+  const fs::path dir = test::ScratchDir("interrupt_resume_other");
   const fs::path checkpoint = dir / "state.json";
   const test::CommandResult stopped =
       test::RunExecutable("pendulum", "--integrator hht --t-end 1 --max-steps 10 --checkpoint " + checkpoint.string());
@@ -324,7 +302,7 @@ TEST(ResumeExecutable, AResumedRunThatStopsAtOnceEndsWhereItResumed) {
   // The step budget (not part of the model's identity) used up by the first run: the resumed
   // one stops before its first step, for either integrator, reporting the state it resumed.
   for (const std::string integrator : {"hht", "ida"}) {
-    const fs::path dir = Scratch("resume_at_once_" + integrator);
+    const fs::path dir = test::ScratchDir("interrupt_resume_at_once_" + integrator);
     const fs::path checkpoint = dir / "state.json";
     const std::string run = "--integrator " + integrator + " --t-end 1 --max-steps 150 --json - --checkpoint ";
     const test::CommandResult first = test::RunExecutable("pendulum", run + checkpoint.string());
@@ -341,7 +319,7 @@ TEST(ResumeExecutable, AResumedRunThatStopsAtOnceEndsWhereItResumed) {
 }
 
 TEST(ResumeExecutable, TheRunnerContinuesAModelFileRunFromItsCheckpoint) {
-  const fs::path dir = Scratch("resume_runner");
+  const fs::path dir = test::ScratchDir("interrupt_resume_runner");
   std::string model = test::ReadFile(fs::path(ANCFDAE_SOURCE_DIR) / "examples" / "pendulum.json");
   model.replace(model.find("\"csv\": \"probes.csv\","), 20, "\"csv\": \"probes.csv\", \"checkpoint\": \"state.json\",");
   std::ofstream(dir / "model.json") << model;

@@ -30,6 +30,22 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   return text.str();
 }
 
+// The lines of a text file (none when it is missing).
+inline std::vector<std::string> Lines(const std::filesystem::path& path) {
+  std::vector<std::string> lines;
+  std::istringstream in(ReadFile(path));
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// A fresh, empty scratch folder <tmp>/ancfdae_<name> for one test.
+inline std::filesystem::path ScratchDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ancfdae_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 // A CSV with a header (as the executables write it) as columns by name.
 inline std::map<std::string, std::vector<double>> ReadCsv(const std::filesystem::path& path) {
   std::istringstream in(ReadFile(path));
