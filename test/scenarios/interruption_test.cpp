@@ -105,9 +105,6 @@ std::size_t Count(const fs::path& dir, const std::string& extension) {
   return n;
 }
 
-// The exit code of a process that ended normally (-1 otherwise).
-int ExitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
-
 void ExpectInterrupted(const json& j, const std::string& signal) {
   EXPECT_EQ(j.value("status", ""), "interrupted") << j.dump(2);
   EXPECT_EQ(j.value("flag", ""), "INTERRUPTED");
@@ -217,6 +214,8 @@ TEST(SetUpFailure, ExhaustedMemoryStillWritesTheSummary) {
   GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
 #else
   const fs::path dir = test::ScratchDir("interrupt_memory");
+  // The exit code of a process that ended normally (-1 otherwise).
+  const auto ExitCode = [](int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; };
   // 1 GB of address space: the dense modal problem of 12012 coordinates (about 7 GB, which
   // fits this machine's memory and passes the size check) and the dense IDA Jacobian of 14430
   // unknowns (1.7 GB) cannot be allocated.
