@@ -138,7 +138,8 @@ void WarnIgnored(const CLI::App& app, const std::vector<std::string>& options, c
 void WarnIgnoredIntegratorOptions(const CLI::App& app, const Analysis& a);
 // One warning line on stderr when the built-in stepper's step (named dt) does not divide the
 // output interval (named output_dt): every interval then ends with a shorter step, so the run
-// takes more steps than the interval over dt.
+// takes more steps than the interval over dt; or when it exceeds the interval: every step is
+// then shortened to it.
 void WarnStepGrid(const std::string& app, const Analysis& a, const std::string& dt, const std::string& output_dt);
 // The bounds of a sequence of static runs: --load-steps, --max-iterations (per load step),
 // --max-steps (load-step attempts per run) and --max-seconds (all runs together), into statics.
