@@ -21,17 +21,6 @@ Eigen::VectorXd VectorOf(const nlohmann::json& j) {
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
-nlohmann::json StatsOf(const IntegratorStats& s) {
-  return {{"steps", s.steps},
-          {"residual_evaluations", s.residual_evaluations},
-          {"jacobian_evaluations", s.jacobian_evaluations},
-          {"newton_iterations", s.newton_iterations},
-          {"error_test_failures", s.error_test_failures},
-          {"convergence_failures", s.convergence_failures},
-          {"last_step", s.last_step},
-          {"last_order", s.last_order}};
-}
-
 IntegratorStats ReadStats(const nlohmann::json& j) {
   IntegratorStats s;
   s.steps = j.at("steps").get<long>();
@@ -46,6 +35,17 @@ IntegratorStats ReadStats(const nlohmann::json& j) {
 }
 
 }  // namespace
+
+nlohmann::json StatsJson(const IntegratorStats& s) {
+  return {{"steps", s.steps},
+          {"residual_evaluations", s.residual_evaluations},
+          {"jacobian_evaluations", s.jacobian_evaluations},
+          {"newton_iterations", s.newton_iterations},
+          {"error_test_failures", s.error_test_failures},
+          {"convergence_failures", s.convergence_failures},
+          {"last_step", s.last_step},
+          {"last_order", s.last_order}};
+}
 
 std::string ModelHash(const ModelFile& file) {
   ModelFile identity = file;
@@ -81,7 +81,7 @@ void WriteCheckpoint(const std::string& path, const std::string& option, const C
       {"a", Vector(s.a)},
       {"h_run", s.h_run},
       {"successes", s.successes},
-      {"stats", StatsOf(s.stats)},
+      {"stats", StatsJson(s.stats)},
       {"start", {{"position_move", s.start.position_move}, {"velocity_change", s.start.velocity_change}}},
       {"extra", c.extra}};
   WriteOutput(path, j.dump() + "\n", option);

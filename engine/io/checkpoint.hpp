@@ -19,6 +19,10 @@ namespace ancf {
 // (the outputs and the run bounds max_seconds and max_steps).
 std::string ModelHash(const ModelFile& file);
 
+// Every integrator statistic as JSON: steps, residual_evaluations, jacobian_evaluations,
+// newton_iterations, error_test_failures, convergence_failures, last_step [s], last_order.
+nlohmann::json StatsJson(const IntegratorStats& stats);
+
 struct Checkpoint {
   RunState state;
   nlohmann::json extra;  // what the executable adds (its running maxima, ...)

@@ -388,15 +388,10 @@ void WriteJson(const nlohmann::json& json, const std::string& path, const std::s
 }
 
 nlohmann::json StatsJson(const IntegratorStats& stats, Integrator integrator) {
-  nlohmann::json j = {{"steps", stats.steps},
-                      {"residual_evaluations", stats.residual_evaluations},
-                      {"jacobian_evaluations", stats.jacobian_evaluations},
-                      {"newton_iterations", stats.newton_iterations},
-                      {"convergence_failures", stats.convergence_failures},
-                      {"last_step", stats.last_step}};
-  if (integrator == Integrator::kIda) {
-    j["error_test_failures"] = stats.error_test_failures;
-    j["last_order"] = stats.last_order;
+  nlohmann::json j = ancf::StatsJson(stats);
+  if (integrator != Integrator::kIda) {
+    j.erase("error_test_failures");
+    j.erase("last_order");
   }
   return j;
 }
