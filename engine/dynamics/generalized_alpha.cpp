@@ -432,7 +432,7 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
     r.start = trajectory.start;
     return r;
   };
-  Clock::time_point last_checkpoint = Clock::now();
+  CheckpointTimer checkpoints(dyn);
   // The first sample, before anything can fail (not again when resuming).
   if (!resume) emit(dyn.t0);
   if (!ws.eom.Evaluate(Instant{t_start, 1.0}, ws.q_n, ws.v_n)) {
@@ -451,12 +451,7 @@ Trajectory IntegrateGeneralizedAlpha(const Assembly& assembly, const DynamicSett
   for (; k < output_times.size(); ++k) {
     const double t_out = output_times[k];
     while (t < t_out) {
-      // A checkpoint when due.
-      if (dyn.on_checkpoint &&
-          std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= dyn.checkpoint_every) {
-        dyn.on_checkpoint(state());
-        last_checkpoint = Clock::now();
-      }
+      checkpoints.Offer(state);
       // The stop request, the wall-time and step-count bounds.
       if (const StopCause cause = deadline.Check(); cause != StopCause::kNone) {
         const SolveReport stopped = StoppedReport(

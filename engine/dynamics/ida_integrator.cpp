@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -336,7 +335,7 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
   }
   keep_output(t_start, resume ? resume->next_output : 0, y.get(), yp.get());
   sundials::Vector yp_interp = sundials::MakeVector(N, ctx);
-  Clock::time_point last_checkpoint = Clock::now();
+  CheckpointTimer checkpoints(dyn);
 
   // Output loop. IDA_NORMAL interpolates to each output time. With output_every_step IDA takes
   // one internal step per call; the output times it passed are interpolated (IDAGetDky into a
@@ -383,11 +382,7 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
               " Newton iterations so far");
     }
     if (next == outputs.size()) break;
-    if (dyn.on_checkpoint &&
-        std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= dyn.checkpoint_every) {
-      dyn.on_checkpoint(last_output);
-      last_checkpoint = Clock::now();
-    }
+    checkpoints.Offer([&] { return last_output; });
     // Both bounds between calls too: the budget may be used up exactly, the clock may have run
     // out after the last residual.
     if (base.steps + steps >= dyn.max_steps) {

@@ -16,7 +16,7 @@ void Validate(const DynamicSettings& s, int num_q) {
   RequireParameter(s.t_end > s.t0, "t_end", s.t_end, "s", "finite and > t0 = " + FormatNumber(s.t0) + " s");
   RequireParameter(s.output_dt > 0.0 && s.output_dt <= s.t_end - s.t0, "output_dt", s.output_dt, "s",
                    "> 0 and <= t_end - t0 = " + FormatNumber(s.t_end - s.t0) + " s");
-  // The output times are held (and sampled) one by one: bounded, before anything is allocated.
+  // The output times (each one a sample the writers receive), bounded before the run begins.
   const double outputs = std::ceil((s.t_end - s.t0) / s.output_dt);
   if (!(outputs <= static_cast<double>(kMaxOutputTimes))) {
     throw InvalidParameter("output_dt", "output_dt = " + FormatNumber(s.output_dt) + " s: gives " +

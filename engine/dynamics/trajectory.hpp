@@ -145,14 +145,35 @@ class OutputTimes {
   long count_;
 };
 
-// At most this many output times per run (docs/reliability.md, section 3): about 10 MB of times,
-// and a CSV of that many rows is already far larger than anyone reads.
+// At most this many output times per run (docs/reliability.md, section 3): each is a sample, a
+// CSV row and a VTK frame, and a CSV of that many rows is already far larger than anyone reads.
 inline constexpr long kMaxOutputTimes = 10'000'000;
 // A step or output interval must span this many units in the last place of the largest |t| of
 // the run, so that t0 + k dt advances t with a relative round-off of at most 1e-3 per step.
 inline constexpr double kTimeResolutionUlps = 1024.0;
 // Throws InvalidParameter(key) when dt [s] is below that resolution over [t0, t_end].
 void RequireResolvable(const DynamicSettings& settings, double dt, const std::string& key);
+
+// The periodic checkpoints of a run (DynamicSettings::on_checkpoint every checkpoint_every
+// seconds of wall time, counted from the construction): Offer(state) between steps passes
+// state() to the callback when one is due (state is called only then).
+class CheckpointTimer {
+ public:
+  explicit CheckpointTimer(const DynamicSettings& settings) : settings_(settings), last_(Clock::now()) {}
+  template <class StateFn>
+  void Offer(const StateFn& state) {
+    if (!settings_.on_checkpoint ||
+        std::chrono::duration<double>(Clock::now() - last_).count() < settings_.checkpoint_every) {
+      return;
+    }
+    settings_.on_checkpoint(state());
+    last_ = Clock::now();
+  }
+
+ private:
+  const DynamicSettings& settings_;
+  Clock::time_point last_;
+};
 
 // Throws std::invalid_argument when state does not fit a model of n coordinates and m
 // multipliers (a checkpoint of another model) or the run of settings (a time outside

@@ -3,7 +3,6 @@
 #include "engine/base/errors.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <stdexcept>

@@ -2,7 +2,6 @@
 // meshes, and the reproduction of the paper's Table 1 (simply supported tapered beam) after one
 // common scale factor. Each run is a model file built from the options (--dump-model writes the
 // first), which the engine builds and runs.
-#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>

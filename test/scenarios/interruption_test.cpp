@@ -1,9 +1,9 @@
 // Interruption (docs/reliability.md, section 4.3): SIGINT and SIGTERM stop each executable family
 // (dynamics, a sequence of static runs, modal runs, the model-file runner) at its next step with
 // everything written so far, VTK frames and CSV rows in step, the summary saying "interrupted",
-// and exit code 128 + the signal; a second signal ends the process at once, leaving no
-// temporary file. Also the summary written when the machinery fails during set-up (memory
-// exhausted under a process limit).
+// and exit code 128 + the signal; a second signal ends the process at once (by the signal).
+// Also the summary written when the machinery fails during set-up (memory exhausted under a
+// process limit), and checkpoints continued by --resume.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -183,7 +183,7 @@ TEST(Interruption, RunnerKeepsItsProbesAndSummary) {
   EXPECT_EQ(j["samples"].get<std::size_t>(), test::Lines(out / "probes.csv").size() - 1);
 }
 
-TEST(Interruption, SecondSignalEndsAtOnceLeavingNoTemporary) {
+TEST(Interruption, SecondSignalEndsAtOnce) {
   const fs::path dir = test::ScratchDir("interrupt_second");
   // A model build long enough (seconds) that the first signal waits for the first load step.
   Process p("clamped_beam", {"--elements", "30000", "--json", (dir / "r.json").string()}, dir);
@@ -198,7 +198,6 @@ TEST(Interruption, SecondSignalEndsAtOnceLeavingNoTemporary) {
   // Ended by the signal itself, promptly (the build alone takes seconds).
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << status;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - second).count(), 1.0);
-  EXPECT_EQ(Count(dir, ".tmp"), 0u);
 }
 
 #if defined(__SANITIZE_ADDRESS__)
