@@ -1,5 +1,5 @@
 # Executables: one per scenario, sharing the option vocabulary of docs/scenarios.md, section 1 (scenarios/common).
-add_library(ancfdae_cli STATIC common/cli.cpp)
+add_library(ancfdae_cli STATIC common/cli.cpp common/runner.cpp)
 target_link_libraries(ancfdae_cli PUBLIC ancfdae::engine CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE ancfdae_warnings)
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install the Debian 12 packages that ancfdae's build, tests and benchmarks need (clang,
 # libclang-rt-14-dev and llvm: the sanitizer build, libFuzzer, and llvm-symbolizer for readable
-# sanitizer reports; clang-format: the format check). Idempotent: installs only what is missing
+# sanitizer reports; clang-format: the format check; pybind11, numpy, HDF5, dask.distributed,
+# pandas, tqdm, pytest and h5py: the Python module, its sweeps and tests). Idempotent: installs only what is missing
 # (after apt-get update) and prints what it installs. Run as root (or with sudo available).
 set -euo pipefail
 
@@ -12,6 +13,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libspectra-dev libmuparser-dev
   libgtest-dev libbenchmark-dev
   python3-vtk9 python3-matplotlib
+  python3-dev python3-numpy pybind11-dev libhdf5-dev
+  python3-distributed python3-pandas python3-tqdm python3-pytest python3-h5py
 )
 
 missing=()

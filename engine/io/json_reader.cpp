@@ -243,4 +243,63 @@ json ParseText(const std::string& text) {
 
 ojson Values(const Vec3& v) { return ojson::array({v.x(), v.y(), v.z()}); }
 
+void ApplyOverride(json& root, const std::string& path, const json& value) {
+  // Segments: a key (up to '.', '[' or the end) or an index "[i]"; the path so far names each
+  // in messages.
+  json* at = &root;
+  std::string done;
+  std::size_t i = 0;
+  if (path.empty()) Fail("(empty path)", "expected a JSON path such as materials[0].E");
+  while (i < path.size()) {
+    if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      const std::string digits = close == std::string::npos ? "" : path.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) {
+        Fail(path, "malformed index after '" + done + "' (expected [N], N = 0, 1, ...)");
+      }
+      const std::size_t index = std::stoul(digits);
+      if (!at->is_array()) Fail(done, "is not an array, so it has no item [" + digits + "]");
+      if (index >= at->size()) {
+        Fail(Item(done, index), "no such item (" + done + " has " + std::to_string(at->size()) + ")");
+      }
+      done = Item(done, index);
+      at = &(*at)[index];
+      i = close + 1;
+      if (i < path.size() && path[i] != '.' && path[i] != '[') Fail(path, "expected '.' or '[' after '" + done + "'");
+      if (i < path.size() && path[i] == '.') ++i;
+      continue;
+    }
+    const std::size_t end = path.find_first_of(".[", i);
+    const std::string key = path.substr(i, end == std::string::npos ? std::string::npos : end - i);
+    if (key.empty()) Fail(path, "empty key after '" + done + "'");
+    if (!at->is_object()) Fail(done.empty() ? path : done, "is not an object, so it has no key '" + key + "'");
+    const std::string next = Child(done, key);
+    i = end == std::string::npos ? path.size() : end;
+    const bool last = i == path.size();
+    if (!at->contains(key) && !last) Fail(next, "no such key in the model");
+    done = next;
+    at = &(*at)[key];
+    if (i < path.size() && path[i] == '.') {
+      ++i;
+      if (i == path.size()) Fail(path, "ends with '.'");
+    }
+  }
+  *at = value;
+}
+
+std::pair<std::string, json> ParseOverride(const std::string& text, const std::string& option) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw std::invalid_argument(option + " " + text + ": expected PATH=VALUE, such as materials[0].E=2e8");
+  }
+  const std::string value = text.substr(eq + 1);
+  json parsed;
+  try {
+    parsed = json::parse(value);
+  } catch (const json::exception&) {
+    parsed = value;  // a plain word (hht, klu) is a string
+  }
+  return {text.substr(0, eq), parsed};
+}
+
 }  // namespace ancf::json_io

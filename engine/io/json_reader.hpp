@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -79,5 +80,16 @@ std::string PeekChoice(const json& j, const std::string& path, std::string_view 
 json ParseText(const std::string& text);
 
 ojson Values(const Vec3& v);
+
+// Overrides of a model's values by JSON path ("materials[0].E", "analysis.t_end"): the path's
+// keys and indices must exist down to the last one, whose key may be new in an existing object
+// (the strict reader then rejects an unknown key by its path). Throws std::invalid_argument
+// "<path>: <problem>" for a malformed path, a missing key or index, or a value that is not an
+// object or array where the path goes on.
+void ApplyOverride(json& root, const std::string& path, const json& value);
+// "PATH=VALUE" (the --set syntax) as its path and value: VALUE is JSON text (a number, true,
+// [1,2,3], "text") or else a plain string (hht). Throws std::invalid_argument naming option and
+// text when there is no '=' or no path.
+std::pair<std::string, json> ParseOverride(const std::string& text, const std::string& option);
 
 }  // namespace ancf::json_io

@@ -2,10 +2,12 @@
 // kinds and coordinates, loads), and bad input rejected with a message naming the JSON path, the
 // value and what is expected.
 #include "engine/io/model_file.hpp"
+#include "engine/io/json_reader.hpp"
 
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -338,6 +340,52 @@ TEST(ModelFile, MalformedTextIsRejected) {
   twice.replace(twice.find("\"length\": 1,"), 12, "\"length\": 1, \"length\": 2,");
   EXPECT_NE(ErrorOf(twice).find("invalid JSON: duplicate key 'length'"), std::string::npos) << ErrorOf(twice);
   EXPECT_NE(ErrorOf("[1, 2]").find("(top level): [1,2] is an array, expected an object"), std::string::npos);
+}
+
+// JSON-path overrides (ancfdae run --set, the Python module's with_overrides): the value at the
+// path replaced, a new key allowed only as the last one, and each bad path named.
+TEST(ModelOverride, ReplacesTheValueAtThePath) {
+  nlohmann::json j = nlohmann::json::parse(R"({"materials": [{"E": 1, "nu": 0}], "analysis": {"t_end": 1}})");
+  json_io::ApplyOverride(j, "materials[0].E", 2e8);
+  json_io::ApplyOverride(j, "analysis.t_end", 0.5);
+  json_io::ApplyOverride(j, "analysis.integrator", "hht");
+  EXPECT_EQ(j["materials"][0]["E"], 2e8);
+  EXPECT_EQ(j["analysis"]["t_end"], 0.5);
+  EXPECT_EQ(j["analysis"]["integrator"], "hht");
+  json_io::ApplyOverride(j, "materials[0]", nlohmann::json::parse(R"({"E": 3})"));
+  EXPECT_EQ(j["materials"][0], nlohmann::json::parse(R"({"E": 3})"));
+}
+
+TEST(ModelOverride, BadPathsAreNamed) {
+  const nlohmann::json base = nlohmann::json::parse(R"({"materials": [{"E": 1}], "analysis": {"t_end": 1}})");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"materials[1].E", "materials[1]: no such item (materials has 1)"},
+      {"material[0].E", "material: no such key in the model"},
+      {"analysis.t_end.x", "analysis.t_end: is not an object, so it has no key 'x'"},
+      {"analysis[0]", "analysis: is not an array, so it has no item [0]"},
+      {"materials[x].E", "materials[x].E: malformed index after 'materials' (expected [N], N = 0, 1, ...)"},
+      {"analysis..t_end", "analysis..t_end: empty key after 'analysis'"},
+      {"analysis.", "analysis.: ends with '.'"},
+      {"", "(empty path): expected a JSON path such as materials[0].E"},
+  };
+  for (const auto& [path, message] : cases) {
+    nlohmann::json j = base;
+    try {
+      json_io::ApplyOverride(j, path, 1.0);
+      ADD_FAILURE() << path << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), message) << path;
+    }
+  }
+}
+
+TEST(ModelOverride, ValuesAreJsonOrAWord) {
+  EXPECT_EQ(json_io::ParseOverride("materials[0].E=2e8", "--set").second, 2e8);
+  EXPECT_EQ(json_io::ParseOverride("a=[1,2,3]", "--set").second, nlohmann::json::parse("[1,2,3]"));
+  EXPECT_EQ(json_io::ParseOverride("a=hht", "--set").second, "hht");
+  EXPECT_EQ(json_io::ParseOverride("a=\"x=y\"", "--set"), (std::pair<std::string, nlohmann::json>{"a", "x=y"}));
+  EXPECT_THROW(json_io::ParseOverride("=1", "--set"), std::invalid_argument);
+  EXPECT_THROW(json_io::ParseOverride("a", "--set"), std::invalid_argument);
 }
 
 }  // namespace

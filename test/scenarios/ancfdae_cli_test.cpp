@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -104,6 +105,44 @@ TEST(AncfdaeCli, ModesPastBucklingAreReportedUnstableWithAWarning) {
   EXPECT_NEAR(j["modes"][0]["growth_rate"].get<double>(), -j["modes"][0]["omega_rad_s"].get<double>(), 1e-12);
   EXPECT_GT(j["modes"][2]["frequency_hz"].get<double>(), 0.0);
   fs::remove_all(dir);
+}
+
+// --set overrides a value by its JSON path: the run equals one of the edited file, the summary
+// records the overrides, and a bad path or value is bad input naming it.
+TEST(AncfdaeCli, SetEqualsEditingTheFile) {
+  const fs::path dir = test::ScratchDir("cli_set");
+  WriteText(dir / "m.json", kSmall);
+  std::string edited = kSmall;
+  edited.replace(edited.find("2.1e11"), 6, "1.5e11");
+  edited.replace(edited.find("\"max_iterations\": 2"), 19, "\"max_iterations\": 20");
+  WriteText(dir / "edited.json", edited);
+  const test::CommandResult set = test::RunExecutable(
+      "ancfdae", "run " + (dir / "m.json").string() +
+                     " --set materials[0].E=1.5e11 --set analysis.max_iterations=20 --out " + (dir / "set").string());
+  ASSERT_EQ(set.exit_code, 0) << set.err;
+  const test::CommandResult file =
+      test::RunExecutable("ancfdae", "run " + (dir / "edited.json").string() + " --out " + (dir / "file").string());
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  EXPECT_EQ(test::ReadFile(dir / "set" / "probes.csv"), test::ReadFile(dir / "file" / "probes.csv"));
+  const json summary = ReadJson(dir / "set" / "summary.json");
+  EXPECT_EQ(summary["overrides"], json::parse(R"({"materials[0].E": 1.5e11, "analysis.max_iterations": 20})"));
+  EXPECT_EQ(summary["probes"], ReadJson(dir / "file" / "summary.json")["probes"]);
+  EXPECT_FALSE(ReadJson(dir / "file" / "summary.json").contains("overrides"));
+
+  const std::string m = (dir / "m.json").string();
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"--set materials[2].E=1", m + ": materials[2]: no such item (materials has 1)"},
+      {"--set materials[0].E=stiff", m + ": materials[0].E: \"stiff\" is a string, expected a number [Pa]"},
+      {"--set materials[0].EE=1", m + ": materials[0].EE: unknown key"},
+      {"--set E", "--set E: expected PATH=VALUE, such as materials[0].E=2e8"},
+  };
+  for (const auto& [option, message] : bad) {
+    const test::CommandResult r =
+        test::RunExecutable("ancfdae", "run " + m + " " + option + " --out " + (dir / "bad").string());
+    EXPECT_EQ(r.exit_code, 2) << option;
+    EXPECT_EQ(r.err.substr(0, ("ancfdae: error: " + message).size()), "ancfdae: error: " + message) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
 }
 
 TEST(AncfdaeCli, ExecutableOptionsAreTakenAfterTheSubcommand) {
