@@ -16,6 +16,11 @@ option(ANCFDAE_NATIVE "Compile for this machine's CPU (-march=native), as Chrono
 if(ANCFDAE_NATIVE)
   add_compile_options(-march=native)
 endif()
+option(ANCFDAE_PYTHON "Build the Python package ancfdae (python/; pybind11, numpy; on in scripts/build.sh)" OFF)
+if(ANCFDAE_PYTHON)
+  # The static libraries link into the Python extension module.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 option(ANCFDAE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (tests run under them in CI)" OFF)
 option(ANCFDAE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies ANCFDAE_SANITIZE)" OFF)
 if(ANCFDAE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -50,6 +55,9 @@ include(GNUInstallDirs)
 add_subdirectory(engine)
 add_subdirectory(constraints)
 add_subdirectory(scenarios)
+if(ANCFDAE_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Installable package: `cmake --install` puts the library, the headers (under
 # include/ancfdae, keeping the engine/ and constraints/ folders) and ancfdaeConfig.cmake in

@@ -71,3 +71,15 @@ endif()
 # tools/plot.py plots any CSV by column names (python3-matplotlib from scripts/install-deps.sh).
 add_test(NAME plot_columns COMMAND bash ${PROJECT_SOURCE_DIR}/test/io/plot_columns_test.sh
   $<TARGET_FILE_DIR:ancfdae> ${PROJECT_SOURCE_DIR})
+# The Python package's tests (pytest from python3-pytest), one CTest test per file, against the
+# package in the build tree and the executables beside it.
+if(ANCFDAE_PYTHON)
+  file(GLOB ANCFDAE_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file ${ANCFDAE_PYTHON_TESTS})
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME python.${name}
+      COMMAND ${ANCFDAE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file})
+    set_tests_properties(python.${name} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;ANCFDAE_BIN_DIR=$<TARGET_FILE_DIR:ancfdae>;ANCFDAE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

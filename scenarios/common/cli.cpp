@@ -48,8 +48,8 @@ struct FailureSummary {
   nlohmann::json base;
 } failure_summary;
 
-// Writes the failure summary, if one is pending, with reason and flag; a failure to write it
-// is reported on stderr.
+}  // namespace
+
 void WriteFailureSummary(const std::string& app, const std::string& reason, const std::string& flag) {
   if (failure_summary.path.empty()) return;
   const FailureSummary summary = std::exchange(failure_summary, {});
@@ -63,6 +63,16 @@ void WriteFailureSummary(const std::string& app, const std::string& reason, cons
     std::cerr << app << ": output failure: " << e.what() << "\n";
   }
 }
+
+Failure FailureOf(const std::exception& e) {
+  if (dynamic_cast<const OutputError*>(&e)) return {std::string("output failure: ") + e.what(), "OUTPUT_FAILED"};
+  if (dynamic_cast<const std::bad_alloc*>(&e))
+    return {std::string("out of memory (") + e.what() + ")", "OUT_OF_MEMORY"};
+  // Anything else is a failure of the solver machinery (SUNDIALS setup, KLU).
+  return {std::string("solver failure: ") + e.what(), "SOLVER_ERROR"};
+}
+
+namespace {
 
 // SIGINT, SIGTERM: the first requests a stop, the second ends the process at once (by the
 // signal's default action, after removing a temporary being written).
@@ -171,19 +181,13 @@ int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   } catch (const std::invalid_argument& e) {
     std::cerr << app.get_name() << ": error: " << e.what() << "\n";
     return kExitBadInput;
-  } catch (const OutputError& e) {
-    // A write that failed during the run: what was written before it stays.
-    std::cerr << name << ": output failure: " << e.what() << "\n";
-    WriteFailureSummary(name, std::string("output failure: ") + e.what(), "OUTPUT_FAILED");
-    return kExitSolverFailure;
-  } catch (const std::bad_alloc& e) {
-    std::cerr << name << ": solver failure: out of memory (" << e.what() << ")\n";
-    WriteFailureSummary(name, std::string("out of memory (") + e.what() + ")", "OUT_OF_MEMORY");
-    return kExitSolverFailure;
   } catch (const std::exception& e) {
-    // Anything else is a failure of the solver machinery (SUNDIALS setup, KLU).
-    std::cerr << name << ": solver failure: " << e.what() << "\n";
-    WriteFailureSummary(name, std::string("solver failure: ") + e.what(), "SOLVER_ERROR");
+    // A write that failed during the run (what was written before it stays), memory, or the
+    // solver machinery.
+    const Failure failure = FailureOf(e);
+    const bool memory = failure.flag == "OUT_OF_MEMORY";
+    std::cerr << name << (memory ? ": solver failure: " : ": ") << failure.reason << "\n";
+    WriteFailureSummary(name, failure.reason, failure.flag);
     return kExitSolverFailure;
   }
 }

@@ -53,6 +53,16 @@ Clock::time_point Started();
 // (OUTPUT_FAILED, OUT_OF_MEMORY or SOLVER_ERROR), to path ("" none) as option. WriteJson to
 // that path, successful or not, cancels it.
 void SetFailureSummary(const std::string& path, const std::string& option, const nlohmann::json& base);
+// Writes the failure summary, if one is pending, with reason and flag (a failure to write it is
+// reported on stderr as "<app>: output failure: ...").
+void WriteFailureSummary(const std::string& app, const std::string& reason, const std::string& flag);
+// The reason and flag of a run ended by exception e: "output failure: ..." OUTPUT_FAILED (an
+// OutputError), "out of memory (...)" OUT_OF_MEMORY (std::bad_alloc), or "solver failure: ..."
+// SOLVER_ERROR (anything else).
+struct Failure {
+  std::string reason, flag;
+};
+Failure FailureOf(const std::exception& e);
 
 // "--name [unit] text (default value)" for a double; a text with its own "(default ...)" (a
 // derived default, in words) shows that one only.
