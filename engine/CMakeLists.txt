@@ -44,6 +44,7 @@ add_library(ancfdae_engine
   io/model_builder.cpp
   io/output_file.cpp
   io/vtk_writer.cpp
+  io/hdf5_writer.cpp
 )
 add_library(ancfdae::engine ALIAS ancfdae_engine)
 set_target_properties(ancfdae_engine PROPERTIES OUTPUT_NAME ancfdae EXPORT_NAME engine)
@@ -68,3 +69,8 @@ if(OpenMP_CXX_FOUND)
   target_compile_definitions(ancfdae_engine PRIVATE ANCFDAE_HAVE_OPENMP)
 endif()
 set(ANCFDAE_WITH_OPENMP ${OpenMP_CXX_FOUND} PARENT_SCOPE)
+# HDF5 trajectories (engine/io/hdf5_writer): serial libhdf5, selected by its pkg-config name
+# (libsundials-dev pulls in the MPI build, which the bare hdf5.pc may point at).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
+target_link_libraries(ancfdae_engine PRIVATE PkgConfig::HDF5)

@@ -140,6 +140,7 @@ struct OutputEntry {
   std::string summary = "summary.json";  // JSON summary, relative to the output folder
   std::string csv = "probes.csv";        // CSV of the probes (written when there are probes)
   std::string vtk;                       // ParaView folder relative to the output folder ("" = none)
+  std::string hdf5;                      // HDF5 trajectory relative to the output folder ("" = none)
   std::string checkpoint;                // dynamic: checkpoint file relative to the output folder ("" = none)
   std::vector<ProbeEntry> probes;
 };

@@ -213,11 +213,12 @@ ProbeEntry ReadProbe(const json& j, const std::string& path) {
 }
 
 OutputEntry ReadOutputs(const json& j, const std::string& path) {
-  const ObjectReader r(j, path, {"summary", "csv", "vtk", "checkpoint", "probes"});
+  const ObjectReader r(j, path, {"summary", "csv", "vtk", "hdf5", "checkpoint", "probes"});
   OutputEntry o;
   o.summary = r.String("summary", o.summary);
   o.csv = r.String("csv", o.csv);
   o.vtk = r.String("vtk", o.vtk);
+  o.hdf5 = r.String("hdf5", o.hdf5);
   o.checkpoint = r.String("checkpoint", o.checkpoint);
   if (o.summary.empty()) Fail(r.Path("summary"), "empty, expected a file name");
   if (o.csv.empty()) Fail(r.Path("csv"), "empty, expected a file name");

@@ -104,6 +104,7 @@ nlohmann::ordered_json WriteModelFile(const ModelFile& f) {
   j["analysis"] = ja;
   ojson jo = {{"summary", f.outputs.summary}, {"csv", f.outputs.csv}, {"probes", ojson::array()}};
   if (!f.outputs.vtk.empty()) jo["vtk"] = f.outputs.vtk;
+  if (!f.outputs.hdf5.empty()) jo["hdf5"] = f.outputs.hdf5;
   if (!f.outputs.checkpoint.empty()) jo["checkpoint"] = f.outputs.checkpoint;
   for (const ProbeEntry& p : f.outputs.probes) {
     ojson jp = {{"type", p.kind}};

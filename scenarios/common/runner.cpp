@@ -37,85 +37,6 @@ auto Labelled(const std::string& label, F&& f) {
   }
 }
 
-// The probes of a run: one CSV row per snapshot (flushed; none when the CSV path is empty), the
-// rows kept in run when asked, and the last values for the summary; columns and values come from
-// the probe kinds (engine/io/model_kinds.hpp).
-class ProbeOutput {
- public:
-  // keep_lines >= 0: continue a resumed run's CSV after its first keep_lines lines.
-  ProbeOutput(const ModelFile& file, const BuiltModel& built, const Assembly& assembly, const std::string& path,
-              const std::string& first_column, long keep_lines, const ModelRunOptions& options, ModelRun& run)
-      : file_(file), built_(built), assembly_(assembly), options_(options), run_(run) {
-    if (options.keep_rows) {
-      for (int p = 0; p < size(); ++p) {
-        run.probes.push_back({ProbeName(file_.outputs.probes[p], p), ProbeColumns(file_, Context(p)), {}});
-      }
-    }
-    if (size() == 0 || path.empty()) return;
-    if (keep_lines >= 0) {
-      csv_ = OutputStream::Continue(path, "outputs.csv", keep_lines);
-      return;
-    }
-    csv_ = OutputStream(path, "outputs.csv");
-    CsvRow header;
-    header << first_column;
-    for (int p = 0; p < size(); ++p) {
-      for (const std::string& c : ProbeColumns(file_, Context(p))) header << c;
-    }
-    csv_.Write(header.str());
-  }
-
-  // One row, written whole; a non-finite value or a failed write is an OutputError.
-  void Write(const ProbeSnapshot& s) {
-    std::vector<std::vector<double>> values;
-    for (int p = 0; p < size(); ++p) values.push_back(ProbeValues(file_, Context(p), s));
-    if (size() > 0 && csv_.is_open()) {
-      CsvRow row;
-      row << s.t;
-      for (const std::vector<double>& v : values) {
-        for (double value : v) row << value;
-      }
-      csv_.Write(row.str());
-    }
-    if (options_.keep_rows) {
-      run_.t.push_back(s.t);
-      for (int p = 0; p < size(); ++p) {
-        run_.probes[p].values.insert(run_.probes[p].values.end(), values[p].begin(), values[p].end());
-      }
-    }
-    if (options_.keep_state) {
-      run_.q.push_back(s.q ? *s.q : Eigen::VectorXd());
-      run_.v.push_back(s.v ? *s.v : Eigen::VectorXd());
-      run_.lambda.push_back(s.lambda ? *s.lambda : Eigen::VectorXd());
-    }
-    last_ = std::move(values);
-  }
-
-  // Closes the CSV, checking the close.
-  void Close() { csv_.Close(); }
-
-  // {name: [values]} of the last snapshot written.
-  json Last() const {
-    json j = json::object();
-    for (std::size_t p = 0; p < last_.size(); ++p) {
-      j[ProbeName(file_.outputs.probes[p], static_cast<int>(p))] = last_[p];
-    }
-    return j;
-  }
-
- private:
-  int size() const { return static_cast<int>(file_.outputs.probes.size()); }
-  ProbeContext Context(int p) const { return {built_, assembly_, p}; }
-
-  const ModelFile& file_;
-  const BuiltModel& built_;
-  const Assembly& assembly_;
-  const ModelRunOptions& options_;
-  ModelRun& run_;
-  OutputStream csv_;
-  std::vector<std::vector<double>> last_;
-};
-
 // A solver's report: status success/failed, the outcome in the engine's terms (success,
 // no-convergence, evaluation-failed, singular, step-limit, time-limit, interrupted), the reason,
 // the solver's flag and its Newton iterations.
@@ -136,6 +57,14 @@ void PrintProbes(const json& probes) {
     for (const json& v : it.value()) std::cout << " " << std::setprecision(6) << v.get<double>();
     std::cout << "\n";
   }
+}
+
+// A failed write: the run stops, the summary says so.
+void OutputFailed(const OutputError& e, const ModelRunOptions& options, json& j) {
+  if (options.print) std::cerr << options.app << ": output failure: " << e.what() << "\n";
+  j["status"] = "failed";
+  j["reason"] = std::string("output failure: ") + e.what();
+  j["flag"] = "OUTPUT_FAILED";
 }
 
 // Where the outputs go: each file under the folder, "" for none (no folder, or not asked for).
@@ -161,6 +90,97 @@ json ParseOverrides(const std::vector<std::string>& settings, const std::string&
     overrides[key] = value;
   }
   return overrides;
+}
+
+ProbeOutput::ProbeOutput(const ModelFile& file, const BuiltModel& built, const Assembly& assembly,
+                         const ProbeFiles& files, ModelRun* run, bool keep_rows, bool keep_state)
+    : file_(file), built_(built), assembly_(assembly), run_(run), keep_rows_(keep_rows), keep_state_(keep_state) {
+  std::vector<Hdf5Probe> columns;
+  for (int p = 0; p < size(); ++p) {
+    columns.push_back({ProbeName(file_.outputs.probes[p], p), ProbeColumns(file_, Context(p))});
+    if (run_ && keep_rows_) run_->probes.push_back({columns.back().name, columns.back().columns, {}});
+  }
+  if (!files.hdf5.empty()) {
+    hdf5_ = files.keep_lines >= 0
+                ? Hdf5Trajectory::Continue(files.hdf5, files.hdf5_option, files.keep_lines - 1, columns)
+                : Hdf5Trajectory(files.hdf5, files.hdf5_option, WriteModelFile(file).dump(), assembly.num_q(),
+                                 assembly.num_lambda(), files.with_v, columns);
+  }
+  if (size() == 0 || files.csv.empty()) return;
+  if (files.keep_lines >= 0) {
+    csv_ = OutputStream::Continue(files.csv, files.csv_option, files.keep_lines);
+    return;
+  }
+  csv_ = OutputStream(files.csv, files.csv_option);
+  CsvRow header;
+  header << files.first_column;
+  for (const Hdf5Probe& p : columns) {
+    for (const std::string& c : p.columns) header << c;
+  }
+  csv_.Write(header.str());
+}
+
+void ProbeOutput::Write(const ProbeSnapshot& s) {
+  std::vector<std::vector<double>> values;
+  for (int p = 0; p < size(); ++p) values.push_back(ProbeValues(file_, Context(p), s));
+  if (size() > 0 && csv_.is_open()) {
+    CsvRow row;
+    row << s.t;
+    for (const std::vector<double>& v : values) {
+      for (double value : v) row << value;
+    }
+    csv_.Write(row.str());
+  }
+  if (hdf5_.is_open()) hdf5_.Write(s.t, *s.q, s.v ? *s.v : Eigen::VectorXd(), *s.lambda, values);
+  if (run_ && keep_rows_) {
+    run_->t.push_back(s.t);
+    for (int p = 0; p < size(); ++p) {
+      run_->probes[p].values.insert(run_->probes[p].values.end(), values[p].begin(), values[p].end());
+    }
+  }
+  if (run_ && keep_state_) {
+    run_->q.push_back(*s.q);
+    run_->v.push_back(s.v ? *s.v : Eigen::VectorXd());
+    run_->lambda.push_back(*s.lambda);
+  }
+  last_ = std::move(values);
+}
+
+json ProbeOutput::Last() const {
+  json j = json::object();
+  for (std::size_t p = 0; p < last_.size(); ++p) {
+    j[ProbeName(file_.outputs.probes[p], static_cast<int>(p))] = last_[p];
+  }
+  return j;
+}
+
+void ProbeOutput::Finish(const json& summary) {
+  hdf5_.Close(summary.dump(-1, ' ', false, json::error_handler_t::replace));
+}
+
+void CheckHdf5Output(const std::string& path, const std::string& option) {
+  if (!path.empty() && CheckOutput(path, option) != OutputKind::kRegular) {
+    throw std::invalid_argument(option + " " + path +
+                                ": an HDF5 file must be a regular file, not standard output or a device");
+  }
+}
+
+CLI::Option* AddHdf5Option(CLI::App& app, std::string& path) {
+  return app
+      .add_option("--hdf5", path,
+                  "HDF5 trajectory: t, q, v, lambda and the model's probes per output time, flushed at each "
+                  "(docs/model-format.md)")
+      ->type_name("FILE");
+}
+
+std::unique_ptr<ProbeOutput> ScenarioHdf5(const ModelFile& file, const BuiltModel& built, const Assembly& assembly,
+                                          const std::string& path, long keep_lines) {
+  if (path.empty()) return nullptr;
+  ProbeFiles files;
+  files.hdf5 = path;
+  files.hdf5_option = "--hdf5";
+  files.keep_lines = keep_lines;
+  return std::make_unique<ProbeOutput>(file, built, assembly, files);
 }
 
 void RunBounds::Apply(Analysis& a, Clock::time_point started) const {
@@ -221,12 +241,17 @@ void RunModelFile(const json& model, const ModelRunOptions& options, ModelRun& r
   const std::string csv_path = file.outputs.probes.empty() ? "" : paths.In(file.outputs.csv);
   const std::string checkpoint_path = paths.In(file.outputs.checkpoint);
   const std::string vtk_path = paths.In(file.outputs.vtk);
+  const std::string hdf5_path = paths.In(file.outputs.hdf5);
   const bool dynamic = file.analysis.type == AnalysisType::kDynamic;
   if (!dynamic && (!options.checkpoint.resume.empty() || !checkpoint_path.empty())) {
     throw std::invalid_argument(std::string(options.checkpoint.resume.empty() ? "outputs.checkpoint" : "--resume") +
                                 ": only a dynamic analysis has checkpoints");
   }
-  CheckOutputs({{"outputs.summary", summary_path}, {"outputs.csv", csv_path}, {"outputs.checkpoint", checkpoint_path}},
+  CheckHdf5Output(hdf5_path, "outputs.hdf5");
+  CheckOutputs({{"outputs.summary", summary_path},
+                {"outputs.csv", csv_path},
+                {"outputs.hdf5", hdf5_path},
+                {"outputs.checkpoint", checkpoint_path}},
                vtk_path, "outputs.vtk");
   // A run to continue: its checkpoint must be of this model and analysis.
   Checkpointing checkpoints(options.checkpoint, checkpoint_path, "outputs.checkpoint", file);
@@ -258,10 +283,17 @@ void RunModelFile(const json& model, const ModelRunOptions& options, ModelRun& r
   std::ostream& out = std::cout;
   std::ostringstream discarded;
   std::ostream& human = options.print ? out : discarded;
+  std::unique_ptr<ProbeOutput> output;
   try {
     // One probe row per dynamic sample, streamed; one at the end of statics and modal analyses.
-    ProbeOutput probes(file, built, assembly, csv_path, dynamic ? "t" : "load_factor", checkpoints.kept_lines(),
-                       options, run);
+    ProbeFiles files;
+    files.csv = csv_path;
+    files.hdf5 = hdf5_path;
+    files.first_column = dynamic ? "t" : "load_factor";
+    files.with_v = dynamic;
+    files.keep_lines = checkpoints.kept_lines();
+    output = std::make_unique<ProbeOutput>(file, built, assembly, files, &run, options.keep_rows, options.keep_state);
+    ProbeOutput& probes = *output;
     std::unique_ptr<VtkSeries> vtk;
     if (!vtk_path.empty() && dynamic) {
       vtk = std::make_unique<VtkSeries>(m, vtk_path, "dynamic");
@@ -365,11 +397,15 @@ void RunModelFile(const json& model, const ModelRunOptions& options, ModelRun& r
     probes.Close();
     if (options.print) PrintProbes(j["probes"]);
   } catch (const OutputError& e) {
-    if (options.print) std::cerr << options.app << ": output failure: " << e.what() << "\n";
+    OutputFailed(e, options, j);
     ok = false;
-    j["status"] = "failed";
-    j["reason"] = std::string("output failure: ") + e.what();
-    j["flag"] = "OUTPUT_FAILED";
+  }
+  // The HDF5 file ends with the summary.
+  try {
+    if (output) output->Finish(j);
+  } catch (const OutputError& e) {
+    OutputFailed(e, options, j);
+    ok = false;
   }
   run.ok = ok;
   if (!summary_path.empty()) WriteJson(j, summary_path, "outputs.summary");

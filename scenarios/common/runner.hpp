@@ -5,13 +5,17 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/base/types.hpp"
+#include "engine/io/hdf5_writer.hpp"
 #include "engine/io/model_file.hpp"
+#include "engine/io/model_kinds.hpp"
+#include "engine/io/output_file.hpp"
 #include "engine/modal/modal.hpp"
 #include "scenarios/common/cli.hpp"
 
@@ -64,6 +68,59 @@ void ReportRedundant(const std::string& app, const BuiltModel& built);
 // The --set values PATH=VALUE as {path: value} (json_io::ParseOverride); a path given twice
 // keeps its last value.
 nlohmann::json ParseOverrides(const std::vector<std::string>& settings, const std::string& option);
+
+// Where a run's probes and states go: the CSV of the probes (a header with first_column, then
+// one row per snapshot; "" none), the HDF5 trajectory ("" none; with_v: with velocities), each
+// named by its option in messages; keep_lines >= 0 continues the files of a resumed run after
+// that many CSV lines (the header and the samples up to the checkpoint).
+struct ProbeFiles {
+  std::string csv, csv_option = "outputs.csv";
+  std::string hdf5, hdf5_option = "outputs.hdf5";
+  std::string first_column = "t";
+  bool with_v = true;
+  long keep_lines = -1;
+};
+
+// The probes of a model file's outputs at each snapshot of a run: written to the files (each
+// row whole and flushed), kept in run when asked (the rows, the states), and the last values
+// for the summary; columns and values come from the probe kinds (engine/io/model_kinds.hpp).
+// A non-finite value or a failed write is an OutputError.
+class ProbeOutput {
+ public:
+  ProbeOutput(const ModelFile& file, const BuiltModel& built, const Assembly& assembly, const ProbeFiles& files,
+              ModelRun* run = nullptr, bool keep_rows = false, bool keep_state = false);
+  void Write(const ProbeSnapshot& s);
+  // Closes the CSV, checking the close.
+  void Close() { csv_.Close(); }
+  // Writes the summary into the HDF5 file and closes it.
+  void Finish(const nlohmann::json& summary);
+  // {name: [values]} of the last snapshot written.
+  nlohmann::json Last() const;
+
+ private:
+  int size() const { return static_cast<int>(file_.outputs.probes.size()); }
+  ProbeContext Context(int p) const { return {built_, assembly_, p}; }
+
+  const ModelFile& file_;
+  const BuiltModel& built_;
+  const Assembly& assembly_;
+  ModelRun* run_;
+  bool keep_rows_, keep_state_;
+  OutputStream csv_;
+  Hdf5Trajectory hdf5_;
+  std::vector<std::vector<double>> last_;
+};
+
+// An HDF5 output path, checked before any work: a regular file (not standard output or a
+// device, which HDF5 cannot write); throws std::invalid_argument naming option. "" passes.
+void CheckHdf5Output(const std::string& path, const std::string& option);
+// --hdf5 FILE of the dynamic scenarios: the HDF5 trajectory (engine/io/hdf5_writer.hpp) with
+// the probes of the scenario's model file (--dump-model).
+CLI::Option* AddHdf5Option(CLI::App& app, std::string& path);
+// The HDF5 trajectory of a scenario's dynamic run into path (--hdf5), continuing a resumed
+// run's file after its keep_lines - 1 samples when keep_lines >= 0; nullptr when path is empty.
+std::unique_ptr<ProbeOutput> ScenarioHdf5(const ModelFile& file, const BuiltModel& built, const Assembly& assembly,
+                                          const std::string& path, long keep_lines = -1);
 
 // The model file at path as JSON, read and parsed (std::invalid_argument "<path>: ..." when it
 // cannot be).

@@ -19,6 +19,7 @@
 #include "engine/io/vtk_writer.hpp"
 #include "engine/model/kinematics.hpp"
 #include "scenarios/common/cli.hpp"
+#include "scenarios/common/runner.hpp"
 
 namespace {
 
@@ -40,7 +41,7 @@ struct Options {
   std::string integrator = "ida", linear_solver = "auto", newton;
   double atol = std::nan("");
   int max_iterations = 0;  // 0: the integrator's default
-  std::string csv_path, json_path, dump_path, vtk_dir;
+  std::string csv_path, json_path, dump_path, vtk_dir, hdf5_path;
   ancf::cli::CheckpointOptions checkpoint;
   ancf::cli::Verbosity verbosity;
 
@@ -87,6 +88,7 @@ void AddOptions(CLI::App& app, Options& o) {
   ancf::cli::AddMaxSteps(app, a.dynamic.max_steps, "time steps over the run");
   ancf::cli::AddMaxSeconds(app, a.dynamic.max_seconds);
   app.add_option("--csv", o.csv_path, "CSV time series (one row per output time)")->type_name("FILE");
+  ancf::cli::AddHdf5Option(app, o.hdf5_path);
   app.add_option("--json", o.json_path, "JSON summary, - for stdout")->type_name("FILE|-");
   ancf::cli::AddVerbosity(app, o.verbosity);
   app.add_option("--vtk", o.vtk_dir, "ParaView output folder: pendulum_<k>.vtu per output time and pendulum.pvd")
@@ -138,8 +140,10 @@ ancf::ModelFile ModelOf(const Options& o) {
 int Run(Options& o, const CLI::App& app) {
   Resolve(o);
   // Output paths before any work: a bad one is bad input, not a lost run.
+  ancf::cli::CheckHdf5Output(o.hdf5_path, "--hdf5");
   ancf::cli::CheckOutputs({{"--json", o.json_path},
                            {"--csv", o.csv_path},
+                           {"--hdf5", o.hdf5_path},
                            {"--dump-model", o.dump_path},
                            {"--checkpoint", o.checkpoint.path}},
                           o.vtk_dir);
@@ -184,8 +188,11 @@ int Run(Options& o, const CLI::App& app) {
   std::unique_ptr<ancf::VtkSeries> vtk;
   if (!o.vtk_dir.empty()) vtk = std::make_unique<ancf::VtkSeries>(model, o.vtk_dir, "pendulum");
   if (vtk && resumed) vtk->Continue(resumed->state.sample_count);
+  const std::unique_ptr<ancf::cli::ProbeOutput> hdf5 =
+      ancf::cli::ScenarioHdf5(file, built, assembly, o.hdf5_path, checkpoints.kept_lines());
   auto on_sample = [&](const ancf::Sample& s) {
     if (vtk) vtk->Write(s.t, s.q, s.v);
+    if (hdf5) hdf5->Write({s.t, &s.q, &s.v, &s.lambda, {s.t, 1.0}, s.kinetic});
     const Vec3 tip_position = ancf::NodePosition(s.q, tip);
     if (std::isnan(e0)) e0 = s.total;
     drift = std::max(drift, std::abs(s.total - e0));
@@ -252,6 +259,7 @@ int Run(Options& o, const CLI::App& app) {
   j["t_reached"] = traj.t_reached;
   ancf::cli::AddDynamicRunJson(j, a, traj, wall);
   j["message"] = traj.report.message;
+  if (hdf5) hdf5->Finish(j);
   if (!o.json_path.empty()) ancf::cli::WriteJson(j, o.json_path);
   if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path})) {
     std::cout << "pendulum: " << name << ", " << beam.elements << " elements, taper " << ancf::ToString(beam.taper)

@@ -23,6 +23,7 @@
 #include "engine/io/vtk_writer.hpp"
 #include "engine/model/kinematics.hpp"
 #include "scenarios/common/cli.hpp"
+#include "scenarios/common/runner.hpp"
 
 namespace {
 
@@ -44,7 +45,7 @@ struct Options {
   double omega = 150.0;  // [rad/s]
   ancf::Analysis analysis;
   std::string integrator = "ida";
-  std::string csv_path, json_path, dump_path, vtk_dir;
+  std::string csv_path, json_path, dump_path, vtk_dir, hdf5_path;
   ancf::cli::Verbosity verbosity;
 
   Options() {
@@ -67,6 +68,7 @@ void AddOptions(CLI::App& app, Options& o) {
   ancf::cli::AddNumber(app, "--omega", o.omega, "rad/s", "crank speed of the drive");
   ancf::cli::AddTimeOptions(app, a);
   app.add_option("--csv", o.csv_path, "CSV time series (one row per output time)")->type_name("FILE");
+  ancf::cli::AddHdf5Option(app, o.hdf5_path);
   app.add_option("--json", o.json_path, "JSON summary, - for stdout")->type_name("FILE|-");
   app.add_option("--vtk", o.vtk_dir, "ParaView output folder: slider_crank_<k>.vtu per output time and a .pvd")
       ->type_name("DIR");
@@ -166,7 +168,10 @@ int Run(Options& o, const CLI::App& app) {
   a.dynamic.keep_samples = false;            // streamed to the writers as they come
   if (o.verbosity.verbose) a.dynamic.log = ancf::cli::StderrLog("slider_crank");
   ancf::Validate(a);
-  ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
+  ancf::cli::CheckHdf5Output(o.hdf5_path, "--hdf5");
+  ancf::cli::CheckOutputs(
+      {{"--json", o.json_path}, {"--csv", o.csv_path}, {"--hdf5", o.hdf5_path}, {"--dump-model", o.dump_path}},
+      o.vtk_dir);
   // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
   ancf::cli::SetFailureSummary(o.json_path, "--json", {{"scenario", "slider_crank"}});
   ancf::cli::WarnIgnoredIntegratorOptions(app, a);
@@ -193,10 +198,12 @@ int Run(Options& o, const CLI::App& app) {
   double phi_max = 0.0, turns = 0.0, previous = 0.0;
   const auto start = std::chrono::steady_clock::now();
   ancf::cli::Progress progress("slider_crank", o.verbosity);
+  const std::unique_ptr<ancf::cli::ProbeOutput> hdf5 = ancf::cli::ScenarioHdf5(file, built, assembly, o.hdf5_path);
   auto on_sample = [&](const ancf::Sample& s) {
     progress.Update((s.t - analysis.dynamic.t0) / (analysis.dynamic.t_end - analysis.dynamic.t0),
                     "t = " + ancf::FormatRounded(s.t, 4) + " s");
     if (vtk) vtk->Write(s.t, s.q, s.v);
+    if (hdf5) hdf5->Write({s.t, &s.q, &s.v, &s.lambda, {s.t, 1.0}, s.kinetic});
     // The crank's angle from +x, continuous over the turns.
     const Vec3 u = s.q.segment<3>(12 * crank + 3);
     const double wrapped = std::atan2(u.y(), u.x());
@@ -238,6 +245,7 @@ int Run(Options& o, const CLI::App& app) {
                 {"midspan_deflection", last.deflection}};
   j["max_constraint_violation"] = phi_max;
   j["redundant_removed"] = built.redundant.size();
+  if (hdf5) hdf5->Finish(j);
   if (!o.json_path.empty()) ancf::cli::WriteJson(j, o.json_path);
   if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path}) && !o.verbosity.quiet) {
     std::cout << "slider_crank: " << name << ", " << o.elements << " " << ancf::ToString(o.formulation)

@@ -25,6 +25,7 @@
 #include "engine/io/vtk_writer.hpp"
 #include "engine/model/kinematics.hpp"
 #include "scenarios/common/cli.hpp"
+#include "scenarios/common/runner.hpp"
 
 namespace {
 
@@ -44,7 +45,7 @@ struct Options {
   double spin_time = 15.0;  // [s] T_s
   ancf::Analysis analysis;
   std::string integrator = "hht";
-  std::string csv_path, json_path, dump_path, vtk_dir;
+  std::string csv_path, json_path, dump_path, vtk_dir, hdf5_path;
   ancf::cli::Verbosity verbosity;
 
   Options() {
@@ -69,6 +70,7 @@ void AddOptions(CLI::App& app, Options& o) {
   ancf::cli::AddNumber(app, "--E", o.material.E, "Pa", "Young's modulus");
   ancf::cli::AddNumber(app, "--rho", o.material.rho, "kg/m3", "density");
   app.add_option("--csv", o.csv_path, "CSV time series (one row per output time)")->type_name("FILE");
+  ancf::cli::AddHdf5Option(app, o.hdf5_path);
   app.add_option("--json", o.json_path, "JSON summary, - for stdout")->type_name("FILE|-");
   app.add_option("--vtk", o.vtk_dir, "ParaView output folder: spin_up_<k>.vtu per output time and a .pvd")
       ->type_name("DIR");
@@ -144,7 +146,10 @@ int Run(Options& o, const CLI::App& app) {
   a.dynamic.keep_samples = false;            // streamed to the writers as they come
   if (o.verbosity.verbose) a.dynamic.log = ancf::cli::StderrLog("spin_up");
   ancf::Validate(a);
-  ancf::cli::CheckOutputs({{"--json", o.json_path}, {"--csv", o.csv_path}, {"--dump-model", o.dump_path}}, o.vtk_dir);
+  ancf::cli::CheckHdf5Output(o.hdf5_path, "--hdf5");
+  ancf::cli::CheckOutputs(
+      {{"--json", o.json_path}, {"--csv", o.csv_path}, {"--hdf5", o.hdf5_path}, {"--dump-model", o.dump_path}},
+      o.vtk_dir);
   // From here on, a failure of the machinery (memory, a solver's set-up) still writes the summary.
   ancf::cli::SetFailureSummary(o.json_path, "--json", {{"scenario", "spin_up"}});
   ancf::cli::WarnIgnoredIntegratorOptions(app, a);
@@ -170,10 +175,12 @@ int Run(Options& o, const CLI::App& app) {
   const ancf::TimeFunction& drive = file.joints.front().drive;
   const auto start = std::chrono::steady_clock::now();
   ancf::cli::Progress progress("spin_up", o.verbosity);
+  const std::unique_ptr<ancf::cli::ProbeOutput> hdf5 = ancf::cli::ScenarioHdf5(file, built, assembly, o.hdf5_path);
   auto on_sample = [&](const ancf::Sample& s) {
     progress.Update((s.t - file.analysis.dynamic.t0) / (file.analysis.dynamic.t_end - file.analysis.dynamic.t0),
                     "t = " + ancf::FormatRounded(s.t, 4) + " s");
     if (vtk) vtk->Write(s.t, s.q, s.v);
+    if (hdf5) hdf5->Write({s.t, &s.q, &s.v, &s.lambda, {s.t, 1.0}, s.kinetic});
     // The hub's frame (its gradients u = x axis, v = y axis) and its angle from +x, taken over
     // the turns as the prescribed angle's (whatever the output interval); the tip's
     // displacement in that frame.
@@ -220,6 +227,7 @@ int Run(Options& o, const CLI::App& app) {
   j["final"] = {
       {"t", last.t}, {"hub_angle", last.hub_angle}, {"tip_axial", last.axial}, {"tip_transverse", last.transverse}};
   j["max_abs_tip_transverse"] = max_transverse;
+  if (hdf5) hdf5->Finish(j);
   if (!o.json_path.empty()) ancf::cli::WriteJson(j, o.json_path);
   if (!ancf::cli::StdoutTaken({o.json_path, o.csv_path, o.dump_path}) && !o.verbosity.quiet) {
     std::cout << "spin_up: " << name << ", " << o.elements << " " << ancf::ToString(o.formulation)

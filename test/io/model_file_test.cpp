@@ -85,6 +85,7 @@ ModelFile EverythingFile() {
   f.analysis.dynamic.t_end = 0.25;
   f.analysis.dynamic.output_dt = 0.05;
   f.outputs.summary = "s.json";
+  f.outputs.hdf5 = "t.h5";
   f.outputs.probes = {{"position", "", NodeRef::End("b"), ""},     {"displacement", "d", NodeRef::Index("a", 2), ""},
                       {"rotation", "", NodeRef::End("a"), ""},     {"velocity", "v", NodeRef::End("b"), ""},
                       {"reaction", "", NodeRef::Ground(), "root"}, {"energy", "", NodeRef::Ground(), ""}};
