@@ -26,3 +26,7 @@ add_custom_target(ancfdae_python ALL DEPENDS ${copied} _ancfdae)
 install(TARGETS _ancfdae LIBRARY DESTINATION ${ANCFDAE_PYTHON_INSTALL_DIR}/ancfdae)
 install(FILES ${ANCFDAE_PYTHON_SOURCES} DESTINATION ${ANCFDAE_PYTHON_INSTALL_DIR}/ancfdae)
 set(ANCFDAE_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)
+# `ancfdae sweep` runs `python3 -m ancfdae sweep` with this build's package.
+target_compile_definitions(ancfdae PRIVATE ANCFDAE_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}"
+  ANCFDAE_PYTHON_PACKAGE_DIR="${PROJECT_BINARY_DIR}/python")
+add_dependencies(ancfdae ancfdae_python)

@@ -2,6 +2,13 @@
 // builds the model, runs its analysis (statics by KINSOL, dynamics by IDA or the generalized-alpha
 // family, modes about the reference or a static equilibrium) and writes the JSON summary and the
 // CSV probes; `ancfdae validate MODEL.json` only reads, checks and builds the model.
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,6 +30,30 @@ int RunModel(const std::string& path, const std::string& out_dir, const std::vec
   ancf::cli::ModelRun run;
   ancf::cli::RunModelFile(ancf::cli::LoadModelJson(path), options, run);
   return run.ok ? ancf::cli::kExitSuccess : ancf::cli::kExitSolverFailure;
+}
+
+// `ancfdae sweep ...`: the sweeps live in the Python package (dask.distributed); this runs
+// `python3 -m ancfdae sweep ...` with the package of this build first on PYTHONPATH.
+int Sweep(const std::vector<std::string>& args) {
+#ifdef ANCFDAE_PYTHON_EXECUTABLE
+  const char* old = std::getenv("PYTHONPATH");
+  const std::string path = std::string(ANCFDAE_PYTHON_PACKAGE_DIR) + (old && *old ? std::string(":") + old : "");
+  setenv("PYTHONPATH", path.c_str(), 1);
+  std::vector<std::string> words = {ANCFDAE_PYTHON_EXECUTABLE, "-m", "ancfdae", "sweep"};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  std::cout << std::flush;
+  execv(ANCFDAE_PYTHON_EXECUTABLE, argv.data());
+  std::cerr << "ancfdae: sweep: cannot start " << ANCFDAE_PYTHON_EXECUTABLE << ": " << std::strerror(errno) << "\n";
+  return ancf::cli::kExitSolverFailure;
+#else
+  (void)args;
+  throw std::invalid_argument(
+      "sweep: this build has no Python package; configure with -DANCFDAE_PYTHON=ON (pybind11-dev, "
+      "python3-distributed)");
+#endif
 }
 
 int ValidateModel(const std::string& path, const std::vector<std::string>& settings) {
@@ -71,12 +102,18 @@ int main(int argc, char** argv) {
           "[-] Newton iterations per step or load step; overrides the file's max_iterations (default "
           "the file's)");
   CLI::App* validate = app.add_subcommand("validate", "read, check and build the model without running it");
+  // The sweep's options are the Python package's (ancfdae sweep --help shows them).
+  CLI::App* sweep = app.add_subcommand("sweep",
+                                       "run a model once per case of parameter values, on dask.distributed "
+                                       "(ancfdae sweep --help; docs/sweeps.md)");
+  sweep->prefix_command()->set_help_flag();
   // The executable's own options (--threads) are taken after the subcommand too.
   run->fallthrough();
   validate->fallthrough();
   validate->add_option("MODEL", validate_path, "model file")->required()->type_name("MODEL.json");
   validate->add_option("--set", settings, set_help)->type_name("PATH=VALUE")->take_all();
   return ancf::cli::Run(app, argc, argv, [&]() {
+    if (sweep->parsed()) return Sweep(sweep->remaining());
     return validate->parsed() ? ValidateModel(validate_path, settings)
                               : RunModel(run_path, out_dir, settings, bounds, checkpoint, verbosity);
   });
