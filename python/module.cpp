@@ -1,19 +1,25 @@
 // The compiled part of the Python package ancfdae (python/ancfdae/__init__.py is its face): reads
 // and checks model JSON, applies JSON-path overrides, and runs a model through the same runner
 // as `ancfdae run` (scenarios/common/runner.hpp), returning plain data (text, numpy arrays) so
-// that results pickle. The GIL is released while the engine works; no Python code runs inside it.
+// that results pickle. The engine works in a thread of its own without the GIL; no Python code
+// runs inside it, and Ctrl-C stops it at its next step.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <exception>
+#include <future>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "engine/assembly/threads.hpp"
+#include "engine/base/stop.hpp"
 #include "engine/base/version.hpp"
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_file.hpp"
@@ -82,13 +88,39 @@ py::dict Run(const std::string& text, const std::string& label, const std::strin
   options.bounds.max_seconds = max_seconds;
   const json model = ancf::json_io::ParseText(text);
   ancf::cli::ModelRun run;
-  {
-    py::gil_scoped_release release;
-    ancf::ClearStopRequest();
-    options.started = ancf::Clock::now();
-    ancf::SetElementThreads(threads);
+  ancf::ClearStopRequest();
+  options.started = ancf::Clock::now();
+  ancf::SetElementThreads(threads);
+  // The engine runs in a thread of its own, without the GIL; this one checks for Ctrl-C (a
+  // Python signal handler only runs in Python code) and turns it into a stop request: the
+  // run ends at its next step and comes back with status "interrupted".
+  std::exception_ptr error;
+  std::promise<void> finished;
+  std::future<void> done = finished.get_future();
+  std::thread engine([&] {
     try {
       ancf::cli::RunModelFile(model, options, run);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    finished.set_value();
+  });
+  for (;;) {
+    std::future_status status;
+    {
+      py::gil_scoped_release release;
+      status = done.wait_for(std::chrono::milliseconds(50));
+    }
+    if (status == std::future_status::ready) break;
+    if (PyErr_CheckSignals() != 0) {
+      PyErr_Clear();
+      ancf::RequestStop(SIGINT);
+    }
+  }
+  engine.join();
+  if (error) {
+    try {
+      std::rethrow_exception(error);
     } catch (const std::invalid_argument&) {
       throw;
     } catch (const std::exception& e) {

@@ -187,9 +187,9 @@ def run(model, *, threads=0, progress=False, keep_state=False, out=None, max_sec
     """
     if not isinstance(model, Model):
         raise TypeError(f"run() takes an ancfdae.Model, not {type(model).__name__} (use Model.from_dict)")
-    limit = float("nan") if max_seconds is None else float(max_seconds)
-    if not limit != limit and not limit > 0:
+    if max_seconds is not None and not float(max_seconds) > 0:
         raise BadInput(f"max_seconds = {max_seconds} s: must be > 0")
+    limit = float("nan") if max_seconds is None else float(max_seconds)  # NaN: the model's own
     raw = _ancfdae.run(model._text, model._source, "" if out is None else os.fspath(out), bool(keep_state),
                        int(threads), bool(progress), limit)
     return _result(raw, keep_state)

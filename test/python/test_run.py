@@ -4,6 +4,9 @@ import glob
 import json
 import os
 import pickle
+import signal
+import subprocess
+import sys
 import threading
 import time
 
@@ -116,3 +119,23 @@ def test_the_gil_is_released_during_a_solve():
     # At 100 ticks per second, a counter blocked by the GIL would tick once or twice.
     assert elapsed > 0.5
     assert len([t for t in ticks if start < t < start + elapsed]) > 0.25 * elapsed / 0.01
+
+
+def test_ctrl_c_stops_the_run_with_what_it_has(tmp_path):
+    # SIGINT during a long solve: the run ends at its next step and returns status interrupted.
+    script = tmp_path / "long.py"
+    script.write_text(
+        "import ancfdae, sys\n"
+        "model = ancfdae.Model.from_json(sys.argv[1]).with_overrides({'analysis.t_end': 1000})\n"
+        "print('started', flush=True)\n"
+        "r = ancfdae.run(model)\n"
+        "print(r.status, r.flag, len(r.t), r.t[-1] > 0, flush=True)\n")
+    process = subprocess.Popen([sys.executable, str(script), os.path.join(EXAMPLES, "pendulum.json")],
+                               stdout=subprocess.PIPE, text=True)
+    assert process.stdout.readline() == "started\n"
+    time.sleep(1.0)
+    process.send_signal(signal.SIGINT)
+    out, _ = process.communicate(timeout=60)
+    assert process.returncode == 0
+    status, flag, samples, advanced = out.split()
+    assert (status, flag, advanced) == ("interrupted", "INTERRUPTED", "True") and int(samples) > 10

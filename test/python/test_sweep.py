@@ -8,6 +8,7 @@ import multiprocessing
 import os
 import signal
 import subprocess
+import sys
 import threading
 import time
 
@@ -220,3 +221,11 @@ def test_a_failed_case_is_retried_and_never_a_lost_row(retries, status):
     if status == "failed":
         assert table["flag"][3] == "WORKER_LOST"
         assert table["reason"][3] == "no result in 1 attempt: BrokenProcessPool: worker died"
+
+
+def test_the_example_sweep_script(tmp_path):
+    script = os.path.join(EXAMPLES, "sweep_pendulum.py")
+    r = subprocess.run([sys.executable, script, "--out", str(tmp_path), "--t-end", "0.1", "--workers", "2"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "tip.png").exists() and len(pd.read_csv(tmp_path / "sweep.csv")) == 8

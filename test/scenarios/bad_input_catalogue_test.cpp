@@ -194,7 +194,16 @@ std::vector<Row> Catalogue() {
       {"MaxSecondsNegative", "modal", "--max-seconds=-1", "", 2, "--max-seconds = -1 s: must be > 0"},
       {"MaxStepsNonNumeric", "clamped_beam", "--max-steps many", "", 2, "--max-steps = many"},
       {"RunnerMaxSecondsZero", "ancfdae", run + " --max-seconds 0", kModel, 2, "--max-seconds = 0 s: must be > 0"},
+      // ---- Overrides by JSON path ----
+      {"SetPathWithNoSuchItem", "ancfdae", run + " --set materials[3].E=1", kModel, 2,
+       "materials[3]: no such item (materials has 1)"},
+      {"SetWithoutValue", "ancfdae", run + " --set materials[0].E", kModel, 2,
+       "--set materials[0].E: expected PATH=VALUE, such as materials[0].E=2e8"},
       // ---- Unwritable output paths (found before any solver runs) ----
+      {"Hdf5ToStdout", "pendulum", "--hdf5 -", "", 2,
+       "--hdf5 -: an HDF5 file must be a regular file, not standard output or a device"},
+      {"Hdf5ToADevice", "ancfdae", run, Edit(R"("outputs": {)", R"("outputs": {"hdf5": "/dev/null", )", kModel), 2,
+       "outputs.hdf5 /dev/null: an HDF5 file must be a regular file, not standard output or a device"},
       {"JsonPathUnwritable", "clamped_beam", "--elements 2 --json /nonexistent/dir/out.json", "", 2,
        "--json /nonexistent/dir/out.json: the folder /nonexistent/dir does not exist"},
       {"CsvPathUnwritable", "pendulum", "--csv /nonexistent/dir/out.csv", "", 2,
