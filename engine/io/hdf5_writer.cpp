@@ -16,9 +16,10 @@ namespace {
 
 static_assert(std::is_same_v<hid_t, std::int64_t>, "hid_t is stored as std::int64_t");
 
-// Chunks of about 64 KB: large enough to compress well, small enough that the flush after each
-// sample rewrites little.
-constexpr hsize_t kChunkBytes = 65536;
+// Chunks of about 64 KB in the compressed file (large enough to compress well), and of about
+// 4 KB while streaming: the flush after each sample writes each dataset's last chunk whole.
+constexpr hsize_t kCompressedChunkBytes = 65536;
+constexpr hsize_t kStreamingChunkBytes = 4096;
 
 // An HDF5 identifier closed by its own close function on scope exit.
 class Handle {
@@ -81,7 +82,8 @@ hid_t CreateDataset(hid_t where, const std::string& name, long columns, int rank
   const hsize_t dims[2] = {0, static_cast<hsize_t>(columns)};
   // A dataset of no columns (no constraints) has an unlimited width, so that it can be chunked.
   const hsize_t max[2] = {H5S_UNLIMITED, columns == 0 ? H5S_UNLIMITED : static_cast<hsize_t>(columns)};
-  const hsize_t chunk[2] = {std::max<hsize_t>(1, kChunkBytes / (8 * width)), width};
+  const hsize_t bytes = compress ? kCompressedChunkBytes : kStreamingChunkBytes;
+  const hsize_t chunk[2] = {std::max<hsize_t>(1, bytes / (8 * width)), width};
   Handle space(H5Screate_simple(rank, dims, max), H5Sclose);
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   if (!space.ok() || !plist.ok() || H5Pset_chunk(plist.get(), rank, chunk) < 0) return -1;

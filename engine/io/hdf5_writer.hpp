@@ -5,12 +5,13 @@
 // the model's order), and the string attributes "model" (the model file's JSON), "format" and,
 // when the run has ended, "summary" (its summary JSON). Serial libhdf5 (1.10).
 //
-// While the run goes, the datasets are chunked (about 64 KB a chunk), extended by one row per
+// While the run goes, the datasets are chunked (about 4 KB a chunk), extended by one row per
 // sample and the file is flushed after each sample, uncompressed: a compressed chunk that grows
 // moves in the file, and a kill between two flushes could then leave the last flushed index
 // pointing at space reused since. So a run that is killed leaves a readable file with every
 // sample flushed before. When the run ends (success, failure or interruption), the file is
-// rewritten compressed (shuffle + deflate) through a temporary renamed over it.
+// rewritten compressed (shuffle + deflate, chunks of about 64 KB) through a temporary renamed
+// over it.
 #pragma once
 
 #include <cstdint>
