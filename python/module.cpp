@@ -13,6 +13,7 @@
 #include <csignal>
 #include <exception>
 #include <future>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -21,6 +22,7 @@
 #include "engine/assembly/threads.hpp"
 #include "engine/base/stop.hpp"
 #include "engine/base/version.hpp"
+#include "engine/io/hdf5_writer.hpp"
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_file.hpp"
 #include "scenarios/common/cli.hpp"
@@ -63,7 +65,7 @@ std::string Check(const std::string& text, const std::string& label) {
 // text with the overrides {path: value} applied (then checked as a model file).
 std::string Override(const std::string& text, const std::string& overrides, const std::string& label) {
   json j = ancf::json_io::ParseText(text);
-  const json o = json::parse(overrides);
+  const json o = ancf::json_io::ParseText(overrides);
   try {
     for (auto it = o.begin(); it != o.end(); ++it) ancf::json_io::ApplyOverride(j, it.key(), it.value());
   } catch (const std::invalid_argument& e) {
@@ -88,6 +90,15 @@ py::dict Run(const std::string& text, const std::string& label, const std::strin
   options.bounds.max_seconds = max_seconds;
   const json model = ancf::json_io::ParseText(text);
   ancf::cli::ModelRun run;
+  // Runs in one process take turns: the stop request, the element threads and the pending
+  // failure summary are the process's. The lock is taken without the GIL, so that a run
+  // waiting for it never blocks the one holding it.
+  static std::mutex running;
+  std::unique_lock<std::mutex> turn(running, std::defer_lock);
+  {
+    py::gil_scoped_release release;
+    turn.lock();
+  }
   ancf::ClearStopRequest();
   options.started = ancf::Clock::now();
   ancf::SetElementThreads(threads);
@@ -173,6 +184,7 @@ PYBIND11_MODULE(_ancfdae, m) {
     }
   });
   m.attr("__version__") = ANCFDAE_VERSION_STRING;
+  m.attr("HDF5_FORMAT") = ancf::kHdf5Format;
   m.def("check", &Check, py::arg("text"), py::arg("label"),
         "The model JSON text read and checked as a model file; raises BadInput naming the JSON path.");
   m.def("override", &Override, py::arg("text"), py::arg("overrides"), py::arg("label"),

@@ -3,8 +3,11 @@
 
 #include <hdf5.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
@@ -28,6 +31,8 @@ class Handle {
   ~Handle() {
     if (id_ >= 0) close_(id_);
   }
+  // The identifier, no longer closed here.
+  hid_t release() { return std::exchange(id_, -1); }
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
   hid_t get() const { return id_; }
@@ -226,16 +231,20 @@ std::string ReadLayout(hid_t file, Layout& l) {
 }
 
 // Copies the trajectory file from into a new file to: the first rows rows of every dataset
-// (all when rows < 0), compressed or not, and the attributes. "" or what failed.
-std::string CopyTrajectory(const std::string& from, const std::string& to, long rows, bool compress) {
+// (all when rows < 0), compressed or not, and the attributes (the summary when with_summary).
+// "" or what failed.
+std::string CopyTrajectory(const std::string& from, const std::string& to, long rows, bool compress,
+                           bool with_summary) {
   Handle source(H5Fopen(from.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!source.ok()) return "cannot open it";
   Layout l;
   const std::string problem = ReadLayout(source.get(), l);
   if (!problem.empty()) return problem;
-  Handle target(CreateFile(to), H5Fclose);
-  if (!target.ok()) return "cannot create " + to;
+  const hid_t target_id = CreateFile(to);
+  if (target_id < 0) return "cannot create " + to;
+  Handle target(target_id, H5Fclose);
   for (const char* name : {"format", "model", "summary"}) {
+    if (name == std::string("summary") && !with_summary) continue;
     if (H5Aexists(source.get(), name) > 0 &&
         !WriteStringAttribute(target.get(), name, ReadStringAttribute(source.get(), name))) {
       return std::string("cannot copy the attribute ") + name;
@@ -267,14 +276,21 @@ std::string CopyTrajectory(const std::string& from, const std::string& to, long 
   for (hid_t d : datasets) {
     if (d >= 0 && H5Dclose(d) < 0 && failure.empty()) failure = "cannot close a dataset";
   }
+  // The close writes the last metadata: checked before the copy replaces anything.
+  if (H5Fclose(target.release()) < 0 && failure.empty()) failure = "cannot close " + to;
   return failure;
 }
 
-// Replaces path by a copy of it (CopyTrajectory) through a temporary renamed over it.
-std::string Rewrite(const std::string& path, long rows, bool compress) {
-  const std::string temporary = path + ".rewrite.tmp";
-  std::string failure = CopyTrajectory(path, temporary, rows, compress);
-  if (failure.empty() && std::rename(temporary.c_str(), path.c_str()) != 0) failure = "cannot rename " + temporary;
+// Replaces path (the target of a symlink) by a copy of it (CopyTrajectory) through a temporary
+// of a unique name beside it, renamed over it.
+std::string Rewrite(const std::string& path, long rows, bool compress, bool with_summary) {
+  std::error_code ec;
+  const std::filesystem::path target =
+      std::filesystem::is_symlink(path, ec) ? std::filesystem::canonical(path, ec) : std::filesystem::path(path);
+  if (ec) return "cannot follow the link " + path;
+  const std::string temporary = target.string() + "." + std::to_string(getpid()) + ".rewrite.tmp";
+  std::string failure = CopyTrajectory(path, temporary, rows, compress, with_summary);
+  if (failure.empty() && std::rename(temporary.c_str(), target.c_str()) != 0) failure = "cannot rename " + temporary;
   if (!failure.empty()) std::remove(temporary.c_str());
   return failure;
 }
@@ -285,16 +301,21 @@ Hdf5Trajectory::Hdf5Trajectory(const std::string& path, const std::string& optio
                                int n_q, int n_lambda, bool with_v, const std::vector<Hdf5Probe>& probes)
     : with_v_(with_v), path_(path), option_(option) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // failures are reported by the messages below
-  file_ = CreateFile(path);
-  if (file_ < 0) Fail("cannot create the file");
-  if (!WriteStringAttribute(file_, "format", kHdf5Format) || !WriteStringAttribute(file_, "model", model_json)) {
-    Fail("cannot write the model attribute");
+  try {
+    file_ = CreateFile(path);
+    if (file_ < 0) Fail("cannot create the file");
+    if (!WriteStringAttribute(file_, "format", kHdf5Format) || !WriteStringAttribute(file_, "model", model_json)) {
+      Fail("cannot write the model attribute");
+    }
+    const Layout l = MakeLayout(n_q, n_lambda, with_v, probes);
+    columns_ = l.columns;
+    std::string what;
+    if (!CreateLayout(file_, l, false, datasets_, what)) Fail(what);
+    if (H5Fflush(file_, H5F_SCOPE_LOCAL) < 0) Fail("cannot flush the file");
+  } catch (...) {
+    Release();  // no destructor runs after a constructor throws
+    throw;
   }
-  const Layout l = MakeLayout(n_q, n_lambda, with_v, probes);
-  columns_ = l.columns;
-  std::string what;
-  if (!CreateLayout(file_, l, false, datasets_, what)) Fail(what);
-  if (H5Fflush(file_, H5F_SCOPE_LOCAL) < 0) Fail("cannot flush the file");
 }
 
 Hdf5Trajectory Hdf5Trajectory::Continue(const std::string& path, const std::string& option, long keep,
@@ -306,6 +327,8 @@ Hdf5Trajectory Hdf5Trajectory::Continue(const std::string& path, const std::stri
   const auto refuse = [&](const std::string& why) {
     throw std::invalid_argument(option + " " + path + ": cannot continue it: " + why);
   };
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) refuse("no such file");
   if (H5Fis_hdf5(path.c_str()) <= 0) refuse("not an HDF5 file");
   {
     Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
@@ -322,13 +345,17 @@ Hdf5Trajectory Hdf5Trajectory::Continue(const std::string& path, const std::stri
              " of the checkpoint");
     }
   }
-  // The kept samples in the streaming layout (uncompressed), then opened for appending.
-  const std::string failure = Rewrite(path, keep, false);
+  // The kept samples in the streaming layout (uncompressed, without the ended run's summary),
+  // then opened for appending.
+  const std::string failure = Rewrite(path, keep, false, false);
   if (!failure.empty()) h.Fail(failure);
   h.file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   Layout l;
   if (h.file_ < 0 || !ReadLayout(h.file_, l).empty()) h.Fail("cannot open it for writing");
-  for (const std::string& name : l.names) h.datasets_.push_back(H5Dopen2(h.file_, name.c_str(), H5P_DEFAULT));
+  for (const std::string& name : l.names) {
+    h.datasets_.push_back(H5Dopen2(h.file_, name.c_str(), H5P_DEFAULT));
+    if (h.datasets_.back() < 0) h.Fail("cannot open its dataset " + name);
+  }
   h.columns_ = l.columns;
   h.with_v_ = l.names.size() > 3 && l.names[3] == "v";
   h.rows_ = keep;
@@ -403,8 +430,9 @@ void Hdf5Trajectory::Close(const std::string& summary_json) {
   datasets_.clear();
   const hid_t file = std::exchange(file_, -1);
   if (H5Fclose(file) < 0) Fail("cannot close the file");
-  // The finished file compressed.
-  const std::string failure = Rewrite(path_, -1, true);
+  // The finished file compressed, every dataset at the samples written whole (a failed Write
+  // may have extended some).
+  const std::string failure = Rewrite(path_, rows_, true, true);
   if (!failure.empty()) Fail(failure + " to compress it");
 }
 

@@ -9,7 +9,7 @@
 // sample and the file is flushed after each sample, uncompressed: a compressed chunk that grows
 // moves in the file, and a kill between two flushes could then leave the last flushed index
 // pointing at space reused since. So a run that is killed leaves a readable file with every
-// sample flushed before. When the run ends (success, failure or interruption), the file is
+// sample flushed before. When the run ends (success, failure or interruption: Close), the file is
 // rewritten compressed (shuffle + deflate, chunks of about 64 KB) through a temporary renamed
 // over it.
 #pragma once

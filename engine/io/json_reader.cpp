@@ -258,7 +258,9 @@ void ApplyOverride(json& root, const std::string& path, const json& value) {
         Fail(path, "malformed index after '" + done + "' (expected [N], N = 0, 1, ...)");
       }
       const std::size_t index = std::stoul(digits);
-      if (!at->is_array()) Fail(done, "is not an array, so it has no item [" + digits + "]");
+      if (!at->is_array()) {
+        Fail(done.empty() ? "(top level)" : done, "is not an array, so it has no item [" + digits + "]");
+      }
       if (index >= at->size()) {
         Fail(Item(done, index), "no such item (" + done + " has " + std::to_string(at->size()) + ")");
       }
@@ -266,7 +268,10 @@ void ApplyOverride(json& root, const std::string& path, const json& value) {
       at = &(*at)[index];
       i = close + 1;
       if (i < path.size() && path[i] != '.' && path[i] != '[') Fail(path, "expected '.' or '[' after '" + done + "'");
-      if (i < path.size() && path[i] == '.') ++i;
+      if (i < path.size() && path[i] == '.') {
+        ++i;
+        if (i == path.size()) Fail(path, "ends with '.'");
+      }
       continue;
     }
     const std::size_t end = path.find_first_of(".[", i);
@@ -295,8 +300,8 @@ std::pair<std::string, json> ParseOverride(const std::string& text, const std::s
   const std::string value = text.substr(eq + 1);
   json parsed;
   try {
-    parsed = json::parse(value);
-  } catch (const json::exception&) {
+    parsed = ParseText(value);  // nesting and duplicate keys bounded as in model files
+  } catch (const std::invalid_argument&) {
     parsed = value;  // a plain word (hht, klu) is a string
   }
   return {text.substr(0, eq), parsed};

@@ -28,6 +28,19 @@ BadInput.__doc__ = (
 __all__ = ["BadInput", "Model", "Result", "run", "statics", "simulate", "modal", "sweep"]
 
 
+def _dumps(data, what):
+    """data as JSON text: numpy values as plain numbers and lists; NaN and infinities are BadInput
+    (JSON has none)."""
+    def plain(value):
+        if hasattr(value, "tolist"):
+            return value.tolist()
+        raise BadInput(f"{what}: {value!r} ({type(value).__name__}) is not a JSON value")
+    try:
+        return json.dumps(data, allow_nan=False, default=plain)
+    except ValueError as e:
+        raise BadInput(f"{what}: a value is not a finite number ({e})") from None
+
+
 class Model:
     """A model file's description as a dict (docs/model-format.md), checked when it is made.
 
@@ -36,7 +49,7 @@ class Model:
 
     def __init__(self, data, source=""):
         """A model from the dict data; source (a path) prefixes its error messages."""
-        self._text = _ancfdae.check(json.dumps(data), source)
+        self._text = _ancfdae.check(_dumps(data, "model"), source)
         self._source = source
 
     @classmethod
@@ -48,6 +61,8 @@ class Model:
                 text = f.read().decode("utf-8")
         except OSError as e:
             raise BadInput(f"{path}: cannot open the file for reading ({e.strerror})") from None
+        except UnicodeDecodeError as e:
+            raise BadInput(f"{path}: invalid JSON: not UTF-8 text ({e.reason} at byte {e.start})") from None
         model = cls.__new__(cls)
         model._text = _ancfdae.check(text, path)
         model._source = path
@@ -81,7 +96,7 @@ class Model:
         is then checked, so a misspelt key is named). Raises BadInput naming a bad path.
         """
         model = Model.__new__(Model)
-        model._text = _ancfdae.override(self._text, json.dumps(dict(overrides)), self._source)
+        model._text = _ancfdae.override(self._text, _dumps(dict(overrides), "overrides"), self._source)
         model._source = self._source
         return model
 
@@ -89,7 +104,10 @@ class Model:
         """A new model whose analysis is replaced by the dict analysis."""
         data = self.to_dict()
         data["analysis"] = dict(analysis)
-        return Model(data, self._source)
+        model = Model.__new__(Model)
+        model._text = _ancfdae.check(_dumps(data, "analysis"), self._source)
+        model._source = self._source
+        return model
 
     def __eq__(self, other):
         return isinstance(other, Model) and json.loads(self._text) == json.loads(other._text)
@@ -183,7 +201,10 @@ def run(model, *, threads=0, progress=False, keep_state=False, out=None, max_sec
 
     Bad input raises BadInput with the executable's message; a solver failure is a Result with
     status "failed" and everything computed before it. The GIL is released while the engine
-    solves, so other Python threads keep running.
+    solves, so other Python threads keep running; runs in one process take turns (use
+    processes, as sweeps do, to run several at once). Called from the main thread, Ctrl-C
+    stops the run at its next step and run returns it with status "interrupted". The
+    executable's warnings (redundant constraints, an unstable equilibrium) are not printed.
     """
     if not isinstance(model, Model):
         raise TypeError(f"run() takes an ancfdae.Model, not {type(model).__name__} (use Model.from_dict)")
@@ -195,22 +216,22 @@ def run(model, *, threads=0, progress=False, keep_state=False, out=None, max_sec
     return _result(raw, keep_state)
 
 
-def statics(model, **analysis):
-    """Runs model with its analysis replaced by a static one with these settings (the keys of a
-    model file's static analysis: load_steps, time, max_iterations, ...)."""
-    return run(model.with_analysis({"type": "static", **analysis}))
+def statics(model, *, threads=0, keep_state=False, out=None, **analysis):
+    """Runs model (as run does) with its analysis replaced by a static one with these settings
+    (the keys of a model file's static analysis: load_steps, time, max_iterations, ...)."""
+    return run(model.with_analysis({"type": "static", **analysis}), threads=threads, keep_state=keep_state, out=out)
 
 
-def simulate(model, **analysis):
-    """Runs model with its analysis replaced by a dynamic one with these settings (t_end [s],
-    output_dt [s], integrator, dt [s], rtol, ...)."""
-    return run(model.with_analysis({"type": "dynamic", **analysis}))
+def simulate(model, *, threads=0, keep_state=False, out=None, **analysis):
+    """Runs model (as run does) with its analysis replaced by a dynamic one with these settings
+    (t_end [s], output_dt [s], integrator, dt [s], rtol, ...)."""
+    return run(model.with_analysis({"type": "dynamic", **analysis}), threads=threads, keep_state=keep_state, out=out)
 
 
-def modal(model, **analysis):
-    """Runs model with its analysis replaced by a modal one with these settings (modes,
-    prestress, ...); the frequencies are in result.modes["frequency_hz"] [Hz]."""
-    return run(model.with_analysis({"type": "modal", **analysis}))
+def modal(model, *, threads=0, keep_state=False, out=None, **analysis):
+    """Runs model (as run does) with its analysis replaced by a modal one with these settings
+    (modes, prestress, ...); the frequencies are in result.modes["frequency_hz"] [Hz]."""
+    return run(model.with_analysis({"type": "modal", **analysis}), threads=threads, keep_state=keep_state, out=out)
 
 
 def sweep(model, parameters, **options):

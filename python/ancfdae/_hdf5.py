@@ -1,7 +1,7 @@
 """Results read lazily from HDF5 trajectory files (outputs.hdf5, --hdf5) with h5py."""
 import json
 
-from . import Result
+from . import Result, _ancfdae
 
 
 class LazyResult(Result):
@@ -13,11 +13,15 @@ class LazyResult(Result):
 
     def __init__(self, path):
         import h5py
+        from . import BadInput
         self.path = path
-        with h5py.File(path, "r") as f:
-            if f.attrs.get("format") != "ancfdae trajectory 1":
-                from . import BadInput
-                raise BadInput(f"{path}: not an ancfdae trajectory (no attribute format = 'ancfdae trajectory 1')")
+        try:
+            f = h5py.File(path, "r")
+        except OSError as e:
+            raise BadInput(f"{path}: cannot open it as an HDF5 file ({e})") from None
+        with f:
+            if f.attrs.get("format") != _ancfdae.HDF5_FORMAT:
+                raise BadInput(f"{path}: not an ancfdae trajectory (no attribute format = '{_ancfdae.HDF5_FORMAT}')")
             summary = f.attrs.get("summary")
             self.model = json.loads(f.attrs["model"])
             order = f["probes"].attrs.get("order", "")

@@ -101,6 +101,14 @@ def _scalars(result):
     return row
 
 
+def _case_data(text):
+    """The model of a case written into its folder: its outputs.hdf5 set to trajectory.h5 unless
+    it names one."""
+    data = json.loads(text)
+    data.setdefault("outputs", {}).setdefault("hdf5", "trajectory.h5")
+    return data
+
+
 def run_case(text, source, index, overrides, case_dir):
     """Runs one case (in a worker): the model text with the overrides, its outputs into case_dir
     (None: no files). Returns its row as plain data. Never raises for the case's own failures."""
@@ -111,11 +119,11 @@ def run_case(text, source, index, overrides, case_dir):
         model._text, model._source = text, source
         model = model.with_overrides(overrides)
         if case_dir is not None:
-            data = model.to_dict()
-            outputs = data.setdefault("outputs", {})
-            outputs.setdefault("hdf5", "trajectory.h5")
-            model = Model(data, source)
+            model = Model(_case_data(model._text), source)
             os.makedirs(case_dir, exist_ok=True)
+            # The row of an earlier run goes first: a row never stands beside another model.
+            if os.path.exists(os.path.join(case_dir, ROW_FILE)):
+                os.remove(os.path.join(case_dir, ROW_FILE))
             model.to_json(os.path.join(case_dir, MODEL_FILE))
         result = run(model, threads=1, out=case_dir)
         row.update(status=result.status, reason=result.reason, flag=result.flag)
@@ -134,10 +142,16 @@ def run_case(text, source, index, overrides, case_dir):
 def _write_json(path, data):
     directory = os.path.dirname(path) or "."
     fd, temporary = tempfile.mkstemp(dir=directory, prefix=".", suffix=".tmp")
-    with os.fdopen(fd, "w") as f:
-        json.dump(data, f, indent=1)
-        f.write("\n")
-    os.replace(temporary, path)
+    try:
+        os.fchmod(fd, 0o644)
+        with os.fdopen(fd, "w") as f:
+            json.dump(data, f, indent=1)
+            f.write("\n")
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+        raise
 
 
 def _done_row(case_dir, model_text):
@@ -149,9 +163,7 @@ def _done_row(case_dir, model_text):
             stored = json.load(f)
     except (OSError, ValueError):
         return None
-    expected = json.loads(model_text)
-    expected.setdefault("outputs", {}).setdefault("hdf5", "trajectory.h5")
-    return row if row.get("status") == "success" and stored == expected else None
+    return row if row.get("status") == "success" and stored == _case_data(model_text) else None
 
 
 class _Local:
@@ -163,14 +175,21 @@ class _Local:
         # A worker that dies fails its case at once: the sweep's own retries run it again.
         self._config = dask.config.set({"distributed.scheduler.allowed-failures": 0})
         self._config.__enter__()
-        self.cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                                    dashboard_address=None, host="127.0.0.1", silence_logs=logging.ERROR,
-                                    env={"OMP_NUM_THREADS": "1"})
-        self.client = Client(self.cluster)
+        self.cluster = self.client = None
+        try:
+            self.cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                                        processes=True, dashboard_address=None, host="127.0.0.1",
+                                        silence_logs=logging.ERROR, env={"OMP_NUM_THREADS": "1"})
+            self.client = Client(self.cluster)
+        except BaseException:
+            self.close()
+            raise
 
     def close(self):
-        self.client.close()
-        self.cluster.close()
+        if self.client is not None:
+            self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
         self._config.__exit__(None, None, None)
 
 
@@ -204,6 +223,8 @@ def sweep(model, parameters, *, mode="grid", client=None, executor=None, retries
         raise BadInput(f"retries = {retries!r}: must be an integer >= 0")
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise BadInput(f"workers = {workers!r}: must be an integer >= 1")
+    if workers is not None and (client is not None or executor is not None):
+        raise BadInput("workers: sets the local cluster's workers; a client or an executor has its own")
     all_cases = cases(parameters, mode)
     # Every case's model is checked here, so that bad input costs no run.
     texts = []
@@ -242,26 +263,25 @@ def sweep(model, parameters, *, mode="grid", client=None, executor=None, retries
 
         attempts = {k: 0 for k in pending}
         futures = {submit(k): k for k in pending}
-        while futures:
-            done = _wait_any(futures, executor is not None)
-            for future in done:
-                k = futures.pop(future)
-                try:
-                    rows[k] = future.result()
-                except Exception as e:  # the worker died or the executor failed
-                    attempts[k] += 1
-                    if attempts[k] <= retries:
-                        try:
-                            futures[submit(k)] = k
-                            continue
-                        except Exception as again:
-                            e = again
-                    rows[k] = {"case": k, **all_cases[k], "status": "failed",
-                               "reason": f"no result in {attempts[k]} attempt{'s' if attempts[k] != 1 else ''}: "
-                                         f"{type(e).__name__}: {e}",
-                               "flag": "WORKER_LOST"}
-                if bar is not None:
-                    bar.update(1)
+        for future in _completed(futures, executor is not None):
+            k = futures.pop(future)
+            try:
+                rows[k] = future.result()
+            except Exception as e:  # the worker died, the task was cancelled or the executor failed
+                attempts[k] += 1
+                if attempts[k] <= retries:
+                    try:
+                        again = submit(k)
+                        futures[again] = k
+                        continue
+                    except Exception as refused:
+                        e = refused
+                rows[k] = {"case": k, **all_cases[k], "status": "failed",
+                           "reason": f"no result in {attempts[k]} attempt{'s' if attempts[k] != 1 else ''}: "
+                                     f"{type(e).__name__}: {e}",
+                           "flag": "WORKER_LOST"}
+            if bar is not None:
+                bar.update(1)
     finally:
         if bar is not None:
             bar.close()
@@ -275,9 +295,19 @@ def sweep(model, parameters, *, mode="grid", client=None, executor=None, retries
     return table
 
 
-def _wait_any(futures, stdlib):
+def _completed(futures, stdlib):
+    """The futures of the dict futures as they complete, including those added to it meanwhile
+    (retries): a cancelled or failed one too, so that its case is retried or becomes a row."""
     if stdlib:
         from concurrent.futures import FIRST_COMPLETED, wait
-        return wait(list(futures), return_when=FIRST_COMPLETED).done
-    from distributed import wait
-    return wait(list(futures), return_when="FIRST_COMPLETED").done
+        while futures:
+            yield from wait(list(futures), return_when=FIRST_COMPLETED).done
+        return
+    from distributed import as_completed
+    seen = set(futures)
+    completed = as_completed(list(futures))
+    for future in completed:
+        yield future
+        for added in [f for f in futures if f not in seen]:
+            seen.add(added)
+            completed.add(added)

@@ -59,9 +59,10 @@ void PrintProbes(const json& probes) {
   }
 }
 
-// A failed write: the run stops, the summary says so.
+// A failed write: the run stops, the summary says so (the first failure, when there are two).
 void OutputFailed(const OutputError& e, const ModelRunOptions& options, json& j) {
   if (options.print) std::cerr << options.app << ": output failure: " << e.what() << "\n";
+  if (j.value("flag", json()) == "OUTPUT_FAILED") return;
   j["status"] = "failed";
   j["reason"] = std::string("output failure: ") + e.what();
   j["flag"] = "OUTPUT_FAILED";
@@ -123,13 +124,14 @@ ProbeOutput::ProbeOutput(const ModelFile& file, const BuiltModel& built, const A
 void ProbeOutput::Write(const ProbeSnapshot& s) {
   std::vector<std::vector<double>> values;
   for (int p = 0; p < size(); ++p) values.push_back(ProbeValues(file_, Context(p), s));
-  if (size() > 0 && csv_.is_open()) {
+  // The row is formed with or without a CSV: a non-finite value is an output failure either way.
+  if (size() > 0) {
     CsvRow row;
     row << s.t;
     for (const std::vector<double>& v : values) {
       for (double value : v) row << value;
     }
-    csv_.Write(row.str());
+    if (csv_.is_open()) csv_.Write(row.str());
   }
   if (hdf5_.is_open()) hdf5_.Write(s.t, *s.q, s.v ? *s.v : Eigen::VectorXd(), *s.lambda, values);
   if (run_ && keep_rows_) {
@@ -158,10 +160,19 @@ void ProbeOutput::Finish(const json& summary) {
   hdf5_.Close(summary.dump(-1, ' ', false, json::error_handler_t::replace));
 }
 
-void CheckHdf5Output(const std::string& path, const std::string& option) {
-  if (!path.empty() && CheckOutput(path, option) != OutputKind::kRegular) {
+void CheckHdf5Output(const std::string& path, const std::string& option, const ModelFile& file) {
+  if (path.empty()) return;
+  if (CheckOutput(path, option) != OutputKind::kRegular) {
     throw std::invalid_argument(option + " " + path +
                                 ": an HDF5 file must be a regular file, not standard output or a device");
+  }
+  // Each probe is a dataset probes/NAME.
+  for (std::size_t p = 0; p < file.outputs.probes.size(); ++p) {
+    const std::string name = ProbeName(file.outputs.probes[p], static_cast<int>(p));
+    if (name.find('/') != std::string::npos || name == "." || name == "..") {
+      throw std::invalid_argument(json_io::Item("outputs.probes", p) + ".name: '" + name +
+                                  "': not a name for an HDF5 dataset (no '/', not . or ..), needed by " + option);
+    }
   }
 }
 
@@ -247,7 +258,7 @@ void RunModelFile(const json& model, const ModelRunOptions& options, ModelRun& r
     throw std::invalid_argument(std::string(options.checkpoint.resume.empty() ? "outputs.checkpoint" : "--resume") +
                                 ": only a dynamic analysis has checkpoints");
   }
-  CheckHdf5Output(hdf5_path, "outputs.hdf5");
+  CheckHdf5Output(hdf5_path, "outputs.hdf5", file);
   CheckOutputs({{"outputs.summary", summary_path},
                 {"outputs.csv", csv_path},
                 {"outputs.hdf5", hdf5_path},

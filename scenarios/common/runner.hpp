@@ -112,8 +112,9 @@ class ProbeOutput {
 };
 
 // An HDF5 output path, checked before any work: a regular file (not standard output or a
-// device, which HDF5 cannot write); throws std::invalid_argument naming option. "" passes.
-void CheckHdf5Output(const std::string& path, const std::string& option);
+// device, which HDF5 cannot write), and the probes of file named so that each can be a dataset
+// (no '/'); throws std::invalid_argument naming option or the probe. "" passes.
+void CheckHdf5Output(const std::string& path, const std::string& option, const ModelFile& file);
 // --hdf5 FILE of the dynamic scenarios: the HDF5 trajectory (engine/io/hdf5_writer.hpp) with
 // the probes of the scenario's model file (--dump-model).
 CLI::Option* AddHdf5Option(CLI::App& app, std::string& path);

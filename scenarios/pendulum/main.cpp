@@ -140,7 +140,6 @@ ancf::ModelFile ModelOf(const Options& o) {
 int Run(Options& o, const CLI::App& app) {
   Resolve(o);
   // Output paths before any work: a bad one is bad input, not a lost run.
-  ancf::cli::CheckHdf5Output(o.hdf5_path, "--hdf5");
   ancf::cli::CheckOutputs({{"--json", o.json_path},
                            {"--csv", o.csv_path},
                            {"--hdf5", o.hdf5_path},
@@ -152,6 +151,7 @@ int Run(Options& o, const CLI::App& app) {
   ancf::cli::WarnIgnoredIntegratorOptions(app, o.analysis);
   ancf::cli::WarnStepGrid(app.get_name(), o.analysis, "--dt", "--output-dt");
   const ancf::ModelFile file = ModelOf(o);
+  ancf::cli::CheckHdf5Output(o.hdf5_path, "--hdf5", file);
   // A run to continue: its checkpoint must be of this model and these options.
   ancf::cli::Checkpointing checkpoints(o.checkpoint, o.checkpoint.path, "--checkpoint", file);
   const ancf::Checkpoint* resumed = checkpoints.resumed();
@@ -170,6 +170,10 @@ int Run(Options& o, const CLI::App& app) {
   const double mgd =
       model.mass() * o.gravity.norm() * (ancf::CenterOfMass(model, model.reference()) - pin_position).norm();
 
+  // The HDF5 file first: a resumed run's file that cannot be continued is refused before the
+  // CSV is cut back.
+  const std::unique_ptr<ancf::cli::ProbeOutput> hdf5 =
+      ancf::cli::ScenarioHdf5(file, built, assembly, o.hdf5_path, checkpoints.kept_lines());
   ancf::OutputStream csv = resumed ? ancf::OutputStream::Continue(o.csv_path, "--csv", checkpoints.kept_lines())
                                    : ancf::OutputStream(o.csv_path, "--csv");
   if (!resumed) csv.Write("t,tip_x,tip_y,tip_z,angle,kinetic,potential,elastic,total_energy,phi_max,phi_dot_max\n");
@@ -188,8 +192,6 @@ int Run(Options& o, const CLI::App& app) {
   std::unique_ptr<ancf::VtkSeries> vtk;
   if (!o.vtk_dir.empty()) vtk = std::make_unique<ancf::VtkSeries>(model, o.vtk_dir, "pendulum");
   if (vtk && resumed) vtk->Continue(resumed->state.sample_count);
-  const std::unique_ptr<ancf::cli::ProbeOutput> hdf5 =
-      ancf::cli::ScenarioHdf5(file, built, assembly, o.hdf5_path, checkpoints.kept_lines());
   auto on_sample = [&](const ancf::Sample& s) {
     if (vtk) vtk->Write(s.t, s.q, s.v);
     if (hdf5) hdf5->Write({s.t, &s.q, &s.v, &s.lambda, {s.t, 1.0}, s.kinetic});

@@ -168,7 +168,6 @@ int Run(Options& o, const CLI::App& app) {
   a.dynamic.keep_samples = false;            // streamed to the writers as they come
   if (o.verbosity.verbose) a.dynamic.log = ancf::cli::StderrLog("slider_crank");
   ancf::Validate(a);
-  ancf::cli::CheckHdf5Output(o.hdf5_path, "--hdf5");
   ancf::cli::CheckOutputs(
       {{"--json", o.json_path}, {"--csv", o.csv_path}, {"--hdf5", o.hdf5_path}, {"--dump-model", o.dump_path}},
       o.vtk_dir);
@@ -177,6 +176,7 @@ int Run(Options& o, const CLI::App& app) {
   ancf::cli::WarnIgnoredIntegratorOptions(app, a);
   ancf::cli::WarnStepGrid(app.get_name(), a, "--dt", "--output-dt");
   const ancf::ModelFile file = ModelOf(o);
+  ancf::cli::CheckHdf5Output(o.hdf5_path, "--hdf5", file);
   if (!o.dump_path.empty()) ancf::SaveModelFile(file, o.dump_path);
 
   const ancf::BuiltModel built = ancf::BuildModel(file);

@@ -367,6 +367,8 @@ TEST(ModelOverride, BadPathsAreNamed) {
       {"materials[x].E", "materials[x].E: malformed index after 'materials' (expected [N], N = 0, 1, ...)"},
       {"analysis..t_end", "analysis..t_end: empty key after 'analysis'"},
       {"analysis.", "analysis.: ends with '.'"},
+      {"materials[0].", "materials[0].: ends with '.'"},
+      {"[0]", "(top level): is not an array, so it has no item [0]"},
       {"", "(empty path): expected a JSON path such as materials[0].E"},
   };
   for (const auto& [path, message] : cases) {

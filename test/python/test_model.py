@@ -86,3 +86,14 @@ def test_a_missing_file_and_malformed_json_are_bad_input(tmp_path):
         ancfdae.Model.from_json(tmp_path / "m.json")
     with pytest.raises(ancfdae.BadInput, match="bodies"):
         ancfdae.Model.from_dict({"materials": []})
+
+
+def test_numpy_values_and_non_finite_numbers():
+    import numpy as np
+    model = ancfdae.Model.from_json(PENDULUM)
+    assert model.with_overrides({"materials[0].E": np.float64(2e8), "analysis.t_end": np.array(1.0)}).to_dict()[
+        "materials"][0]["E"] == 2e8
+    with pytest.raises(ancfdae.BadInput, match="overrides: a value is not a finite number"):
+        model.with_overrides({"analysis.t_end": float("nan")})
+    with pytest.raises(ancfdae.BadInput, match="is not a JSON value"):
+        model.with_overrides({"analysis.t_end": object()})

@@ -202,6 +202,11 @@ std::vector<Row> Catalogue() {
       // ---- Unwritable output paths (found before any solver runs) ----
       {"Hdf5ToStdout", "pendulum", "--hdf5 -", "", 2,
        "--hdf5 -: an HDF5 file must be a regular file, not standard output or a device"},
+      {"Hdf5ProbeNameWithASlash", "ancfdae", run,
+       Edit(R"("outputs": {"probes": [{"type": "position", "name": "tip")",
+            R"("outputs": {"hdf5": "t.h5", "probes": [{"type": "position", "name": "tip/x")"),
+       2,
+       "outputs.probes[0].name: 'tip/x': not a name for an HDF5 dataset (no '/', not . or ..), needed by outputs.hdf5"},
       {"Hdf5ToADevice", "ancfdae", run, Edit(R"("outputs": {)", R"("outputs": {"hdf5": "/dev/null", )", kModel), 2,
        "outputs.hdf5 /dev/null: an HDF5 file must be a regular file, not standard output or a device"},
       {"JsonPathUnwritable", "clamped_beam", "--elements 2 --json /nonexistent/dir/out.json", "", 2,
