@@ -53,24 +53,20 @@ py::array_t<double> Vector(const std::vector<double>& v) {
 // The model text read and checked as a model file, its messages prefixed by label; returns
 // the text as parsed (duplicate keys and deep nesting rejected, as the executables do).
 std::string Check(const std::string& text, const std::string& label) {
-  try {
+  return ancf::cli::Labelled(label, [&] {
     const json j = ancf::json_io::ParseText(text);
     ancf::ReadModelFile(j);
     return j.dump();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(label.empty() ? std::string(e.what()) : label + ": " + e.what());
-  }
+  });
 }
 
 // text with the overrides {path: value} applied (then checked as a model file).
 std::string Override(const std::string& text, const std::string& overrides, const std::string& label) {
   json j = ancf::json_io::ParseText(text);
   const json o = ancf::json_io::ParseText(overrides);
-  try {
+  ancf::cli::Labelled(label, [&] {
     for (auto it = o.begin(); it != o.end(); ++it) ancf::json_io::ApplyOverride(j, it.key(), it.value());
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(label.empty() ? std::string(e.what()) : label + ": " + e.what());
-  }
+  });
   return Check(j.dump(), label);
 }
 

@@ -23,20 +23,6 @@ namespace {
 
 using nlohmann::json;
 
-// f(), with a std::invalid_argument it throws prefixed by label (the model's path).
-template <class F>
-auto Labelled(const std::string& label, F&& f) {
-  try {
-    return f();
-  } catch (const std::invalid_argument& e) {
-    if (label.empty()) throw;
-    std::string message = label;
-    message += ": ";
-    message += e.what();
-    throw std::invalid_argument(message);
-  }
-}
-
 // A solver's report: status success/failed, the outcome in the engine's terms (success,
 // no-convergence, evaluation-failed, singular, step-limit, time-limit, interrupted), the reason,
 // the solver's flag and its Newton iterations.

@@ -6,6 +6,7 @@
 
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,17 @@ struct ModelRun {
   std::vector<Eigen::VectorXd> q, v, lambda;  // keep_state: per row (v empty but for dynamics)
   std::vector<Mode> modes;                    // modal: with their shapes
 };
+
+// f(), with a std::invalid_argument it throws prefixed by label (the model's path; "" none).
+template <class F>
+auto Labelled(const std::string& label, F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    if (label.empty()) throw;
+    throw std::invalid_argument(label + ": " + e.what());
+  }
+}
 
 // The redundant equations removed, one line on stderr ("<app>: removed 2 redundant ...").
 void ReportRedundant(const std::string& app, const BuiltModel& built);
