@@ -148,9 +148,33 @@ bool Rows(hid_t dataset, int rank, long columns, long start, long count, double*
 
 // A new file at path: the 1.8 file format, which stores large attributes (a long model) densely
 // and which HDF5 1.8 reads.
+// File access for streaming: the 1.8 format, and a metadata cache that never evicts, so that
+// the metadata on disk (extents, chunk indices) changes only at a flush: a kill between two
+// flushes leaves the datasets as the last flush wrote them, all of one length (rows written
+// since, and chunks evicted since, lie beyond what that metadata points at). -1 on failure.
+hid_t StreamingAccess() {
+  const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+  H5AC_cache_config_t config;
+  config.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  if (access < 0 || H5Pset_libver_bounds(access, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0 ||
+      H5Pget_mdc_config(access, &config) < 0) {
+    if (access >= 0) H5Pclose(access);
+    return -1;
+  }
+  config.incr_mode = H5C_incr__off;
+  config.flash_incr_mode = H5C_flash_incr__off;
+  config.decr_mode = H5C_decr__off;
+  config.evictions_enabled = false;
+  if (H5Pset_mdc_config(access, &config) < 0) {
+    H5Pclose(access);
+    return -1;
+  }
+  return access;
+}
+
 hid_t CreateFile(const std::string& path) {
-  Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  if (!access.ok() || H5Pset_libver_bounds(access.get(), H5F_LIBVER_V18, H5F_LIBVER_V18) < 0) return -1;
+  Handle access(StreamingAccess(), H5Pclose);
+  if (!access.ok()) return -1;
   return H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get());
 }
 
@@ -349,7 +373,10 @@ Hdf5Trajectory Hdf5Trajectory::Continue(const std::string& path, const std::stri
   // then opened for appending.
   const std::string failure = Rewrite(path, keep, false, false);
   if (!failure.empty()) h.Fail(failure);
-  h.file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  {
+    Handle access(StreamingAccess(), H5Pclose);
+    h.file_ = access.ok() ? H5Fopen(path.c_str(), H5F_ACC_RDWR, access.get()) : -1;
+  }
   Layout l;
   if (h.file_ < 0 || !ReadLayout(h.file_, l).empty()) h.Fail("cannot open it for writing");
   for (const std::string& name : l.names) {

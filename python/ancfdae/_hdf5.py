@@ -8,7 +8,8 @@ class LazyResult(Result):
     """A Result whose arrays are read from its HDF5 file when first used (h5py, python3-h5py).
 
     A file whose run was killed has no summary: summary is then {"status": None}, and the
-    arrays hold every sample flushed before the kill.
+    arrays hold every sample flushed before the kill (a kill during a flush can leave some
+    datasets one row longer than others: the samples are the rows that all datasets hold).
     """
 
     def __init__(self, path):
@@ -28,6 +29,8 @@ class LazyResult(Result):
             names = [n for n in order.split(",") if n]
             self.columns = {n: f["probes"][n].attrs["columns"].split(",") for n in names}
             has_v = "v" in f
+            datasets = ["t", "q", "lambda"] + (["v"] if has_v else []) + ["probes/" + n for n in names]
+            self.samples = min(f[d].shape[0] for d in datasets)
         self.summary = json.loads(summary) if summary is not None else {"status": None}
         self._loaded = {}
         self._names = names
@@ -37,7 +40,7 @@ class LazyResult(Result):
         if name not in self._loaded:
             import h5py
             with h5py.File(self.path, "r") as f:
-                self._loaded[name] = f[name][...]
+                self._loaded[name] = f[name][:self.samples]
         return self._loaded[name]
 
     t = property(lambda self: self._read("t"))

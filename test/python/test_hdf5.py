@@ -20,9 +20,9 @@ def csv_table(path):
     return np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
 
 
-def probe_table(f):
+def probe_table(f, rows=None):
     names = f["probes"].attrs["order"].split(",")
-    return np.column_stack([f["t"][...]] + [f["probes"][n][...] for n in names])
+    return np.column_stack([f["t"][:rows]] + [f["probes"][n][:rows] for n in names])
 
 
 def test_the_file_of_a_run_equals_its_csv_and_states(tmp_path):
@@ -85,12 +85,17 @@ def test_a_killed_run_keeps_every_flushed_sample(tmp_path):
     table = csv_table(out / "probes.csv")
     with h5py.File(out / "run.h5", "r") as f:
         assert "summary" not in f.attrs
-        rows = f["t"].shape[0]
-        # Each sample goes to the CSV, then to the HDF5 file: the kill may fall between the two.
-        assert len(table) - 1 <= rows <= len(table) and rows >= 40
-        assert np.array_equal(probe_table(f), table[:rows])
-        assert f["q"].shape[0] == rows
-    assert ancfdae.Result.from_hdf5(out / "run.h5").status is None
+        lengths = [f[name].shape[0] for name in ("t", "q", "v", "lambda", "probes/tip", "probes/energy")]
+        # A kill during a flush may leave some datasets one row longer; the samples are the rows
+        # that all hold. Each sample goes to the CSV, then to the HDF5 file: the kill may also
+        # fall between the two.
+        rows = min(lengths)
+        assert max(lengths) <= rows + 1
+        assert len(table) - 2 <= rows <= len(table) and rows >= 40
+        assert np.array_equal(probe_table(f, rows), table[:rows])
+    lazy = ancfdae.Result.from_hdf5(out / "run.h5")
+    assert lazy.status is None and lazy.samples == rows
+    assert len(lazy.t) == rows and lazy.q.shape[0] == rows and np.array_equal(lazy.probes["tip"], table[:rows, 1:4])
 
 
 def test_a_resumed_run_continues_the_file(tmp_path):
