@@ -68,12 +68,23 @@ void BM_EnhancedForceAndTangent(benchmark::State& state) {
   ForceAndTangent(state, PaperElement(ancf::Taper::kII, ancf::Formulation::kEnhanced), Vec24::Zero(), 0.0);
 }
 
+void BM_EnhancedInternalForce(benchmark::State& state) {
+  const ancf::BeamElement el = PaperElement(ancf::Taper::kII, ancf::Formulation::kEnhanced);
+  const Vec24 e = DeformedState(el);
+  Vec24 f;
+  for (auto _ : state) {
+    el.CalcInternalForce(e, f);
+    benchmark::DoNotOptimize(f.data());
+  }
+}
+
 void BM_DampedForceAndTangent(benchmark::State& state) {
   ForceAndTangent(state, PaperElement(ancf::Taper::kII, ancf::Formulation::kContinuum, 1e-3), Vec24::Constant(0.1),
                   0.5);
 }
 
 BENCHMARK(BM_InternalForce)->DenseRange(0, 2);
+BENCHMARK(BM_EnhancedInternalForce);
 BENCHMARK(BM_EnhancedForceAndTangent);
 BENCHMARK(BM_DampedForceAndTangent);
 BENCHMARK(BM_ForceAndTangent)->DenseRange(0, 2);

@@ -61,7 +61,8 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
   const GaussRule1D gx = GaussLegendre(quadrature_.nx);
   const GaussRule1D gy = GaussLegendre(quadrature_.ny);
   const GaussRule1D gz = GaussLegendre(quadrature_.nz);
-  std::vector<PointBlock> blocks, axis_blocks;
+  std::vector<PointBlock> blocks;
+  std::vector<AxisBlock> axis_blocks;
   for (int i = 0; i < quadrature_.nx; ++i) {
     for (int j = 0; j < quadrature_.ny; ++j) {
       for (int k = 0; k < quadrature_.nz; ++k) {
@@ -92,7 +93,7 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
   }
 
   blocks_ = std::make_shared<const std::vector<PointBlock>>(std::move(blocks));
-  axis_blocks_ = std::make_shared<const std::vector<PointBlock>>(std::move(axis_blocks));
+  axis_blocks_ = std::make_shared<const std::vector<AxisBlock>>(std::move(axis_blocks));
 
   // Mass block and gravity shape vector: int rho s s^T dV and int rho s dV.
   const Quadrature mq = MassQuadrature(quadrature_);
@@ -162,16 +163,17 @@ BeamElement BeamElement::Translated(const Vec24& e0) const {
   return copy;
 }
 
-void BeamElement::AddPoint(std::vector<PointBlock>& blocks, const PointGeometry& geo, double w) {
-  if (blocks.empty() || blocks.back().count == kBlockPoints) {
-    PointBlock& b = blocks.emplace_back();
+template <int P>
+void BeamElement::AddPoint(std::vector<PointBlockOf<P>>& blocks, const PointGeometry& geo, double w) {
+  if (blocks.empty() || blocks.back().count == P) {
+    PointBlockOf<P>& b = blocks.emplace_back();
     b.d.setZero();
     b.w.setZero();
     b.c0.setZero();
   }
-  PointBlock& b = blocks.back();
+  PointBlockOf<P>& b = blocks.back();
   const int g = b.count++;
-  for (int a = 0; a < 3; ++a) b.d.row(a * kBlockPoints + g) = geo.D.col(a).transpose();
+  for (int a = 0; a < 3; ++a) b.d.row(a * P + g) = geo.D.col(a).transpose();
   b.w(g) = w;
   b.c0.row(g) << geo.C0(0, 0), geo.C0(1, 1), geo.C0(2, 2), geo.C0(1, 2), geo.C0(0, 2), geo.C0(0, 1);
 }
@@ -248,8 +250,8 @@ double BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double w
   return EvaluateBlocks<true, false>(*blocks_, law_iso_, e, nullptr, 0.0, f, H, wK, 0.0, nullptr);
 }
 
-template <bool kIsotropic, bool kDamped>
-double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const Law& law, const Vec24& e,
+template <bool kIsotropic, bool kDamped, int P>
+double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, const Law& law, const Vec24& e,
                                    const Vec24* v, double alpha, Vec24* f, Mat24* H, double wK, double wC,
                                    double* U) const {
   // Per block of P points, in structure-of-arrays form (column i, segment a of a 3P x 3 matrix
@@ -269,7 +271,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
   // its d/de adds wK alpha X with the same terms for the pair (F, Fd) instead of (F, F):
   //   X = Lambda sum w g_ik gd_jl + sum_ab M_ab sum w (hd^a_jk h^b_il + D_ak D_al F_ib Fd_jb),
   // not symmetric (cross Gram products G^T Gd and a 9-column packed term).
-  constexpr int P = kBlockPoints;
+  using BlockArray = Eigen::Array<double, P, 1>;
   using Block3 = Eigen::Matrix<double, 3 * P, 3>;
   using Gram = Eigen::Matrix<double, P, 24>;
   const double lambda = law.lambda;
@@ -304,13 +306,13 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
     dd_ffx.setZero();
   }
   double min_det = std::numeric_limits<double>::infinity();
-  for (const PointBlock& b : blocks) {
+  for (const PointBlockOf<P>& b : blocks) {
     BlockArray F[3][3];  // F[i][a] = F_ia at the points
     {
       Block3 Fm;
       Fm.noalias() = b.d.lazyProduct(xt);
       for (int i = 0; i < 3; ++i) {
-        for (int a = 0; a < 3; ++a) F[i][a] = Fm.col(i).segment<P>(a * P).array();
+        for (int a = 0; a < 3; ++a) F[i][a] = Fm.col(i).template segment<P>(a * P).array();
       }
     }
     BlockArray Fd[3][3];  // the rate Fd_ia at the points (damped only)
@@ -318,10 +320,10 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
       Block3 Fm;
       Fm.noalias() = b.d.lazyProduct(vt);
       for (int i = 0; i < 3; ++i) {
-        for (int a = 0; a < 3; ++a) Fd[i][a] = Fm.col(i).segment<P>(a * P).array();
+        for (int a = 0; a < 3; ++a) Fd[i][a] = Fm.col(i).template segment<P>(a * P).array();
       }
     }
-    const auto Dc = [&b](int a, int k) { return b.d.col(k).segment<P>(a * P).array(); };
+    const auto Dc = [&b](int a, int k) { return b.d.col(k).template segment<P>(a * P).array(); };
     BlockArray sw[6];  // w S in the order of kSym
     {
       BlockArray E[6];
@@ -364,7 +366,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
       Block3 Pw;  // first Piola stress times w: Pw(a P + g, i) = w (F S)_ia
       for (int i = 0; i < 3; ++i) {
         for (int a = 0; a < 3; ++a) {
-          Pw.col(i).segment<P>(a * P) =
+          Pw.col(i).template segment<P>(a * P) =
               (F[i][0] * sw[kSym[0][a]] + F[i][1] * sw[kSym[1][a]] + F[i][2] * sw[kSym[2][a]]).matrix();
         }
       }
@@ -433,12 +435,12 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
       for (int a = 0; a < 3; ++a) {
         for (int k = 0; k < kShapeFunctions; ++k) {
           for (int l = k; l < kShapeFunctions; ++l)
-            dd.col(PairIndex(k, l)).segment<P>(a * P) = (Dc(a, k) * Dc(a, l)).matrix();
+            dd.col(PairIndex(k, l)).template segment<P>(a * P) = (Dc(a, k) * Dc(a, l)).matrix();
         }
         const double m0 = law.m(a, 0), m1 = law.m(a, 1), m2 = law.m(a, 2);
         for (int i = 0; i < 3; ++i) {
           for (int j = i; j < 3; ++j) {
-            ff.col(kSym[i][j]).segment<P>(a * P) =
+            ff.col(kSym[i][j]).template segment<P>(a * P) =
                 (b.w * (m0 * F[i][0] * F[j][0] + m1 * F[i][1] * F[j][1] + m2 * F[i][2] * F[j][2])).matrix();
           }
         }
@@ -450,7 +452,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
           const double m0 = law.m(a, 0), m1 = law.m(a, 1), m2 = law.m(a, 2);
           for (int i = 0; i < 3; ++i) {
             for (int j = 0; j < 3; ++j) {
-              ffx.col(3 * i + j).segment<P>(a * P) =
+              ffx.col(3 * i + j).template segment<P>(a * P) =
                   (b.w * (m0 * F[i][0] * Fd[j][0] + m1 * F[i][1] * Fd[j][1] + m2 * F[i][2] * Fd[j][2])).matrix();
             }
           }
@@ -461,7 +463,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlock>& blocks, const 
     Eigen::Matrix<double, 3 * P, 8> sd;  // segment c of column k: sum_a w S_ca D_ak
     for (int k = 0; k < kShapeFunctions; ++k) {
       for (int c = 0; c < 3; ++c) {
-        sd.col(k).segment<P>(c * P) =
+        sd.col(k).template segment<P>(c * P) =
             (sw[kSym[c][0]] * Dc(0, k) + sw[kSym[c][1]] * Dc(1, k) + sw[kSym[c][2]] * Dc(2, k)).matrix();
       }
     }

@@ -35,6 +35,10 @@ struct StrainStress {
 // kernel evaluates F, S and the force at a whole block with a few fixed-size products and
 // array operations (issue #8); the last block is padded with zero-weight points.
 inline constexpr int kBlockPoints = 16;
+// The enhanced formulation's points on the beam axis (one per axial Gauss point, 1 to 6) are
+// stored in blocks of this size, so that the axis law does not work on a 16-point block of
+// mostly padding (issue #19).
+inline constexpr int kAxisBlockPoints = 4;
 // Round-off bound of BeamElement::IsTranslationOf [-].
 inline constexpr double kTranslationTolerance = 1e-13;
 using BlockArray = Eigen::Array<double, kBlockPoints, 1>;
@@ -101,19 +105,23 @@ class BeamElement {
   // gradients D_g of docs/theory.md §3.1 with respect to the reference, or the published model-II
   // derivatives), w = weight x det J0 [m^3] (0 for padding), c0 = the reference metric
   // F0^T F0 as [C11, C22, C33, C23, C13, C12].
-  struct PointBlock {
-    Eigen::Matrix<double, 3 * kBlockPoints, 8> d;
-    BlockArray w;
-    Eigen::Array<double, kBlockPoints, 6> c0;
+  template <int P>
+  struct PointBlockOf {
+    Eigen::Matrix<double, 3 * P, 8> d;
+    Eigen::Array<double, P, 1> w;
+    Eigen::Array<double, P, 6> c0;
     int count = 0;  // real points in this block
   };
+  using PointBlock = PointBlockOf<kBlockPoints>;
+  using AxisBlock = PointBlockOf<kAxisBlockPoints>;
   struct PointGeometry {
     Mat83 D;
     Mat3 C0;
     double det_j0;
   };
   PointGeometry Geometry(double xi, double eta, double zeta) const;
-  static void AddPoint(std::vector<PointBlock>& blocks, const PointGeometry& geo, double w);
+  template <int P>
+  static void AddPoint(std::vector<PointBlockOf<P>>& blocks, const PointGeometry& geo, double w);
   // f += force, H += wK dF/de + wC dF/dv, for the non-null outputs; v == nullptr: no damping.
   // Returns the smallest det F over the Gauss points.
   double Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const;
@@ -134,8 +142,8 @@ class BeamElement {
   // matrix serves both terms), with Kelvin-Voigt damping alpha [s] > 0 at velocities v when
   // kDamped: f += force, H += wK d/de + wC d/dv, *U += elastic strain energy, for the non-null
   // outputs. Returns the smallest det F over the points.
-  template <bool kIsotropic, bool kDamped>
-  double EvaluateBlocks(const std::vector<PointBlock>& blocks, const Law& law, const Vec24& e, const Vec24* v,
+  template <bool kIsotropic, bool kDamped, int P>
+  double EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, const Law& law, const Vec24& e, const Vec24* v,
                         double alpha, Vec24* f, Mat24* H, double wK, double wC, double* U) const;
 
   Vec24 e0_;
@@ -149,8 +157,8 @@ class BeamElement {
   Mat8 mass_block_;
   Vec8 gravity_shape_;
   // Gauss-point data (shared by translated copies, see Translated).
-  std::shared_ptr<const std::vector<PointBlock>> blocks_;       // the stiffness rule
-  std::shared_ptr<const std::vector<PointBlock>> axis_blocks_;  // enhanced: eta = zeta = 0 at each axial point
+  std::shared_ptr<const std::vector<PointBlock>> blocks_;      // the stiffness rule
+  std::shared_ptr<const std::vector<AxisBlock>> axis_blocks_;  // enhanced: eta = zeta = 0 at each axial point
   // The isotropic law, and the enhanced formulation's D0 (full rule) and Dv (beam axis).
   Law law_iso_, law_full_, law_axis_;
 };
