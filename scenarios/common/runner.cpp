@@ -57,8 +57,7 @@ void OutputFailed(const OutputError& e, const ModelRunOptions& options, json& j)
 // Where the outputs go: each file under the folder, "" for none (no folder, or not asked for).
 struct OutputPaths {
   std::filesystem::path dir;
-  bool files = false;
-  std::string In(const std::string& name) const { return files && !name.empty() ? (dir / name).string() : ""; }
+  std::string In(const std::string& name) const { return dir.empty() || name.empty() ? "" : (dir / name).string(); }
 };
 
 }  // namespace
@@ -227,8 +226,8 @@ void RunModelFile(const json& model, const ModelRunOptions& options, ModelRun& r
   const Assembly assembly(m);
   if (built.moving) file.analysis.dynamic.v0 = built.v0;
   if (options.print && !options.verbosity.quiet) ReportRedundant(options.app, built);
-  OutputPaths paths{options.out_dir, !options.out_dir.empty()};
-  if (paths.files) {
+  const OutputPaths paths{options.out_dir};
+  if (!options.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(options.out_dir, ec);
     if (ec) throw std::invalid_argument("--out " + options.out_dir + ": cannot create the folder: " + ec.message());
@@ -277,9 +276,8 @@ void RunModelFile(const json& model, const ModelRunOptions& options, ModelRun& r
   // A failed write (CSV row, VTK frame) or a non-finite value stops the run: the summary then
   // says so, and the rows written before it stay.
   bool ok = false;
-  std::ostream& out = std::cout;
   std::ostringstream discarded;
-  std::ostream& human = options.print ? out : discarded;
+  std::ostream& human = options.print ? static_cast<std::ostream&>(std::cout) : discarded;
   std::unique_ptr<ProbeOutput> output;
   try {
     // One probe row per dynamic sample, streamed; one at the end of statics and modal analyses.
