@@ -7,7 +7,6 @@
 #include <memory>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "engine/base/format.hpp"
@@ -28,15 +27,21 @@ BeamElement::Law BeamElement::MakeLaw(double lambda, const Mat3& m) {
   Law law;
   law.lambda = lambda;
   law.m = m;
-  // M = sum_r sigma_r u_r u_r^T over the eigenvalues that are not round-off.
-  const Eigen::SelfAdjointEigenSolver<Mat3> eig(m);
-  const double scale = eig.eigenvalues().cwiseAbs().maxCoeff();
-  for (int r = 0; r < 3; ++r) {
-    if (std::abs(eig.eigenvalues()(r)) <= 1e-14 * scale) continue;
-    law.sigma(law.rank) = eig.eigenvalues()(r);
-    law.u.col(law.rank) = eig.eigenvectors().col(r);
-    ++law.rank;
+  // M = sigma u u^T + diag(d): sigma u_a u_b = M_ab off the diagonal (sigma = +-1), which takes
+  // off-diagonal moduli all zero (no Gram term) or all nonzero with a product of either sign.
+  const double m01 = m(0, 1), m02 = m(0, 2), m12 = m(1, 2);
+  const double product = m01 * m02 * m12;
+  if (product != 0.0) {
+    law.sigma = product > 0.0 ? 1.0 : -1.0;
+    law.u(0) = std::sqrt(law.sigma * m01 * m02 / m12);
+    law.u(1) = law.sigma * m01 / law.u(0);
+    law.u(2) = law.sigma * m02 / law.u(0);
+  } else if (m01 != 0.0 || m02 != 0.0 || m12 != 0.0) {
+    throw std::logic_error("material law: the off-diagonal moduli must be all zero or all nonzero");
   }
+  const Vec3 d = m.diagonal() - law.sigma * law.u.cwiseAbs2();
+  law.packed = m;
+  law.packed.diagonal() += d;
   return law;
 }
 
@@ -203,12 +208,7 @@ constexpr int PairIndex(int k, int l) { return k <= l ? k * 8 - k * (k - 1) / 2 
 
 double BeamElement::StrainEnergy(const Vec24& e) const {
   double U = 0.0;
-  if (formulation_ == Formulation::kEnhanced) {
-    EvaluateBlocks<false, false>(*blocks_, law_full_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
-    EvaluateBlocks<false, false>(*axis_blocks_, law_axis_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
-  } else {
-    EvaluateBlocks<true, false>(*blocks_, law_iso_, e, nullptr, 0.0, nullptr, nullptr, 0.0, 0.0, &U);
-  }
+  Evaluate(e, nullptr, 0.0, 0.0, nullptr, nullptr, &U);
   return U;
 }
 
@@ -234,26 +234,66 @@ void BeamElement::AddTangent(const Vec24& e, const Vec24& v, double wK, double w
   Evaluate(e, material_.damping > 0.0 ? &v : nullptr, wK, wC, nullptr, &H);
 }
 
-double BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const {
-  const double alpha = material_.damping;
-  if (v && alpha > 0.0) {
-    if (formulation_ == Formulation::kEnhanced) {
-      return std::min(EvaluateBlocks<false, true>(*blocks_, law_full_, e, v, alpha, f, H, wK, wC, nullptr),
-                      EvaluateBlocks<false, true>(*axis_blocks_, law_axis_, e, v, alpha, f, H, wK, wC, nullptr));
+// Sums over the Gauss points of one evaluation (EvaluateBlocks), turned into f and H once
+// (Finish): the enhanced formulation's two laws add into one set.
+struct BeamElement::Sums {
+  Eigen::Matrix<double, 8, 3> ft;       // force: ft(k, i) = f(3k + i)
+  Mat24 gram_l, gram_m;                 // lower triangles: Lambda Gamma(g), sigma Gamma(h_u) (isotropic: Gamma(g))
+  Mat24 gram_x, gram_mx;                // damping, full: Lambda sum w G^T Gd, sigma Hd_u^T H_u (isotropic: G^T Gd)
+  Eigen::Matrix<double, 36, 6> dd_ff;   // (k <= l, i <= j): sum_g w sum_ab M'_ab D_ak D_al F_ib F_jb
+  Eigen::Matrix<double, 36, 9> dd_ffx;  // (k <= l, 3 i + j): the same with (F, Fd)
+  Mat8 geometric;                       // sum_g w D S D^T
+  double U = 0.0;                       // elastic strain energy [J]
+  double min_det = std::numeric_limits<double>::infinity();
+  bool force, tangent, cross, energy;  // which sums are wanted (cross: the damping stress's d/de)
+  // isotropic: gram_m and gram_mx are not used.
+  Sums(bool isotropic, bool force_, bool tangent_, bool cross_, bool energy_)
+      : force(force_), tangent(tangent_), cross(cross_), energy(energy_) {
+    if (force) ft.setZero();
+    if (tangent) {
+      gram_l.setZero();
+      if (!isotropic) gram_m.setZero();
+      dd_ff.setZero();
+      geometric.setZero();
     }
-    return EvaluateBlocks<true, true>(*blocks_, law_iso_, e, v, alpha, f, H, wK, wC, nullptr);
+    if (cross) {
+      gram_x.setZero();
+      if (!isotropic) gram_mx.setZero();
+      dd_ffx.setZero();
+    }
   }
-  if (formulation_ == Formulation::kEnhanced) {
-    return std::min(EvaluateBlocks<false, false>(*blocks_, law_full_, e, nullptr, 0.0, f, H, wK, 0.0, nullptr),
-                    EvaluateBlocks<false, false>(*axis_blocks_, law_axis_, e, nullptr, 0.0, f, H, wK, 0.0, nullptr));
+};
+
+double BeamElement::Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H,
+                             double* U) const {
+  const bool damped = v && material_.damping > 0.0;
+  const bool isotropic = formulation_ != Formulation::kEnhanced;
+  Sums s(isotropic, f != nullptr, H != nullptr, damped && H && wK != 0.0, U != nullptr);
+  if (isotropic) {
+    damped ? EvaluateLaws<true, true>(e, v, wK, wC, s, f, H) : EvaluateLaws<true, false>(e, nullptr, wK, 0.0, s, f, H);
+  } else {
+    damped ? EvaluateLaws<false, true>(e, v, wK, wC, s, f, H)
+           : EvaluateLaws<false, false>(e, nullptr, wK, 0.0, s, f, H);
   }
-  return EvaluateBlocks<true, false>(*blocks_, law_iso_, e, nullptr, 0.0, f, H, wK, 0.0, nullptr);
+  if (U) *U = s.U;
+  return s.min_det;
+}
+
+template <bool kIsotropic, bool kDamped>
+void BeamElement::EvaluateLaws(const Vec24& e, const Vec24* v, double wK, double wC, Sums& s, Vec24* f,
+                               Mat24* H) const {
+  if constexpr (kIsotropic) {
+    EvaluateBlocks<true, kDamped>(*blocks_, law_iso_, e, v, s);
+  } else {
+    EvaluateBlocks<false, kDamped>(*blocks_, law_full_, e, v, s);
+    EvaluateBlocks<false, kDamped>(*axis_blocks_, law_axis_, e, v, s);
+  }
+  Finish<kIsotropic, kDamped>(s, wK, wC, f, H);
 }
 
 template <bool kIsotropic, bool kDamped, int P>
-double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, const Law& law, const Vec24& e,
-                                   const Vec24* v, double alpha, Vec24* f, Mat24* H, double wK, double wC,
-                                   double* U) const {
+void BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, const Law& law, const Vec24& e,
+                                 const Vec24* v, Sums& s) const {
   // Per block of P points, in structure-of-arrays form (column i, segment a of a 3P x 3 matrix
   // holds F_ia at the P points): F = D X^T with one fixed-size product, the metric, strain and
   // w S by array operations, and the force f^T = D^T (F w S) with one more product.
@@ -261,11 +301,12 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
   // Tangent (docs/theory.md §3.3), for coordinates (k, i), (l, j) (node-major 3k + i):
   //   K = Lambda sum_g w g_ik g_jl + sum_ab M_ab sum_g w (h^a_jk h^b_il + D_ak D_al F_ib F_jb)
   //       + delta_ij sum_g w (D S D^T)_kl,
-  // with g = F D^T (3 x 8) and h^a_jk = F_ja D_ak. The h terms are Gram matrices: with
-  // M = sum_r sigma_r u_r u_r^T they are sum_r sigma_r Gamma(F diag(u_r) D^T), and for the
-  // isotropic law (u = (1, 1, 1)) the one Gamma(g) of the Lambda term. Per block: the Gram
-  // products, the packed (D D^T) x (F F^T) term, the geometric 8 x 8; no strain-derivative
-  // matrices.
+  // with g = F D^T (3 x 8) and h^a_jk = F_ja D_ak. With M = sigma u u^T + diag(d) (MakeLaw) the
+  // h terms are one Gram matrix sigma Gamma(F diag(u) D^T) plus sum_a d_a D_ak D_al F_ia F_ja,
+  // which joins the packed term: its coefficients are M' = M + diag(d). For the isotropic law
+  // (u = (1, 1, 1), d = 0) the one Gamma(g) of the Lambda term serves both, and M' = mu summed
+  // over a first. Per block: the Gram products, the packed (D D^T) x (F F^T) term, the
+  // geometric 8 x 8; no strain-derivative matrices.
   // Kelvin-Voigt damping (v, alpha > 0): S += alpha S(dE/dt) with dE/dt = sym(F^T Fd), Fd = V D^T.
   // Its d/dv is alpha times the material part above, so that part is weighted wK + wC alpha;
   // its d/de adds wK alpha X with the same terms for the pair (F, Fd) instead of (F, F):
@@ -276,36 +317,20 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
   using Gram = Eigen::Matrix<double, P, 24>;
   const double lambda = law.lambda;
   const double mu = law.m(0, 0);  // the isotropic M
-  double msym[6];                 // M in the order of kSym
+  const double alpha = material_.damping;
+  double msym[6];  // M in the order of kSym
   for (int a = 0; a < 3; ++a) {
     for (int b = a; b < 3; ++b) msym[kSym[a][b]] = law.m(a, b);
   }
   // kDamped: v != nullptr and alpha > 0 (a template flag, so that the elastic kernel carries no
   // damping code).
   constexpr bool damped = kDamped;
-  const bool cross = damped && H && wK != 0.0;  // the d/de of the damping stress
+  const bool cross = damped && s.cross;  // the d/de of the damping stress
   const bool need_g = kIsotropic || lambda != 0.0;
+  const bool need_h = !kIsotropic && law.sigma != 0.0;
   const Eigen::Matrix<double, 8, 3> xt = AsNodalVectors(e).transpose();
   Eigen::Matrix<double, 8, 3> vt;
   if constexpr (damped) vt = AsNodalVectors(*v).transpose();
-  Eigen::Matrix<double, 8, 3> ft = Eigen::Matrix<double, 8, 3>::Zero();  // force: ft(k, i) = f(3k + i)
-  Mat24 gram_l, gram_m;                 // lower triangles: Gamma(g); sum_r sigma_r Gamma(h_r)
-  Mat24 gram_x, gram_mx;                // damping, full: sum w G^T Gd; sum_r sigma_r Hd_r^T H_r
-  Eigen::Matrix<double, 36, 6> dd_ff;   // (k <= l, i <= j): sum_g w sum_ab M_ab D_ak D_al F_ib F_jb
-  Eigen::Matrix<double, 36, 9> dd_ffx;  // (k <= l, 3 i + j): the same with (F, Fd)
-  Mat8 geometric;                       // sum_g w D S D^T
-  if (H) {
-    gram_l.setZero();
-    if (!kIsotropic) gram_m.setZero();
-    dd_ff.setZero();
-    geometric.setZero();
-  }
-  if (cross) {
-    gram_x.setZero();
-    if (!kIsotropic) gram_mx.setZero();
-    dd_ffx.setZero();
-  }
-  double min_det = std::numeric_limits<double>::infinity();
   for (const PointBlockOf<P>& b : blocks) {
     BlockArray F[3][3];  // F[i][a] = F_ia at the points
     {
@@ -337,9 +362,9 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
       for (int p = 0; p < 3; ++p) sw[p] = b.w * (2.0 * msym[p] * E[p] + ltr);
       for (int p = 3; p < 6; ++p) sw[p] = b.w * (2.0 * msym[p] * E[p]);
       // U = int S:E / 2 dV (the shear pairs twice), elastic.
-      if (U) {
-        *U += 0.5 * ((E[0] * sw[0] + E[1] * sw[1] + E[2] * sw[2]).sum() +
-                     2.0 * (E[3] * sw[3] + E[4] * sw[4] + E[5] * sw[5]).sum());
+      if (s.energy) {
+        s.U += 0.5 * ((E[0] * sw[0] + E[1] * sw[1] + E[2] * sw[2]).sum() +
+                      2.0 * (E[3] * sw[3] + E[4] * sw[4] + E[5] * sw[5]).sum());
       }
     }
     if constexpr (damped) {
@@ -360,9 +385,9 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
       const BlockArray det = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
                              F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
                              F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
-      min_det = std::min(min_det, det.head(b.count).minCoeff());
+      s.min_det = std::min(s.min_det, det.head(b.count).minCoeff());
     }
-    if (f) {
+    if (s.force) {
       Block3 Pw;  // first Piola stress times w: Pw(a P + g, i) = w (F S)_ia
       for (int i = 0; i < 3; ++i) {
         for (int a = 0; a < 3; ++a) {
@@ -370,9 +395,9 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
               (F[i][0] * sw[kSym[0][a]] + F[i][1] * sw[kSym[1][a]] + F[i][2] * sw[kSym[2][a]]).matrix();
         }
       }
-      ft.noalias() += b.d.transpose().lazyProduct(Pw);
+      s.ft.noalias() += b.d.transpose().lazyProduct(Pw);
     }
-    if (!H) continue;
+    if (!s.tangent) continue;
     const BlockArray sqrt_w = b.w.sqrt();
     // Column 3k + i of the Gram factor of (u, X): sqrt(w) sum_a u_a X_ia D_ak at the points.
     const auto gram_factor = [&](const BlockArray(&X)[3][3], double u0, double u1, double u2, Gram& G) {
@@ -383,26 +408,27 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
         }
       }
     };
+    // The isotropic Gram matrix is unweighted (it serves lambda and mu), the others carry their
+    // factor Lambda or sigma.
+    const double l_weight = kIsotropic ? 1.0 : lambda;
     if (need_g) {
       Gram G;  // sqrt(w) g_ik
       gram_factor(F, 1.0, 1.0, 1.0, G);
-      gram_l.selfadjointView<Eigen::Lower>().rankUpdate(G.transpose());
+      s.gram_l.template selfadjointView<Eigen::Lower>().rankUpdate(G.transpose(), l_weight);
       if (cross) {
         Gram Gd;
         gram_factor(Fd, 1.0, 1.0, 1.0, Gd);
-        gram_x.noalias() += G.transpose().lazyProduct(Gd);
+        s.gram_x.noalias() += l_weight * G.transpose().lazyProduct(Gd);
       }
     }
-    if constexpr (!kIsotropic) {
-      for (int r = 0; r < law.rank; ++r) {
-        Gram G;  // sqrt(w) sum_a u_a F_ja D_ak
-        gram_factor(F, law.u(0, r), law.u(1, r), law.u(2, r), G);
-        gram_m.selfadjointView<Eigen::Lower>().rankUpdate(G.transpose(), law.sigma(r));
-        if (cross) {
-          Gram Gd;
-          gram_factor(Fd, law.u(0, r), law.u(1, r), law.u(2, r), Gd);
-          gram_mx.noalias() += law.sigma(r) * Gd.transpose().lazyProduct(G);
-        }
+    if (need_h) {
+      Gram G;  // sqrt(w) sum_a u_a F_ja D_ak
+      gram_factor(F, law.u(0), law.u(1), law.u(2), G);
+      s.gram_m.template selfadjointView<Eigen::Lower>().rankUpdate(G.transpose(), law.sigma);
+      if (cross) {
+        Gram Gd;
+        gram_factor(Fd, law.u(0), law.u(1), law.u(2), Gd);
+        s.gram_mx.noalias() += law.sigma * Gd.transpose().lazyProduct(G);
       }
     }
     if constexpr (kIsotropic) {
@@ -418,7 +444,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
           dd.col(PairIndex(k, l)) = (Dc(0, k) * Dc(0, l) + Dc(1, k) * Dc(1, l) + Dc(2, k) * Dc(2, l)).matrix();
         }
       }
-      dd_ff.noalias() += dd.transpose().lazyProduct(ff);
+      s.dd_ff.noalias() += dd.transpose().lazyProduct(ff);
       if (cross) {
         Eigen::Matrix<double, P, 9> ffx;  // w mu (F Fd^T)_ij
         for (int i = 0; i < 3; ++i) {
@@ -426,10 +452,10 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
             ffx.col(3 * i + j) = (mu * b.w * (F[i][0] * Fd[j][0] + F[i][1] * Fd[j][1] + F[i][2] * Fd[j][2])).matrix();
           }
         }
-        dd_ffx.noalias() += dd.transpose().lazyProduct(ffx);
+        s.dd_ffx.noalias() += dd.transpose().lazyProduct(ffx);
       }
     } else {
-      // Stacked over a: D_ak D_al and w sum_b M_ab F_ib F_jb.
+      // Stacked over a: D_ak D_al and w sum_b M'_ab F_ib F_jb.
       Eigen::Matrix<double, 3 * P, 36> dd;
       Eigen::Matrix<double, 3 * P, 6> ff;
       for (int a = 0; a < 3; ++a) {
@@ -437,7 +463,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
           for (int l = k; l < kShapeFunctions; ++l)
             dd.col(PairIndex(k, l)).template segment<P>(a * P) = (Dc(a, k) * Dc(a, l)).matrix();
         }
-        const double m0 = law.m(a, 0), m1 = law.m(a, 1), m2 = law.m(a, 2);
+        const double m0 = law.packed(a, 0), m1 = law.packed(a, 1), m2 = law.packed(a, 2);
         for (int i = 0; i < 3; ++i) {
           for (int j = i; j < 3; ++j) {
             ff.col(kSym[i][j]).template segment<P>(a * P) =
@@ -445,11 +471,11 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
           }
         }
       }
-      dd_ff.noalias() += dd.transpose().lazyProduct(ff);
+      s.dd_ff.noalias() += dd.transpose().lazyProduct(ff);
       if (cross) {
-        Eigen::Matrix<double, 3 * P, 9> ffx;  // segment a: w sum_b M_ab F_ib Fd_jb
+        Eigen::Matrix<double, 3 * P, 9> ffx;  // segment a: w sum_b M'_ab F_ib Fd_jb
         for (int a = 0; a < 3; ++a) {
-          const double m0 = law.m(a, 0), m1 = law.m(a, 1), m2 = law.m(a, 2);
+          const double m0 = law.packed(a, 0), m1 = law.packed(a, 1), m2 = law.packed(a, 2);
           for (int i = 0; i < 3; ++i) {
             for (int j = 0; j < 3; ++j) {
               ffx.col(3 * i + j).template segment<P>(a * P) =
@@ -457,7 +483,7 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
             }
           }
         }
-        dd_ffx.noalias() += dd.transpose().lazyProduct(ffx);
+        s.dd_ffx.noalias() += dd.transpose().lazyProduct(ffx);
       }
     }
     Eigen::Matrix<double, 3 * P, 8> sd;  // segment c of column k: sum_a w S_ca D_ak
@@ -467,65 +493,69 @@ double BeamElement::EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, c
             (sw[kSym[c][0]] * Dc(0, k) + sw[kSym[c][1]] * Dc(1, k) + sw[kSym[c][2]] * Dc(2, k)).matrix();
       }
     }
-    geometric.noalias() += b.d.transpose().lazyProduct(sd);
+    s.geometric.noalias() += b.d.transpose().lazyProduct(sd);
   }
+}
+
+template <bool kIsotropic, bool kDamped>
+void BeamElement::Finish(const Sums& s, double wK, double wC, Vec24* f, Mat24* H) const {
   if (f) {
-    for (int k = 0; k < kShapeFunctions; ++k) f->segment<3>(3 * k) += ft.row(k).transpose();
+    for (int k = 0; k < kShapeFunctions; ++k) f->segment<3>(3 * k) += s.ft.row(k).transpose();
   }
-  if (H) {
-    // Blocks (k, l) with k >= l from the lower triangles; the tangent is symmetric. Entry (i, j)
-    // of block (k, l): Lambda Gamma_l(3k+i, 3l+j) + Gamma_m(3k+j, 3l+i) (isotropic:
-    // mu Gamma_l(3k+j, 3l+i)) + the packed term + delta_ij geometric(k, l). Scalar loops: as
-    // Eigen expressions of 3 x 3 blocks g++ 12 left a per-coefficient call here.
-    const double w_mat = wK + (damped ? wC * alpha : 0.0);  // weight of the material part
-    // Block (k, l) from the Gram entries gl(i, j) = Gamma_l(3k+i, 3l+j), gm likewise.
-    const auto add_block = [&](int k, int l, const auto& gl, const auto& gm) {
-      const int kl = PairIndex(k, l);
-      double K[3][3];
-      for (int j = 0; j < 3; ++j) {
-        for (int i = 0; i < 3; ++i) {
-          const double m_term = kIsotropic ? mu * gl(j, i) : gm(j, i);
-          const double l_term = (kIsotropic || lambda != 0.0) ? lambda * gl(i, j) : 0.0;
-          K[j][i] = w_mat * (l_term + m_term + dd_ff(kl, kSym[i][j])) + (i == j ? wK * geometric(k, l) : 0.0);
-        }
-      }
-      for (int j = 0; j < 3; ++j) {
-        for (int i = 0; i < 3; ++i) (*H)(3 * k + i, 3 * l + j) += K[j][i];
-      }
-      if (k == l) return;
+  if (!H) return;
+  // Blocks (k, l) with k >= l from the lower triangles; the tangent is symmetric. Entry (i, j)
+  // of block (k, l): Gamma_l(3k+i, 3l+j) + Gamma_m(3k+j, 3l+i) (isotropic: lambda and mu
+  // times the one Gamma_l) + the packed term + delta_ij geometric(k, l). Scalar loops: as
+  // Eigen expressions of 3 x 3 blocks g++ 12 left a per-coefficient call here.
+  const double lambda = law_iso_.lambda, mu = law_iso_.m(0, 0);
+  const double alpha = material_.damping;
+  const double w_mat = wK + (kDamped ? wC * alpha : 0.0);  // weight of the material part
+  // Block (k, l) from the Gram entries gl(i, j) = Gamma_l(3k+i, 3l+j), gm likewise.
+  const auto add_block = [&](int k, int l, const auto& gl, const auto& gm) {
+    const int kl = PairIndex(k, l);
+    double K[3][3];
+    for (int j = 0; j < 3; ++j) {
       for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) (*H)(3 * l + j, 3 * k + i) += K[j][i];
-      }
-    };
-    for (int l = 0; l < kShapeFunctions; ++l) {
-      // Diagonal blocks of the Gram matrices hold only their lower triangle.
-      add_block(
-          l, l, [&](int i, int j) { return i >= j ? gram_l(3 * l + i, 3 * l + j) : gram_l(3 * l + j, 3 * l + i); },
-          [&](int i, int j) { return i >= j ? gram_m(3 * l + i, 3 * l + j) : gram_m(3 * l + j, 3 * l + i); });
-      for (int k = l + 1; k < kShapeFunctions; ++k) {
-        add_block(
-            k, l, [&](int i, int j) { return gram_l(3 * k + i, 3 * l + j); },
-            [&](int i, int j) { return gram_m(3 * k + i, 3 * l + j); });
+        const double g_terms = kIsotropic ? lambda * gl(i, j) + mu * gl(j, i) : gl(i, j) + gm(j, i);
+        K[j][i] = w_mat * (g_terms + s.dd_ff(kl, kSym[i][j])) + (i == j ? wK * s.geometric(k, l) : 0.0);
       }
     }
-    // The damping stress's d/de, every block (not symmetric).
-    if (cross) {
-      const double w_x = wK * alpha;
-      for (int l = 0; l < kShapeFunctions; ++l) {
-        for (int k = 0; k < kShapeFunctions; ++k) {
-          const int kl = PairIndex(k, l);
-          for (int j = 0; j < 3; ++j) {
-            for (int i = 0; i < 3; ++i) {
-              const double l_term = need_g ? lambda * gram_x(3 * k + i, 3 * l + j) : 0.0;
-              const double m_term = kIsotropic ? mu * gram_x(3 * l + i, 3 * k + j) : gram_mx(3 * k + j, 3 * l + i);
-              (*H)(3 * k + i, 3 * l + j) += w_x * (l_term + m_term + dd_ffx(kl, 3 * i + j));
-            }
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i < 3; ++i) (*H)(3 * k + i, 3 * l + j) += K[j][i];
+    }
+    if (k == l) return;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) (*H)(3 * l + j, 3 * k + i) += K[j][i];
+    }
+  };
+  for (int l = 0; l < kShapeFunctions; ++l) {
+    // Diagonal blocks of the Gram matrices hold only their lower triangle.
+    add_block(
+        l, l, [&](int i, int j) { return i >= j ? s.gram_l(3 * l + i, 3 * l + j) : s.gram_l(3 * l + j, 3 * l + i); },
+        [&](int i, int j) { return i >= j ? s.gram_m(3 * l + i, 3 * l + j) : s.gram_m(3 * l + j, 3 * l + i); });
+    for (int k = l + 1; k < kShapeFunctions; ++k) {
+      add_block(
+          k, l, [&](int i, int j) { return s.gram_l(3 * k + i, 3 * l + j); },
+          [&](int i, int j) { return s.gram_m(3 * k + i, 3 * l + j); });
+    }
+  }
+  // The damping stress's d/de, every block (not symmetric).
+  if (kDamped && s.cross) {
+    const double w_x = wK * alpha;
+    for (int l = 0; l < kShapeFunctions; ++l) {
+      for (int k = 0; k < kShapeFunctions; ++k) {
+        const int kl = PairIndex(k, l);
+        for (int j = 0; j < 3; ++j) {
+          for (int i = 0; i < 3; ++i) {
+            const double g_terms = kIsotropic
+                                       ? lambda * s.gram_x(3 * k + i, 3 * l + j) + mu * s.gram_x(3 * l + i, 3 * k + j)
+                                       : s.gram_x(3 * k + i, 3 * l + j) + s.gram_mx(3 * k + j, 3 * l + i);
+            (*H)(3 * k + i, 3 * l + j) += w_x * (g_terms + s.dd_ffx(kl, 3 * i + j));
           }
         }
       }
     }
   }
-  return min_det;
 }
 
 StrainStress BeamElement::CalcStrainStress(const Vec24& e, double xi, double eta, double zeta) const {

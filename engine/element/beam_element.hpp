@@ -122,29 +122,37 @@ class BeamElement {
   PointGeometry Geometry(double xi, double eta, double zeta) const;
   template <int P>
   static void AddPoint(std::vector<PointBlockOf<P>>& blocks, const PointGeometry& geo, double w);
-  // f += force, H += wK dF/de + wC dF/dv, for the non-null outputs; v == nullptr: no damping.
-  // Returns the smallest det F over the Gauss points.
-  double Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H) const;
+  // f += force, H += wK dF/de + wC dF/dv, *U = elastic strain energy, for the non-null
+  // outputs; v == nullptr: no damping. Returns the smallest det F over the Gauss points.
+  double Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H, double* U = nullptr) const;
   // A St. Venant-Kirchhoff-type law S = Lambda tr(E) I + 2 M o E (M symmetric, o the
   // entry-wise product): the isotropic law (Lambda = lambda, every M_ab = mu) and the two parts
-  // of the enhanced formulation. M = sum_r sigma_r u_r u_r^T (r < rank) gives the tangent's
-  // Gram terms.
+  // of the enhanced formulation. M = sigma u u^T + diag(d) gives the tangent one Gram term
+  // (sigma = 0: none) and the packed coefficients M + diag(d) (EvaluateBlocks).
   struct Law {
     double lambda = 0.0;
     Mat3 m = Mat3::Zero();
-    int rank = 0;
-    Vec3 sigma = Vec3::Zero();
-    Mat3 u = Mat3::Zero();
+    double sigma = 0.0;
+    Vec3 u = Vec3::Zero();
+    Mat3 packed = Mat3::Zero();
     Mat3 Stress(const Mat3& E) const { return lambda * E.trace() * Mat3::Identity() + 2.0 * m.cwiseProduct(E); }
   };
   static Law MakeLaw(double lambda, const Mat3& m);
+  // Sums over the points of one evaluation (beam_element.cpp).
+  struct Sums;
+  // The formulation's laws on their blocks into one set of sums, then f and H from them.
+  template <bool kIsotropic, bool kDamped>
+  void EvaluateLaws(const Vec24& e, const Vec24* v, double wK, double wC, Sums& s, Vec24* f, Mat24* H) const;
   // The kernel on whole blocks of points for a law (kIsotropic: every M_ab equal, one Gram
-  // matrix serves both terms), with Kelvin-Voigt damping alpha [s] > 0 at velocities v when
-  // kDamped: f += force, H += wK d/de + wC d/dv, *U += elastic strain energy, for the non-null
-  // outputs. Returns the smallest det F over the points.
+  // matrix serves both terms), with Kelvin-Voigt damping (material_.damping > 0) at velocities
+  // v when kDamped: adds the force, tangent and energy sums that s asks for, and lowers
+  // s.min_det to the smallest det F over the points.
   template <bool kIsotropic, bool kDamped, int P>
-  double EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, const Law& law, const Vec24& e, const Vec24* v,
-                        double alpha, Vec24* f, Mat24* H, double wK, double wC, double* U) const;
+  void EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, const Law& law, const Vec24& e, const Vec24* v,
+                      Sums& s) const;
+  // f += force, H += wK d/de + wC d/dv from the sums, for the non-null outputs.
+  template <bool kIsotropic, bool kDamped>
+  void Finish(const Sums& s, double wK, double wC, Vec24* f, Mat24* H) const;
 
   Vec24 e0_;
   Section section_;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Spectra/SymGEigsShiftSolver.h>
@@ -39,9 +40,9 @@ Mat3 ReferenceFrame(const Model& model, int node) {
   return frame;
 }
 
-EnergySplit Split(const Model& model, const Eigen::Map<const SparseMatrix>& M, const Eigen::VectorXd& phi) {
+// The four parts of phi: axial, bending about z (y), bending about y (z), torsion.
+void SplitParts(const Model& model, const Eigen::VectorXd& phi, Eigen::VectorXd (&parts)[4]) {
   const int n = model.num_dofs();
-  Eigen::VectorXd parts[4];
   for (auto& p : parts) p = Eigen::VectorXd::Zero(n);
   for (const Body& body : model.bodies()) {
     for (int node : body.nodes) {
@@ -57,6 +58,11 @@ EnergySplit Split(const Model& model, const Eigen::Map<const SparseMatrix>& M, c
       }
     }
   }
+}
+
+EnergySplit Split(const Model& model, const Eigen::Map<const SparseMatrix>& M, const Eigen::VectorXd& phi) {
+  Eigen::VectorXd parts[4];
+  SplitParts(model, phi, parts);
   const double total = phi.dot(M * phi);
   EnergySplit s;
   s.axial = parts[0].dot(M * parts[0]) / total;
@@ -75,6 +81,50 @@ ModeKind Kind(const EnergySplit& s) {
     if (share > kDominantShare) return kind;
   }
   return ModeKind::kMixed;
+}
+
+// Modes whose omega^2 agree within this relative gap are one eigenspace [-]: the pairs of a
+// symmetric section agree to round-off (2e-10 on the clamped-clamped square beam), distinct
+// modes of the models here by far more than this.
+constexpr double kDegenerateGap = 1e-8;
+
+// The solver returns an eigenspace of several modes in a basis that round-off picks, so their
+// splits and kinds would change with the order of a sum. Each cluster is rotated, in M, to the
+// basis that diagonalizes its bending-y energy, by decreasing share (a square section's pair:
+// one pure bending-y mode, one pure bending-z), each vector signed so that its largest entry
+// is positive.
+void AlignDegenerateModes(const Model& model, const Eigen::Map<const SparseMatrix>& M, const Eigen::VectorXd& w2,
+                          Eigen::MatrixXd& vectors) {
+  const int count = static_cast<int>(w2.size());
+  for (int first = 0; first < count;) {
+    int last = first + 1;
+    while (last < count && std::abs(w2(last) - w2(first)) <= kDegenerateGap * std::abs(w2(first))) ++last;
+    const int c = last - first;
+    if (c > 1) {
+      Eigen::MatrixXd phi = vectors.middleCols(first, c);
+      // M-orthonormal: phi L^-T with L L^T = phi^T M phi.
+      const Eigen::MatrixXd gram = phi.transpose() * (M * phi);
+      const Eigen::LLT<Eigen::MatrixXd> llt(gram);
+      phi = llt.matrixU().solve<Eigen::OnTheRight>(phi);
+      Eigen::MatrixXd bending_y(phi.rows(), c);
+      for (int j = 0; j < c; ++j) {
+        Eigen::VectorXd parts[4];
+        SplitParts(model, phi.col(j), parts);
+        bending_y.col(j) = parts[1];
+      }
+      const Eigen::MatrixXd share = bending_y.transpose() * (M * bending_y);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(share);
+      // Eigen orders the eigenvalues increasingly.
+      phi = phi * eig.eigenvectors().rowwise().reverse();
+      for (int j = 0; j < c; ++j) {
+        Eigen::Index at = 0;
+        phi.col(j).cwiseAbs().maxCoeff(&at);
+        if (phi(at, j) < 0.0) phi.col(j) = -phi.col(j);
+      }
+      vectors.middleCols(first, c) = phi;
+    }
+    first = last;
+  }
 }
 
 // Spectra operator y = (K - sigma M)^-1 x restricted to Phi_q y = 0: the KKT solve
@@ -266,6 +316,7 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
       return result;
     }
   }
+  AlignDegenerateModes(assembly.model(), M, eigenvalues, vectors);
   for (int i = 0; i < eigenvalues.size(); ++i) {
     Mode mode;
     mode.index = i + 1;
