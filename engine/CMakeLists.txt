@@ -11,6 +11,7 @@ add_library(ancfdae_engine
   element/material.cpp
   element/quadrature.cpp
   element/shape_functions.cpp
+  element/kernel.cpp
   element/beam_element.cpp
   model/time_function.cpp
   model/loads.cpp
@@ -47,6 +48,31 @@ add_library(ancfdae_engine
   io/hdf5_writer.cpp
 )
 add_library(ancfdae::engine ALIAS ancfdae_engine)
+# The element kernel, compiled once per instruction set into the library and chosen at run time
+# (engine/element/kernel.hpp); a native build has one copy, for the build machine. The flags
+# match the CPU features kernel.cpp checks.
+if(ANCFDAE_NATIVE)
+  set(ancfdae_kernel_isas native)
+  target_compile_definitions(ancfdae_engine PRIVATE ANCFDAE_KERNEL_NATIVE)
+else()
+  set(ancfdae_kernel_isas sse2 avx2 avx512)
+endif()
+set(ancfdae_kernel_flags_avx2 -mavx2 -mfma)
+# g++ 12 warns inside its own avx512fintrin.h on Eigen's masked AVX-512 loads and stores (an
+# uninitialized _mm512_undefined_pd; a 512-bit masked access to a 4-double array): false
+# positives of intrinsics, so those warnings are off where AVX-512 is on. The same source is
+# compiled with every warning in the sse2 copy.
+set(ancfdae_avx512_warnings $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized -Wno-maybe-uninitialized -Wno-array-bounds>)
+set(ancfdae_kernel_flags_avx512 -mavx512f -mavx512dq -mavx512vl -mavx512bw -mavx2 -mfma ${ancfdae_avx512_warnings})
+set(ancfdae_kernel_flags_native ${ancfdae_avx512_warnings})
+foreach(isa IN LISTS ancfdae_kernel_isas)
+  add_library(ancfdae_kernel_${isa} OBJECT element/kernel_${isa}.cpp)
+  target_include_directories(ancfdae_kernel_${isa} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(ancfdae_kernel_${isa} PRIVATE ${ancfdae_kernel_flags_${isa}})
+  target_link_libraries(ancfdae_kernel_${isa} PRIVATE Eigen3::Eigen ancfdae_warnings)
+  target_sources(ancfdae_engine PRIVATE $<TARGET_OBJECTS:ancfdae_kernel_${isa}>)
+endforeach()
+set(ancfdae_kernel_isas ${ancfdae_kernel_isas} PARENT_SCOPE)  # for the test kernel_symbols
 set_target_properties(ancfdae_engine PROPERTIES OUTPUT_NAME ancfdae EXPORT_NAME engine)
 target_include_directories(ancfdae_engine PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -5,6 +5,7 @@ add_executable(ancfdae_tests
   element/material_test.cpp
   element/shape_functions_test.cpp
   element/beam_element_test.cpp
+  element/kernel_test.cpp
   scenarios/element_cli_test.cpp
   assembly/assembly_test.cpp
   assembly/equation_of_motion_test.cpp
@@ -62,6 +63,12 @@ add_subdirectory(constraints)
 gtest_discover_tests(ancfdae_tests DISCOVERY_TIMEOUT 60)
 # The include graph points down the layers (scripts/check-layers.sh).
 add_test(NAME include_layers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh)
+# The element kernel's copies per instruction set share no symbol (engine/element/kernel.hpp).
+set(kernel_objects "")
+foreach(isa IN LISTS ancfdae_kernel_isas)
+  list(APPEND kernel_objects $<TARGET_OBJECTS:ancfdae_kernel_${isa}>)
+endforeach()
+add_test(NAME kernel_symbols COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-kernel-symbols.sh ${kernel_objects})
 # The sources follow .clang-format (scripts/check-format.sh); clang-format is one of the Debian
 # packages scripts/install-deps.sh installs.
 find_program(ANCFDAE_CLANG_FORMAT clang-format)

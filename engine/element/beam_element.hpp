@@ -8,10 +8,11 @@
 //   Kelvin-Voigt damping adds S_d = alpha C : dE/dt to S.
 // The elastic kernel works on blocks of Gauss points in structure-of-arrays form (F at a block
 // with one fixed-size product, stress by array operations, the force with one more product, the
-// tangent from Gram products per block); see EvaluateBlocks. It serves both formulations: the
-// enhanced one (Formulation::kEnhanced) replaces the isotropic law by the Voigt split D0 (full
-// rule) + Dv (beam axis) of material.hpp, both of the form S = Lambda tr(E) I + 2 M o E, and
-// Kelvin-Voigt damping (S += alpha S(dE/dt)) in both.
+// tangent from Gram products per block), compiled per instruction set (kernel.hpp,
+// kernel_isa.inc). It serves both formulations: the enhanced one (Formulation::kEnhanced)
+// replaces the isotropic law by the Voigt split D0 (full rule) + Dv (beam axis) of
+// material.hpp, both of the form S = Lambda tr(E) I + 2 M o E, and Kelvin-Voigt damping
+// (S += alpha S(dE/dt)) in both.
 // Mass M = (int rho s s^T dV) (x) I3 and gravity (int rho s dV) (x) g (docs/theory.md §4.1, 4.3).
 #pragma once
 
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "engine/base/types.hpp"
+#include "engine/element/kernel.hpp"
 #include "engine/element/material.hpp"
 #include "engine/element/quadrature.hpp"
 #include "engine/element/shape_functions.hpp"
@@ -31,17 +33,8 @@ struct StrainStress {
   Mat3 stress;  // S [Pa]
 };
 
-// Gauss points are stored in blocks of kBlockPoints in structure-of-arrays form, so that the
-// kernel evaluates F, S and the force at a whole block with a few fixed-size products and
-// array operations (issue #8); the last block is padded with zero-weight points.
-inline constexpr int kBlockPoints = 16;
-// The enhanced formulation's points on the beam axis (one per axial Gauss point, 1 to 6) are
-// stored in blocks of this size, so that the axis law does not work on a 16-point block of
-// mostly padding (issue #19).
-inline constexpr int kAxisBlockPoints = 4;
 // Round-off bound of BeamElement::IsTranslationOf [-].
 inline constexpr double kTranslationTolerance = 1e-13;
-using BlockArray = Eigen::Array<double, kBlockPoints, 1>;
 
 class BeamElement {
  public:
@@ -96,24 +89,17 @@ class BeamElement {
   // Whether AddTangent with these weights adds anything: wK != 0, or wC != 0 with damping.
   bool HasTangent(double wK, double wC) const { return wK != 0.0 || (wC != 0.0 && material_.damping > 0.0); }
 
+  // The kernel's view of this element (kernel.hpp), valid while the element lives: for calling
+  // a chosen copy of the kernel directly (its tests).
+  kernel::Element KernelElement() const;
+
   // Strain and stress at the parametric point (xi in [0,1], eta, zeta in [-1/2, 1/2]); for the
   // enhanced formulation the stress is D0 E plus the Poisson part Dv evaluated at that point.
   StrainStress CalcStrainStress(const Vec24& e, double xi, double eta, double zeta) const;
 
  private:
-  // kBlockPoints Gauss points: d(a * kBlockPoints + g, k) = dN_k/dX_a at point g (the
-  // gradients D_g of docs/theory.md §3.1 with respect to the reference, or the published model-II
-  // derivatives), w = weight x det J0 [m^3] (0 for padding), c0 = the reference metric
-  // F0^T F0 as [C11, C22, C33, C23, C13, C12].
-  template <int P>
-  struct PointBlockOf {
-    Eigen::Matrix<double, 3 * P, 8> d;
-    Eigen::Array<double, P, 1> w;
-    Eigen::Array<double, P, 6> c0;
-    int count = 0;  // real points in this block
-  };
-  using PointBlock = PointBlockOf<kBlockPoints>;
-  using AxisBlock = PointBlockOf<kAxisBlockPoints>;
+  using PointBlock = kernel::Points<kernel::kBlockPoints>;
+  using AxisBlock = kernel::Points<kernel::kAxisBlockPoints>;
   struct PointGeometry {
     Mat83 D;
     Mat3 C0;
@@ -121,38 +107,13 @@ class BeamElement {
   };
   PointGeometry Geometry(double xi, double eta, double zeta) const;
   template <int P>
-  static void AddPoint(std::vector<PointBlockOf<P>>& blocks, const PointGeometry& geo, double w);
+  static void AddPoint(std::vector<kernel::Points<P>>& blocks, const PointGeometry& geo, double w);
   // f += force, H += wK dF/de + wC dF/dv, *U = elastic strain energy, for the non-null
   // outputs; v == nullptr: no damping. Returns the smallest det F over the Gauss points.
   double Evaluate(const Vec24& e, const Vec24* v, double wK, double wC, Vec24* f, Mat24* H, double* U = nullptr) const;
-  // A St. Venant-Kirchhoff-type law S = Lambda tr(E) I + 2 M o E (M symmetric, o the
-  // entry-wise product): the isotropic law (Lambda = lambda, every M_ab = mu) and the two parts
-  // of the enhanced formulation. M = sigma u u^T + diag(d) gives the tangent one Gram term
-  // (sigma = 0: none) and the packed coefficients M + diag(d) (EvaluateBlocks).
-  struct Law {
-    double lambda = 0.0;
-    Mat3 m = Mat3::Zero();
-    double sigma = 0.0;
-    Vec3 u = Vec3::Zero();
-    Mat3 packed = Mat3::Zero();
-    Mat3 Stress(const Mat3& E) const { return lambda * E.trace() * Mat3::Identity() + 2.0 * m.cwiseProduct(E); }
-  };
-  static Law MakeLaw(double lambda, const Mat3& m);
-  // Sums over the points of one evaluation (beam_element.cpp).
-  struct Sums;
-  // The formulation's laws on their blocks into one set of sums, then f and H from them.
-  template <bool kIsotropic, bool kDamped>
-  void EvaluateLaws(const Vec24& e, const Vec24* v, double wK, double wC, Sums& s, Vec24* f, Mat24* H) const;
-  // The kernel on whole blocks of points for a law (kIsotropic: every M_ab equal, one Gram
-  // matrix serves both terms), with Kelvin-Voigt damping (material_.damping > 0) at velocities
-  // v when kDamped: adds the force, tangent and energy sums that s asks for, and lowers
-  // s.min_det to the smallest det F over the points.
-  template <bool kIsotropic, bool kDamped, int P>
-  void EvaluateBlocks(const std::vector<PointBlockOf<P>>& blocks, const Law& law, const Vec24& e, const Vec24* v,
-                      Sums& s) const;
-  // f += force, H += wK d/de + wC d/dv from the sums, for the non-null outputs.
-  template <bool kIsotropic, bool kDamped>
-  void Finish(const Sums& s, double wK, double wC, Vec24* f, Mat24* H) const;
+  // The law of kernel.hpp for S = Lambda tr(E) I + 2 M o E (M symmetric): the isotropic law
+  // (Lambda = lambda, every M_ab = mu) and the two parts of the enhanced formulation.
+  static kernel::Law MakeLaw(double lambda, const Mat3& m);
 
   Vec24 e0_;
   Section section_;
@@ -167,8 +128,8 @@ class BeamElement {
   // Gauss-point data (shared by translated copies, see Translated).
   std::shared_ptr<const std::vector<PointBlock>> blocks_;      // the stiffness rule
   std::shared_ptr<const std::vector<AxisBlock>> axis_blocks_;  // enhanced: eta = zeta = 0 at each axial point
-  // The isotropic law, and the enhanced formulation's D0 (full rule) and Dv (beam axis).
-  Law law_iso_, law_full_, law_axis_;
+  // The isotropic law, or the enhanced formulation's D0 (full rule); its Dv (beam axis).
+  kernel::Law law_full_, law_axis_;
 };
 
 }  // namespace ancf

@@ -21,6 +21,7 @@
 
 #include "engine/assembly/threads.hpp"
 #include "engine/base/version.hpp"
+#include "engine/element/kernel.hpp"
 #include "engine/io/output_file.hpp"
 
 namespace ancf::cli {
@@ -148,7 +149,9 @@ void SetFailureSummary(const std::string& path, const std::string& option, const
 }
 
 void Configure(CLI::App& app) {
-  app.set_version_flag("--version", std::string(kVersion));
+  // The version and the element kernel's instruction set (ANCFDAE_ISA).
+  app.set_version_flag("--version",
+                       [] { return std::string(kVersion) + ", element kernel " + kernel::KernelDescription(); });
   app.get_formatter()->column_width(34);
   requested_threads = 0;
   app.add_option("--threads", requested_threads,
@@ -165,6 +168,10 @@ int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
   try {
     RejectEmptyListItems(app, argc, argv);
     app.parse(argc, argv);
+    // The element kernel is chosen once, here: a bad ANCFDAE_ISA is bad input.
+    const std::string kernel = kernel::KernelDescription();
+    const CLI::Option* verbose = app.get_option_no_throw("--verbose");
+    if (verbose && verbose->count() > 0) std::cerr << name << ": element kernel " << kernel << "\n";
     SetElementThreads(requested_threads);
     const int code = body();
     const int signal = StopRequested();

@@ -21,6 +21,10 @@ from conftest import EXAMPLES, run_command
 
 PENDULUM = os.path.join(EXAMPLES, "pendulum.json")
 E_VALUES = [1e8, 2e8, 4e8, 8e8, 1.6e9, 3.2e9, 6.4e9, 1.28e10]
+# The 12 s runs start at 2e8: the softest pendulum's planar swing is unstable out of plane, so
+# over 12 s round-off (which differs between the element kernel's instruction sets) grows into
+# a 3-D motion that the fixed step cannot follow.
+SLOW_E_VALUES = [2 * E for E in E_VALUES]
 RESULT_COLUMNS = ["tip_x", "tip_y", "tip_z", "final_time", "steps", "newton_iterations"]
 
 
@@ -156,7 +160,8 @@ def test_a_sweep_through_a_scheduler_and_a_killed_worker(cluster, tmp_path):
 
     killer = threading.Thread(target=kill_one)
     killer.start()
-    table = ancfdae.sweep(slow, {"materials[0].E": E_VALUES}, client=cluster, progress=False, out=tmp_path / "out")
+    table = ancfdae.sweep(slow, {"materials[0].E": SLOW_E_VALUES}, client=cluster, progress=False,
+                          out=tmp_path / "out")
     killer.join()
     assert killed, "no worker was killed"
     assert list(table["case"]) == list(range(8))
@@ -164,7 +169,7 @@ def test_a_sweep_through_a_scheduler_and_a_killed_worker(cluster, tmp_path):
     # The killed worker was replaced.
     cluster.wait_for_workers(2, timeout=60)
     assert killed[0] not in set(cluster.run(os.getpid).values())
-    reference = ancfdae.run(slow.with_overrides({"materials[0].E": E_VALUES[-1]}))
+    reference = ancfdae.run(slow.with_overrides({"materials[0].E": SLOW_E_VALUES[-1]}))
     assert table["tip_x"].iloc[-1] == reference.summary["probes"]["tip"][0]
 
 

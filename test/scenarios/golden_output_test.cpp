@@ -7,6 +7,9 @@
 // floating-point operations differently, and there the numbers are compared within
 // kOtherBuildTolerance. Wall-clock values and the model's path are not compared.
 // ANCFDAE_UPDATE_GOLDEN=1 rewrites the stored copies (and build.txt) from the current build.
+// The executables run with the element kernel's baseline copy (ANCFDAE_ISA=sse2 in a portable
+// build), which computes the same on every x86-64 CPU; the other copies agree with it within
+// round-off (test ElementKernel).
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -21,6 +24,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/element/kernel.hpp"
 #include "test/support/run_command.hpp"
 
 namespace ancf {
@@ -145,7 +149,11 @@ TEST_P(GoldenOutput, MatchesTheStoredOutput) {
     for (std::size_t at = args.find(key); at != std::string::npos; at = args.find(key))
       args.replace(at, key.size(), value);
   }
+  int copies = 0;
+  const kernel::Available* available = kernel::Kernels(copies);
+  ::setenv("ANCFDAE_ISA", std::string(available[copies - 1].kernel->isa).c_str(), 1);  // the baseline: last
   const test::CommandResult r = test::RunExecutable(c.exe, args);
+  ::unsetenv("ANCFDAE_ISA");
   ASSERT_EQ(r.exit_code, 0) << c.exe << " " << args << "\n" << r.err;
   const std::string produced = test::ReadFile(out / c.file);
   const fs::path stored_path = kGoldenDir / (c.name + fs::path(c.file).extension().string());
