@@ -22,6 +22,7 @@
 #include "engine/assembly/threads.hpp"
 #include "engine/base/stop.hpp"
 #include "engine/base/version.hpp"
+#include "engine/element/kernel.hpp"
 #include "engine/io/hdf5_writer.hpp"
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_file.hpp"
@@ -181,6 +182,9 @@ PYBIND11_MODULE(_ancfdae, m) {
   });
   m.attr("__version__") = ANCFDAE_VERSION_STRING;
   m.attr("HDF5_FORMAT") = ancf::kHdf5Format;
+  m.def("kernel", &ancf::kernel::KernelDescription,
+        "The element kernel's instruction set in this process, and those of the build; raises BadInput for a bad "
+        "ANCFDAE_ISA.");
   m.def("check", &Check, py::arg("text"), py::arg("label"),
         "The model JSON text read and checked as a model file; raises BadInput naming the JSON path.");
   m.def("override", &Override, py::arg("text"), py::arg("overrides"), py::arg("label"),

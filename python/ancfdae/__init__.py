@@ -25,7 +25,14 @@ BadInput.__doc__ = (
     "Bad input: a model, an override or an output that cannot be used; the message names the JSON path, "
     "the value and its unit, as the ancfdae executable's error line does.")
 
-__all__ = ["BadInput", "Model", "Result", "run", "statics", "simulate", "modal", "sweep"]
+__all__ = ["BadInput", "Model", "Result", "kernel", "run", "statics", "simulate", "modal", "sweep"]
+
+
+def kernel():
+    """The element kernel's instruction set in this process and those of the build,
+    "avx512 (of avx512, avx2, sse2)": the best the CPU runs, or the one the environment variable
+    ANCFDAE_ISA names (read once per process). Raises BadInput for a bad ANCFDAE_ISA."""
+    return _ancfdae.kernel()
 
 
 def _dumps(data, what):

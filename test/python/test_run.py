@@ -139,3 +139,18 @@ def test_ctrl_c_stops_the_run_with_what_it_has(tmp_path):
     assert process.returncode == 0
     status, flag, samples, advanced = out.split()
     assert (status, flag, advanced) == ("interrupted", "INTERRUPTED", "True") and int(samples) > 10
+
+
+def test_the_kernel_is_named_and_chosen_by_ancfdae_isa():
+    assert ancfdae.kernel().split(" (of ")[0] in ("sse2", "avx2", "avx512", "native")
+    script = "import ancfdae, json; print(json.dumps([ancfdae.kernel(), ancfdae.run(ancfdae.Model.from_json(%r)" \
+             ".with_overrides({'analysis.t_end': 0.01})).status]))" % os.path.join(EXAMPLES, "pendulum.json")
+    baseline = ancfdae.kernel().rsplit(", ", 1)[-1].rstrip(")")  # the last copy: sse2 or native
+    env = dict(os.environ, ANCFDAE_ISA=baseline)
+    done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout) == [baseline + " (of " + ancfdae.kernel().split(" (of ")[1], "success"]
+    bad = "import ancfdae\ntry:\n    ancfdae.kernel()\nexcept ancfdae.BadInput as e:\n    print(e)"
+    done = subprocess.run([sys.executable, "-c", bad], env=dict(os.environ, ANCFDAE_ISA="avx1024"),
+                          capture_output=True, text=True)
+    assert done.stdout.startswith("ANCFDAE_ISA = avx1024: no such kernel; must be auto or one of "), done
