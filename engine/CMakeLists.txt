@@ -68,11 +68,13 @@ set(ancfdae_kernel_flags_native ${ancfdae_avx512_warnings})
 # A copy is a small translation unit, and g++ limits the growth by inlining to a share of the
 # unit (inline-unit-growth, 40 %): that stopped it inlining Eigen's fixed-size products, which
 # measured the SSE2 internal force at 586 ns instead of 429 ns (bench_element). 400 % inlines
-# them as in the library's larger units.
+# them as in the library's larger units. The copies are pure arithmetic and compile without
+# exceptions, so that Eigen emits no std::bad_alloc code into them (kernel_symbols).
 foreach(isa IN LISTS ancfdae_kernel_isas)
   add_library(ancfdae_kernel_${isa} OBJECT element/kernel_${isa}.cpp)
   target_include_directories(ancfdae_kernel_${isa} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_options(ancfdae_kernel_${isa} PRIVATE ${ancfdae_kernel_flags_${isa}} $<$<CXX_COMPILER_ID:GNU>:--param=inline-unit-growth=400>)
+  target_compile_options(ancfdae_kernel_${isa} PRIVATE ${ancfdae_kernel_flags_${isa}} -fno-exceptions
+                         $<$<CXX_COMPILER_ID:GNU>:--param=inline-unit-growth=400>)
   target_link_libraries(ancfdae_kernel_${isa} PRIVATE Eigen3::Eigen ancfdae_warnings)
   target_sources(ancfdae_engine PRIVATE $<TARGET_OBJECTS:ancfdae_kernel_${isa}>)
 endforeach()

@@ -20,6 +20,7 @@ for object in "$@"; do
       *"${#eigen_name}$eigen_name"*) ;;
       *"4ancf6kernel$kernel_name"*) ;;
       DW.ref.__gxx_personality_v0) ;;  # a pointer to the one C++ personality routine
+      _ZTI* | _ZTS*) ;;  # typeinfo objects and names (UBSan's function checks): data, the same in every copy
       *)
         echo "$object: $type $name ($(c++filt "$name")) is not in ancf::kernel::$isa or $eigen_name"
         bad=1

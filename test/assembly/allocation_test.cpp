@@ -5,14 +5,17 @@
 // available and the test is skipped.
 #include <cstddef>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "constraints/spherical_to_ground.hpp"
+#include "engine/analysis/analysis.hpp"
 #include "engine/assembly/assembly.hpp"
 #include "engine/assembly/equation_of_motion.hpp"
 #include "engine/assembly/threads.hpp"
+#include "engine/io/model_file.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define ANCFDAE_COUNT_MALLOC 0
@@ -128,6 +131,40 @@ TEST(Allocation, KernelsAndAssembledEvaluationsDoNotAllocate) {
   const long control = allocations;
   auto probe = std::make_unique<std::vector<double>>(100);
   EXPECT_GT(allocations - control, 0);
+#endif
+}
+
+// A mechanism steps without allocating: the slider-crank example (a crank and a slider as rigid
+// bodies, a flexible rod, revolute, prismatic and driving joints) run twice as long allocates
+// exactly as much with the built-in stepper (one output sample each, so only steps differ).
+TEST(Allocation, AMechanismStepsWithoutAllocating) {
+#if !ANCFDAE_COUNT_MALLOC
+  GTEST_SKIP() << "malloc is interposed by the sanitizer runtime";
+#else
+  SetElementThreads(1);
+  const ModelFile file = LoadModelFile(std::string(ANCFDAE_SOURCE_DIR) + "/examples/slider_crank.json");
+  const BuiltModel built = BuildModel(file);
+  const Assembly assembly(built.model);
+  SetElementThreads(0);
+  for (const Integrator integrator : {Integrator::kGeneralizedAlpha, Integrator::kHht}) {
+    Analysis analysis = file.analysis;
+    analysis.integrator = integrator;
+    analysis.dynamic.v0 = built.v0;
+    analysis.dynamic.keep_samples = false;
+    long counts[2] = {0, 0}, steps[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      analysis.dynamic.t_end = 0.02 * (k + 1);
+      analysis.dynamic.output_dt = analysis.dynamic.t_end;
+      const long before = allocations;
+      const AnalysisResult result = RunAnalysis(assembly, analysis);
+      counts[k] = allocations - before;
+      ASSERT_EQ(result.report().status, SolveReport::Status::kSuccess) << result.report().message;
+      steps[k] = result.trajectory.stats.steps;
+    }
+    EXPECT_GT(steps[1], steps[0] + 10) << ToString(integrator);
+    EXPECT_EQ(counts[1], counts[0]) << ToString(integrator) << ": runs of " << steps[0] << " and " << steps[1]
+                                    << " steps";
+  }
 #endif
 }
 
