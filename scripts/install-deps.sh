@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Install the Debian 12 packages that ancfdae's build, tests and benchmarks need (pkgconf: CMake
-# finds serial HDF5 by its pkg-config name; clang, libclang-rt-14-dev and llvm: the sanitizer
-# build, libFuzzer, and llvm-symbolizer for readable sanitizer reports; clang-format: the format
+# finds serial HDF5 by its pkg-config name; binutils: nm and c++filt for the test
+# kernel_symbols; clang, libclang-rt-14-dev and llvm: the sanitizer build, libFuzzer, and
+# llvm-symbolizer for readable sanitizer reports; clang-format: the format
 # check; pybind11, numpy, HDF5, dask.distributed, pandas, tqdm, pytest and h5py: the Python
 # module, its sweeps and tests). Idempotent: installs only what is missing (after apt-get
 # update) and prints what it installs. Run as root (or with sudo available).
 set -euo pipefail
 
 packages=(
-  g++ cmake ninja-build pkgconf
+  g++ binutils cmake ninja-build pkgconf
   clang libclang-rt-14-dev llvm clang-format
   libsundials-dev libsuitesparse-dev libeigen3-dev
   libcli11-dev nlohmann-json3-dev libspectra-dev libmuparser-dev

@@ -54,18 +54,16 @@ std::string Names() {
 }
 
 const Kernel& Choose() {
-  int count = 0;
-  const Available* available = Kernels(count);
   const char* requested = std::getenv("ANCFDAE_ISA");
   const std::string name = requested ? requested : "";
   if (name.empty() || name == "auto") {
-    for (int i = 0; i < count; ++i) {
-      if (available[i].runs) return *available[i].kernel;
+    for (const Available& a : Kernels()) {
+      if (a.runs) return *a.kernel;
     }
   }
-  for (int i = 0; i < count; ++i) {
-    if (available[i].kernel->isa != name) continue;
-    if (available[i].runs) return *available[i].kernel;
+  for (const Available& a : Kernels()) {
+    if (a.kernel->isa != name) continue;
+    if (a.runs) return *a.kernel;
     throw InvalidParameter("ANCFDAE_ISA", "ANCFDAE_ISA = " + name +
                                               ": this CPU does not run that instruction set; must be auto or "
                                               "one it runs (this build has " +
@@ -77,14 +75,13 @@ const Kernel& Choose() {
 
 }  // namespace
 
-const Available* Kernels(int& count) {
+std::span<const Available> Kernels() {
   static const struct List {
     Available items[kNumCopies];
     List() {
       for (int i = 0; i < kNumCopies; ++i) items[i] = {&kCopies[i], Runs(kCopies[i].isa)};
     }
   } list;
-  count = kNumCopies;
   return list.items;
 }
 

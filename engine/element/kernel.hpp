@@ -15,6 +15,7 @@
 // vector widths).
 #pragma once
 
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -92,7 +93,7 @@ struct Available {
   const Kernel* kernel;
   bool runs;
 };
-const Available* Kernels(int& count);
+std::span<const Available> Kernels();
 
 // The kernel of this process (see above). Throws InvalidParameter ("ANCFDAE_ISA") when the
 // variable names no copy of this build or one this CPU cannot run.

@@ -169,9 +169,9 @@ int Run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
     RejectEmptyListItems(app, argc, argv);
     app.parse(argc, argv);
     // The element kernel is chosen once, here: a bad ANCFDAE_ISA is bad input.
-    const std::string kernel = kernel::KernelDescription();
+    const std::string element_kernel = kernel::KernelDescription();
     const CLI::Option* verbose = app.get_option_no_throw("--verbose");
-    if (verbose && verbose->count() > 0) std::cerr << name << ": element kernel " << kernel << "\n";
+    if (verbose && verbose->count() > 0) std::cerr << name << ": element kernel " << element_kernel << "\n";
     SetElementThreads(requested_threads);
     const int code = body();
     const int signal = StopRequested();

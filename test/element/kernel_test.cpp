@@ -47,10 +47,8 @@ Outputs Evaluate(const kernel::Kernel& k, const BeamElement& el, const Vec24& e,
 }
 
 const kernel::Kernel* Copy(std::string_view isa) {
-  int count = 0;
-  const kernel::Available* available = kernel::Kernels(count);
-  for (int i = 0; i < count; ++i) {
-    if (available[i].kernel->isa == isa && available[i].runs) return available[i].kernel;
+  for (const kernel::Available& a : kernel::Kernels()) {
+    if (a.kernel->isa == isa && a.runs) return a.kernel;
   }
   return nullptr;
 }
@@ -78,17 +76,15 @@ TEST(ElementKernel, EveryCopyThisCpuRunsAgreesWithTheBaselineAndRepeatsItself) {
   const kernel::Kernel* baseline = Copy("sse2");
   if (baseline == nullptr) baseline = Copy("native");  // a native build has one copy
   ASSERT_NE(baseline, nullptr);
-  int count = 0;
-  const kernel::Available* available = kernel::Kernels(count);
   std::mt19937 rng(7);
   int compared = 0;
   for (const BeamElement& el : Elements()) {
     const Vec24 e = test::Perturbed(el.reference(), 0.02, rng);
     const Vec24 v = test::Perturbed(Vec24::Zero(), 0.5, rng);
     const Outputs ref = Evaluate(*baseline, el, e, v);
-    for (int i = 0; i < count; ++i) {
-      if (!available[i].runs) continue;
-      const kernel::Kernel& k = *available[i].kernel;
+    for (const kernel::Available& a : kernel::Kernels()) {
+      if (!a.runs) continue;
+      const kernel::Kernel& k = *a.kernel;
       const Outputs o = Evaluate(k, el, e, v);
       const Outputs again = Evaluate(k, el, e, v);
       EXPECT_TRUE(o.f == again.f && o.H == again.H && o.U == again.U) << k.isa << ": not deterministic";
@@ -104,11 +100,9 @@ TEST(ElementKernel, EveryCopyThisCpuRunsAgreesWithTheBaselineAndRepeatsItself) {
 
 TEST(ElementKernel, TheActiveCopyIsTheBestThisCpuRuns) {
   if (std::getenv("ANCFDAE_ISA") != nullptr) GTEST_SKIP() << "ANCFDAE_ISA is set";
-  int count = 0;
-  const kernel::Available* available = kernel::Kernels(count);
   const kernel::Kernel* best = nullptr;
-  for (int i = 0; i < count && best == nullptr; ++i) {
-    if (available[i].runs) best = available[i].kernel;
+  for (const kernel::Available& a : kernel::Kernels()) {
+    if (a.runs && best == nullptr) best = a.kernel;
   }
   ASSERT_NE(best, nullptr);
   EXPECT_EQ(&kernel::ActiveKernel(), best);
@@ -118,13 +112,11 @@ TEST(ElementKernel, TheActiveCopyIsTheBestThisCpuRuns) {
 // The variable reaches the executables: --version and --verbose name the copy, a bad value is
 // bad input in one line naming ANCFDAE_ISA.
 TEST(ElementKernel, AncfdaeIsaChoosesTheCopyOfAnExecutable) {
-  int count = 0;
-  const kernel::Available* available = kernel::Kernels(count);
-  for (int i = 0; i < count; ++i) {
-    const std::string isa(available[i].kernel->isa);
+  for (const kernel::Available& a : kernel::Kernels()) {
+    const std::string isa(a.kernel->isa);
     ::setenv("ANCFDAE_ISA", isa.c_str(), 1);
     const test::CommandResult r = test::RunExecutable("element", "--version");
-    if (available[i].runs) {
+    if (a.runs) {
       EXPECT_EQ(r.exit_code, 0) << isa << ": " << r.err;
       EXPECT_NE(r.out.find("element kernel " + isa + " (of "), std::string::npos) << r.out;
       const test::CommandResult verbose = test::RunExecutable("pendulum", "--t-end 0.01 --quiet --verbose");

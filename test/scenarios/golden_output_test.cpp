@@ -149,9 +149,7 @@ TEST_P(GoldenOutput, MatchesTheStoredOutput) {
     for (std::size_t at = args.find(key); at != std::string::npos; at = args.find(key))
       args.replace(at, key.size(), value);
   }
-  int copies = 0;
-  const kernel::Available* available = kernel::Kernels(copies);
-  ::setenv("ANCFDAE_ISA", std::string(available[copies - 1].kernel->isa).c_str(), 1);  // the baseline: last
+  ::setenv("ANCFDAE_ISA", std::string(kernel::Kernels().back().kernel->isa).c_str(), 1);  // the baseline: last
   const test::CommandResult r = test::RunExecutable(c.exe, args);
   ::unsetenv("ANCFDAE_ISA");
   ASSERT_EQ(r.exit_code, 0) << c.exe << " " << args << "\n" << r.err;
