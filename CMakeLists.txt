@@ -39,7 +39,7 @@ if(ANCFDAE_FUZZ)
 endif()
 
 find_package(SUNDIALS 6.4 REQUIRED CONFIG
-  COMPONENTS ida kinsol nvecserial sunmatrixdense sunmatrixsparse sunlinsoldense sunlinsolklu)
+  COMPONENTS ida kinsol nvecserial sunmatrixdense sunlinsoldense)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)

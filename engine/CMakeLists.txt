@@ -86,7 +86,7 @@ target_include_directories(ancfdae_engine PUBLIC
 target_compile_definitions(ancfdae_engine PUBLIC ANCFDAE_VERSION_STRING="${PROJECT_VERSION}")
 target_link_libraries(ancfdae_engine
   PUBLIC Eigen3::Eigen SUNDIALS::ida SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-         SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolklu SUNDIALS::KLU
+         SUNDIALS::sunlinsoldense SUNDIALS::KLU
          Spectra::Spectra
   PRIVATE ancfdae_warnings)
 # Expression time functions (engine/model/time_function) are parsed by muparser.

@@ -94,7 +94,9 @@ Coefficients MakeCoefficients(const GeneralizedAlphaSettings& settings) {
 struct Workspace {
   int n;
   int m;
-  // The equation of motion at the iterate (its forces and G = Phi_q) and the KKT system.
+  // The equation of motion at the iterate (its forces and G = Phi_q) and the KKT system, without
+  // KLU's row scaling: the equilibrium rows are scaled by beta h^2 already (s S_t = M + O(h)), a
+  // pass over the values that cost 15 % of a slider-crank step.
   EquationOfMotion eom;
   KktSystem kkt;
   // Accepted state at t_n; history_n = [Phi_q^T lambda - Q]_n.
@@ -115,7 +117,7 @@ struct Workspace {
       : n(assembly.num_q()),
         m(assembly.num_lambda()),
         eom(assembly),
-        kkt(assembly.qq_pattern(), assembly.g_pattern()),
+        kkt(assembly.qq_pattern(), assembly.g_pattern(), RowScaling::kNone),
         q_n(n),
         v_n(n),
         qdd_n(n),

@@ -15,7 +15,6 @@
 #include <ida/ida_ls.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 
 #include "engine/assembly/scales.hpp"
 #include "engine/base/format.hpp"
@@ -71,11 +70,8 @@ int JacobianCallback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector, N_Vect
       for (Index k = pattern.colptr[c]; k < pattern.colptr[c + 1]; ++k)
         SM_ELEMENT_D(J, pattern.rowind[k], c) = p->values[k];
     }
-  } else {
-    // Sparse: IDA zeroed the pattern arrays too; rewrite them, then the values.
-    sundials::WritePattern(pattern, J);
-    std::copy(p->values.begin(), p->values.end(), SUNSparseMatrix_Data(J));
   }
+  // Sparse: J's values are p->values, assigned by the GGL Jacobian.
   return ok ? 0 : 1;
 } catch (...) {
   return -1;
@@ -279,8 +275,8 @@ Trajectory IntegrateIda(const Assembly& assembly, const DynamicSettings& dyn, co
     ls.reset(SUNLinSol_Dense(y.get(), J.get(), ctx));
     if (!ls) throw std::runtime_error("SUNLinSol_Dense failed");
   } else {
-    J = sundials::MakeSparseMatrix(problem.ggl.pattern(), ctx);
-    ls = sundials::MakeKlu(y.get(), J.get(), ctx);
+    J = sundials::MakeValuesMatrix(problem.values, false, ctx);
+    ls = sundials::MakeKlu(problem.ggl.pattern(), ctx);
   }
   CheckLs(IDASetLinearSolver(ida.get(), ls.get(), J.get()), "IDASetLinearSolver");
   CheckLs(IDASetJacFn(ida.get(), JacobianCallback), "IDASetJacFn");

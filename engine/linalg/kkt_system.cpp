@@ -9,8 +9,11 @@ enum Block { kH = 0, kG = 1, kGt = 2 };
 
 }  // namespace
 
-KktSystem::KktSystem(const CscPattern& h, const CscPattern& g)
-    : n_(h.rows), m_(g.rows), system_(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}}) {}
+KktSystem::KktSystem(const CscPattern& h, const CscPattern& g, RowScaling scaling)
+    : n_(h.rows),
+      m_(g.rows),
+      scaling_(scaling),
+      system_(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}}) {}
 
 std::span<double> KktSystem::values() {
   if (values_.empty()) values_.assign(static_cast<std::size_t>(system_.pattern().nnz()), 0.0);
@@ -27,7 +30,7 @@ void KktSystem::AddConstraintJacobian(std::span<const double> g_values, std::spa
 }
 
 KluSolver& KktSystem::Klu() {
-  if (!klu_) klu_ = std::make_unique<KluSolver>(system_.pattern());
+  if (!klu_) klu_ = std::make_unique<KluSolver>(system_.pattern(), scaling_);
   return *klu_;
 }
 

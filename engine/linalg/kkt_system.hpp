@@ -22,8 +22,8 @@ namespace ancf {
 
 class KktSystem {
  public:
-  // h: n x n, g: m x n (both must outlive the system).
-  KktSystem(const CscPattern& h, const CscPattern& g);
+  // h: n x n, g: m x n (both must outlive the system); scaling: KLU's row scaling.
+  KktSystem(const CscPattern& h, const CscPattern& g, RowScaling scaling = RowScaling::kMax);
   KktSystem(const KktSystem&) = delete;
   KktSystem& operator=(const KktSystem&) = delete;
 
@@ -31,8 +31,8 @@ class KktSystem {
   Index num_lambda() const { return m_; }
   const CscPattern& pattern() const { return system_.pattern(); }
 
-  // The system's own values (zero when first used; a system that only lays out a solver's
-  // values, as statics' in KINSOL's matrix, never allocates them).
+  // The system's own values (zero when first used, allocated then; statics hands them to KINSOL
+  // as its Jacobian matrix).
   std::span<double> values();
   // The H block of values, to add an assembled matrix straight in (BlockValues of the h pattern).
   BlockValues H(std::span<double> values) const { return system_.Placed(0, values); }
@@ -61,6 +61,7 @@ class KktSystem {
   KluSolver& Klu();
 
   Index n_, m_;
+  RowScaling scaling_;
   BlockSystem system_;
   std::vector<double> values_;      // allocated on first use
   std::unique_ptr<KluSolver> klu_;  // analysed on the first factorization

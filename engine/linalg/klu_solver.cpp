@@ -2,7 +2,10 @@
 #include "engine/linalg/klu_solver.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <vector>
 
@@ -50,6 +53,126 @@ struct Klu64 {
   static void FreeSymbolic(Symbolic** s, Common* c) { klu_l_free_symbolic(s, c); }
 };
 
+// The memory of one solver's numerical factorizations. A fresh factorization (the first, or a
+// refactorization whose pivots degraded) makes KLU free the old numeric object and allocate a new
+// one of nearly the same block sizes; through SuiteSparse's allocator hooks those blocks are kept
+// here and handed out again, so that re-pivoting during a run does not allocate. Blocks are
+// retained until the solver is destroyed (about the size of one factorization).
+class Arena {
+ public:
+  Arena() {
+    live_.reserve(kReserved);
+    spare_.reserve(kReserved);
+  }
+  ~Arena() {
+    for (const Block& b : live_) std::free(b.p);
+    for (const Block& b : spare_) std::free(b.p);
+  }
+  Arena(const Arena&) = delete;
+  Arena& operator=(const Arena&) = delete;
+
+  void* Malloc(std::size_t n) {
+    // The smallest spare block that holds n bytes.
+    std::size_t best = spare_.size();
+    for (std::size_t i = 0; i < spare_.size(); ++i) {
+      if (spare_[i].capacity >= n && (best == spare_.size() || spare_[i].capacity < spare_[best].capacity)) best = i;
+    }
+    Block b{nullptr, n};
+    if (best < spare_.size()) {
+      b = spare_[best];
+      spare_[best] = spare_.back();
+      spare_.pop_back();
+    } else {
+      b.p = std::malloc(n);
+      if (!b.p) return nullptr;
+    }
+    live_.push_back(b);
+    return b.p;
+  }
+  void* Realloc(void* p, std::size_t n) {
+    if (!p) return Malloc(n);
+    const std::size_t i = Find(p);
+    if (i == live_.size()) return std::realloc(p, n);  // not from this arena
+    if (live_[i].capacity >= n) return p;
+    void* q = Malloc(n);
+    if (!q) return nullptr;  // p stays valid, as with realloc
+    std::memcpy(q, p, live_[i].capacity);
+    Free(p);
+    return q;
+  }
+  void Free(void* p) {
+    if (!p) return;
+    const std::size_t i = Find(p);
+    if (i == live_.size()) {
+      std::free(p);  // not from this arena
+      return;
+    }
+    spare_.push_back(live_[i]);
+    live_[i] = live_.back();
+    live_.pop_back();
+  }
+
+ private:
+  // Room for the blocks of a factorization without growing the lists (KLU allocates about 20
+  // arrays plus a few per diagonal block of its block triangular form).
+  static constexpr std::size_t kReserved = 256;
+  struct Block {
+    void* p;
+    std::size_t capacity;  // [bytes]
+  };
+  std::size_t Find(void* p) const {
+    for (std::size_t i = live_.size(); i-- > 0;) {
+      if (live_[i].p == p) return i;
+    }
+    return live_.size();
+  }
+  std::vector<Block> live_, spare_;
+};
+
+// The arena of the KLU call running on this thread (none: the C allocator).
+thread_local Arena* active_arena = nullptr;
+
+void* ArenaMalloc(std::size_t n) { return active_arena ? active_arena->Malloc(n) : std::malloc(n); }
+void* ArenaCalloc(std::size_t count, std::size_t size) {
+  if (!active_arena) return std::calloc(count, size);
+  if (size != 0 && count > std::numeric_limits<std::size_t>::max() / size) return nullptr;
+  void* p = active_arena->Malloc(count * size);
+  if (p) std::memset(p, 0, count * size);
+  return p;
+}
+void* ArenaRealloc(void* p, std::size_t n) { return active_arena ? active_arena->Realloc(p, n) : std::realloc(p, n); }
+void ArenaFree(void* p) {
+  if (active_arena) {
+    active_arena->Free(p);
+  } else {
+    std::free(p);
+  }
+}
+
+// The hooks are installed once, before the first KLU call of the process; outside an arena they
+// are the C allocator.
+void InstallArenaHooks() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    SuiteSparse_config.malloc_func = ArenaMalloc;
+    SuiteSparse_config.calloc_func = ArenaCalloc;
+    SuiteSparse_config.realloc_func = ArenaRealloc;
+    SuiteSparse_config.free_func = ArenaFree;
+  });
+}
+
+// KLU's numerical calls allocate from the arena while this lives.
+class ArenaScope {
+ public:
+  explicit ArenaScope(Arena& arena) : previous_(active_arena) { active_arena = &arena; }
+  ~ArenaScope() { active_arena = previous_; }
+  ArenaScope(const ArenaScope&) = delete;
+  ArenaScope& operator=(const ArenaScope&) = delete;
+
+ private:
+  Arena* previous_;
+};
+
 }  // namespace
 
 struct KluSolver::Impl {
@@ -67,15 +190,18 @@ class KluImpl final : public KluSolver::Impl {
  public:
   using Int = typename Api::Int;
 
-  explicit KluImpl(const CscPattern& p)
+  KluImpl(const CscPattern& p, RowScaling scaling)
       : n_(static_cast<Int>(p.rows)),
         colptr_(p.colptr.begin(), p.colptr.end()),
         rowind_(p.rowind.begin(), p.rowind.end()) {
+    InstallArenaHooks();
     Api::Defaults(&common_);
+    if (scaling == RowScaling::kNone) common_.scale = -1;
     symbolic_ = Api::Analyze(n_, colptr_.data(), rowind_.data(), &common_);
     if (!symbolic_) throw std::runtime_error("KLU analysis of the sparse pattern failed");
   }
   ~KluImpl() override {
+    const ArenaScope scope(arena_);
     if (numeric_) Api::FreeNumeric(&numeric_, &common_);
     if (symbolic_) Api::FreeSymbolic(&symbolic_, &common_);
   }
@@ -83,6 +209,7 @@ class KluImpl final : public KluSolver::Impl {
   KluImpl& operator=(const KluImpl&) = delete;
 
   bool Factor(double* values) override {
+    const ArenaScope scope(arena_);
     if (numeric_) Api::FreeNumeric(&numeric_, &common_);
     // KLU reads the values during the call only.
     numeric_ = Api::Factor(colptr_.data(), rowind_.data(), values, symbolic_, &common_);
@@ -105,6 +232,7 @@ class KluImpl final : public KluSolver::Impl {
  private:
   Int n_;
   std::vector<Int> colptr_, rowind_;
+  Arena arena_;  // declared before the KLU objects it holds the numeric blocks of
   typename Api::Common common_;
   typename Api::Symbolic* symbolic_ = nullptr;
   typename Api::Numeric* numeric_ = nullptr;
@@ -112,14 +240,14 @@ class KluImpl final : public KluSolver::Impl {
 
 }  // namespace
 
-KluSolver::KluSolver(const CscPattern& pattern) : rows_(pattern.rows), nnz_(pattern.nnz()) {
+KluSolver::KluSolver(const CscPattern& pattern, RowScaling scaling) : rows_(pattern.rows), nnz_(pattern.nnz()) {
   // 32-bit indices whenever they suffice: the factors are smaller and the solve, which streams
   // them, is about a third faster on large models than with 64-bit indices.
   constexpr Index kMax32 = std::numeric_limits<int>::max();
   if (pattern.rows <= kMax32 && pattern.nnz() <= kMax32) {
-    impl_ = new KluImpl<Klu32>(pattern);
+    impl_ = new KluImpl<Klu32>(pattern, scaling);
   } else {
-    impl_ = new KluImpl<Klu64>(pattern);
+    impl_ = new KluImpl<Klu64>(pattern, scaling);
   }
 }
 

@@ -12,7 +12,6 @@
 #include <Eigen/LU>
 #include <kinsol/kinsol.h>
 #include <kinsol/kinsol_ls.h>
-#include <sunmatrix/sunmatrix_sparse.h>
 
 #include "engine/assembly/constraint_rank.hpp"
 #include "engine/assembly/equation_of_motion.hpp"
@@ -91,11 +90,9 @@ int ResidualCallback(N_Vector u, N_Vector fval, void* data) {
 int JacobianCallback(N_Vector u, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector) try {
   auto* p = static_cast<StaticProblem*>(data);
   p->Unpack(u);
-  // Pattern arrays first (SUNDIALS zeroes them; WritePattern zeroes the values), then
-  // [K + (G^T lambda)_q, G^T; G, 0] with the tangent added straight into its block and G that of
-  // the residual KINSOL evaluated at this iterate.
-  sundials::WritePattern(p->kkt.pattern(), J);
-  std::span<double> values(SUNSparseMatrix_Data(J), static_cast<std::size_t>(p->kkt.pattern().nnz()));
+  // Into the values KINSOL zeroed: [K + (G^T lambda)_q, G^T; G, 0] with the tangent added
+  // straight into its block and G that of the residual KINSOL evaluated at this iterate.
+  const std::span<double> values = sundials::Values(J);
   const bool ok = p->eom.AddTangent(p->at, p->q, p->v0, p->lambda, 1.0, 0.0, 0.0, p->kkt.H(values));
   p->eom.EvaluateConstraintJacobian(p->at, p->q);
   p->kkt.AddConstraintJacobian(p->eom.constraint_jacobian(), values);
@@ -262,8 +259,8 @@ StaticResult SolveStatics(const Assembly& assembly, const StaticSettings& settin
     x.head(n) = q0;
     x.tail(m).setZero();
   }
-  sundials::Matrix J = sundials::MakeSparseMatrix(problem.kkt.pattern(), ctx);
-  sundials::LinearSolver ls = sundials::MakeKlu(u.get(), J.get(), ctx);
+  sundials::Matrix J = sundials::MakeValuesMatrix(problem.kkt.values(), true, ctx);
+  sundials::LinearSolver ls = sundials::MakeKlu(problem.kkt.pattern(), ctx);
   std::unique_ptr<void, KinsolDeleter> kin(KINCreate(ctx));
   if (!kin) throw std::runtime_error("KINCreate failed");
   Check(KINInit(kin.get(), ResidualCallback, u.get()), "KINInit");

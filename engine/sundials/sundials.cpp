@@ -1,13 +1,15 @@
 // RAII wrappers around SUNDIALS 6.4 objects.
 #include "engine/sundials/sundials.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <span>
 #include <stdexcept>
 
 #include <kinsol/kinsol.h>
-#include <sunlinsol/sunlinsol_klu.h>
-#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "engine/linalg/klu_solver.hpp"
 
 namespace ancf::sundials {
 
@@ -24,23 +26,111 @@ Vector MakeVector(Index n, const Context& ctx) {
   return v;
 }
 
-Matrix MakeSparseMatrix(const CscPattern& pattern, const Context& ctx) {
-  Matrix A(SUNSparseMatrix(pattern.rows, pattern.cols, std::max<Index>(pattern.nnz(), 1), CSC_MAT, ctx));
-  if (!A) throw std::runtime_error("SUNSparseMatrix failed");
-  WritePattern(pattern, A.get());
+namespace {
+
+// The content of a values matrix.
+struct ValuesContent {
+  std::span<double> values;
+  bool zero;  // SUNDIALS' zero request clears the values
+};
+
+ValuesContent& ValuesOf(SUNMatrix A) { return *static_cast<ValuesContent*>(A->content); }
+
+SUNMatrix_ID ValuesId(SUNMatrix) { return SUNMATRIX_CUSTOM; }
+
+int ValuesZero(SUNMatrix A) {
+  ValuesContent& c = ValuesOf(A);
+  if (c.zero) std::fill(c.values.begin(), c.values.end(), 0.0);
+  return SUNMAT_SUCCESS;
+}
+
+void ValuesDestroy(SUNMatrix A) {
+  if (!A) return;
+  delete static_cast<ValuesContent*>(A->content);
+  A->content = nullptr;
+  SUNMatFreeEmpty(A);
+}
+
+}  // namespace
+
+Matrix MakeValuesMatrix(std::span<double> values, bool zero, const Context& ctx) {
+  Matrix A(SUNMatNewEmpty(ctx));
+  if (!A) throw std::runtime_error("SUNMatNewEmpty failed");
+  A->content = new ValuesContent{values, zero};
+  A->ops->getid = ValuesId;
+  A->ops->zero = ValuesZero;
+  A->ops->destroy = ValuesDestroy;
   return A;
 }
 
-LinearSolver MakeKlu(N_Vector y, SUNMatrix A, const Context& ctx) {
-  LinearSolver ls(SUNLinSol_KLU(y, A, ctx));
-  if (!ls) throw std::runtime_error("SUNLinSol_KLU failed");
-  return ls;
+std::span<double> Values(SUNMatrix A) { return ValuesOf(A).values; }
+
+namespace {
+
+// The content of the KLU linear solver: the engine's KluSolver on the matrix's fixed pattern,
+// whether the next setup must choose fresh pivots (after SUNDIALS' initialize), and the flag of
+// the last call.
+struct KluContent {
+  KluSolver klu;
+  bool fresh = true;
+  sunindextype last_flag = SUNLS_SUCCESS;
+};
+
+KluContent& ContentOf(SUNLinearSolver S) { return *static_cast<KluContent*>(S->content); }
+
+SUNLinearSolver_Type KluType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID KluId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+
+int KluInitialize(SUNLinearSolver S) {
+  KluContent& c = ContentOf(S);
+  c.fresh = true;
+  c.last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
 }
 
-void WritePattern(const CscPattern& pattern, SUNMatrix A) {
-  std::memcpy(SUNSparseMatrix_IndexPointers(A), pattern.colptr.data(), pattern.colptr.size() * sizeof(Index));
-  std::memcpy(SUNSparseMatrix_IndexValues(A), pattern.rowind.data(), pattern.rowind.size() * sizeof(Index));
-  std::memset(SUNSparseMatrix_Data(A), 0, static_cast<std::size_t>(SUNSparseMatrix_NNZ(A)) * sizeof(double));
+// A (near-)singular matrix is recoverable (a positive flag): the integrator retries with a
+// smaller step, KINSOL reports it.
+int KluSetup(SUNLinearSolver S, SUNMatrix A) {
+  KluContent& c = ContentOf(S);
+  const std::span<const double> values = Values(A);
+  const bool ok = c.fresh ? c.klu.Factor(values) : c.klu.Refactor(values);
+  c.fresh = !ok;
+  c.last_flag = ok ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+  return static_cast<int>(c.last_flag);
+}
+
+int KluSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+  KluContent& c = ContentOf(S);
+  N_VScale(1.0, b, x);
+  const bool ok = c.klu.Solve(AsEigen(x));
+  c.last_flag = ok ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;
+  return static_cast<int>(c.last_flag);
+}
+
+sunindextype KluLastFlag(SUNLinearSolver S) { return ContentOf(S).last_flag; }
+
+int KluFree(SUNLinearSolver S) {
+  if (!S) return SUNLS_SUCCESS;
+  delete static_cast<KluContent*>(S->content);
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return SUNLS_SUCCESS;
+}
+
+}  // namespace
+
+LinearSolver MakeKlu(const CscPattern& pattern, const Context& ctx) {
+  LinearSolver ls(SUNLinSolNewEmpty(ctx));
+  if (!ls) throw std::runtime_error("SUNLinSolNewEmpty failed");
+  ls->content = new KluContent{KluSolver(pattern)};
+  ls->ops->gettype = KluType;
+  ls->ops->getid = KluId;
+  ls->ops->initialize = KluInitialize;
+  ls->ops->setup = KluSetup;
+  ls->ops->solve = KluSolve;
+  ls->ops->lastflag = KluLastFlag;
+  ls->ops->free = KluFree;
+  return ls;
 }
 
 std::string KinsolFlagName(int flag) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <type_traits>
 
@@ -46,19 +47,21 @@ using LinearSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, Lin
 
 // A serial vector of length n, zero-initialized.
 Vector MakeVector(Index n, const Context& ctx);
-// A CSC sparse matrix with the pattern's size and nonzeros.
-Matrix MakeSparseMatrix(const CscPattern& pattern, const Context& ctx);
-// KLU on that matrix.
-LinearSolver MakeKlu(N_Vector y, SUNMatrix A, const Context& ctx);
+// The matrix of a sparse Jacobian: the caller's values in the order of the linear solver's pattern
+// (the array must outlive the matrix). SUNDIALS asks to zero it before each Jacobian evaluation:
+// with zero the values are cleared, without (for Jacobians that assign every value) nothing is
+// done. The Jacobian callback writes into Values(A).
+Matrix MakeValuesMatrix(std::span<double> values, bool zero, const Context& ctx);
+std::span<double> Values(SUNMatrix A);
+// A direct linear solver for values matrices of this pattern: the engine's KluSolver (KLU's 32-bit
+// API when the pattern fits, refactorization with the kept pivots unless they degrade, no
+// allocation after the first factorization) behind SUNDIALS' linear-solver interface.
+LinearSolver MakeKlu(const CscPattern& pattern, const Context& ctx);
 
 // The data of a serial vector as an Eigen vector (no copy).
 inline Eigen::Map<Eigen::VectorXd> AsEigen(N_Vector v) {
   return Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(v), N_VGetLength(v));
 }
-
-// Write the pattern arrays into a CSC SUNMatrix (SUNDIALS zeroes them before each Jacobian
-// call) and zero its values.
-void WritePattern(const CscPattern& pattern, SUNMatrix A);
 
 // KINSOL's return-flag name ("KIN_SUCCESS", ...).
 std::string KinsolFlagName(int flag);

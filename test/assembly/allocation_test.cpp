@@ -136,7 +136,9 @@ TEST(Allocation, KernelsAndAssembledEvaluationsDoNotAllocate) {
 
 // A mechanism steps without allocating: the slider-crank example (a crank and a slider as rigid
 // bodies, a flexible rod, revolute, prismatic and driving joints) run twice as long allocates
-// exactly as much with the built-in stepper (one output sample each, so only steps differ).
+// exactly as much with the built-in stepper and with IDA (one output sample each, so only steps
+// differ). IDA's changing step sizes make KLU choose fresh pivots about every 30th step here;
+// those factorizations reuse the memory of the previous one.
 TEST(Allocation, AMechanismStepsWithoutAllocating) {
 #if !ANCFDAE_COUNT_MALLOC
   GTEST_SKIP() << "malloc is interposed by the sanitizer runtime";
@@ -146,7 +148,7 @@ TEST(Allocation, AMechanismStepsWithoutAllocating) {
   const BuiltModel built = BuildModel(file);
   const Assembly assembly(built.model);
   SetElementThreads(0);
-  for (const Integrator integrator : {Integrator::kGeneralizedAlpha, Integrator::kHht}) {
+  for (const Integrator integrator : {Integrator::kGeneralizedAlpha, Integrator::kHht, Integrator::kIda}) {
     Analysis analysis = file.analysis;
     analysis.integrator = integrator;
     analysis.dynamic.v0 = built.v0;
