@@ -114,6 +114,21 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
     }
   }
 
+  // The straight element's sparse axis gradients (kernel::Element::straight_axis): exact zeros
+  // off the rows kAxisRow at every axis point.
+  if (!axis_blocks.empty() && law_axis_.sigma == 0.0) {
+    constexpr int P = kernel::kAxisBlockPoints;
+    straight_axis_ = true;
+    for (const AxisBlock& b : axis_blocks) {
+      for (int k = 0; k < 8; ++k) {
+        for (int a = 0; a < 3; ++a) {
+          for (int g = 0; g < b.count; ++g) {
+            if (a != kernel::kAxisRow[k] && b.d[k * 3 * P + a * P + g] != 0.0) straight_axis_ = false;
+          }
+        }
+      }
+    }
+  }
   blocks_ = std::make_shared<const std::vector<PointBlock>>(std::move(blocks));
   axis_blocks_ = std::make_shared<const std::vector<AxisBlock>>(std::move(axis_blocks));
 
@@ -248,6 +263,7 @@ kernel::Element BeamElement::KernelElement() const {
   el.isotropic = formulation_ != Formulation::kEnhanced;
   el.full = &law_full_;
   el.axis = &law_axis_;
+  el.straight_axis = straight_axis_;
   el.alpha = material_.damping;
   return el;
 }

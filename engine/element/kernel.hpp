@@ -29,6 +29,8 @@ namespace ancf::kernel {
 // mostly padding.
 inline constexpr int kBlockPoints = 16;
 inline constexpr int kAxisBlockPoints = 4;
+// (internal linkage: no symbol shared by the copies, see kernel_symbols)
+static constexpr int kAxisRow[8] = {0, 0, 1, 2, 0, 0, 1, 2};
 
 // One block: d(a P + g, k) = dN_k/dX_a at point g, column-major 3P x 8 (the gradients of
 // docs/theory.md §3.1, or the published model-II derivatives); w = weight x det J0 [m^3] (0
@@ -56,11 +58,16 @@ struct Law {
 // What the kernel integrates: the stiffness rule's blocks with `full` (the isotropic law, or
 // the enhanced formulation's D0), and for the enhanced formulation the axis blocks with `axis`
 // (Dv); Kelvin-Voigt damping alpha [s] (0: none).
+// straight_axis: at every axis point d has the sparse form of a straight element along x,
+// dN_k/dX_a = 0 unless a = kAxisRow[k] (N_1, N_2, N_5, N_6 vary along x only, N_3, N_7 along y,
+// N_4, N_8 along z), and the axis law's M is diagonal; the kernel then integrates the axis law
+// point by point in that form. Otherwise through the blocks.
 struct Element {
   const Points<kBlockPoints>* blocks = nullptr;
   int num_blocks = 0;
   const Points<kAxisBlockPoints>* axis_blocks = nullptr;
   int num_axis_blocks = 0;
+  bool straight_axis = false;
   bool isotropic = true;
   const Law* full = nullptr;
   const Law* axis = nullptr;

@@ -281,6 +281,79 @@ void EvaluateBlocks(const Points<P>* blocks, int num_blocks, const Law& law, con
   }
 }
 
+// The axis law (Lambda, M diagonal) at axis points with the gradients of a straight element
+// (Element::straight_axis): column k of D has one nonzero, D_k in row a(k) = kAxisRow[k]. Then
+// F_ia = sum over the k of row a of x_ik D_k, S is diagonal (S_aa = Lambda tr E + 2 M_aa E_aa),
+// and with g(3k + i) = F_i,a(k) D_k the tangent terms of EvaluateBlocks reduce to
+//   Lambda sum w g g^T + sum_a 2 M_aa w (g g^T where a(k) = a(l) = a)        (into gram_l)
+//   geometric(k, l) = sum w S_a D_k D_l where a(k) = a(l) = a,
+// and f(3k + i) = w S_a(k) F_i,a(k) D_k: a few hundred operations a point instead of the full
+// 3 x 8 products of a block. Elastic only (the damped law goes through the blocks).
+void EvaluateStraightAxis(const Points<kAxisBlockPoints>* blocks, int num_blocks, const Law& law, const Request& r,
+                          Sums& s) {
+  constexpr int P = kAxisBlockPoints;
+  using Vec24 = Eigen::Matrix<double, 24, 1>;
+  const Eigen::Map<const Eigen::Matrix<double, 3, 8>> x(r.e);
+  const double lambda = law.lambda;
+  const double m[3] = {law.m[0][0], law.m[1][1], law.m[2][2]};
+  for (int block = 0; block < num_blocks; ++block) {
+    const Points<P>& b = blocks[block];
+    for (int p = 0; p < b.count; ++p) {
+      double D[8];
+      for (int k = 0; k < kShape; ++k) D[k] = b.d[k * 3 * P + kAxisRow[k] * P + p];
+      double F[3][3];
+      for (int i = 0; i < 3; ++i) {
+        F[i][0] = x(i, 0) * D[0] + x(i, 1) * D[1] + x(i, 4) * D[4] + x(i, 5) * D[5];
+        F[i][1] = x(i, 2) * D[2] + x(i, 6) * D[6];
+        F[i][2] = x(i, 3) * D[3] + x(i, 7) * D[7];
+      }
+      double E[3];
+      for (int a = 0; a < 3; ++a) {
+        E[a] = 0.5 * (F[0][a] * F[0][a] + F[1][a] * F[1][a] + F[2][a] * F[2][a] - b.c0[a * P + p]);
+      }
+      const double w = b.w[p];
+      const double ltr = lambda * (E[0] + E[1] + E[2]);
+      double S[3];
+      for (int a = 0; a < 3; ++a) S[a] = ltr + 2.0 * m[a] * E[a];
+      if (s.energy) s.U += 0.5 * w * (S[0] * E[0] + S[1] * E[1] + S[2] * E[2]);
+      const double det = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
+                         F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
+                         F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
+      s.min_det = Min(s.min_det, det);
+      if (s.force) {
+        for (int k = 0; k < kShape; ++k) {
+          const double c = w * S[kAxisRow[k]] * D[k];
+          for (int i = 0; i < 3; ++i) s.ft(k, i) += c * F[i][kAxisRow[k]];
+        }
+      }
+      if (!s.tangent) continue;
+      Vec24 g;
+      for (int k = 0; k < kShape; ++k) {
+        for (int i = 0; i < 3; ++i) g(3 * k + i) = F[i][kAxisRow[k]] * D[k];
+      }
+      // Lambda w g g^T over the whole matrix (Finish reads the lower triangle), then the 2 M_aa
+      // terms on the coordinates of each row a: x on nodal vectors 0, 1, 4, 5 (coordinates 0-5
+      // and 12-17), y on 2, 6 (6-8, 18-20), z on 3, 7 (9-11, 21-23).
+      s.gram_l.noalias() += (lambda * w) * g * g.transpose();
+      for (int r0 : {0, 12}) {
+        for (int c0 : {0, 12}) {
+          s.gram_l.template block<6, 6>(r0, c0).noalias() +=
+              (2.0 * m[0] * w) * g.template segment<6>(r0) * g.template segment<6>(c0).transpose();
+          s.gram_l.template block<3, 3>(r0 + 6, c0 + 6).noalias() +=
+              (2.0 * m[1] * w) * g.template segment<3>(r0 + 6) * g.template segment<3>(c0 + 6).transpose();
+          s.gram_l.template block<3, 3>(r0 + 9, c0 + 9).noalias() +=
+              (2.0 * m[2] * w) * g.template segment<3>(r0 + 9) * g.template segment<3>(c0 + 9).transpose();
+        }
+      }
+      for (int k = 0; k < kShape; ++k) {
+        for (int l = 0; l < kShape; ++l) {
+          if (kAxisRow[l] == kAxisRow[k]) s.geometric(k, l) += w * S[kAxisRow[k]] * D[k] * D[l];
+        }
+      }
+    }
+  }
+}
+
 template <bool kIsotropic, bool kDamped>
 void Finish(const Sums& s, const Element& el, const Request& r) {
   if (r.f) {
@@ -353,7 +426,11 @@ double EvaluateLaws(const Element& el, const Request& r) {
     EvaluateBlocks<true, kDamped>(el.blocks, el.num_blocks, *el.full, el, r, s);
   } else {
     EvaluateBlocks<false, kDamped>(el.blocks, el.num_blocks, *el.full, el, r, s);
-    EvaluateBlocks<false, kDamped>(el.axis_blocks, el.num_axis_blocks, *el.axis, el, r, s);
+    if (!kDamped && el.straight_axis) {
+      EvaluateStraightAxis(el.axis_blocks, el.num_axis_blocks, *el.axis, r, s);
+    } else {
+      EvaluateBlocks<false, kDamped>(el.axis_blocks, el.num_axis_blocks, *el.axis, el, r, s);
+    }
   }
   Finish<kIsotropic, kDamped>(s, el, r);
   if (r.U) *r.U = s.U;

@@ -1,6 +1,6 @@
 // The element kernel's copies per instruction set (engine/element/kernel.hpp): each copy this
-// CPU runs agrees with the SSE2 baseline to round-off and is deterministic, and ANCFDAE_ISA
-// picks the copy of a process.
+// CPU runs agrees with the SSE2 baseline to round-off and is deterministic, the straight
+// element's axis form agrees with the blocks, and ANCFDAE_ISA picks the copy of a process.
 #include "engine/element/kernel.hpp"
 
 #include <cstdlib>
@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "engine/element/beam_element.hpp"
@@ -30,7 +31,7 @@ struct Outputs {
   double min_det = 0.0;
 };
 
-Outputs Evaluate(const kernel::Kernel& k, const BeamElement& el, const Vec24& e, const Vec24& v) {
+Outputs Evaluate(const kernel::Kernel& k, const kernel::Element& el, const Vec24& e, const Vec24& v) {
   Outputs o;
   o.f.setZero();
   o.H.setZero();
@@ -42,8 +43,12 @@ Outputs Evaluate(const kernel::Kernel& k, const BeamElement& el, const Vec24& e,
   r.f = o.f.data();
   r.H = o.H.data();
   r.U = &o.U;
-  o.min_det = k.evaluate(el.KernelElement(), r);
+  o.min_det = k.evaluate(el, r);
   return o;
+}
+
+Outputs Evaluate(const kernel::Kernel& k, const BeamElement& el, const Vec24& e, const Vec24& v) {
+  return Evaluate(k, el.KernelElement(), e, v);
 }
 
 const kernel::Kernel* Copy(std::string_view isa) {
@@ -96,6 +101,37 @@ TEST(ElementKernel, EveryCopyThisCpuRunsAgreesWithTheBaselineAndRepeatsItself) {
     }
   }
   EXPECT_GE(compared, static_cast<int>(Elements().size()));
+}
+
+// The enhanced formulation's axis law on a straight element is integrated point by point in the
+// sparse form of its gradients (kernel::Element::straight_axis): the same sums as through the
+// blocks, to the round-off of a different order, for every taper and rule. A rotated element
+// has dense gradients in the global frame and keeps the blocks.
+TEST(ElementKernel, TheStraightAxisFormAgreesWithTheBlocks) {
+  std::mt19937 rng(11);
+  const Material steel{2.1e11, 0.3, 7850.0, 0.0};
+  int straight = 0;
+  for (const BeamElement& el : Elements()) {
+    if (el.formulation() != Formulation::kEnhanced || el.material().damping > 0.0) continue;
+    kernel::Element sparse = el.KernelElement();
+    ASSERT_TRUE(sparse.straight_axis) << ToString(el.taper());
+    kernel::Element blocks = sparse;
+    blocks.straight_axis = false;
+    const Vec24 e = test::Perturbed(el.reference(), 0.02, rng);
+    const Vec24 v = Vec24::Zero();
+    const Outputs a = Evaluate(kernel::ActiveKernel(), sparse, e, v);
+    const Outputs b = Evaluate(kernel::ActiveKernel(), blocks, e, v);
+    EXPECT_LE(MaxAbs(a.f - b.f), kIsaAgreement * MaxAbs(b.f)) << ToString(el.taper());
+    EXPECT_LE(MaxAbs(a.H - b.H), kIsaAgreement * MaxAbs(b.H)) << ToString(el.taper());
+    EXPECT_LE(std::abs(a.U - b.U), kIsaAgreement * std::abs(b.U)) << ToString(el.taper());
+    EXPECT_LE(std::abs(a.min_det - b.min_det), kIsaAgreement * std::abs(b.min_det)) << ToString(el.taper());
+    ++straight;
+  }
+  EXPECT_EQ(straight, 4);
+  const Mat3 rotated = Eigen::AngleAxisd(0.3, Vec3(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
+  const BeamElement tilted(test::StraightReference(0.5, Vec3::Zero(), rotated), test::PaperSection(), steel, Taper::kI,
+                           Quadrature{}, Formulation::kEnhanced);
+  EXPECT_FALSE(tilted.KernelElement().straight_axis);
 }
 
 TEST(ElementKernel, TheActiveCopyIsTheBestThisCpuRuns) {
