@@ -5,6 +5,7 @@
 // one and a trajectory that keeps only its last sample.
 #include "engine/analysis/analysis.hpp"
 
+#include <algorithm>
 #include <csignal>
 #include <vector>
 
@@ -263,12 +264,26 @@ TEST(Resume, IdaRestartsItsHistoryAndAgreesToItsTolerance) {
   ASSERT_TRUE(resumed.report().ok()) << resumed.report().message;
   ASSERT_EQ(static_cast<std::size_t>(end.sample_count) + resumed.trajectory.samples.size(),
             full.trajectory.samples.size());
-  // Against a reference at rtol 1e-8, the restarted run's error at t_end is of the order of the
-  // uninterrupted one's (IDA's own global error at rtol 1e-6): within twice it.
+  // Against a reference at rtol 1e-8, the restarted run's error at t_end is of the order of
+  // IDA's own global error at rtol 1e-6. On this stiff, undamped steel pendulum that error is
+  // set by round-off: uninterrupted runs whose start differs by kStartPerturbation in one
+  // coordinate end with errors from 8e-5 to 5e-3 m (so do the kernel copies of one CPU), so the
+  // restarted run is held to twice the largest error of the uninterrupted run and of
+  // kPerturbedRuns perturbed ones, not to twice one sample of that spread.
+  constexpr double kStartPerturbation = 1e-13;  // [m] a few hundred eps of the 1 m beam
+  constexpr int kPerturbedRuns = 4;
   Analysis tight = a;
   tight.ida.rtol = 1e-8;
   const Eigen::VectorXd q_ref = RunAnalysis(assembly, tight).trajectory.samples.back().q;
-  const double error_full = (full.trajectory.samples.back().q - q_ref).cwiseAbs().maxCoeff();
+  double error_full = (full.trajectory.samples.back().q - q_ref).cwiseAbs().maxCoeff();
+  for (int k = 1; k <= kPerturbedRuns; ++k) {
+    Analysis perturbed = a;
+    perturbed.dynamic.q0 = pendulum.reference();
+    perturbed.dynamic.q0(13) += k * kStartPerturbation;  // node 1, position y
+    const AnalysisResult run = RunAnalysis(assembly, perturbed);
+    ASSERT_TRUE(run.report().ok()) << run.report().message;
+    error_full = std::max(error_full, (run.trajectory.samples.back().q - q_ref).cwiseAbs().maxCoeff());
+  }
   const double error_resumed = (resumed.trajectory.samples.back().q - q_ref).cwiseAbs().maxCoeff();
   EXPECT_LT(error_resumed, 2.0 * error_full);
   EXPECT_GE(resumed.trajectory.stats.steps, 300);
