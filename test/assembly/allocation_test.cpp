@@ -137,8 +137,8 @@ TEST(Allocation, KernelsAndAssembledEvaluationsDoNotAllocate) {
 // A mechanism steps without allocating: the slider-crank example (a crank and a slider as rigid
 // bodies, a flexible rod, revolute, prismatic and driving joints) run twice as long allocates
 // exactly as much with the built-in stepper and with IDA (one output sample each, so only steps
-// differ). IDA's changing step sizes make KLU choose fresh pivots about every 30th step here;
-// those factorizations reuse the memory of the previous one.
+// differ). IDA's changing step sizes make KLU choose fresh pivots about once in 70
+// refactorizations here; those factorizations reuse the memory of the previous one.
 TEST(Allocation, AMechanismStepsWithoutAllocating) {
 #if !ANCFDAE_COUNT_MALLOC
   GTEST_SKIP() << "malloc is interposed by the sanitizer runtime";
