@@ -291,63 +291,69 @@ void EvaluateBlocks(const Points<P>* blocks, int num_blocks, const Law& law, con
 // 3 x 8 products of a block. Elastic only (the damped law goes through the blocks).
 void EvaluateStraightAxis(const Points<kAxisBlockPoints>* blocks, int num_blocks, const Law& law, const Request& r,
                           Sums& s) {
+  // The block's points side by side (arrays of P): F, E, S and the force, then the tangent
+  // point by point.
   constexpr int P = kAxisBlockPoints;
+  using BlockArray = Eigen::Array<double, P, 1>;
   using Vec24 = Eigen::Matrix<double, 24, 1>;
   const Eigen::Map<const Eigen::Matrix<double, 3, 8>> x(r.e);
   const double lambda = law.lambda;
   const double m[3] = {law.m[0][0], law.m[1][1], law.m[2][2]};
   for (int block = 0; block < num_blocks; ++block) {
     const Points<P>& b = blocks[block];
+    BlockArray D[8];  // the one nonzero of column k, row kAxisRow[k], at the points
+    for (int k = 0; k < kShape; ++k) D[k] = Eigen::Map<const BlockArray>(b.d + k * 3 * P + kAxisRow[k] * P);
+    BlockArray F[3][3];
+    for (int i = 0; i < 3; ++i) {
+      F[i][0] = x(i, 0) * D[0] + x(i, 1) * D[1] + x(i, 4) * D[4] + x(i, 5) * D[5];
+      F[i][1] = x(i, 2) * D[2] + x(i, 6) * D[6];
+      F[i][2] = x(i, 3) * D[3] + x(i, 7) * D[7];
+    }
+    const Eigen::Map<const BlockArray> w(b.w);
+    BlockArray E[3], S[3], sw[3];
+    for (int a = 0; a < 3; ++a) {
+      E[a] = 0.5 *
+             (F[0][a] * F[0][a] + F[1][a] * F[1][a] + F[2][a] * F[2][a] - Eigen::Map<const BlockArray>(b.c0 + a * P));
+    }
+    const BlockArray ltr = lambda * (E[0] + E[1] + E[2]);
+    for (int a = 0; a < 3; ++a) {
+      S[a] = ltr + (2.0 * m[a]) * E[a];
+      sw[a] = w * S[a];
+    }
+    if (s.energy) s.U += 0.5 * (sw[0] * E[0] + sw[1] * E[1] + sw[2] * E[2]).sum();
+    const BlockArray det = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
+                           F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
+                           F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
+    s.min_det = Min(s.min_det, det.head(b.count).minCoeff());
+    if (s.force) {
+      for (int k = 0; k < kShape; ++k) {
+        const BlockArray c = sw[kAxisRow[k]] * D[k];
+        for (int i = 0; i < 3; ++i) s.ft(k, i) += (c * F[i][kAxisRow[k]]).sum();
+      }
+    }
+    if (!s.tangent) continue;
     for (int p = 0; p < b.count; ++p) {
-      double D[8];
-      for (int k = 0; k < kShape; ++k) D[k] = b.d[k * 3 * P + kAxisRow[k] * P + p];
-      double F[3][3];
-      for (int i = 0; i < 3; ++i) {
-        F[i][0] = x(i, 0) * D[0] + x(i, 1) * D[1] + x(i, 4) * D[4] + x(i, 5) * D[5];
-        F[i][1] = x(i, 2) * D[2] + x(i, 6) * D[6];
-        F[i][2] = x(i, 3) * D[3] + x(i, 7) * D[7];
-      }
-      double E[3];
-      for (int a = 0; a < 3; ++a) {
-        E[a] = 0.5 * (F[0][a] * F[0][a] + F[1][a] * F[1][a] + F[2][a] * F[2][a] - b.c0[a * P + p]);
-      }
-      const double w = b.w[p];
-      const double ltr = lambda * (E[0] + E[1] + E[2]);
-      double S[3];
-      for (int a = 0; a < 3; ++a) S[a] = ltr + 2.0 * m[a] * E[a];
-      if (s.energy) s.U += 0.5 * w * (S[0] * E[0] + S[1] * E[1] + S[2] * E[2]);
-      const double det = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
-                         F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
-                         F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
-      s.min_det = Min(s.min_det, det);
-      if (s.force) {
-        for (int k = 0; k < kShape; ++k) {
-          const double c = w * S[kAxisRow[k]] * D[k];
-          for (int i = 0; i < 3; ++i) s.ft(k, i) += c * F[i][kAxisRow[k]];
-        }
-      }
-      if (!s.tangent) continue;
       Vec24 g;
       for (int k = 0; k < kShape; ++k) {
-        for (int i = 0; i < 3; ++i) g(3 * k + i) = F[i][kAxisRow[k]] * D[k];
+        for (int i = 0; i < 3; ++i) g(3 * k + i) = F[i][kAxisRow[k]](p) * D[k](p);
       }
       // Lambda w g g^T over the whole matrix (Finish reads the lower triangle), then the 2 M_aa
       // terms on the coordinates of each row a: x on nodal vectors 0, 1, 4, 5 (coordinates 0-5
       // and 12-17), y on 2, 6 (6-8, 18-20), z on 3, 7 (9-11, 21-23).
-      s.gram_l.noalias() += (lambda * w) * g * g.transpose();
+      s.gram_l.noalias() += (lambda * w(p)) * g * g.transpose();
       for (int r0 : {0, 12}) {
         for (int c0 : {0, 12}) {
           s.gram_l.template block<6, 6>(r0, c0).noalias() +=
-              (2.0 * m[0] * w) * g.template segment<6>(r0) * g.template segment<6>(c0).transpose();
+              (2.0 * m[0] * w(p)) * g.template segment<6>(r0) * g.template segment<6>(c0).transpose();
           s.gram_l.template block<3, 3>(r0 + 6, c0 + 6).noalias() +=
-              (2.0 * m[1] * w) * g.template segment<3>(r0 + 6) * g.template segment<3>(c0 + 6).transpose();
+              (2.0 * m[1] * w(p)) * g.template segment<3>(r0 + 6) * g.template segment<3>(c0 + 6).transpose();
           s.gram_l.template block<3, 3>(r0 + 9, c0 + 9).noalias() +=
-              (2.0 * m[2] * w) * g.template segment<3>(r0 + 9) * g.template segment<3>(c0 + 9).transpose();
+              (2.0 * m[2] * w(p)) * g.template segment<3>(r0 + 9) * g.template segment<3>(c0 + 9).transpose();
         }
       }
       for (int k = 0; k < kShape; ++k) {
         for (int l = 0; l < kShape; ++l) {
-          if (kAxisRow[l] == kAxisRow[k]) s.geometric(k, l) += w * S[kAxisRow[k]] * D[k] * D[l];
+          if (kAxisRow[l] == kAxisRow[k]) s.geometric(k, l) += sw[kAxisRow[k]](p) * D[k](p) * D[l](p);
         }
       }
     }
