@@ -61,7 +61,7 @@ struct Law {
 // straight_axis: at every axis point d has the sparse form of a straight element along x,
 // dN_k/dX_a = 0 unless a = kAxisRow[k] (N_1, N_2, N_5, N_6 vary along x only, N_3, N_7 along y,
 // N_4, N_8 along z), and the axis law's M is diagonal; the kernel then integrates the axis law
-// point by point in that form. Otherwise through the blocks.
+// in that sparse form (EvaluateStraightAxis). Otherwise through the blocks.
 struct Element {
   const Points<kBlockPoints>* blocks = nullptr;
   int num_blocks = 0;
