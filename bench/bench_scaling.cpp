@@ -10,6 +10,8 @@
 //                  solve
 //   IdaJacobian    one GGL residual and one GGL Jacobian, the work of an IDA Newton iteration
 //                  with a fresh Jacobian
+//   AlphaMatrix    one refactorization and solve of the generalized-alpha iteration matrix, by
+//                  KLU or by the dense-block LU (third argument 0 or 1)
 //   AlphaStep      one generalized-alpha step (default settings, dt = 1 ms), timed as the
 //                  difference of 6-step and 1-step runs over 5
 // "bytes_per_element": heap bytes of model + assembly (+ the solver's KKT values and KLU factors
@@ -29,6 +31,7 @@
 #include "engine/assembly/threads.hpp"
 #include "engine/dynamics/generalized_alpha.hpp"
 #include "engine/dynamics/ggl_residual.hpp"
+#include "engine/linalg/kkt_system.hpp"
 #include "engine/linalg/klu_solver.hpp"
 
 namespace {
@@ -156,6 +159,32 @@ void BM_StaticNewton(benchmark::State& state) {
   s.Report(state, solver_bytes);
 }
 
+void BM_AlphaMatrix(benchmark::State& state) {
+  // The generalized-alpha iteration matrix of a 1 ms step, [M + beta h^2 K, G^T; G, 0], refactored
+  // and solved once, by KLU (solver 0) or by the dense-block LU (solver 1).
+  const Setup s(state);
+  const ancf::Assembly& a = *s.assembly;
+  const int n = a.num_q(), m = a.num_lambda();
+  constexpr double kBetaH2 = 0.25e-6;  // beta h^2 [s^2]
+  const std::size_t before = HeapBytes();
+  ancf::KktSystem kkt(a.qq_pattern(), a.g_pattern(), ancf::RowScaling::kNone,
+                      state.range(2) == 0 ? ancf::Factorization::kKlu : ancf::Factorization::kBlocks);
+  std::vector<double> gvals(static_cast<std::size_t>(a.g_pattern().nnz()));
+  a.AddTangent({}, s.q, s.v, kBetaH2, 0.0, 1.0, kkt.H());
+  a.CalcConstraintJacobian({}, s.q, gvals);
+  kkt.AddConstraintJacobian(gvals);
+  if (!kkt.Factor() || kkt.blocks_used() != (state.range(2) == 1)) state.SkipWithError("factorization failed");
+  const std::size_t solver_bytes = HeapBytes() - before;
+  Eigen::VectorXd rhs(n + m);
+  for (auto _ : state) {
+    if (!kkt.Refactor()) state.SkipWithError("factorization failed");
+    rhs.setOnes();
+    kkt.Solve(rhs);
+    benchmark::DoNotOptimize(rhs.data());
+  }
+  s.Report(state, solver_bytes);
+}
+
 void BM_IdaJacobian(benchmark::State& state) {
   const Setup s(state);
   ancf::GglSystem ggl(*s.assembly);
@@ -200,6 +229,15 @@ void Sizes(benchmark::internal::Benchmark* b) {
   b->ArgNames({"N", "threads"});
 }
 
+// The same with the KKT solver as a third argument: 0 KLU, 1 the dense-block LU.
+template <int kThreads>
+void Solvers(benchmark::internal::Benchmark* b) {
+  for (int n : {16, 64, 256, 1024, 4096, 16384}) {
+    for (int solver : {0, 1}) b->Args({n, kThreads, solver});
+  }
+  b->ArgNames({"N", "threads", "solver"});
+}
+
 // Every one-thread run first: once an OpenMP team has run, later one-thread runs in the same
 // process were measured up to 40 % slower on this machine kind.
 #define ANCF_SCALING_BENCHMARKS(threads)                                              \
@@ -207,6 +245,7 @@ void Sizes(benchmark::internal::Benchmark* b) {
   BENCHMARK(BM_Tangent)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond);        \
   BENCHMARK(BM_TangentKernels)->Apply(Sizes<threads>)->Unit(benchmark::kMicrosecond); \
   BENCHMARK(BM_StaticNewton)->Apply(Sizes<threads>)->Unit(benchmark::kMillisecond);   \
+  BENCHMARK(BM_AlphaMatrix)->Apply(Solvers<threads>)->Unit(benchmark::kMillisecond);  \
   BENCHMARK(BM_IdaJacobian)->Apply(Sizes<threads>)->Unit(benchmark::kMillisecond);    \
   BENCHMARK(BM_AlphaStep)->Apply(Sizes<threads>)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond)
 

@@ -5,8 +5,10 @@ add_library(ancfdae_engine
   base/errors.cpp
   base/names.cpp
   base/stop.cpp
+  base/isa.cpp
   linalg/pattern.cpp
   linalg/klu_solver.cpp
+  linalg/block_lu.cpp
   linalg/kkt_system.cpp
   element/material.cpp
   element/quadrature.cpp
@@ -71,12 +73,16 @@ set(ancfdae_kernel_flags_native ${ancfdae_avx512_warnings})
 # them as in the library's larger units. The copies are pure arithmetic and compile without
 # exceptions, so that Eigen emits no std::bad_alloc code into them (kernel_symbols).
 foreach(isa IN LISTS ancfdae_kernel_isas)
-  add_library(ancfdae_kernel_${isa} OBJECT element/kernel_${isa}.cpp)
-  target_include_directories(ancfdae_kernel_${isa} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_options(ancfdae_kernel_${isa} PRIVATE ${ancfdae_kernel_flags_${isa}} -fno-exceptions
-                         $<$<CXX_COMPILER_ID:GNU>:--param=inline-unit-growth=400>)
-  target_link_libraries(ancfdae_kernel_${isa} PRIVATE Eigen3::Eigen ancfdae_warnings)
-  target_sources(ancfdae_engine PRIVATE $<TARGET_OBJECTS:ancfdae_kernel_${isa}>)
+  # The dense-block LU's numerical part (engine/linalg/block_lu_kernels.hpp), the same way.
+  foreach(copy IN ITEMS element/kernel linalg/block_lu)
+    get_filename_component(name ${copy} NAME)
+    add_library(ancfdae_${name}_${isa} OBJECT ${copy}_${isa}.cpp)
+    target_include_directories(ancfdae_${name}_${isa} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_options(ancfdae_${name}_${isa} PRIVATE ${ancfdae_kernel_flags_${isa}} -fno-exceptions
+                           $<$<CXX_COMPILER_ID:GNU>:--param=inline-unit-growth=400>)
+    target_link_libraries(ancfdae_${name}_${isa} PRIVATE Eigen3::Eigen ancfdae_warnings)
+    target_sources(ancfdae_engine PRIVATE $<TARGET_OBJECTS:ancfdae_${name}_${isa}>)
+  endforeach()
 endforeach()
 set(ancfdae_kernel_isas ${ancfdae_kernel_isas} PARENT_SCOPE)  # for the test kernel_symbols
 set_target_properties(ancfdae_engine PROPERTIES OUTPUT_NAME ancfdae EXPORT_NAME engine)

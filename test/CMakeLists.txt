@@ -14,6 +14,7 @@ add_executable(ancfdae_tests
   assembly/distributed_force_test.cpp
   linalg/klu_solver_test.cpp
   linalg/kkt_system_test.cpp
+  linalg/block_lu_test.cpp
   model/model_test.cpp
   model/time_function_test.cpp
   model/rigid_body_test.cpp
@@ -66,7 +67,7 @@ add_test(NAME include_layers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-la
 # The element kernel's copies per instruction set share no symbol (engine/element/kernel.hpp).
 set(kernel_objects "")
 foreach(isa IN LISTS ancfdae_kernel_isas)
-  list(APPEND kernel_objects $<TARGET_OBJECTS:ancfdae_kernel_${isa}>)
+  list(APPEND kernel_objects $<TARGET_OBJECTS:ancfdae_kernel_${isa}> $<TARGET_OBJECTS:ancfdae_block_lu_${isa}>)
 endforeach()
 add_test(NAME kernel_symbols COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-kernel-symbols.sh ${kernel_objects})
 # The sources follow .clang-format (scripts/check-format.sh); clang-format is one of the Debian

@@ -117,7 +117,7 @@ struct Workspace {
       : n(assembly.num_q()),
         m(assembly.num_lambda()),
         eom(assembly),
-        kkt(assembly.qq_pattern(), assembly.g_pattern(), RowScaling::kNone),
+        kkt(assembly.qq_pattern(), assembly.g_pattern(), RowScaling::kNone, Factorization::kBlocks),
         q_n(n),
         v_n(n),
         qdd_n(n),

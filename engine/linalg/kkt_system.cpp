@@ -9,11 +9,12 @@ enum Block { kH = 0, kG = 1, kGt = 2 };
 
 }  // namespace
 
-KktSystem::KktSystem(const CscPattern& h, const CscPattern& g, RowScaling scaling)
+KktSystem::KktSystem(const CscPattern& h, const CscPattern& g, RowScaling scaling, Factorization factorization)
     : n_(h.rows),
       m_(g.rows),
       scaling_(scaling),
-      system_(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}}) {}
+      system_(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}}),
+      use_blocks_(factorization == Factorization::kBlocks) {}
 
 std::span<double> KktSystem::values() {
   if (values_.empty()) values_.assign(static_cast<std::size_t>(system_.pattern().nnz()), 0.0);
@@ -34,11 +35,30 @@ KluSolver& KktSystem::Klu() {
   return *klu_;
 }
 
-bool KktSystem::Factor() { return Klu().Factor(values()); }
+// The block LU, while it is in use: on its first failure (a pivot it cannot take inside a
+// block, or multiplier growth) the system turns to KLU for good, so that a run does not pay
+// for a failed attempt at every matrix.
+bool KktSystem::TryBlocks() {
+  blocks_ok_ = false;
+  if (!use_blocks_) return false;
+  if (!blocks_) blocks_ = std::make_unique<BlockLu>(system_.pattern(), m_);
+  blocks_ok_ = blocks_->Factor(values());
+  use_blocks_ = blocks_ok_;
+  return blocks_ok_;
+}
 
-bool KktSystem::Refactor() { return Klu().Refactor(values()); }
+bool KktSystem::Factor() { return TryBlocks() || Klu().Factor(values()); }
 
-bool KktSystem::Solve(Eigen::Ref<Eigen::VectorXd> rhs) const { return klu_ && klu_->Solve(rhs); }
+bool KktSystem::Refactor() { return TryBlocks() || Klu().Refactor(values()); }
+
+bool KktSystem::Solve(Eigen::Ref<Eigen::VectorXd> rhs) const {
+  if (blocks_ok_) {
+    if (rhs.size() != n_ + m_) return false;
+    blocks_->Solve(rhs);
+    return true;
+  }
+  return klu_ && klu_->Solve(rhs);
+}
 
 bool KktSystem::SolveScaled(double s, const Eigen::Ref<const Eigen::VectorXd>& r,
                             Eigen::Ref<Eigen::VectorXd> dx) const {

@@ -5,7 +5,9 @@
 // out once in one CSC pattern. Statics (H = K, in KINSOL's matrix), generalized-alpha (H = the
 // scaled iteration matrix), consistent initial conditions (H = M) and modal analysis
 // (H = K - sigma M) fill it; KLU analyses the pattern once, on the first factorization, and
-// refactors after. Values are in pattern() order: the system's own, or a solver's array of
+// refactors after. Generalized-alpha's matrix is factorized by the dense-block LU instead
+// (Factorization::kBlocks, block_lu.hpp), which is four times faster on a beam, with KLU as its
+// fallback. Values are in pattern() order: the system's own, or a solver's array of
 // the same layout.
 #pragma once
 
@@ -15,15 +17,22 @@
 
 #include <Eigen/Core>
 
+#include "engine/linalg/block_lu.hpp"
 #include "engine/linalg/klu_solver.hpp"
 #include "engine/linalg/pattern.hpp"
 
 namespace ancf {
 
+// Which factorization a system uses: KLU always, or the dense-block LU (BlockLu) while it
+// succeeds, with KLU from its first failure on (for a matrix whose coordinate block is near
+// positive definite: the generalized-alpha iteration matrix).
+enum class Factorization { kKlu, kBlocks };
+
 class KktSystem {
  public:
   // h: n x n, g: m x n (both must outlive the system); scaling: KLU's row scaling.
-  KktSystem(const CscPattern& h, const CscPattern& g, RowScaling scaling = RowScaling::kMax);
+  KktSystem(const CscPattern& h, const CscPattern& g, RowScaling scaling = RowScaling::kMax,
+            Factorization factorization = Factorization::kKlu);
   KktSystem(const KktSystem&) = delete;
   KktSystem& operator=(const KktSystem&) = delete;
 
@@ -45,9 +54,12 @@ class KktSystem {
   void AddConstraintJacobian(std::span<const double> g_values) { AddConstraintJacobian(g_values, values()); }
 
   // Factorization of the own values: fresh with partial pivoting, or reusing the last pivot
-  // order (KluSolver::Refactor); false when singular.
+  // order (KluSolver::Refactor); false when singular. With Factorization::kBlocks both try the
+  // block LU first.
   bool Factor();
   bool Refactor();
+  // Whether the last successful factorization is the block LU's.
+  bool blocks_used() const { return blocks_ok_; }
   // rhs <- [x; y] for rhs = [b; c] with the last factorization; false if there is none. Const,
   // but it uses KLU's workspace: a system is solved on one thread at a time.
   bool Solve(Eigen::Ref<Eigen::VectorXd> rhs) const;
@@ -63,8 +75,12 @@ class KktSystem {
   Index n_, m_;
   RowScaling scaling_;
   BlockSystem system_;
-  std::vector<double> values_;      // allocated on first use
-  std::unique_ptr<KluSolver> klu_;  // analysed on the first factorization
+  std::vector<double> values_;       // allocated on first use
+  std::unique_ptr<KluSolver> klu_;   // analysed on the first factorization
+  std::unique_ptr<BlockLu> blocks_;  // kBlocks: analysed on the first factorization
+  bool use_blocks_;                  // kBlocks and the block LU has not failed
+  bool blocks_ok_ = false;           // the last factorization is the block LU's
+  bool TryBlocks();
 };
 
 }  // namespace ancf
