@@ -32,67 +32,6 @@ using NodeVector = Eigen::Matrix<double, kNodeBlock, 1>;
 
 inline Int MinInt(Int a, Int b) { return b < a ? b : a; }
 
-// a (b x b, column-major) <- a^-1 by an LU with partial pivoting; false for a zero or
-// non-finite pivot. work: b * b doubles.
-bool Invert(double* a, Int b, double* work) {
-  int pivot[kMaxBlock];
-  for (Int k = 0; k < b; ++k) {
-    double* col = a + k * b;
-    Int p = k;
-    double big = __builtin_fabs(col[k]);
-    for (Int i = k + 1; i < b; ++i) {
-      if (__builtin_fabs(col[i]) > big) {
-        big = __builtin_fabs(col[i]);
-        p = i;
-      }
-    }
-    if (!(big > 0.0) || !__builtin_isfinite(big)) return false;
-    pivot[k] = static_cast<int>(p);
-    if (p != k) {
-      for (Int j = 0; j < b; ++j) {
-        const double t = a[k + j * b];
-        a[k + j * b] = a[p + j * b];
-        a[p + j * b] = t;
-      }
-    }
-    const double inverse = 1.0 / col[k];
-    for (Int i = k + 1; i < b; ++i) col[i] *= inverse;
-    for (Int j = k + 1; j < b; ++j) {
-      double* cj = a + j * b;
-      const double ukj = cj[k];
-      for (Int i = k + 1; i < b; ++i) cj[i] -= col[i] * ukj;
-    }
-  }
-  // work <- P (the identity with the pivots' row swaps), then L^-1 and U^-1 column by column.
-  for (Int i = 0; i < b * b; ++i) work[i] = 0.0;
-  Int row_of[kMaxBlock];
-  for (Int i = 0; i < b; ++i) row_of[i] = i;
-  for (Int i = 0; i < b; ++i) {
-    const Int t = row_of[i];
-    row_of[i] = row_of[pivot[i]];
-    row_of[pivot[i]] = t;
-  }
-  for (Int i = 0; i < b; ++i) work[i + row_of[i] * b] = 1.0;
-  for (Int j = 0; j < b; ++j) {
-    double* x = work + j * b;
-    for (Int k = 0; k < b; ++k) {
-      const double xk = x[k];
-      for (Int i = k + 1; i < b; ++i) x[i] -= a[i + k * b] * xk;
-    }
-    for (Int k = b - 1; k >= 0; --k) {
-      x[k] /= a[k + k * b];
-      const double xk = x[k];
-      for (Int i = 0; i < k; ++i) x[i] -= a[i + k * b] * xk;
-    }
-  }
-  bool finite = true;
-  for (Int i = 0; i < b * b; ++i) {
-    a[i] = work[i];
-    finite &= __builtin_isfinite(work[i]);
-  }
-  return finite;
-}
-
 // t (rows x cols, leading dimension ldt) += s l (rows x depth, ldl) u (depth x cols, ldu).
 void AddProduct(double s, const double* l, Int ldl, const double* u, Int ldu, double* t, Int ldt, Int rows, Int depth,
                 Int cols) {
@@ -124,69 +63,90 @@ bool Bounded(const Plan& plan, Int k, const double* l, const double* row_scale) 
   return ok;
 }
 
-// Step k for any sizes.
-bool FactorStep(const Plan& plan, Int k, double* data, const double* row_scale) {
-  const Int b = plan.size[k], h = plan.height[k];
-  double work[kMaxBlock * kMaxBlock];
-  double* diag = data + plan.diag[k];
-  if (!Invert(diag, b, work)) return false;
-  if (h == 0) return true;
-  double* lower = data + plan.lower[k];
-  const double* upper = data + plan.upper[k];
-  // L panel <- A_jk D_k^-1, kMaxBlock rows at a time through work.
-  for (Int r0 = 0; r0 < h; r0 += kMaxBlock) {
-    const Int rows = MinInt(kMaxBlock, h - r0);
-    for (Int i = 0; i < rows * b; ++i) work[i] = 0.0;
-    AddProduct(1.0, lower + r0, h, diag, b, work, rows, rows, b, b);
-    for (Int j = 0; j < b; ++j) {
-      for (Int i = 0; i < rows; ++i) lower[r0 + i + j * h] = work[i + j * rows];
-    }
-  }
-  if (!Bounded(plan, k, lower, row_scale)) return false;
-  // Schur updates A_ij -= L_ik A_kj.
-  const Target* target = plan.targets + plan.target_begin[k];
-  for (Int a = plan.struct_begin[k]; a < plan.struct_begin[k + 1]; ++a) {
-    const Int bi = plan.size[plan.later[a]];
-    for (Int c = plan.struct_begin[k]; c < plan.struct_begin[k + 1]; ++c, ++target) {
-      AddProduct(-1.0, lower + plan.offset[a], h, upper + plan.offset[c] * b, b, data + target->offset, target->ld, bi,
-                 b, plan.size[plan.later[c]]);
-    }
-  }
-  return true;
-}
+// Storage of at most kMaxBlock rows and columns on the stack (no allocation).
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBlock, kMaxBlock>;
+using Strided = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+using ConstStrided = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
-// a <- a^-1 for a node block (column-major), by Gauss-Jordan elimination with partial pivoting
-// on its transpose, which is a read row-major: its rows are contiguous, so that the row swaps,
-// scalings and rank-one updates vectorize. False for a zero or non-finite pivot.
-bool InvertNode(double* a) {
-  Eigen::Map<Eigen::Matrix<double, kNodeBlock, kNodeBlock, Eigen::RowMajor>> m(a);
-  int pivot[kNodeBlock];
-  for (int k = 0; k < kNodeBlock; ++k) {
+// a <- a^-1 for a b x b block (column-major, b <= kMaxBlock; kB = b at compile time, or
+// Eigen::Dynamic), by Gauss-Jordan elimination with partial pivoting on its transpose, which is
+// a read row-major: its rows are contiguous, so that the row swaps, scalings and rank-one
+// updates vectorize. False for a zero or non-finite pivot.
+template <int kB>
+bool InvertBlock(double* a, Int b) {
+  constexpr int kMax = kB == Eigen::Dynamic ? static_cast<int>(kMaxBlock) : kB;
+  Eigen::Map<Eigen::Matrix<double, kB, kB, Eigen::RowMajor>> m(a, b, b);
+  int pivot[kMax];
+  for (Int k = 0; k < b; ++k) {
     Eigen::Index p = 0;
-    const double big = m.col(k).tail(kNodeBlock - k).cwiseAbs().maxCoeff(&p);
+    const double big = m.col(k).tail(b - k).cwiseAbs().maxCoeff(&p);
     if (!(big > 0.0) || !__builtin_isfinite(big)) return false;
     p += k;
     pivot[k] = static_cast<int>(p);
     if (p != k) m.row(k).swap(m.row(p));
-    NodeVector c = m.col(k);
+    Eigen::Matrix<double, kB, 1, 0, kMax, 1> c = m.col(k);
     const double inverse = 1.0 / c(k);
     c(k) = 0.0;
     m.col(k).setZero();
     m(k, k) = 1.0;
     m.row(k) *= inverse;
-    const Eigen::Matrix<double, 1, kNodeBlock> row = m.row(k);
+    const Eigen::Matrix<double, 1, kB, Eigen::RowMajor, 1, kMax> row = m.row(k);
     m.noalias() -= c * row;
   }
-  for (int k = kNodeBlock - 1; k >= 0; --k) {
+  for (Int k = b - 1; k >= 0; --k) {
     if (pivot[k] != k) m.col(k).swap(m.col(pivot[k]));
   }
   return m.allFinite();
 }
 
+// Step k for any sizes.
+bool FactorStep(const Plan& plan, Int k, double* data, const double* row_scale) {
+  const Int b = plan.size[k], h = plan.height[k];
+  double* diag = data + plan.diag[k];
+  if (!(b == kNodeBlock ? InvertBlock<kNodeBlock>(diag, b) : InvertBlock<Eigen::Dynamic>(diag, b))) return false;
+  if (h == 0) return true;
+  const Eigen::Map<const Eigen::MatrixXd> inverse(diag, b, b);
+  // L panel <- A_jk D_k^-1, kMaxBlock rows at a time.
+  Eigen::Map<Eigen::MatrixXd> lower(data + plan.lower[k], h, b);
+  for (Int r0 = 0; r0 < h; r0 += kMaxBlock) {
+    const Int rows = MinInt(kMaxBlock, h - r0);
+    const SmallMatrix product = lower.middleRows(r0, rows).lazyProduct(inverse);
+    lower.middleRows(r0, rows) = product;
+  }
+  if (!Bounded(plan, k, lower.data(), row_scale)) return false;
+  // Schur updates A_ij -= L_ik A_kj: one product of the panels when it fits the stack, then its
+  // blocks subtracted from their targets; else block by block.
+  const double* upper = data + plan.upper[k];
+  const Target* target = plan.targets + plan.target_begin[k];
+  const Eigen::Map<const Eigen::MatrixXd> u(upper, b, h);
+  if (h <= kMaxBlock) {
+    const SmallMatrix update = lower.lazyProduct(u);
+    for (Int a = plan.struct_begin[k]; a < plan.struct_begin[k + 1]; ++a) {
+      const Int bi = plan.size[plan.later[a]];
+      for (Int c = plan.struct_begin[k]; c < plan.struct_begin[k + 1]; ++c, ++target) {
+        const Int bj = plan.size[plan.later[c]];
+        Strided(data + target->offset, bi, bj, Eigen::OuterStride<>(target->ld)) -=
+            update.block(plan.offset[a], plan.offset[c], bi, bj);
+      }
+    }
+    return true;
+  }
+  for (Int a = plan.struct_begin[k]; a < plan.struct_begin[k + 1]; ++a) {
+    const Int bi = plan.size[plan.later[a]];
+    const ConstStrided li(lower.data() + plan.offset[a], bi, b, Eigen::OuterStride<>(h));
+    for (Int c = plan.struct_begin[k]; c < plan.struct_begin[k + 1]; ++c, ++target) {
+      const Int bj = plan.size[plan.later[c]];
+      const SmallMatrix update = li.lazyProduct(u.middleCols(plan.offset[c], bj));
+      Strided(data + target->offset, bi, bj, Eigen::OuterStride<>(target->ld)) -= update;
+    }
+  }
+  return true;
+}
+
 // Step k of a node inside a chain: a node block with one later node block, every size fixed.
 bool FactorNodeStep(const Plan& plan, Int k, double* data, const double* row_scale) {
   double* diag = data + plan.diag[k];
-  if (!InvertNode(diag)) return false;
+  if (!InvertBlock<kNodeBlock>(diag, kNodeBlock)) return false;
   const Eigen::Map<const NodeMatrix> inverse(diag);
   Eigen::Map<NodeMatrix> lower(data + plan.lower[k]);
   const NodeMatrix multipliers = lower.lazyProduct(inverse);
