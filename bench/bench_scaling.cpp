@@ -13,7 +13,7 @@
 //   AlphaMatrix    one refactorization and solve of the generalized-alpha iteration matrix, by
 //                  KLU or by the dense-block LU (third argument 0 or 1)
 //   AlphaStep      one generalized-alpha step (default settings, dt = 1 ms), timed as the
-//                  difference of 6-step and 1-step runs over 5
+//                  difference of 21-step and 1-step runs over 20
 // "bytes_per_element": heap bytes of model + assembly (+ the solver's KKT values and KLU factors
 // where it applies) per element, from mallinfo2.
 #include <malloc.h>
@@ -202,24 +202,36 @@ void BM_IdaJacobian(benchmark::State& state) {
 }
 
 void BM_AlphaStep(benchmark::State& state) {
+  // Steps timed per iteration: enough that the machine's noise over a run averages out.
+  constexpr int kSteps = 20;
   const Setup s(state);
   ancf::GeneralizedAlphaSettings settings;
   settings.dt = 1e-3;
-  const auto run = [&](int steps) {
+  ancf::IntegratorStats stats[2];
+  const auto run = [&](int steps, ancf::IntegratorStats& st) {
     ancf::DynamicSettings dyn;
     dyn.t_end = steps * settings.dt;
     dyn.output_dt = dyn.t_end;
     const auto start = std::chrono::steady_clock::now();
     const ancf::Trajectory tr = ancf::IntegrateGeneralizedAlpha(*s.assembly, dyn, settings);
     if (!tr.report.ok()) state.SkipWithError(tr.report.message.c_str());
+    st = tr.stats;
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
+  // A run first, untimed: the process's first run pays for touching fresh memory (88 ms against
+  // 33 ms for a 1-step run at N = 1024), which would be subtracted from the steps.
+  run(1, stats[0]);
   for (auto _ : state) {
-    const double one = run(1);
-    const double six = run(6);
-    state.SetIterationTime(std::max(six - one, 0.0) / 5.0);
+    const double one = run(1, stats[0]);
+    const double many = run(1 + kSteps, stats[1]);
+    state.SetIterationTime(std::max(many - one, 0.0) / kSteps);
   }
   s.Report(state);
+  // The work of the timed steps, to count their kernels: force evaluations and matrices per step.
+  state.counters["residuals_per_step"] =
+      static_cast<double>(stats[1].residual_evaluations - stats[0].residual_evaluations) / kSteps;
+  state.counters["matrices_per_step"] =
+      static_cast<double>(stats[1].jacobian_evaluations - stats[0].jacobian_evaluations) / kSteps;
 }
 
 // N = 16 ... 16384 on a given number of threads.
