@@ -177,6 +177,17 @@ bool Factor(const Plan& plan, double* data, const double* row_scale) {
   return true;
 }
 
+// v -= a u for an m x n block a (leading dimension ld): fixed-size for node blocks.
+void SubtractProduct(const double* a, Int ld, const double* u, double* v, Int m, Int n) {
+  if (m == kNodeBlock && n == kNodeBlock) {
+    Eigen::Map<NodeVector>(v).noalias() -=
+        Eigen::Map<const NodeMatrix, 0, Eigen::OuterStride<>>(a, Eigen::OuterStride<>(ld)) *
+        Eigen::Map<const NodeVector>(u);
+  } else {
+    AddProduct(-1.0, a, ld, u, n, v, 0, m, n, 1);
+  }
+}
+
 void Solve(const Plan& plan, const double* data, double* x) {
   // L w = b: w_j -= L_jk w_k, block column by block column.
   for (Int k = 0; k < plan.steps; ++k) {
@@ -184,7 +195,7 @@ void Solve(const Plan& plan, const double* data, double* x) {
     const double* xk = x + plan.first[k];
     for (Int a = plan.struct_begin[k]; a < plan.struct_begin[k + 1]; ++a) {
       const Int j = plan.later[a];
-      AddProduct(-1.0, data + plan.lower[k] + plan.offset[a], h, xk, b, x + plan.first[j], 0, plan.size[j], b, 1);
+      SubtractProduct(data + plan.lower[k] + plan.offset[a], h, xk, x + plan.first[j], plan.size[j], b);
     }
   }
   // D U x = w, backwards: x_k = D_k^-1 (w_k - sum_j A_kj x_j).
@@ -193,8 +204,7 @@ void Solve(const Plan& plan, const double* data, double* x) {
     double* xk = x + plan.first[k];
     for (Int a = plan.struct_begin[k]; a < plan.struct_begin[k + 1]; ++a) {
       const Int j = plan.later[a];
-      AddProduct(-1.0, data + plan.upper[k] + plan.offset[a] * b, b, x + plan.first[j], plan.size[j], xk, 0, b,
-                 plan.size[j], 1);
+      SubtractProduct(data + plan.upper[k] + plan.offset[a] * b, b, x + plan.first[j], xk, b, plan.size[j]);
     }
     if (b == kNodeBlock) {
       Eigen::Map<NodeVector> v(xk);
