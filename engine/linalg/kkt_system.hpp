@@ -6,7 +6,7 @@
 // scaled iteration matrix), consistent initial conditions (H = M) and modal analysis
 // (H = K - sigma M) fill it; KLU analyses the pattern once, on the first factorization, and
 // refactors after. Generalized-alpha's matrix is factorized by the dense-block LU instead
-// (Factorization::kBlocks, block_lu.hpp), 3.3-3.8 times faster on a beam, with KLU as its
+// (Factorization::kBlocks, block_lu.hpp), 3 to 4 times faster on a beam, with KLU as its
 // fallback. Values are in pattern() order: the system's own, or a solver's array of
 // the same layout.
 #pragma once
