@@ -64,7 +64,8 @@ add_subdirectory(constraints)
 gtest_discover_tests(ancfdae_tests DISCOVERY_TIMEOUT 60)
 # The include graph points down the layers (scripts/check-layers.sh).
 add_test(NAME include_layers COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers.sh)
-# The element kernel's copies per instruction set share no symbol (engine/element/kernel.hpp).
+# The kernels' copies per instruction set (the element kernel, engine/element/kernel.hpp, and the
+# dense-block LU, engine/linalg/block_lu_kernels.hpp) share no symbol.
 set(kernel_objects "")
 foreach(isa IN LISTS ancfdae_kernel_isas)
   list(APPEND kernel_objects $<TARGET_OBJECTS:ancfdae_kernel_${isa}> $<TARGET_OBJECTS:ancfdae_block_lu_${isa}>)

@@ -339,10 +339,11 @@ void EvaluateStraightAxis(const Points<kAxisBlockPoints>* blocks, int num_blocks
       }
       // Lambda w g g^T over the whole matrix (Finish reads the lower triangle), then the 2 M_aa
       // terms on the coordinates of each row a: x on nodal vectors 0, 1, 4, 5 (coordinates 0-5
-      // and 12-17), y on 2, 6 (6-8, 18-20), z on 3, 7 (9-11, 21-23).
+      // and 12-17), y on 2, 6 (6-8, 18-20), z on 3, 7 (9-11, 21-23); of the node pairs only
+      // those Finish reads, (0, 0), (12, 0) and (12, 12).
       s.gram_l.noalias() += (lambda * w(p)) * g * g.transpose();
       for (int r0 : {0, 12}) {
-        for (int c0 : {0, 12}) {
+        for (int c0 = 0; c0 <= r0; c0 += 12) {
           s.gram_l.template block<6, 6>(r0, c0).noalias() +=
               (2.0 * m[0] * w(p)) * g.template segment<6>(r0) * g.template segment<6>(c0).transpose();
           s.gram_l.template block<3, 3>(r0 + 6, c0 + 6).noalias() +=

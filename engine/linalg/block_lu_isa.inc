@@ -150,14 +150,7 @@ bool FactorNodeStep(const Plan& plan, Int k, double* data, const double* row_sca
   const Eigen::Map<const NodeMatrix> inverse(diag);
   Eigen::Map<NodeMatrix> lower(data + plan.lower[k]);
   const NodeMatrix multipliers = lower.lazyProduct(inverse);
-  // The multiplier bound, |l_il| r_l <= bound r_i.
-  const Eigen::Map<const NodeVector> rows(row_scale + plan.first[plan.later[plan.struct_begin[k]]]);
-  const Eigen::Map<const NodeVector> columns(row_scale + plan.first[k]);
-  if (!((multipliers.cwiseAbs() * columns.asDiagonal()).array() <=
-        (plan.max_multiplier * rows).array().replicate<1, kNodeBlock>())
-           .all()) {
-    return false;  // also for a NaN
-  }
+  if (!Bounded(plan, k, multipliers.data(), row_scale)) return false;
   lower = multipliers;
   const Target& target = plan.targets[plan.target_begin[k]];
   Eigen::Map<NodeMatrix, 0, Eigen::OuterStride<>> t(data + target.offset, Eigen::OuterStride<>(target.ld));
