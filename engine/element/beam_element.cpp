@@ -129,6 +129,18 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
       }
     }
   }
+  // And of the whole rule (kernel::Element::straight_blocks).
+  straight_blocks_ = true;
+  for (const PointBlock& b : blocks) {
+    constexpr int P = kernel::kBlockPoints;
+    for (int k = 0; k < 8; ++k) {
+      for (int a = 1; a < 3; ++a) {
+        for (int g = 0; g < b.count; ++g) {
+          if (a != kernel::kAxisRow[k] && b.d[k * 3 * P + a * P + g] != 0.0) straight_blocks_ = false;
+        }
+      }
+    }
+  }
   blocks_ = std::make_shared<const std::vector<PointBlock>>(std::move(blocks));
   axis_blocks_ = std::make_shared<const std::vector<AxisBlock>>(std::move(axis_blocks));
 
@@ -264,6 +276,7 @@ kernel::Element BeamElement::KernelElement() const {
   el.full = &law_full_;
   el.axis = &law_axis_;
   el.straight_axis = straight_axis_;
+  el.straight_blocks = straight_blocks_;
   el.alpha = material_.damping;
   return el;
 }

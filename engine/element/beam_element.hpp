@@ -130,7 +130,8 @@ class BeamElement {
   std::shared_ptr<const std::vector<AxisBlock>> axis_blocks_;  // enhanced: eta = zeta = 0 at each axial point
   // The isotropic law, or the enhanced formulation's D0 (full rule); its Dv (beam axis).
   kernel::Law law_full_, law_axis_;
-  bool straight_axis_ = false;  // kernel::Element::straight_axis
+  bool straight_axis_ = false;    // kernel::Element::straight_axis
+  bool straight_blocks_ = false;  // kernel::Element::straight_blocks
 };
 
 }  // namespace ancf

@@ -239,14 +239,10 @@ void EvaluateBlocks(const Points<P>* blocks, int num_blocks, const Law& law, con
         s.dd_ffx.noalias() += dd.transpose().lazyProduct(ffx);
       }
     } else {
-      // Stacked over a: D_ak D_al and w sum_b M'_ab F_ib F_jb.
-      Eigen::Matrix<double, 3 * P, 36> dd;
+      // Stacked over a: w sum_b M'_ab F_ib F_jb (and with (F, Fd) for the damping's d/de).
       Eigen::Matrix<double, 3 * P, 6> ff;
+      Eigen::Matrix<double, 3 * P, 9> ffx;  // segment a: w sum_b M'_ab F_ib Fd_jb
       for (int a = 0; a < 3; ++a) {
-        for (int k = 0; k < kShape; ++k) {
-          for (int l = k; l < kShape; ++l)
-            dd.col(PairIndex(k, l)).template segment<P>(a * P) = (Dc(a, k) * Dc(a, l)).matrix();
-        }
         const double m0 = law.packed[a][0], m1 = law.packed[a][1], m2 = law.packed[a][2];
         for (int i = 0; i < 3; ++i) {
           for (int j = i; j < 3; ++j) {
@@ -254,12 +250,7 @@ void EvaluateBlocks(const Points<P>* blocks, int num_blocks, const Law& law, con
                 (b.w * (m0 * F[i][0] * F[j][0] + m1 * F[i][1] * F[j][1] + m2 * F[i][2] * F[j][2])).matrix();
           }
         }
-      }
-      s.dd_ff.noalias() += dd.transpose().lazyProduct(ff);
-      if (cross) {
-        Eigen::Matrix<double, 3 * P, 9> ffx;  // segment a: w sum_b M'_ab F_ib Fd_jb
-        for (int a = 0; a < 3; ++a) {
-          const double m0 = law.packed[a][0], m1 = law.packed[a][1], m2 = law.packed[a][2];
+        if (cross) {
           for (int i = 0; i < 3; ++i) {
             for (int j = 0; j < 3; ++j) {
               ffx.col(3 * i + j).template segment<P>(a * P) =
@@ -267,7 +258,41 @@ void EvaluateBlocks(const Points<P>* blocks, int num_blocks, const Law& law, con
             }
           }
         }
-        s.dd_ffx.noalias() += dd.transpose().lazyProduct(ffx);
+      }
+      if (el.straight_blocks) {
+        // Row a = 0 for all 36 pairs; rows 1 and 2 only for the pairs of the shape functions
+        // with D_ak != 0 there (kAxisRow[k] = a: 2, 6 and 3, 7), 3 pairs each.
+        Eigen::Matrix<double, P, 36> dd0;
+        for (int k = 0; k < kShape; ++k) {
+          for (int l = k; l < kShape; ++l) dd0.col(PairIndex(k, l)) = (Dc(0, k) * Dc(0, l)).matrix();
+        }
+        constexpr int kRowPairs[2][3][2] = {{{2, 2}, {2, 6}, {6, 6}}, {{3, 3}, {3, 7}, {7, 7}}};
+        Eigen::Matrix<double, P, 3> dd12[2];
+        for (int a = 1; a < 3; ++a) {
+          for (int q = 0; q < 3; ++q) {
+            dd12[a - 1].col(q) = (Dc(a, kRowPairs[a - 1][q][0]) * Dc(a, kRowPairs[a - 1][q][1])).matrix();
+          }
+        }
+        const auto add = [&](const auto& f, auto& sum) {
+          sum.noalias() += dd0.transpose().lazyProduct(f.template topRows<P>());
+          for (int a = 1; a < 3; ++a) {
+            const auto rows = dd12[a - 1].transpose().lazyProduct(f.template middleRows<P>(a * P)).eval();
+            for (int q = 0; q < 3; ++q)
+              sum.row(PairIndex(kRowPairs[a - 1][q][0], kRowPairs[a - 1][q][1])) += rows.row(q);
+          }
+        };
+        add(ff, s.dd_ff);
+        if (cross) add(ffx, s.dd_ffx);
+      } else {
+        Eigen::Matrix<double, 3 * P, 36> dd;  // stacked over a: D_ak D_al
+        for (int a = 0; a < 3; ++a) {
+          for (int k = 0; k < kShape; ++k) {
+            for (int l = k; l < kShape; ++l)
+              dd.col(PairIndex(k, l)).template segment<P>(a * P) = (Dc(a, k) * Dc(a, l)).matrix();
+          }
+        }
+        s.dd_ff.noalias() += dd.transpose().lazyProduct(ff);
+        if (cross) s.dd_ffx.noalias() += dd.transpose().lazyProduct(ffx);
       }
     }
     Eigen::Matrix<double, 3 * P, 8> sd;  // segment c of column k: sum_a w S_ca D_ak
@@ -285,20 +310,28 @@ void EvaluateBlocks(const Points<P>* blocks, int num_blocks, const Law& law, con
 // (Element::straight_axis): column k of D has one nonzero, D_k in row a(k) = kAxisRow[k]. Then
 // F_ia = sum over the k of row a of x_ik D_k, S is diagonal (S_aa = Lambda tr E + 2 M_aa E_aa),
 // and with g(3k + i) = F_i,a(k) D_k the tangent terms of EvaluateBlocks reduce to
-//   Lambda sum w g g^T + sum_a 2 M_aa w (g g^T where a(k) = a(l) = a)        (into gram_l)
+//   sum w (Lambda + 2 M_aa [a(k) = a(l) = a]) g_3k+i g_3l+j                   (into gram_l)
 //   geometric(k, l) = sum w S_a D_k D_l where a(k) = a(l) = a,
 // and f(3k + i) = w S_a(k) F_i,a(k) D_k: a few hundred operations a point instead of the full
 // 3 x 8 products of a block. Elastic only (the damped law goes through the blocks).
-void EvaluateStraightAxis(const Points<kAxisBlockPoints>* blocks, int num_blocks, const Law& law, const Request& r,
-                          Sums& s) {
-  // The block's points side by side (arrays of P): F, E, S and the force, then the tangent
-  // point by point.
+// Not inlined: inlined into EvaluateLaws, g++ 12 made the enhanced force + tangent 5 % slower.
+__attribute__((noinline)) void EvaluateStraightAxis(const Points<kAxisBlockPoints>* blocks, int num_blocks,
+                                                    const Law& law, const Request& r, Sums& s) {
+  // The block's points side by side (arrays of P): F, E, S, the force and the Gram factor.
   constexpr int P = kAxisBlockPoints;
   using BlockArray = Eigen::Array<double, P, 1>;
-  using Vec24 = Eigen::Matrix<double, 24, 1>;
   const Eigen::Map<const Eigen::Matrix<double, 3, 8>> x(r.e);
   const double lambda = law.lambda;
   const double m[3] = {law.m[0][0], law.m[1][1], law.m[2][2]};
+  // The coefficient of g g^T within a pair of nodes (both nodes' shape functions have the rows
+  // kAxisRow[0..3]): Lambda, plus 2 M_aa where both coordinates belong to row a.
+  Eigen::Matrix<double, 12, 12> coefficient;
+  for (int l = 0; l < 4; ++l) {
+    for (int k = 0; k < 4; ++k) {
+      const double c = lambda + (kAxisRow[k] == kAxisRow[l] ? 2.0 * m[kAxisRow[k]] : 0.0);
+      coefficient.template block<3, 3>(3 * k, 3 * l).setConstant(c);
+    }
+  }
   for (int block = 0; block < num_blocks; ++block) {
     const Points<P>& b = blocks[block];
     BlockArray D[8];  // the one nonzero of column k, row kAxisRow[k], at the points
@@ -332,30 +365,25 @@ void EvaluateStraightAxis(const Points<kAxisBlockPoints>* blocks, int num_blocks
       }
     }
     if (!s.tangent) continue;
-    for (int p = 0; p < b.count; ++p) {
-      Vec24 g;
-      for (int k = 0; k < kShape; ++k) {
-        for (int i = 0; i < 3; ++i) g(3 * k + i) = F[i][kAxisRow[k]](p) * D[k](p);
+    // Gram factor sqrt(w) g at the points (padding has w = 0), and its products for the node
+    // pairs Finish reads: (0, 0), (12, 0), (12, 12).
+    // (Stored transposed, so that the products run along contiguous columns.)
+    const BlockArray sqrt_w = w.sqrt();
+    Eigen::Matrix<double, 24, P> gt;
+    for (int k = 0; k < kShape; ++k) {
+      for (int i = 0; i < 3; ++i) gt.row(3 * k + i) = (sqrt_w * F[i][kAxisRow[k]] * D[k]).matrix().transpose();
+    }
+    for (int r0 : {0, 12}) {
+      for (int c0 = 0; c0 <= r0; c0 += 12) {
+        Eigen::Matrix<double, 12, 12> gg;
+        gg.noalias() = gt.template middleRows<12>(r0).lazyProduct(gt.template middleRows<12>(c0).transpose());
+        s.gram_l.template block<12, 12>(r0, c0) += coefficient.cwiseProduct(gg);
       }
-      // Lambda w g g^T over the whole matrix (Finish reads the lower triangle), then the 2 M_aa
-      // terms on the coordinates of each row a: x on nodal vectors 0, 1, 4, 5 (coordinates 0-5
-      // and 12-17), y on 2, 6 (6-8, 18-20), z on 3, 7 (9-11, 21-23); of the node pairs only
-      // those Finish reads, (0, 0), (12, 0) and (12, 12).
-      s.gram_l.noalias() += (lambda * w(p)) * g * g.transpose();
-      for (int r0 : {0, 12}) {
-        for (int c0 = 0; c0 <= r0; c0 += 12) {
-          s.gram_l.template block<6, 6>(r0, c0).noalias() +=
-              (2.0 * m[0] * w(p)) * g.template segment<6>(r0) * g.template segment<6>(c0).transpose();
-          s.gram_l.template block<3, 3>(r0 + 6, c0 + 6).noalias() +=
-              (2.0 * m[1] * w(p)) * g.template segment<3>(r0 + 6) * g.template segment<3>(c0 + 6).transpose();
-          s.gram_l.template block<3, 3>(r0 + 9, c0 + 9).noalias() +=
-              (2.0 * m[2] * w(p)) * g.template segment<3>(r0 + 9) * g.template segment<3>(c0 + 9).transpose();
-        }
-      }
-      for (int k = 0; k < kShape; ++k) {
-        for (int l = 0; l < kShape; ++l) {
-          if (kAxisRow[l] == kAxisRow[k]) s.geometric(k, l) += sw[kAxisRow[k]](p) * D[k](p) * D[l](p);
-        }
+    }
+    for (int k = 0; k < kShape; ++k) {
+      const BlockArray swd = sw[kAxisRow[k]] * D[k];
+      for (int l = 0; l < kShape; ++l) {
+        if (kAxisRow[l] == kAxisRow[k]) s.geometric(k, l) += (swd * D[l]).sum();
       }
     }
   }

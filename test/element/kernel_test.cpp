@@ -103,35 +103,45 @@ TEST(ElementKernel, EveryCopyThisCpuRunsAgreesWithTheBaselineAndRepeatsItself) {
   EXPECT_GE(compared, static_cast<int>(Elements().size()));
 }
 
-// The enhanced formulation's axis law on a straight element is integrated point by point in the
-// sparse form of its gradients (kernel::Element::straight_axis): the same sums as through the
-// blocks, to the round-off of a different order, for every taper and rule. A rotated element
-// has dense gradients in the global frame and keeps the blocks.
-TEST(ElementKernel, TheStraightAxisFormAgreesWithTheBlocks) {
+// A straight element's gradients have exact zeros the kernel skips: on the beam axis
+// (kernel::Element::straight_axis, the axis law point by point, elastic) and at every point of
+// the rule (straight_blocks, D0's packed term, also damped). Each sparse form gives the same
+// sums as the dense blocks, to the round-off of a different order, for every taper and rule,
+// damped or not. A rotated element has dense gradients in the global frame and keeps the blocks.
+TEST(ElementKernel, TheStraightFormsAgreeWithTheBlocks) {
   std::mt19937 rng(11);
   const Material steel{2.1e11, 0.3, 7850.0, 0.0};
   int straight = 0;
   for (const BeamElement& el : Elements()) {
-    if (el.formulation() != Formulation::kEnhanced || el.material().damping > 0.0) continue;
-    kernel::Element sparse = el.KernelElement();
+    if (el.formulation() != Formulation::kEnhanced) continue;
+    const kernel::Element sparse = el.KernelElement();
     ASSERT_TRUE(sparse.straight_axis) << ToString(el.taper());
-    kernel::Element blocks = sparse;
-    blocks.straight_axis = false;
+    ASSERT_TRUE(sparse.straight_blocks) << ToString(el.taper());
     const Vec24 e = test::Perturbed(el.reference(), 0.02, rng);
-    const Vec24 v = Vec24::Zero();
-    const Outputs a = Evaluate(kernel::ActiveKernel(), sparse, e, v);
-    const Outputs b = Evaluate(kernel::ActiveKernel(), blocks, e, v);
-    EXPECT_LE(MaxAbs(a.f - b.f), kIsaAgreement * MaxAbs(b.f)) << ToString(el.taper());
-    EXPECT_LE(MaxAbs(a.H - b.H), kIsaAgreement * MaxAbs(b.H)) << ToString(el.taper());
-    EXPECT_LE(std::abs(a.U - b.U), kIsaAgreement * std::abs(b.U)) << ToString(el.taper());
-    EXPECT_LE(std::abs(a.min_det - b.min_det), kIsaAgreement * std::abs(b.min_det)) << ToString(el.taper());
+    const Vec24 v = test::Perturbed(Vec24::Zero(), 0.5, rng);
+    for (const bool axis : {false, true}) {
+      for (const bool blocks : {false, true}) {
+        if (!axis && !blocks) continue;
+        kernel::Element dense = sparse;
+        if (axis) dense.straight_axis = false;
+        if (blocks) dense.straight_blocks = false;
+        const Outputs a = Evaluate(kernel::ActiveKernel(), sparse, e, v);
+        const Outputs b = Evaluate(kernel::ActiveKernel(), dense, e, v);
+        const std::string what = std::string(ToString(el.taper())) + (axis ? " axis" : "") + (blocks ? " blocks" : "");
+        EXPECT_LE(MaxAbs(a.f - b.f), kIsaAgreement * MaxAbs(b.f)) << what;
+        EXPECT_LE(MaxAbs(a.H - b.H), kIsaAgreement * MaxAbs(b.H)) << what;
+        EXPECT_LE(std::abs(a.U - b.U), kIsaAgreement * std::abs(b.U)) << what;
+        EXPECT_LE(std::abs(a.min_det - b.min_det), kIsaAgreement * std::abs(b.min_det)) << what;
+      }
+    }
     ++straight;
   }
-  EXPECT_EQ(straight, 4);
+  EXPECT_EQ(straight, 8);  // 3 tapers and the 5 x 3 x 2 rule, elastic and damped
   const Mat3 rotated = Eigen::AngleAxisd(0.3, Vec3(1.0, 2.0, 3.0).normalized()).toRotationMatrix();
   const BeamElement tilted(test::StraightReference(0.5, Vec3::Zero(), rotated), test::PaperSection(), steel, Taper::kI,
                            Quadrature{}, Formulation::kEnhanced);
   EXPECT_FALSE(tilted.KernelElement().straight_axis);
+  EXPECT_FALSE(tilted.KernelElement().straight_blocks);
 }
 
 TEST(ElementKernel, TheActiveCopyIsTheBestThisCpuRuns) {
