@@ -87,18 +87,30 @@ ModeKind Kind(const EnergySplit& s) {
 // symmetric section agree to round-off (2e-10 on the clamped-clamped square beam), distinct
 // modes of the models here by far more than this.
 constexpr double kDegenerateGap = 1e-8;
+// The dense solver's eigenvalues carry an absolute error of order eps lambda_max, which splits a
+// slender beam's pairs by more than that gap (up to 1.5e-7 relative on the square beams of the
+// tests): within kDenseResolution eps lambda_max its modes are one eigenspace too [-]. Measured
+// on the modal tests and examples: pairs split by at most 0.8 eps lambda_max, distinct elastic
+// modes lie at least 1.5e8 eps lambda_max apart.
+constexpr double kDenseResolution = 10.0;
+// Whether omega^2 values a and b [rad^2/s^2] are one eigenspace, `floor` the solver's absolute
+// resolution.
+bool Degenerate(double a, double b, double floor) {
+  return std::abs(a - b) <= std::max(kDegenerateGap * std::abs(b), floor);
+}
 
 // The solver returns an eigenspace of several modes in a basis that round-off picks, so their
 // splits and kinds would change with the order of a sum. Each cluster is rotated, in M, to the
 // basis that diagonalizes its bending-y energy, by decreasing share (a square section's pair:
 // one pure bending-y mode, one pure bending-z), each vector signed so that its largest entry
-// is positive.
+// is positive. So that the last requested mode's cluster is whole, the solvers return the rest
+// of it (dense: all of it; sparse: one mode more, a pair's partner), dropped after the rotation.
 void AlignDegenerateModes(const Model& model, const Eigen::Map<const SparseMatrix>& M, const Eigen::VectorXd& w2,
-                          Eigen::MatrixXd& vectors) {
+                          double floor, Eigen::MatrixXd& vectors) {
   const int count = static_cast<int>(w2.size());
   for (int first = 0; first < count;) {
     int last = first + 1;
-    while (last < count && std::abs(w2(last) - w2(first)) <= kDegenerateGap * std::abs(w2(first))) ++last;
+    while (last < count && Degenerate(w2(last), w2(first), floor)) ++last;
     const int c = last - first;
     if (c > 1) {
       Eigen::MatrixXd phi = vectors.middleCols(first, c);
@@ -240,6 +252,7 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
   Eigen::MatrixXd vectors;      // full coordinates
   double largest = 0.0;         // scale of the reduced spectrum for the rigid test
   long null_dimension = n;
+  double resolution = 0.0;  // absolute resolution of the eigenvalues [rad^2/s^2] beyond kDegenerateGap
   if (dense) {
     // K, the null-space basis T, the reduced pencil and its eigenvectors: about six n x n.
     RequireDenseFits("solver", n, 6, "the modal problem",
@@ -269,7 +282,13 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
       return result;
     }
     largest = eig.eigenvalues().cwiseAbs().maxCoeff();
-    const int count = std::min<int>(settings.modes, static_cast<int>(eig.eigenvalues().size()));
+    // The requested modes and the rest of the last one's eigenspace (AlignDegenerateModes).
+    const int available = static_cast<int>(eig.eigenvalues().size());
+    int count = std::min(settings.modes, available);
+    resolution = kDenseResolution * std::numeric_limits<double>::epsilon() * largest;
+    while (count < available && Degenerate(eig.eigenvalues()(count), eig.eigenvalues()(count - 1), resolution)) {
+      ++count;
+    }
     eigenvalues = eig.eigenvalues().head(count);
     vectors = T * eig.eigenvectors().leftCols(count);
   } else {
@@ -281,7 +300,9 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     try {
       ConstrainedShiftInvert op(assembly, k, g);
       MassProduct bop(assembly);
-      const int nev = std::min(settings.modes, n - m - 1);
+      // One mode more than requested where there is room: the partner of a last mode that is
+      // one of a pair (AlignDegenerateModes).
+      const int nev = std::min(settings.modes + 1, n - m - 1);
       const int ncv = std::min(n - m, std::max(3 * nev + 1, 30));
       Spectra::SymGEigsShiftSolver<ConstrainedShiftInvert, MassProduct, Spectra::GEigsMode::ShiftInvert> solver(
           op, bop, nev, ncv, settings.shift);
@@ -296,7 +317,7 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
                      Spectra::SortRule::SmallestAlge);
       if (solver.info() != Spectra::CompInfo::Successful) {
         result.report.message = "shift-invert Lanczos did not converge in " + std::to_string(settings.max_iterations) +
-                                " iterations (" + std::to_string(nev) + " modes requested)";
+                                " iterations (" + std::to_string(settings.modes) + " modes requested)";
         result.report.status = SolveReport::Status::kNoConvergence;
         result.report.flag = "SPECTRA_NOT_CONVERGING";
         return result;
@@ -316,7 +337,11 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
       return result;
     }
   }
-  AlignDegenerateModes(assembly.model(), M, eigenvalues, vectors);
+  AlignDegenerateModes(assembly.model(), M, eigenvalues, resolution, vectors);
+  if (eigenvalues.size() > settings.modes) {
+    eigenvalues.conservativeResize(settings.modes);
+    vectors.conservativeResize(Eigen::NoChange, settings.modes);
+  }
   for (int i = 0; i < eigenvalues.size(); ++i) {
     Mode mode;
     mode.index = i + 1;

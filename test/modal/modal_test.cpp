@@ -214,6 +214,27 @@ TEST(ModalSolvers, DenseAndSparseAgreeOnA64ElementBeam) {
       << ToString(free.modes[6].kind);
 }
 
+// A count that ends inside a pair (1 or 3 modes of the square beam) still reports the last mode
+// as one pure bending mode of the pair: the solvers compute its partner, the pair is rotated to
+// pure bending-y and bending-z, and the partner is dropped. Without the partner the last mode
+// would be whatever combination round-off picked (measured: 0.81 / 0.19, or 0.85 / 0.15 with
+// another summation order, on the prestressed clamped-clamped example).
+TEST(ModalSolvers, ACountEndingInsideAPairReportsAPureMode) {
+  // Shares of the other direction are round-off (1e-22 measured); 1e-9 is far from any mix.
+  constexpr double kPure = 1e-9;
+  const Model model = UniformBeam(64, "simply");
+  for (const ModalSettings::Solver solver : {ModalSettings::Solver::kDense, ModalSettings::Solver::kSparse}) {
+    for (const int count : {1, 3}) {
+      const ModalResult r = Modes(model, count, solver);
+      ASSERT_TRUE(r.report.ok()) << r.report.message;
+      ASSERT_EQ(r.modes.size(), static_cast<size_t>(count));
+      const EnergySplit& last = r.modes.back().energy_split;
+      EXPECT_GE(std::max(last.bending_y, last.bending_z), 1.0 - kPure) << count;
+      EXPECT_EQ(r.modes.back().kind, ModeKind::kBendingY) << count;  // the pair's first is bending-y
+    }
+  }
+}
+
 // Euler's load pi^2 E I / L^2 of the uniform beam (L = 1 m) [N].
 const double kEulerLoad = std::numbers::pi * std::numbers::pi * kE * std::pow(kSide, 4) / 12.0;
 
