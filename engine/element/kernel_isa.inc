@@ -314,78 +314,86 @@ void EvaluateBlocks(const Points<P>* blocks, int num_blocks, const Law& law, con
 //   geometric(k, l) = sum w S_a D_k D_l where a(k) = a(l) = a,
 // and f(3k + i) = w S_a(k) F_i,a(k) D_k: a few hundred operations a point instead of the full
 // 3 x 8 products of a block. Elastic only (the damped law goes through the blocks).
-// Not inlined: inlined into EvaluateLaws, g++ 12 made the enhanced force + tangent 5 % slower.
-__attribute__((noinline)) void EvaluateStraightAxis(const Points<kAxisBlockPoints>* blocks, int num_blocks,
-                                                    const Law& law, const Request& r, Sums& s) {
-  // The block's points side by side (arrays of P): F, E, S, the force and the Gram factor.
-  constexpr int P = kAxisBlockPoints;
-  using BlockArray = Eigen::Array<double, P, 1>;
-  const Eigen::Map<const Eigen::Matrix<double, 3, 8>> x(r.e);
-  const double lambda = law.lambda;
-  const double m[3] = {law.m[0][0], law.m[1][1], law.m[2][2]};
+constexpr int kAxisP = kAxisBlockPoints;
+using AxisArray = Eigen::Array<double, kAxisP, 1>;
+
+// The tangent terms of one block of axis points, from its D, F, w and w S. Not inlined: inlined
+// into EvaluateLaws, g++ 12 made the enhanced force + tangent 5 % slower.
+__attribute__((noinline)) void AddStraightAxisTangent(const Law& law, const AxisArray (&D)[8],
+                                                      const AxisArray (&F)[3][3], const AxisArray& w,
+                                                      const AxisArray (&sw)[3], Sums& s) {
   // The coefficient of g g^T within a pair of nodes (both nodes' shape functions have the rows
   // kAxisRow[0..3]): Lambda, plus 2 M_aa where both coordinates belong to row a.
   Eigen::Matrix<double, 12, 12> coefficient;
   for (int l = 0; l < 4; ++l) {
     for (int k = 0; k < 4; ++k) {
-      const double c = lambda + (kAxisRow[k] == kAxisRow[l] ? 2.0 * m[kAxisRow[k]] : 0.0);
-      coefficient.template block<3, 3>(3 * k, 3 * l).setConstant(c);
+      const int a = kAxisRow[k];
+      coefficient.template block<3, 3>(3 * k, 3 * l)
+          .setConstant(law.lambda + (a == kAxisRow[l] ? 2.0 * law.m[a][a] : 0.0));
     }
   }
+  // Gram factor sqrt(w) g at the points (padding has w = 0), stored transposed so that the
+  // products run along contiguous columns, and its products for the node pairs Finish reads:
+  // (0, 0), (12, 0), (12, 12).
+  const AxisArray sqrt_w = w.sqrt();
+  Eigen::Matrix<double, 24, kAxisP> gt;
+  for (int k = 0; k < kShape; ++k) {
+    for (int i = 0; i < 3; ++i) gt.row(3 * k + i) = (sqrt_w * F[i][kAxisRow[k]] * D[k]).matrix().transpose();
+  }
+  for (int r0 : {0, 12}) {
+    for (int c0 = 0; c0 <= r0; c0 += 12) {
+      Eigen::Matrix<double, 12, 12> gg;
+      gg.noalias() = gt.template middleRows<12>(r0).lazyProduct(gt.template middleRows<12>(c0).transpose());
+      s.gram_l.template block<12, 12>(r0, c0) += coefficient.cwiseProduct(gg);
+    }
+  }
+  for (int k = 0; k < kShape; ++k) {
+    const AxisArray swd = sw[kAxisRow[k]] * D[k];
+    for (int l = 0; l < kShape; ++l) {
+      if (kAxisRow[l] == kAxisRow[k]) s.geometric(k, l) += (swd * D[l]).sum();
+    }
+  }
+}
+
+void EvaluateStraightAxis(const Points<kAxisBlockPoints>* blocks, int num_blocks, const Law& law, const Request& r,
+                          Sums& s) {
+  // The block's points side by side (arrays of P): F, E, S, the force and the tangent terms.
+  const Eigen::Map<const Eigen::Matrix<double, 3, 8>> x(r.e);
+  const double lambda = law.lambda;
+  const double m[3] = {law.m[0][0], law.m[1][1], law.m[2][2]};
   for (int block = 0; block < num_blocks; ++block) {
-    const Points<P>& b = blocks[block];
-    BlockArray D[8];  // the one nonzero of column k, row kAxisRow[k], at the points
-    for (int k = 0; k < kShape; ++k) D[k] = Eigen::Map<const BlockArray>(b.d + k * 3 * P + kAxisRow[k] * P);
-    BlockArray F[3][3];
+    const Points<kAxisP>& b = blocks[block];
+    AxisArray D[8];  // the one nonzero of column k, row kAxisRow[k], at the points
+    for (int k = 0; k < kShape; ++k) D[k] = Eigen::Map<const AxisArray>(b.d + k * 3 * kAxisP + kAxisRow[k] * kAxisP);
+    AxisArray F[3][3];
     for (int i = 0; i < 3; ++i) {
       F[i][0] = x(i, 0) * D[0] + x(i, 1) * D[1] + x(i, 4) * D[4] + x(i, 5) * D[5];
       F[i][1] = x(i, 2) * D[2] + x(i, 6) * D[6];
       F[i][2] = x(i, 3) * D[3] + x(i, 7) * D[7];
     }
-    const Eigen::Map<const BlockArray> w(b.w);
-    BlockArray E[3], S[3], sw[3];
+    const Eigen::Map<const AxisArray> w(b.w);
+    AxisArray E[3], S[3], sw[3];
     for (int a = 0; a < 3; ++a) {
-      E[a] = 0.5 *
-             (F[0][a] * F[0][a] + F[1][a] * F[1][a] + F[2][a] * F[2][a] - Eigen::Map<const BlockArray>(b.c0 + a * P));
+      E[a] = 0.5 * (F[0][a] * F[0][a] + F[1][a] * F[1][a] + F[2][a] * F[2][a] -
+                    Eigen::Map<const AxisArray>(b.c0 + a * kAxisP));
     }
-    const BlockArray ltr = lambda * (E[0] + E[1] + E[2]);
+    const AxisArray ltr = lambda * (E[0] + E[1] + E[2]);
     for (int a = 0; a < 3; ++a) {
       S[a] = ltr + (2.0 * m[a]) * E[a];
       sw[a] = w * S[a];
     }
     if (s.energy) s.U += 0.5 * (sw[0] * E[0] + sw[1] * E[1] + sw[2] * E[2]).sum();
-    const BlockArray det = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
-                           F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
-                           F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
+    const AxisArray det = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
+                          F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
+                          F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
     s.min_det = Min(s.min_det, det.head(b.count).minCoeff());
     if (s.force) {
       for (int k = 0; k < kShape; ++k) {
-        const BlockArray c = sw[kAxisRow[k]] * D[k];
+        const AxisArray c = sw[kAxisRow[k]] * D[k];
         for (int i = 0; i < 3; ++i) s.ft(k, i) += (c * F[i][kAxisRow[k]]).sum();
       }
     }
-    if (!s.tangent) continue;
-    // Gram factor sqrt(w) g at the points (padding has w = 0), and its products for the node
-    // pairs Finish reads: (0, 0), (12, 0), (12, 12).
-    // (Stored transposed, so that the products run along contiguous columns.)
-    const BlockArray sqrt_w = w.sqrt();
-    Eigen::Matrix<double, 24, P> gt;
-    for (int k = 0; k < kShape; ++k) {
-      for (int i = 0; i < 3; ++i) gt.row(3 * k + i) = (sqrt_w * F[i][kAxisRow[k]] * D[k]).matrix().transpose();
-    }
-    for (int r0 : {0, 12}) {
-      for (int c0 = 0; c0 <= r0; c0 += 12) {
-        Eigen::Matrix<double, 12, 12> gg;
-        gg.noalias() = gt.template middleRows<12>(r0).lazyProduct(gt.template middleRows<12>(c0).transpose());
-        s.gram_l.template block<12, 12>(r0, c0) += coefficient.cwiseProduct(gg);
-      }
-    }
-    for (int k = 0; k < kShape; ++k) {
-      const BlockArray swd = sw[kAxisRow[k]] * D[k];
-      for (int l = 0; l < kShape; ++l) {
-        if (kAxisRow[l] == kAxisRow[k]) s.geometric(k, l) += (swd * D[l]).sum();
-      }
-    }
+    if (s.tangent) AddStraightAxisTangent(law, D, F, w, sw, s);
   }
 }
 
