@@ -104,7 +104,8 @@ bool Degenerate(double a, double b, double floor) {
 // basis that diagonalizes its bending-y energy, by decreasing share (a square section's pair:
 // one pure bending-y mode, one pure bending-z), each vector signed so that its largest entry
 // is positive. So that the last requested mode's cluster is whole, the solvers return the rest
-// of it (dense: all of it; sparse: one mode more, a pair's partner), dropped after the rotation.
+// of it (dense: all of it; sparse: one mode more, a pair's partner), dropped after the rotation
+// (sparse: the one farthest from the shift, at either end).
 void AlignDegenerateModes(const Model& model, const Eigen::Map<const SparseMatrix>& M, const Eigen::VectorXd& w2,
                           double floor, Eigen::MatrixXd& vectors) {
   const int count = static_cast<int>(w2.size());
@@ -338,9 +339,19 @@ ModalResult ComputeModes(const Assembly& assembly, const Eigen::VectorXd& q, con
     }
   }
   AlignDegenerateModes(assembly.model(), M, eigenvalues, resolution, vectors);
-  if (eigenvalues.size() > settings.modes) {
-    eigenvalues.conservativeResize(settings.modes);
-    vectors.conservativeResize(Eigen::NoChange, settings.modes);
+  // Drop the extra modes: the highest (dense), or the one farthest from the shift (sparse: the
+  // modes + 1 nearest it, ascending, so the lowest when they straddle it).
+  while (eigenvalues.size() > settings.modes) {
+    const Eigen::Index last = eigenvalues.size() - 1;
+    const bool first =
+        !dense && std::abs(eigenvalues(0) - settings.shift) > std::abs(eigenvalues(last) - settings.shift);
+    if (first) {
+      eigenvalues = eigenvalues.tail(last).eval();
+      vectors = vectors.rightCols(last).eval();
+    } else {
+      eigenvalues.conservativeResize(last);
+      vectors.conservativeResize(Eigen::NoChange, last);
+    }
   }
   for (int i = 0; i < eigenvalues.size(); ++i) {
     Mode mode;

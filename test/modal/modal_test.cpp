@@ -235,6 +235,30 @@ TEST(ModalSolvers, ACountEndingInsideAPairReportsAPureMode) {
   }
 }
 
+// With a shift inside the spectrum the sparse solver's extra mode may lie below the requested
+// ones: the mode dropped is the one farthest from the shift, so the result is still the modes
+// nearest it. Shift 1 % above the third bending pair: the pair itself, both modes.
+TEST(ModalSolvers, AShiftInsideTheSpectrumGivesTheModesNearestIt) {
+  const Model model = UniformBeam(64, "simply");
+  const ModalResult dense = Modes(model, 10, ModalSettings::Solver::kDense);
+  ASSERT_TRUE(dense.report.ok()) << dense.report.message;
+  const double w2 = std::pow(dense.modes[4].omega_rad_s, 2);
+  ASSERT_NEAR(dense.modes[5].omega_rad_s / dense.modes[4].omega_rad_s, 1.0, 1e-7);  // a pair
+  const Assembly assembly(model);
+  ModalSettings settings;
+  settings.modes = 2;
+  settings.solver = ModalSettings::Solver::kSparse;
+  settings.shift = 1.01 * w2;
+  const ModalResult r =
+      ComputeModes(assembly, model.reference(), Eigen::VectorXd::Zero(assembly.num_lambda()), settings);
+  ASSERT_TRUE(r.report.ok()) << r.report.message;
+  ASSERT_EQ(r.modes.size(), 2u);
+  // The dense solver's error on this beam: 1e-8 from the second pair on (see above).
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(r.modes[i].omega_rad_s / dense.modes[4].omega_rad_s, 1.0, 1e-8) << i;
+  EXPECT_EQ(r.modes[0].kind, ModeKind::kBendingY);
+  EXPECT_EQ(r.modes[1].kind, ModeKind::kBendingZ);
+}
+
 // Euler's load pi^2 E I / L^2 of the uniform beam (L = 1 m) [N].
 const double kEulerLoad = std::numbers::pi * std::numbers::pi * kE * std::pow(kSide, 4) / 12.0;
 
