@@ -129,18 +129,21 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
       }
     }
   }
-  // And of the whole rule (kernel::Element::straight_blocks).
-  straight_blocks_ = true;
-  for (const PointBlock& b : blocks) {
-    constexpr int P = kernel::kBlockPoints;
-    for (int k = 0; k < 8; ++k) {
-      for (int a = 1; a < 3; ++a) {
-        for (int g = 0; g < b.count; ++g) {
-          if (a != kernel::kAxisRow[k] && b.d[k * 3 * P + a * P + g] != 0.0) straight_blocks_ = false;
+  // And of every point in the blocks, both rules (kernel::Element::straight_blocks).
+  const auto straight_rows = [](const auto& rule) {
+    for (const auto& b : rule) {
+      constexpr int P = sizeof(b.w) / sizeof(b.w[0]);
+      for (int k = 0; k < 8; ++k) {
+        for (int a = 1; a < 3; ++a) {
+          for (int g = 0; g < b.count; ++g) {
+            if (a != kernel::kAxisRow[k] && b.d[k * 3 * P + a * P + g] != 0.0) return false;
+          }
         }
       }
     }
-  }
+    return true;
+  };
+  straight_blocks_ = straight_rows(blocks) && straight_rows(axis_blocks);
   blocks_ = std::make_shared<const std::vector<PointBlock>>(std::move(blocks));
   axis_blocks_ = std::make_shared<const std::vector<AxisBlock>>(std::move(axis_blocks));
 

@@ -62,7 +62,7 @@ struct Law {
 // dN_k/dX_a = 0 unless a = kAxisRow[k] (N_1, N_2, N_5, N_6 vary along x only, N_3, N_7 along y,
 // N_4, N_8 along z), and the axis law's M is diagonal; the kernel then integrates the axis law
 // in that sparse form (EvaluateStraightAxis). Otherwise through the blocks.
-// straight_blocks: at every point of the stiffness rule dN_k/dX_a = 0 for a = 1, 2 unless
+// straight_blocks: at every point of both rules dN_k/dX_a = 0 for a = 1, 2 unless
 // a = kAxisRow[k] (a straight element along x, any taper: N_3, N_7 vary in y and x only, N_4,
 // N_8 in z and x, the others in x); the anisotropic law's packed term then skips the zeros.
 struct Element {

@@ -1,6 +1,6 @@
 // The element kernel's copies per instruction set (engine/element/kernel.hpp): each copy this
 // CPU runs agrees with the SSE2 baseline to round-off and is deterministic, the straight
-// element's axis form agrees with the blocks, and ANCFDAE_ISA picks the copy of a process.
+// element's sparse forms agree with the blocks, and ANCFDAE_ISA picks the copy of a process.
 #include "engine/element/kernel.hpp"
 
 #include <cstdlib>
@@ -104,10 +104,11 @@ TEST(ElementKernel, EveryCopyThisCpuRunsAgreesWithTheBaselineAndRepeatsItself) {
 }
 
 // A straight element's gradients have exact zeros the kernel skips: on the beam axis
-// (kernel::Element::straight_axis, the axis law point by point, elastic) and at every point of
-// the rule (straight_blocks, D0's packed term, also damped). Each sparse form gives the same
-// sums as the dense blocks, to the round-off of a different order, for every taper and rule,
-// damped or not. A rotated element has dense gradients in the global frame and keeps the blocks.
+// (kernel::Element::straight_axis, the axis law in sparse form, elastic elements only) and at
+// every point (straight_blocks, D0's packed term, also damped). Each sparse form alone and both
+// give the same sums as the dense blocks, to the round-off of a different order, for every
+// taper and rule (for the damped elements only straight_blocks matters). A rotated element has
+// dense gradients in the global frame and keeps the blocks.
 TEST(ElementKernel, TheStraightFormsAgreeWithTheBlocks) {
   std::mt19937 rng(11);
   const Material steel{2.1e11, 0.3, 7850.0, 0.0};
