@@ -16,6 +16,7 @@
 #include "constraints/spherical_to_ground.hpp"
 #include "engine/assembly/threads.hpp"
 #include "engine/model/dofs.hpp"
+#include "engine/model/rigid_body.hpp"
 
 namespace ancf {
 namespace {
@@ -204,6 +205,40 @@ TEST(Assembly, MassEnergiesAndGravityAreConsistent) {
               0.5 * 9.81 * model.mass(), 1e-9);
   EXPECT_EQ(assembly.GravityPotential({0.0, 1.0}, lifted), 0.0);
   EXPECT_NEAR(assembly.StrainEnergy(q), 0.0, 1e-20);
+}
+
+// AddTangent's mass weight adds wM M of the whole model, the beams', the rigid body's and the
+// point mass's: wM times the assembled mass matrix (mass_values), independent of the stiffness
+// and damping weights.
+TEST(Assembly, TheMassWeightAddsTheWholeMassMatrix) {
+  Model model = TwoBeamModel(1e-3);
+  RigidBodySpec body;
+  body.mass = 2.0;
+  body.inertia << 0.3, -0.01, 0.02, -0.01, 0.25, 0.0, 0.02, 0.0, 0.2;
+  body.position = Vec3(1.5, 0.2, -0.1);
+  model.AddRigidBody(body);
+  model.AddPointMass(2, 0.7);
+  const Assembly assembly(model);
+  const int n = assembly.num_q();
+  ASSERT_FALSE(model.nodal_masses().empty());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  Eigen::VectorXd q = model.reference(), v(n);
+  for (int i = 0; i < n; ++i) {
+    q(i) += u(rng);
+    v(i) = 20 * u(rng);
+  }
+  constexpr double wM = 3.0;
+  const std::span<const double> mass = assembly.mass_values();
+  std::vector<double> m(mass.size(), 0.0), kcm(mass.size(), 0.0), kc(mass.size(), 0.0);
+  ASSERT_TRUE(assembly.AddTangent({}, q, v, 0.0, 0.0, wM, m));
+  ASSERT_TRUE(assembly.AddTangent({}, q, v, 1.0, 0.5, wM, kcm));
+  ASSERT_TRUE(assembly.AddTangent({}, q, v, 1.0, 0.5, 0.0, kc));
+  const double scale = *std::max_element(mass.begin(), mass.end()) * wM;
+  for (std::size_t k = 0; k < mass.size(); ++k) {
+    EXPECT_NEAR(m[k], wM * mass[k], kRelRoundoff * scale) << "entry " << k;
+    EXPECT_NEAR(kcm[k] - kc[k], wM * mass[k], kRelRoundoff * (scale + std::abs(kc[k]))) << "entry " << k;
+  }
 }
 
 TEST(Assembly, ConstraintBlocksAndPatterns) {
