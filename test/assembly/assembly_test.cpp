@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -52,19 +53,25 @@ Model TwoBeamModel(double damping) {
   return model;
 }
 
+// A state near the reference: coordinates within 0.02 of it, velocities within 0.4 [m/s or 1/s].
+std::pair<Eigen::VectorXd, Eigen::VectorXd> PerturbedState(const Model& model, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  Eigen::VectorXd q = model.reference(), v(q.size());
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    q(i) += u(rng);
+    v(i) = 20 * u(rng);
+  }
+  return {q, v};
+}
+
 Eigen::MatrixXd Dense(const CscPattern& p, std::span<const double> values) { return Eigen::MatrixXd(View(p, values)); }
 
 TEST(Assembly, TangentMatchesFiniteDifferencesOfForces) {
   const Model model = TwoBeamModel(1e-3);
   const Assembly assembly(model);
   const int n = assembly.num_q();
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<double> u(-0.02, 0.02);
-  Eigen::VectorXd q = model.reference(), v(n);
-  for (int i = 0; i < n; ++i) {
-    q(i) += u(rng);
-    v(i) = 20 * u(rng);
-  }
+  const auto [q, v] = PerturbedState(model, 4);
   const Instant at{0.7, 0.8};
   std::vector<double> K(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0), C = K;
   ASSERT_TRUE(assembly.AddTangent(at, q, v, 1.0, 0.0, 0.0, K));
@@ -219,15 +226,8 @@ TEST(Assembly, TheMassWeightAddsTheWholeMassMatrix) {
   model.AddRigidBody(body);
   model.AddPointMass(2, 0.7);
   const Assembly assembly(model);
-  const int n = assembly.num_q();
   ASSERT_FALSE(model.nodal_masses().empty());
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-0.02, 0.02);
-  Eigen::VectorXd q = model.reference(), v(n);
-  for (int i = 0; i < n; ++i) {
-    q(i) += u(rng);
-    v(i) = 20 * u(rng);
-  }
+  const auto [q, v] = PerturbedState(model, 5);
   constexpr double wM = 3.0;
   const std::span<const double> mass = assembly.mass_values();
   std::vector<double> m(mass.size(), 0.0), kcm(mass.size(), 0.0), kc(mass.size(), 0.0);
