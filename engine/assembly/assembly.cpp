@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <utility>
 
@@ -115,6 +116,38 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
           }
         }
         element_slots_[el][static_cast<std::size_t>(kElementDofs * a + j)] = base;
+      }
+    }
+  }
+  // The first writer of each element run in the scatter order (the colour classes in order, each
+  // chunk's elements in order, in ScatterElement's order within an element; chunks of one class
+  // share no node, so their order does not matter), and the coordinate slots no element writes.
+  {
+    std::vector<char> written(static_cast<std::size_t>(qq_.nnz()), 0);
+    element_assigns_.assign(model_.elements().size(), 0);
+    for (const std::vector<ElementChunk>& color : colors_) {
+      for (const ElementChunk& chunk : color) {
+        for (int el = chunk.begin; el < chunk.end; ++el) {
+          for (int j = 0; j < kElementDofs; ++j) {
+            for (int a = 0; a < 2; ++a) {
+              const auto run = static_cast<std::size_t>(kElementDofs * a + j);
+              const auto base = static_cast<std::size_t>(element_slots_[static_cast<std::size_t>(el)][run]);
+              if (written[base]) continue;
+              element_assigns_[static_cast<std::size_t>(el)] |= std::uint64_t{1} << run;
+              std::fill_n(written.begin() + static_cast<std::ptrdiff_t>(base), kNodeDofs, 1);
+            }
+          }
+        }
+      }
+    }
+    for (Index c = 0; c < qq_.cols; ++c) {
+      for (Index k = qq_.colptr[c]; k < qq_.colptr[c + 1]; ++k) {
+        if (written[static_cast<std::size_t>(k)]) continue;
+        if (!unwritten_.empty() && unwritten_.back().col == c && unwritten_.back().end == k) {
+          ++unwritten_.back().end;
+        } else {
+          unwritten_.push_back({c, k, k + 1});
+        }
       }
     }
   }
@@ -248,15 +281,20 @@ int Assembly::ForEachInClass(const std::vector<ElementChunk>& color, Fn&& fn) co
   return sum;
 }
 
-void Assembly::ScatterElement(int element, const Mat24& H, const BlockValues& kvals) const {
+void Assembly::ScatterElement(int element, const Mat24& H, const BlockValues& kvals, std::uint64_t assign) const {
   const auto& base = element_slots_[static_cast<std::size_t>(element)];
   const ModelElement& e = model_.elements()[static_cast<std::size_t>(element)];
   for (int j = 0; j < kElementDofs; ++j) {
     double* column = kvals.column(ElementDof(e, j));
     for (int a = 0; a < 2; ++a) {
-      double* out = column + base[static_cast<std::size_t>(kElementDofs * a + j)];
+      const auto run = static_cast<std::size_t>(kElementDofs * a + j);
+      double* out = column + base[run];
       const double* in = H.data() + kElementDofs * j + kNodeDofs * a;
-      for (int i = 0; i < kNodeDofs; ++i) out[i] += in[i];
+      if ((assign >> run) & 1) {
+        for (int i = 0; i < kNodeDofs; ++i) out[i] = in[i];
+      } else {
+        for (int i = 0; i < kNodeDofs; ++i) out[i] += in[i];
+      }
     }
   }
 }
@@ -372,6 +410,24 @@ bool Assembly::CalcForces(const Instant& at, const Eigen::VectorXd& q, const Eig
 
 bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC,
                           double wM, const BlockValues& kvals) const {
+  return Tangent(at, q, v, wK, wC, wM, kvals, false);
+}
+
+bool Assembly::SetTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC,
+                          double wM, const BlockValues& kvals) const {
+  if (wK != 0.0) return Tangent(at, q, v, wK, wC, wM, kvals, true);
+  AssignMass(wM, kvals);
+  return Tangent(at, q, v, wK, wC, 0.0, kvals, false);
+}
+
+bool Assembly::Tangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC,
+                       double wM, const BlockValues& kvals, bool assign) const {
+  // assign (wK != 0, so that every element writes): the slots no element writes are zeroed and
+  // each element run's first writer assigns it, which gives the values zeroing and adding would.
+  if (assign) {
+    for (const Unwritten& run : unwritten_)
+      std::fill(kvals.column(run.col) + run.begin, kvals.column(run.col) + run.end, 0.0);
+  }
   // Elements: wK df/dq + wC df/dv (f_int + f_damp = -Q_int).
   // Elements whose contribution is zero for these weights (wK = 0 on an undamped element) are
   // skipped, scatter included. A non-finite element block (any NaN or Inf makes its sum
@@ -384,7 +440,7 @@ bool Assembly::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eig
         if (!element.HasTangent(wK, wC)) return 0;
         Mat24 H = Mat24::Zero();
         element.AddTangent(Gather(q, el), Gather(v, el), wK, wC, H);
-        ScatterElement(el, H, kvals);
+        ScatterElement(el, H, kvals, assign ? element_assigns_[static_cast<std::size_t>(el)] : 0);
         return std::isfinite(H.sum()) ? 0 : 1;
       });
     }

@@ -8,6 +8,7 @@
 // Phi, Phi_q, Phi_t, gamma and the constraint Hessian; it keeps no mutable state.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -63,6 +64,12 @@ class Assembly {
   // qq_pattern() (BlockSystem::Placed), added to directly.
   bool AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC,
                   double wM, const BlockValues& kvals) const;
+  // kvals = the same sum, every entry of the coordinate pattern assigned (kvals need no zeroing
+  // first): with wK != 0 bitwise the values of zeroing and AddTangent (each element run's first
+  // writer assigns it, the slots no element writes are zeroed), with wK = 0 the mass assigned
+  // first (AssignMass), then the rest added.
+  bool SetTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC,
+                  double wM, const BlockValues& kvals) const;
   // kvals = wM M, every entry of the coordinate pattern assigned (kvals as for AddTangent): a
   // block that starts with the mass needs no zeroing.
   void AssignMass(double wM, const BlockValues& kvals) const;
@@ -106,7 +113,11 @@ class Assembly {
   // Q += the force elements' forces; false when one cannot be evaluated.
   bool AddForceElements(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                         Eigen::Ref<Eigen::VectorXd> Q) const;
-  void ScatterElement(int element, const Mat24& H, const BlockValues& kvals) const;
+  // AddTangent, or SetTangent's wK != 0 case (assign).
+  bool Tangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC, double wM,
+               const BlockValues& kvals, bool assign) const;
+  // kvals += H, or = H for the runs whose bit (a * 24 + j, as element_slots_) assign has set.
+  void ScatterElement(int element, const Mat24& H, const BlockValues& kvals, std::uint64_t assign = 0) const;
   // Sum of fn(element) over one colour class, on threads_ threads when the class is large enough
   // (every chunk of a class writes its own entries).
   template <class Fn>
@@ -124,10 +135,19 @@ class Assembly {
   // Slot of the first row of node block a in local column j of each element: node a's 12 rows are
   // consecutive in every column of the pattern, so local entry (12 a + i, j) is at base + i.
   std::vector<std::array<Index, 2 * kElementDofs>> element_slots_;  // [a * 24 + j]
-  std::vector<std::vector<Index>> constraint_g_slots_;              // column-major local order
-  std::vector<std::vector<Index>> constraint_h_slots_;              // nonlinear constraints only
-  std::vector<std::vector<Index>> force_slots_;                     // column-major local order
-  std::vector<std::array<Index, 81>> moment_slots_;                 // slope block of each loaded node
+  // Per element, the runs (bits as element_slots_) it writes first in the scatter order.
+  std::vector<std::uint64_t> element_assigns_;
+  // The slots [begin, end) of column col that no element writes.
+  struct Unwritten {
+    Index col;
+    Index begin;
+    Index end;
+  };
+  std::vector<Unwritten> unwritten_;
+  std::vector<std::vector<Index>> constraint_g_slots_;  // column-major local order
+  std::vector<std::vector<Index>> constraint_h_slots_;  // nonlinear constraints only
+  std::vector<std::vector<Index>> force_slots_;         // column-major local order
+  std::vector<std::array<Index, 81>> moment_slots_;     // slope block of each loaded node
   // A distributed force on one element: the line integrals over the loaded part of its axis,
   // w_k = int s_k dx (dead) or A_kl = int s_k c_l dx with c_l = sum_i f_i ds_l/dx_i (follower:
   // Q_k = sum_l A_kl X_l), before the time function and load factor.

@@ -56,8 +56,9 @@ bool EquationOfMotion::AddTangent(const Instant& at, const Eigen::VectorXd& q, c
 bool EquationOfMotion::SetTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                   const Eigen::VectorXd& lambda, double wK, double wC, double wM,
                                   const BlockValues& h) const {
-  assembly_.AssignMass(wM, h);
-  return AddTangent(at, q, v, lambda, wK, wC, 0.0, h);
+  const bool ok = assembly_.SetTangent(at, q, v, wK, wC, wM, h);
+  if (wK != 0.0 && m_ > 0) assembly_.AddConstraintHessian(at, q, lambda, wK, h);
+  return ok;
 }
 
 }  // namespace ancf

@@ -56,8 +56,8 @@ class EquationOfMotion {
   // Assembly::AddTangent.
   bool AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
                   double wK, double wC, double wM, const BlockValues& h) const;
-  // h = wM M, then the rest as AddTangent: every entry of the coordinate pattern is assigned, so
-  // h needs no zeroing first.
+  // The same sum with every entry of the coordinate pattern assigned, so h needs no zeroing first
+  // (Assembly::SetTangent: with wK != 0 bitwise the values of zeroing and AddTangent).
   bool SetTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
                   double wK, double wC, double wM, const BlockValues& h) const;
 

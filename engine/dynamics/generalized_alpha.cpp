@@ -216,15 +216,15 @@ StepResult TryStep(const Coefficients& c, const GeneralizedAlphaSettings& settin
         !modified || !ws.matrix_valid || ws.matrix_h != h || (settings.newton == NewtonUpdate::kPerStep && k == 1);
     if (form) {
       // KKT matrix [s S_t, G^T; G, 0]: the scaled coordinate block s S_t (the constraint
-      // Hessian included) added straight into its block, then the numerical factorization.
+      // Hessian included) assigned straight into its block, G and G^T assigned (every value
+      // written, nothing zeroed first), then the numerical factorization.
       ++stats.jacobian_evaluations;
       ws.matrix_valid = false;
-      std::fill(ws.kkt.values().begin(), ws.kkt.values().end(), 0.0);
-      if (!ws.eom.AddTangent(at, ws.q, ws.v, ws.lambda, wK, wC, wM, ws.kkt.H())) {
+      if (!ws.eom.SetTangent(at, ws.q, ws.v, ws.lambda, wK, wC, wM, ws.kkt.H())) {
         result.failure = StepFailure::kForces;
         return result;
       }
-      ws.kkt.AddConstraintJacobian(ws.eom.constraint_jacobian());
+      ws.kkt.SetConstraintJacobian(ws.eom.constraint_jacobian());
       if (!ws.kkt.Refactor()) {
         result.failure = StepFailure::kSingular;
         return result;

@@ -9,10 +9,10 @@ namespace ancf {
 namespace {
 
 // Block indices of the placements below.
-enum Block { kQqDiag, kQvIdentity, kQmu, kVq, kVv, kVlambda, kLambdaQ, kMuQ, kMuV, kQqHessian };
+enum Block { kQq, kQvIdentity, kQmu, kVq, kVv, kVlambda, kLambdaQ, kMuQ, kMuV };
 
 // Coordinate pairs of the nonlinear constraints (where (G^T mu)_q can be nonzero).
-CscPattern HessianPattern(const Assembly& assembly) {
+std::vector<std::pair<Index, Index>> HessianEntries(const Assembly& assembly) {
   std::vector<std::pair<Index, Index>> entries;
   for (const auto& c : assembly.model().constraints()) {
     if (c->is_linear()) continue;
@@ -20,6 +20,13 @@ CscPattern HessianPattern(const Assembly& assembly) {
       for (int b : c->dofs()) entries.emplace_back(a, b);
     }
   }
+  return entries;
+}
+
+// The pattern of cj I + (G^T mu)_q: the diagonal and the Hessian entries.
+CscPattern DiagonalAndHessianPattern(const Assembly& assembly) {
+  std::vector<std::pair<Index, Index>> entries = HessianEntries(assembly);
+  for (Index i = 0; i < assembly.num_q(); ++i) entries.emplace_back(i, i);
   return MakePattern(assembly.num_q(), assembly.num_q(), std::move(entries));
 }
 
@@ -30,10 +37,10 @@ GglSystem::GglSystem(const Assembly& assembly)
       n_(assembly.num_q()),
       m_(assembly.num_lambda()),
       identity_(IdentityPattern(n_)),
-      hessian_(HessianPattern(assembly)),
+      qq_top_(DiagonalAndHessianPattern(assembly)),
       system_(2 * n_ + 2 * m_,
               {
-                  {&identity_, 0, 0, false},                        // cj I
+                  {&qq_top_, 0, 0, false},                          // cj I + (G^T mu)_q
                   {&identity_, 0, n_, false},                       // -I
                   {&assembly.g_pattern(), 0, 2 * n_ + m_, true},    // G^T (mu)
                   {&assembly.qq_pattern(), n_, 0, false},           // K_t + (G^T lambda)_q
@@ -42,22 +49,25 @@ GglSystem::GglSystem(const Assembly& assembly)
                   {&assembly.g_pattern(), 2 * n_, 0, false},        // G
                   {&assembly.g_pattern(), 2 * n_ + m_, 0, false},   // (G v)_q
                   {&assembly.g_pattern(), 2 * n_ + m_, n_, false},  // G
-                  {&hessian_, 0, 0, false},                         // (G^T mu)_q
               }),
       q_(n_),
       v_(n_),
       lambda_(m_),
       mu_(m_),
       phi_t_(m_),
-      kvals_(hessian_.nnz() > 0 ? static_cast<std::size_t>(assembly.qq_pattern().nnz()) : 0),
       gq_vals_(static_cast<std::size_t>(assembly.g_pattern().nnz()), 0.0),
-      hvals_(static_cast<std::size_t>(hessian_.nnz())),
+      top_vals_(static_cast<std::size_t>(qq_top_.nnz())),
       ones_(static_cast<std::size_t>(n_), 1.0) {
-  for (Index c = 0; c < hessian_.cols; ++c) {
-    for (Index k = hessian_.colptr[c]; k < hessian_.colptr[c + 1]; ++k) {
-      hessian_slots_.push_back(assembly.qq_pattern().Find(hessian_.rowind[k], c));
+  for (Index c = 0; c < n_; ++c) top_diagonal_.push_back(qq_top_.Find(c, c));
+  // The Hessian's slots in the coordinate pattern and in qq_top_, once per entry.
+  const CscPattern hessian = MakePattern(n_, n_, HessianEntries(assembly));
+  for (Index c = 0; c < hessian.cols; ++c) {
+    for (Index k = hessian.colptr[c]; k < hessian.colptr[c + 1]; ++k) {
+      hessian_slots_.push_back(assembly.qq_pattern().Find(hessian.rowind[k], c));
+      hessian_top_slots_.push_back(qq_top_.Find(hessian.rowind[k], c));
     }
   }
+  if (!hessian_slots_.empty()) kvals_.assign(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0);
 }
 
 bool GglSystem::Residual(double t, const Eigen::Ref<const Eigen::VectorXd>& y,
@@ -88,44 +98,41 @@ bool GglSystem::Jacobian(double t, double cj, const Eigen::Ref<const Eigen::Vect
   v_ = y.segment(n_, n_);
   lambda_ = y.segment(2 * n_, m_);
   mu_ = y.segment(2 * n_ + m_, m_);
-  // Zeroed: the position, lambda and mu columns. The velocity columns are assigned block by
-  // block (-I, cj M, G: disjoint row ranges that cover them), which saves zeroing a third of
-  // the values.
-  const auto& colptr = system_.pattern().colptr;
-  std::fill(values.begin(), values.begin() + colptr[static_cast<std::size_t>(n_)], 0.0);
-  std::fill(values.begin() + colptr[static_cast<std::size_t>(2 * n_)], values.end(), 0.0);
+  // Every value is assigned block by block (the blocks cover the pattern and do not overlap),
+  // nothing zeroed first.
   eom_.EvaluateConstraintJacobian(at, q_);
   const std::span<const double> gvals = eom_.constraint_jacobian();
   // Row block F_q: cj I + (G^T mu)_q, -I, G^T.
-  system_.Scatter(kQqDiag, cj, ones_, values);
-  system_.Assign(kQvIdentity, -1.0, ones_, values);
-  system_.Scatter(kQmu, 1.0, gvals, values);
-  if (hessian_.nnz() > 0) {
-    // AddConstraintHessian writes only the hessian_ slots of the coordinate pattern.
+  std::fill(top_vals_.begin(), top_vals_.end(), 0.0);
+  for (Index slot : top_diagonal_) top_vals_[static_cast<std::size_t>(slot)] += cj;
+  if (!hessian_slots_.empty()) {
+    // AddConstraintHessian writes only the Hessian's slots of the coordinate pattern.
     for (Index slot : hessian_slots_) kvals_[static_cast<std::size_t>(slot)] = 0.0;
     assembly().AddConstraintHessian(at, q_, mu_, 1.0, kvals_);
     for (std::size_t k = 0; k < hessian_slots_.size(); ++k)
-      hvals_[k] = kvals_[static_cast<std::size_t>(hessian_slots_[k])];
-    system_.Scatter(kQqHessian, 1.0, hvals_, values);
+      top_vals_[static_cast<std::size_t>(hessian_top_slots_[k])] += kvals_[static_cast<std::size_t>(hessian_slots_[k])];
   }
+  system_.Assign(kQq, 1.0, top_vals_, values);
+  system_.Assign(kQvIdentity, -1.0, ones_, values);
+  system_.Assign(kQmu, 1.0, gvals, values);
   // Row block F_v: dF_v/dq = K_t + (G^T lambda)_q and dF_v/dv + cj dF_v/dv' = C_t + cj M (the
-  // equation of motion's tangent with weights wK = 1 and wC = 1, wM = cj), G^T; added straight
+  // equation of motion's tangent with weights wK = 1 and wC = 1, wM = cj), G^T; assigned straight
   // into the values.
-  bool ok = eom_.AddTangent(at, q_, v_, lambda_, 1.0, 0.0, 0.0, system_.Placed(kVq, values));
+  bool ok = eom_.SetTangent(at, q_, v_, lambda_, 1.0, 0.0, 0.0, system_.Placed(kVq, values));
   ok = eom_.SetTangent(at, q_, v_, lambda_, 0.0, 1.0, cj, system_.Placed(kVv, values)) && ok;
-  system_.Scatter(kVlambda, 1.0, gvals, values);
+  system_.Assign(kVlambda, 1.0, gvals, values);
   // Row blocks F_lam: G; F_mu: (G v + Phi_t)_q, G.
-  system_.Scatter(kLambdaQ, 1.0, gvals, values);
+  system_.Assign(kLambdaQ, 1.0, gvals, values);
   assembly().CalcVelocityConstraintJacobian(at, q_, v_, gq_vals_);
-  system_.Scatter(kMuQ, 1.0, gq_vals_, values);
+  system_.Assign(kMuQ, 1.0, gq_vals_, values);
   system_.Assign(kMuV, 1.0, gvals, values);
   // Finite values without scanning them: the element blocks were checked one by one
-  // (AddTangent), the identity and mass blocks are finite, and the constraint blocks are
-  // checked here; the constraint Hessians are finite for a finite state.
+  // (SetTangent), the identity and mass blocks are finite, and the constraint blocks and
+  // cj I + (G^T mu)_q are checked here.
   const auto finite = [](std::span<const double> x) {
     return std::all_of(x.begin(), x.end(), [](double e) { return std::isfinite(e); });
   };
-  return ok && std::isfinite(cj) && y.allFinite() && finite(gvals) && finite(gq_vals_) && finite(hvals_);
+  return ok && std::isfinite(cj) && y.allFinite() && finite(gvals) && finite(gq_vals_) && finite(top_vals_);
 }
 
 }  // namespace ancf

@@ -42,14 +42,16 @@ class GglSystem {
   EquationOfMotion eom_;  // F_v = M v' - Q + G^T lambda, its forces and G
   int n_, m_;
   CscPattern identity_;
-  CscPattern hessian_;  // coordinate pairs of nonlinear constraints (empty when all are linear)
+  CscPattern qq_top_;  // cj I + (G^T mu)_q: the diagonal and the nonlinear constraints' pairs
   BlockSystem system_;
   // Scratch sized once.
   Eigen::VectorXd q_, v_, lambda_, mu_, phi_t_;
   std::vector<double> kvals_;  // coordinate-pattern values for (G^T mu)_q (nonlinear constraints only)
   std::vector<double> gq_vals_;
-  std::vector<double> hvals_;
-  std::vector<Index> hessian_slots_;  // qq slot of each hessian_ entry
+  std::vector<double> top_vals_;          // qq_top_ values
+  std::vector<Index> top_diagonal_;       // qq_top_ slot of each diagonal entry
+  std::vector<Index> hessian_slots_;      // coordinate-pattern slot of each Hessian entry
+  std::vector<Index> hessian_top_slots_;  // its qq_top_ slot
   std::vector<double> ones_;
 };
 

@@ -30,6 +30,11 @@ void KktSystem::AddConstraintJacobian(std::span<const double> g_values, std::spa
   system_.Scatter(kGt, 1.0, g_values, values);
 }
 
+void KktSystem::SetConstraintJacobian(std::span<const double> g_values) {
+  system_.Assign(kG, 1.0, g_values, values());
+  system_.Assign(kGt, 1.0, g_values, values());
+}
+
 KluSolver& KktSystem::Klu() {
   if (!klu_) klu_ = std::make_unique<KluSolver>(system_.pattern(), scaling_);
   return *klu_;

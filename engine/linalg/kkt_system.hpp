@@ -52,6 +52,9 @@ class KktSystem {
   // values(G and G^T blocks) += g_values (g pattern order); on zeroed values this writes them.
   void AddConstraintJacobian(std::span<const double> g_values, std::span<double> values) const;
   void AddConstraintJacobian(std::span<const double> g_values) { AddConstraintJacobian(g_values, values()); }
+  // values(G and G^T blocks) = g_values: with the H block assigned too (SetTangent), every value
+  // is written and none needs zeroing first.
+  void SetConstraintJacobian(std::span<const double> g_values);
 
   // Factorization of the own values: fresh with partial pivoting, or reusing the last pivot
   // order (KluSolver::Refactor); false when singular. With Factorization::kBlocks both try the

@@ -3,7 +3,9 @@
 #include "engine/assembly/assembly.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -14,6 +16,8 @@
 #include <gtest/gtest.h>
 
 #include "constraints/clamp.hpp"
+#include "constraints/force_elements.hpp"
+#include "constraints/joints.hpp"
 #include "constraints/spherical_to_ground.hpp"
 #include "engine/assembly/threads.hpp"
 #include "engine/model/dofs.hpp"
@@ -153,6 +157,10 @@ TEST(AssemblyThreads, ColourClassesShareNoNodeAndResultsAreBitwiseIdentical) {
     ASSERT_TRUE(assembly.CalcForces({0.1, 1.0}, q, v, Q[t]));
     k[t].assign(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0);
     ASSERT_TRUE(assembly.AddTangent({0.1, 1.0}, q, v, 1.0, 0.5, 2.0, k[t]));
+    // SetTangent's first writers are the same on any number of threads.
+    std::vector<double> set(k[t].size(), std::numeric_limits<double>::quiet_NaN());
+    ASSERT_TRUE(assembly.SetTangent({0.1, 1.0}, q, v, 1.0, 0.5, 2.0, set));
+    EXPECT_TRUE(set == k[t]);
     Mv[t].resize(assembly.num_q());
     assembly.MultiplyMass(v, Mv[t]);
   }
@@ -239,6 +247,47 @@ TEST(Assembly, TheMassWeightAddsTheWholeMassMatrix) {
     EXPECT_NEAR(m[k], wM * mass[k], kRelRoundoff * scale) << "entry " << k;
     EXPECT_NEAR(kcm[k] - kc[k], wM * mass[k], kRelRoundoff * (scale + std::abs(kc[k]))) << "entry " << k;
   }
+}
+
+TEST(Assembly, SetTangentAssignsWhatZeroingAndAddingGive) {
+  // Beams with follower moments, a rigid body, a point mass, a spring from the body to a beam node
+  // and a revolute joint between the beams: coordinate blocks no element writes (the spring's,
+  // the joint's Hessian blocks, the body's), which SetTangent must zero, and element blocks it
+  // assigns at their first writer.
+  Model model = TwoBeamModel(1e-3);
+  RigidBodySpec body;
+  body.mass = 2.0;
+  body.inertia << 0.3, -0.01, 0.02, -0.01, 0.25, 0.0, 0.02, 0.0, 0.2;
+  body.position = Vec3(1.5, 0.2, -0.1);
+  const int b = model.AddRigidBody(body);
+  model.AddPointMass(2, 0.7);
+  const auto side = [&](int node) { return JointSide{node, model.node_reference(node), "node", false}; };
+  model.AddForceElement(
+      MakeSpringDamper({side(b), side(5), body.position, model.node_reference(5).head<3>(), 250.0, 3.0, -1.0}));
+  JointSpec joint;
+  joint.type = JointType::kRevolute;
+  joint.node = side(2);
+  joint.to = side(6);
+  joint.point = model.node_reference(2).head<3>();
+  model.AddConstraint(MakeJoint(joint));
+  const Assembly assembly(model);
+  const auto [q, v] = PerturbedState(model, 6);
+  const auto nnz = static_cast<std::size_t>(assembly.qq_pattern().nnz());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& [wK, wC, wM] : {std::array{1.0, 0.5, 3.0}, std::array{2.0, 0.0, 0.0}}) {
+    std::vector<double> added(nnz, 0.0), set(nnz, nan);  // stale values SetTangent must overwrite
+    ASSERT_TRUE(assembly.AddTangent({0.3, 1.0}, q, v, wK, wC, wM, added));
+    ASSERT_TRUE(assembly.SetTangent({0.3, 1.0}, q, v, wK, wC, wM, set));
+    // Bitwise with wK != 0 (the same sums in the same order; NaN compares unequal).
+    EXPECT_TRUE(set == added) << "wK " << wK;
+  }
+  // wK = 0: the mass first, then the damped elements (another order: round-off).
+  std::vector<double> added(nnz, 0.0), set(nnz, nan);
+  ASSERT_TRUE(assembly.AddTangent({0.3, 1.0}, q, v, 0.0, 0.5, 3.0, added));
+  ASSERT_TRUE(assembly.SetTangent({0.3, 1.0}, q, v, 0.0, 0.5, 3.0, set));
+  const double scale =
+      Eigen::Map<const Eigen::VectorXd>(added.data(), static_cast<Eigen::Index>(nnz)).cwiseAbs().maxCoeff();
+  for (std::size_t k = 0; k < nnz; ++k) EXPECT_NEAR(set[k], added[k], kRelRoundoff * scale) << "entry " << k;
 }
 
 TEST(Assembly, ConstraintBlocksAndPatterns) {

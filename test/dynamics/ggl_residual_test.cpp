@@ -144,7 +144,7 @@ TEST(GglResidual, JacobianMatchesFiniteDifferences) {
     }
     y.head(ggl.num_q()) += model.reference();
     const double t = 0.5, cj = 1234.5;
-    // Stale values (NaN) must all be overwritten: the velocity columns are assigned, not zeroed.
+    // Stale values (NaN) must all be overwritten: every block is assigned, nothing zeroed.
     std::vector<double> values(static_cast<std::size_t>(ggl.pattern().nnz()), std::numeric_limits<double>::quiet_NaN());
     ASSERT_TRUE(ggl.Jacobian(t, cj, y, values));
     const Eigen::MatrixXd J(View(ggl.pattern(), values));

@@ -2,6 +2,7 @@
 // scaled Newton increment against the unscaled system, and refactorization with new values.
 #include "engine/linalg/kkt_system.hpp"
 
+#include <limits>
 #include <random>
 #include <utility>
 #include <vector>
@@ -74,6 +75,21 @@ TEST(KktSystem, LaysOutHAndGAndSolves) {
     ASSERT_TRUE(kkt.Solve(x));
     EXPECT_LT((A * x - b).norm(), kSolveTolerance * b.norm()) << "seed " << seed;
   }
+}
+
+TEST(KktSystem, SetConstraintJacobianAssignsTheGBlocks) {
+  // Over stale values (NaN): H assigned through its block, G and G^T by SetConstraintJacobian,
+  // the whole matrix written.
+  const CscPattern hp = HPattern(), gp = GPattern();
+  KktSystem kkt(hp, gp);
+  const std::vector<double> h = RandomValues(hp, 3, 10.0), g = RandomValues(gp, 13, 0.0);
+  std::fill(kkt.values().begin(), kkt.values().end(), std::numeric_limits<double>::quiet_NaN());
+  const BlockValues placed = kkt.H();
+  for (Index c = 0; c < hp.cols; ++c) {
+    for (Index k = hp.colptr[c]; k < hp.colptr[c + 1]; ++k) placed.column(c)[k] = h[static_cast<std::size_t>(k)];
+  }
+  kkt.SetConstraintJacobian(g);
+  EXPECT_EQ((Eigen::MatrixXd(View(kkt.pattern(), kkt.values())) - Dense(hp, h, gp, g)).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(KktSystem, AddsStraightIntoTheHBlockOfAnyValues) {
