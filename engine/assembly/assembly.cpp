@@ -120,8 +120,9 @@ Assembly::Assembly(const Model& model) : model_(model), threads_(ResolvedElement
     }
   }
   // The first writer of each element run in the scatter order (the colour classes in order, each
-  // chunk's elements in order, in ScatterElement's order within an element; chunks of one class
-  // share no node, so their order does not matter), and the coordinate slots no element writes.
+  // chunk's elements in order; chunks of one class share no node, so their order does not
+  // matter, nor the order of an element's own runs, which are distinct slots), and the
+  // coordinate slots no element writes.
   {
     std::vector<char> written(static_cast<std::size_t>(qq_.nnz()), 0);
     element_assigns_.assign(model_.elements().size(), 0);
@@ -422,8 +423,9 @@ bool Assembly::SetTangent(const Instant& at, const Eigen::VectorXd& q, const Eig
 
 bool Assembly::Tangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC,
                        double wM, const BlockValues& kvals, bool assign) const {
-  // assign (wK != 0, so that every element writes): the slots no element writes are zeroed and
-  // each element run's first writer assigns it, which gives the values zeroing and adding would.
+  // assign (wK != 0, so that every element writes: BeamElement::HasTangent): the slots no element
+  // writes are zeroed and each element run's first writer assigns it, which gives the values
+  // zeroing and adding would.
   if (assign) {
     for (const Unwritten& run : unwritten_)
       std::fill(kvals.column(run.col) + run.begin, kvals.column(run.col) + run.end, 0.0);
@@ -446,13 +448,7 @@ bool Assembly::Tangent(const Instant& at, const Eigen::VectorXd& q, const Eigen:
     }
   }
   // Mass.
-  if (wM != 0.0) {
-    for (Index c = 0; c < qq_.cols; ++c) {
-      double* column = kvals.column(c);
-      for (Index k = qq_.colptr[c]; k < qq_.colptr[c + 1]; ++k)
-        column[k] += wM * mass_values_[static_cast<std::size_t>(k)];
-    }
-  }
+  if (wM != 0.0) MassPass(wM, kvals, false);
   // Force elements: wK (-dQ/dq) + wC (-dQ/dv).
   bool ok = non_finite == 0 && std::isfinite(wM);
   if (wK != 0.0 || wC != 0.0) {
@@ -507,11 +503,18 @@ bool Assembly::Tangent(const Instant& at, const Eigen::VectorXd& q, const Eigen:
   return ok;
 }
 
-void Assembly::AssignMass(double wM, const BlockValues& kvals) const {
+void Assembly::AssignMass(double wM, const BlockValues& kvals) const { MassPass(wM, kvals, true); }
+
+void Assembly::MassPass(double wM, const BlockValues& kvals, bool assign) const {
   for (Index c = 0; c < qq_.cols; ++c) {
     double* column = kvals.column(c);
-    for (Index k = qq_.colptr[c]; k < qq_.colptr[c + 1]; ++k)
-      column[k] = wM * mass_values_[static_cast<std::size_t>(k)];
+    const double* mass = mass_values_.data();
+    const Index begin = qq_.colptr[c], end = qq_.colptr[c + 1];
+    if (assign) {
+      for (Index k = begin; k < end; ++k) column[k] = wM * mass[k];
+    } else {
+      for (Index k = begin; k < end; ++k) column[k] += wM * mass[k];
+    }
   }
 }
 

@@ -113,6 +113,8 @@ class Assembly {
   // Q += the force elements' forces; false when one cannot be evaluated.
   bool AddForceElements(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                         Eigen::Ref<Eigen::VectorXd> Q) const;
+  // kvals (+)= wM M over the whole coordinate pattern.
+  void MassPass(double wM, const BlockValues& kvals, bool assign) const;
   // AddTangent, or SetTangent's wK != 0 case (assign).
   bool Tangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, double wK, double wC, double wM,
                const BlockValues& kvals, bool assign) const;

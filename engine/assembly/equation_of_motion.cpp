@@ -48,15 +48,20 @@ void EquationOfMotion::CalcResidual(double wM, const Eigen::Ref<const Eigen::Vec
 bool EquationOfMotion::AddTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                   const Eigen::VectorXd& lambda, double wK, double wC, double wM,
                                   const BlockValues& h) const {
-  const bool ok = assembly_.AddTangent(at, q, v, wK, wC, wM, h);
-  if (wK != 0.0 && m_ > 0) assembly_.AddConstraintHessian(at, q, lambda, wK, h);
-  return ok;
+  return Tangent(at, q, v, lambda, wK, wC, wM, h, false);
 }
 
 bool EquationOfMotion::SetTangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                   const Eigen::VectorXd& lambda, double wK, double wC, double wM,
                                   const BlockValues& h) const {
-  const bool ok = assembly_.SetTangent(at, q, v, wK, wC, wM, h);
+  return Tangent(at, q, v, lambda, wK, wC, wM, h, true);
+}
+
+bool EquationOfMotion::Tangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                               const Eigen::VectorXd& lambda, double wK, double wC, double wM, const BlockValues& h,
+                               bool assign) const {
+  const bool ok =
+      assign ? assembly_.SetTangent(at, q, v, wK, wC, wM, h) : assembly_.AddTangent(at, q, v, wK, wC, wM, h);
   if (wK != 0.0 && m_ > 0) assembly_.AddConstraintHessian(at, q, lambda, wK, h);
   return ok;
 }

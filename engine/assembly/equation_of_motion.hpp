@@ -62,6 +62,9 @@ class EquationOfMotion {
                   double wK, double wC, double wM, const BlockValues& h) const;
 
  private:
+  // AddTangent, or SetTangent (assign).
+  bool Tangent(const Instant& at, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& lambda,
+               double wK, double wC, double wM, const BlockValues& h, bool assign) const;
   const Assembly& assembly_;
   int n_, m_;
   Eigen::VectorXd Q_, Ma_;

@@ -104,7 +104,7 @@ bool GglSystem::Jacobian(double t, double cj, const Eigen::Ref<const Eigen::Vect
   const std::span<const double> gvals = eom_.constraint_jacobian();
   // Row block F_q: cj I + (G^T mu)_q, -I, G^T.
   std::fill(top_vals_.begin(), top_vals_.end(), 0.0);
-  for (Index slot : top_diagonal_) top_vals_[static_cast<std::size_t>(slot)] += cj;
+  for (Index slot : top_diagonal_) top_vals_[static_cast<std::size_t>(slot)] = cj;
   if (!hessian_slots_.empty()) {
     // AddConstraintHessian writes only the Hessian's slots of the coordinate pattern.
     for (Index slot : hessian_slots_) kvals_[static_cast<std::size_t>(slot)] = 0.0;
@@ -127,8 +127,9 @@ bool GglSystem::Jacobian(double t, double cj, const Eigen::Ref<const Eigen::Vect
   system_.Assign(kMuQ, 1.0, gq_vals_, values);
   system_.Assign(kMuV, 1.0, gvals, values);
   // Finite values without scanning them: the element blocks were checked one by one
-  // (SetTangent), the identity and mass blocks are finite, and the constraint blocks and
-  // cj I + (G^T mu)_q are checked here.
+  // (SetTangent), the identity and mass blocks are finite, the constraint Hessians (G^T lambda)_q
+  // are finite for a finite state, and the constraint blocks and cj I + (G^T mu)_q are checked
+  // here.
   const auto finite = [](std::span<const double> x) {
     return std::all_of(x.begin(), x.end(), [](double e) { return std::isfinite(e); });
   };

@@ -109,6 +109,10 @@ TEST(Allocation, KernelsAndAssembledEvaluationsDoNotAllocate) {
   before = allocations;
   ASSERT_TRUE(assembly.AddTangent({}, q, v, 1.0, 0.5, 2.0, kvals));
   EXPECT_EQ(allocations - before, 0) << "Assembly::AddTangent";
+  before = allocations;
+  ASSERT_TRUE(assembly.SetTangent({}, q, v, 1.0, 0.5, 2.0, kvals));
+  ASSERT_TRUE(assembly.SetTangent({}, q, v, 0.0, 0.5, 2.0, kvals));
+  EXPECT_EQ(allocations - before, 0) << "Assembly::SetTangent";
   // The constraint functions (evaluated in buffers on the stack) and the equation of motion.
   Eigen::VectorXd phi(assembly.num_lambda()), lambda = Eigen::VectorXd::Ones(assembly.num_lambda());
   std::vector<double> g(static_cast<std::size_t>(assembly.g_pattern().nnz()));

@@ -57,6 +57,23 @@ Model TwoBeamModel(double damping) {
   return model;
 }
 
+// TwoBeamModel(1e-3) with a rigid body at kBodyPosition (node body) and a point mass on node 2.
+const Vec3 kBodyPosition(1.5, 0.2, -0.1);
+struct BeamsAndBody {
+  Model model;
+  int body;
+};
+BeamsAndBody BeamsBodyAndPointMass() {
+  BeamsAndBody m{TwoBeamModel(1e-3), 0};
+  RigidBodySpec body;
+  body.mass = 2.0;
+  body.inertia << 0.3, -0.01, 0.02, -0.01, 0.25, 0.0, 0.02, 0.0, 0.2;
+  body.position = kBodyPosition;
+  m.body = m.model.AddRigidBody(body);
+  m.model.AddPointMass(2, 0.7);
+  return m;
+}
+
 // A state near the reference: coordinates within 0.02 of it, velocities within 0.4 [m/s or 1/s].
 std::pair<Eigen::VectorXd, Eigen::VectorXd> PerturbedState(const Model& model, unsigned seed) {
   std::mt19937 rng(seed);
@@ -226,13 +243,7 @@ TEST(Assembly, MassEnergiesAndGravityAreConsistent) {
 // point mass's: wM times the assembled mass matrix (mass_values), independent of the stiffness
 // and damping weights.
 TEST(Assembly, TheMassWeightAddsTheWholeMassMatrix) {
-  Model model = TwoBeamModel(1e-3);
-  RigidBodySpec body;
-  body.mass = 2.0;
-  body.inertia << 0.3, -0.01, 0.02, -0.01, 0.25, 0.0, 0.02, 0.0, 0.2;
-  body.position = Vec3(1.5, 0.2, -0.1);
-  model.AddRigidBody(body);
-  model.AddPointMass(2, 0.7);
+  const Model model = BeamsBodyAndPointMass().model;
   const Assembly assembly(model);
   ASSERT_FALSE(model.nodal_masses().empty());
   const auto [q, v] = PerturbedState(model, 5);
@@ -250,26 +261,24 @@ TEST(Assembly, TheMassWeightAddsTheWholeMassMatrix) {
 }
 
 TEST(Assembly, SetTangentAssignsWhatZeroingAndAddingGive) {
-  // Beams with follower moments, a rigid body, a point mass, a spring from the body to a beam node
-  // and a revolute joint between the beams: coordinate blocks no element writes (the spring's,
-  // the joint's Hessian blocks, the body's), which SetTangent must zero, and element blocks it
-  // assigns at their first writer.
-  Model model = TwoBeamModel(1e-3);
-  RigidBodySpec body;
-  body.mass = 2.0;
-  body.inertia << 0.3, -0.01, 0.02, -0.01, 0.25, 0.0, 0.02, 0.0, 0.2;
-  body.position = Vec3(1.5, 0.2, -0.1);
-  const int b = model.AddRigidBody(body);
-  model.AddPointMass(2, 0.7);
+  // Beams with follower moments and a follower distributed force, a rigid body, a point mass, a
+  // spring from the body to a beam node and a revolute joint between the beams: coordinate
+  // blocks no element writes (the spring's, the joint's Hessian blocks, the body's), which
+  // SetTangent must zero, and element blocks it assigns at their first writer.
+  // Named, not a structured binding: clang 14's lambdas cannot capture those.
+  BeamsAndBody setup = BeamsBodyAndPointMass();
+  Model& model = setup.model;
+  const int b = setup.body;
   const auto side = [&](int node) { return JointSide{node, model.node_reference(node), "node", false}; };
   model.AddForceElement(
-      MakeSpringDamper({side(b), side(5), body.position, model.node_reference(5).head<3>(), 250.0, 3.0, -1.0}));
+      MakeSpringDamper({side(b), side(5), kBodyPosition, model.node_reference(5).head<3>(), 250.0, 3.0, -1.0}));
   JointSpec joint;
   joint.type = JointType::kRevolute;
   joint.node = side(2);
   joint.to = side(6);
   joint.point = model.node_reference(2).head<3>();
   model.AddConstraint(MakeJoint(joint));
+  model.AddDistributedForce({0, Vec3(0.0, 0.0, 40.0), true, 0.1, -1.0, {}});  // follower: adds after the mass
   const Assembly assembly(model);
   const auto [q, v] = PerturbedState(model, 6);
   const auto nnz = static_cast<std::size_t>(assembly.qq_pattern().nnz());

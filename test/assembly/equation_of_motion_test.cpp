@@ -4,6 +4,7 @@
 #include "engine/assembly/equation_of_motion.hpp"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <vector>
@@ -168,12 +169,11 @@ TEST(EquationOfMotion, SetTangentAssignsEveryEntry) {
   const EquationOfMotion eom(assembly);
   const State s = RandomState(assembly, 3);
   std::vector<double> added(static_cast<std::size_t>(assembly.qq_pattern().nnz()), 0.0);
-  std::vector<double> set(added.size(), 123.0);  // garbage that SetTangent must overwrite
+  // Stale values (NaN) that SetTangent must overwrite; with wK != 0 the same sums, bitwise.
+  std::vector<double> set(added.size(), std::numeric_limits<double>::quiet_NaN());
   ASSERT_TRUE(eom.AddTangent({}, s.q, s.v, s.lambda, 1.0, 0.5, 2.0, added));
   ASSERT_TRUE(eom.SetTangent({}, s.q, s.v, s.lambda, 1.0, 0.5, 2.0, set));
-  for (std::size_t k = 0; k < added.size(); ++k) {
-    EXPECT_NEAR(set[k], added[k], kRelRoundoff * (1.0 + std::abs(added[k]))) << "entry " << k;
-  }
+  EXPECT_TRUE(set == added);
 }
 
 TEST(EquationOfMotion, EvaluatesPhiQOncePerState) {

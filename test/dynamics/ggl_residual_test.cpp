@@ -148,6 +148,7 @@ TEST(GglResidual, JacobianMatchesFiniteDifferences) {
     std::vector<double> values(static_cast<std::size_t>(ggl.pattern().nnz()), std::numeric_limits<double>::quiet_NaN());
     ASSERT_TRUE(ggl.Jacobian(t, cj, y, values));
     const Eigen::MatrixXd J(View(ggl.pattern(), values));
+    ASSERT_TRUE(J.allFinite());  // the comparisons below take maxCoeff, which skips NaN
     Eigen::MatrixXd J_fd(N, N);
     Eigen::VectorXd rp(N), rm(N);
     for (int j = 0; j < N; ++j) {

@@ -89,7 +89,8 @@ TEST(KktSystem, SetConstraintJacobianAssignsTheGBlocks) {
     for (Index k = hp.colptr[c]; k < hp.colptr[c + 1]; ++k) placed.column(c)[k] = h[static_cast<std::size_t>(k)];
   }
   kkt.SetConstraintJacobian(g);
-  EXPECT_EQ((Eigen::MatrixXd(View(kkt.pattern(), kkt.values())) - Dense(hp, h, gp, g)).cwiseAbs().maxCoeff(), 0.0);
+  // Elementwise (a NaN left anywhere compares unequal; maxCoeff would skip it).
+  EXPECT_TRUE((Eigen::MatrixXd(View(kkt.pattern(), kkt.values())).array() == Dense(hp, h, gp, g).array()).all());
 }
 
 TEST(KktSystem, AddsStraightIntoTheHBlockOfAnyValues) {
