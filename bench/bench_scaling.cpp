@@ -102,8 +102,8 @@ void BM_Tangent(benchmark::State& state) {
   const Setup s(state);
   std::vector<double> kvals(static_cast<std::size_t>(s.assembly->qq_pattern().nnz()));
   for (auto _ : state) {
-    std::fill(kvals.begin(), kvals.end(), 0.0);
-    s.assembly->AddTangent({}, s.q, s.v, 1.0, 0.0, 0.0, kvals);
+    // As the solvers assemble it: every value assigned, nothing zeroed first.
+    s.assembly->SetTangent({}, s.q, s.v, 1.0, 0.0, 0.0, kvals);
     benchmark::DoNotOptimize(kvals.data());
   }
   s.Report(state);
