@@ -114,27 +114,13 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
     }
   }
 
-  // The straight element's sparse axis gradients (kernel::Element::straight_axis): exact zeros
-  // off the rows kAxisRow at every axis point.
-  if (!axis_blocks.empty() && law_axis_.sigma == 0.0) {
-    constexpr int P = kernel::kAxisBlockPoints;
-    straight_axis_ = true;
-    for (const AxisBlock& b : axis_blocks) {
-      for (int k = 0; k < 8; ++k) {
-        for (int a = 0; a < 3; ++a) {
-          for (int g = 0; g < b.count; ++g) {
-            if (a != kernel::kAxisRow[k] && b.d[k * 3 * P + a * P + g] != 0.0) straight_axis_ = false;
-          }
-        }
-      }
-    }
-  }
-  // And of every point in the blocks, both rules (kernel::Element::straight_blocks).
-  const auto straight_rows = [](const auto& rule) {
+  // A straight element's exact zeros: dN_k/dX_a = 0 off the rows kAxisRow for the rows a from
+  // first_row on, at every point of a rule.
+  const auto zero_off_axis_rows = [](const auto& rule, int first_row) {
     for (const auto& b : rule) {
       constexpr int P = sizeof(b.w) / sizeof(b.w[0]);
       for (int k = 0; k < 8; ++k) {
-        for (int a = 1; a < 3; ++a) {
+        for (int a = first_row; a < 3; ++a) {
           for (int g = 0; g < b.count; ++g) {
             if (a != kernel::kAxisRow[k] && b.d[k * 3 * P + a * P + g] != 0.0) return false;
           }
@@ -143,7 +129,10 @@ BeamElement::BeamElement(const Vec24& e0, const Section& section, const Material
     }
     return true;
   };
-  straight_blocks_ = straight_rows(blocks) && straight_rows(axis_blocks);
+  // The sparse axis gradients (kernel::Element::straight_axis): every row, at every axis point.
+  straight_axis_ = !axis_blocks.empty() && law_axis_.sigma == 0.0 && zero_off_axis_rows(axis_blocks, 0);
+  // The section rows y and z at every point, both rules (kernel::Element::straight_blocks).
+  straight_blocks_ = zero_off_axis_rows(blocks, 1) && zero_off_axis_rows(axis_blocks, 1);
   blocks_ = std::make_shared<const std::vector<PointBlock>>(std::move(blocks));
   axis_blocks_ = std::make_shared<const std::vector<AxisBlock>>(std::move(axis_blocks));
 

@@ -76,8 +76,9 @@ def test_a_killed_run_keeps_every_flushed_sample(tmp_path):
     try:
         deadline = time.monotonic() + 60
         # 42 samples in the CSV (and its header): the HDF5 file trails it by at most two (below),
-        # so it then holds at least 40. (With 40 samples, a kill between the 40th sample's CSV
-        # and HDF5 writes left 39 rows: rows >= 40 failed once in a parallel ctest run.)
+        # so it then holds at least 40. (Waiting for 40, a kill between the 40th sample's CSV
+        # and HDF5 writes could leave 39 rows; rows >= 40 failed once in a parallel ctest run,
+        # most likely so.)
         while time.monotonic() < deadline:
             if (out / "probes.csv").exists() and sum(1 for _ in open(out / "probes.csv")) > 42:
                 break
