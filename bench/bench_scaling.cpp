@@ -173,10 +173,16 @@ void BM_AlphaMatrix(benchmark::State& state) {
   a.AddTangent({}, s.q, s.v, kBetaH2, 0.0, 1.0, kkt.H());
   a.CalcConstraintJacobian({}, s.q, gvals);
   kkt.AddConstraintJacobian(gvals);
+  std::vector<double> matrix(kkt.values().begin(), kkt.values().end());
   if (!kkt.Factor() || kkt.blocks_used() != (state.range(2) == 1)) state.SkipWithError("factorization failed");
-  const std::size_t solver_bytes = HeapBytes() - before;
+  const std::size_t solver_bytes = HeapBytes() - before - matrix.capacity() * sizeof(double);
   Eigen::VectorXd rhs(n + m);
   for (auto _ : state) {
+    // The block LU factorizes in place: the matrix written again first, as an assembly would
+    // (not timed).
+    state.PauseTiming();
+    std::copy(matrix.begin(), matrix.end(), kkt.values().begin());
+    state.ResumeTiming();
     if (!kkt.Refactor()) state.SkipWithError("factorization failed");
     rhs.setOnes();
     kkt.Solve(rhs);

@@ -217,17 +217,21 @@ StepResult TryStep(const Coefficients& c, const GeneralizedAlphaSettings& settin
     if (form) {
       // KKT matrix [s S_t, G^T; G, 0]: the scaled coordinate block s S_t (the constraint
       // Hessian included) assigned straight into its block, G and G^T assigned (every value
-      // written, nothing zeroed first), then the numerical factorization.
-      ++stats.jacobian_evaluations;
+      // written, nothing zeroed first), then the numerical factorization. The block LU
+      // factorizes in place: when it fails, the matrix is assembled once more for KLU.
       ws.matrix_valid = false;
-      if (!ws.eom.SetTangent(at, ws.q, ws.v, ws.lambda, wK, wC, wM, ws.kkt.H())) {
-        result.failure = StepFailure::kForces;
-        return result;
-      }
-      ws.kkt.SetConstraintJacobian(ws.eom.constraint_jacobian());
-      if (!ws.kkt.Refactor()) {
-        result.failure = StepFailure::kSingular;
-        return result;
+      for (int attempt = 1;; ++attempt) {
+        ++stats.jacobian_evaluations;
+        if (!ws.eom.SetTangent(at, ws.q, ws.v, ws.lambda, wK, wC, wM, ws.kkt.H())) {
+          result.failure = StepFailure::kForces;
+          return result;
+        }
+        ws.kkt.SetConstraintJacobian(ws.eom.constraint_jacobian());
+        if (ws.kkt.Refactor()) break;
+        if (attempt == 2 || !ws.kkt.values_consumed()) {
+          result.failure = StepFailure::kSingular;
+          return result;
+        }
       }
       ws.matrix_valid = true;
       ws.matrix_h = h;

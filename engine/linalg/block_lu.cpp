@@ -62,6 +62,14 @@ void CopyRun(const double* __restrict from, double* __restrict to, double* __res
   }
 }
 
+// scale[i] = max(scale[i], |from[i]|) for i < n.
+void ScaleRun(const double* __restrict from, double* __restrict scale, Index n) {
+  for (Index i = 0; i < n; ++i) {
+    const double a = std::abs(from[i]);
+    scale[i] = scale[i] < a ? a : scale[i];
+  }
+}
+
 }  // namespace
 
 BlockLu::BlockLu(const CscPattern& pattern, Index num_multipliers) : BlockLu(pattern, num_multipliers, isa::Active()) {}
@@ -208,31 +216,106 @@ BlockLu::BlockLu(const CscPattern& pattern, Index num_multipliers, std::size_t i
     later[static_cast<std::size_t>(k)] = std::move(s);
   }
 
-  // Storage and panel offsets.
-  Index cursor = 0;
   struct_begin_.push_back(0);
   for (Index k = 0; k < num_blocks; ++k) {
-    const Index b = size_[static_cast<std::size_t>(k)];
-    Index h = 0;
-    for (Index j : later[static_cast<std::size_t>(k)]) {
-      struct_.push_back(j);
-      offset_.push_back(h);
-      h += size_[static_cast<std::size_t>(j)];
-    }
+    for (Index j : later[static_cast<std::size_t>(k)]) struct_.push_back(j);
     struct_begin_.push_back(static_cast<Index>(struct_.size()));
-    height_.push_back(h);
-    diag_.push_back(cursor);
-    lower_.push_back(cursor + b * b);
-    upper_.push_back(cursor + b * b + h * b);
-    cursor += b * b + 2 * h * b;
   }
-  data_.assign(static_cast<std::size_t>(cursor), 0.0);
-  // Offset of step j in the panel of step k (j must be in it).
-  const auto panel_offset = [&](Index k, Index j) {
+  unknown_step_.resize(static_cast<std::size_t>(n));
+  for (Index c = 0; c < n; ++c)
+    unknown_step_[static_cast<std::size_t>(c)] =
+        step_of[static_cast<std::size_t>(block_of[static_cast<std::size_t>(c)])];
+  Relayout(pattern);
+}
+
+void BlockLu::Relayout(const CscPattern& pattern) {
+  if (!usable_) return;
+  const Index n = n_;
+  const Index num_blocks = static_cast<Index>(size_.size());
+  diag_.clear();
+  lower_.clear();
+  upper_.clear();
+  target_begin_.clear();
+  targets_.clear();
+  missing_.clear();
+  runs_.clear();
+  zeros_.clear();
+  std::vector<double>().swap(data_);  // a copying layout's storage, released
+  // Index into struct_ of the later step j of step k (j must be one).
+  const auto later_index = [&](Index k, Index j) {
     const auto* begin = struct_.data() + struct_begin_[static_cast<std::size_t>(k)];
     const auto* end = struct_.data() + struct_begin_[static_cast<std::size_t>(k) + 1];
-    const auto* it = std::lower_bound(begin, end, j);
-    return offset_[static_cast<std::size_t>(it - struct_.data())];
+    return static_cast<std::size_t>(std::lower_bound(begin, end, j) - struct_.data());
+  };
+
+  // The blocks: in the values when each lies in the pattern (in place), else in data_, one after
+  // the other. A block in the pattern: rows [r0, r0 + rows) present in each of its columns
+  // [c0, c0 + cols), whose slots are equally spaced; {slot of (r0, c0), spacing}, or offset -1.
+  const auto in_pattern = [&](Index r0, Index rows, Index c0, Index cols) -> block_lu::Block {
+    Index slot0 = -1, ld = rows;
+    for (Index j = 0; j < cols; ++j) {
+      const Index slot = pattern.Find(r0, c0 + j);
+      if (slot < 0 || pattern.Find(r0 + rows - 1, c0 + j) != slot + rows - 1) return {-1, 0};
+      if (j == 0) {
+        slot0 = slot;
+      } else if (j == 1) {
+        ld = slot - slot0;
+      } else if (slot != slot0 + j * ld) {
+        return {-1, 0};
+      }
+    }
+    return {slot0, ld};
+  };
+  // The block of rows of step kr and columns of step kc in the pattern (its missing entries
+  // listed when it is not).
+  in_place_ = true;
+  const auto place = [&](Index kr, Index kc) -> block_lu::Block {
+    const Index r0 = first_[static_cast<std::size_t>(kr)], rows = size_[static_cast<std::size_t>(kr)];
+    const Index c0 = first_[static_cast<std::size_t>(kc)], cols = size_[static_cast<std::size_t>(kc)];
+    const block_lu::Block in = in_pattern(r0, rows, c0, cols);
+    if (in.offset < 0) {
+      in_place_ = false;
+      for (Index c = c0; c < c0 + cols; ++c) {
+        for (Index r = r0; r < r0 + rows; ++r) {
+          if (pattern.Find(r, c) < 0) missing_.emplace_back(r, c);
+        }
+      }
+    }
+    return in;
+  };
+  for (Index k = 0; k < num_blocks; ++k) {
+    diag_.push_back(place(k, k));
+    for (Index a = struct_begin_[static_cast<std::size_t>(k)]; a < struct_begin_[static_cast<std::size_t>(k) + 1];
+         ++a) {
+      lower_.push_back(place(struct_[static_cast<std::size_t>(a)], k));
+      upper_.push_back(place(k, struct_[static_cast<std::size_t>(a)]));
+    }
+  }
+  Index cursor = 0;
+  if (!in_place_) {
+    // Every block in data_, one after the other.
+    std::sort(missing_.begin(), missing_.end(), [](const auto& x, const auto& y) {
+      return x.second != y.second ? x.second < y.second : x.first < y.first;
+    });
+    const auto own = [&](Index kr, Index kc) {
+      const block_lu::Block b{cursor, size_[static_cast<std::size_t>(kr)]};
+      cursor += size_[static_cast<std::size_t>(kr)] * size_[static_cast<std::size_t>(kc)];
+      return b;
+    };
+    for (Index k = 0; k < num_blocks; ++k) {
+      diag_[static_cast<std::size_t>(k)] = own(k, k);
+      for (Index a = struct_begin_[static_cast<std::size_t>(k)]; a < struct_begin_[static_cast<std::size_t>(k) + 1];
+           ++a) {
+        lower_[static_cast<std::size_t>(a)] = own(struct_[static_cast<std::size_t>(a)], k);
+        upper_[static_cast<std::size_t>(a)] = own(k, struct_[static_cast<std::size_t>(a)]);
+      }
+    }
+    data_.assign(static_cast<std::size_t>(cursor), 0.0);
+  }
+  // The block holding entry (rows of step kr, columns of step kc).
+  const auto block = [&](Index kr, Index kc) -> const block_lu::Block& {
+    if (kr == kc) return diag_[static_cast<std::size_t>(kc)];
+    return kr > kc ? lower_[later_index(kc, kr)] : upper_[later_index(kr, kc)];
   };
   // Schur targets.
   target_begin_.push_back(0);
@@ -241,41 +324,21 @@ BlockLu::BlockLu(const CscPattern& pattern, Index num_multipliers, std::size_t i
          ++a) {
       for (Index c = struct_begin_[static_cast<std::size_t>(k)]; c < struct_begin_[static_cast<std::size_t>(k) + 1];
            ++c) {
-        const Index i = struct_[static_cast<std::size_t>(a)], j = struct_[static_cast<std::size_t>(c)];
-        if (i == j) {
-          targets_.push_back({diag_[static_cast<std::size_t>(i)], size_[static_cast<std::size_t>(i)]});
-        } else if (i < j) {
-          targets_.push_back(
-              {upper_[static_cast<std::size_t>(i)] + panel_offset(i, j) * size_[static_cast<std::size_t>(i)],
-               size_[static_cast<std::size_t>(i)]});
-        } else {
-          targets_.push_back(
-              {lower_[static_cast<std::size_t>(j)] + panel_offset(j, i), height_[static_cast<std::size_t>(j)]});
-        }
+        targets_.push_back(block(struct_[static_cast<std::size_t>(a)], struct_[static_cast<std::size_t>(c)]));
       }
     }
     target_begin_.push_back(static_cast<Index>(targets_.size()));
   }
-  // Runs of pattern entries into data_.
+  // Runs of pattern entries: into their blocks in data_, and for the row scales.
   for (Index c = 0; c < n; ++c) {
-    const Index bc = block_of[static_cast<std::size_t>(c)];
-    const Index k = step_of[static_cast<std::size_t>(bc)];
-    const Index lc = c - start[static_cast<std::size_t>(bc)];
+    const Index k = unknown_step_[static_cast<std::size_t>(c)];
+    const Index lc = c - first_[static_cast<std::size_t>(k)];
     for (Index e = pattern.colptr[static_cast<std::size_t>(c)]; e < pattern.colptr[static_cast<std::size_t>(c) + 1];
          ++e) {
       const Index r = pattern.rowind[static_cast<std::size_t>(e)];
-      const Index br = block_of[static_cast<std::size_t>(r)];
-      const Index kr = step_of[static_cast<std::size_t>(br)];
-      const Index lr = r - start[static_cast<std::size_t>(br)];
-      Index to = 0;
-      if (kr == k) {
-        to = diag_[static_cast<std::size_t>(k)] + lc * size_[static_cast<std::size_t>(k)] + lr;
-      } else if (kr > k) {
-        to = lower_[static_cast<std::size_t>(k)] + lc * height_[static_cast<std::size_t>(k)] + panel_offset(k, kr) + lr;
-      } else {
-        to = upper_[static_cast<std::size_t>(kr)] + (panel_offset(kr, k) + lc) * size_[static_cast<std::size_t>(kr)] +
-             lr;
-      }
+      const Index kr = unknown_step_[static_cast<std::size_t>(r)];
+      const block_lu::Block& b = block(kr, k);
+      const Index to = b.offset + lc * b.ld + (r - first_[static_cast<std::size_t>(kr)]);
       if (!runs_.empty() && runs_.back().from + runs_.back().length == e &&
           runs_.back().to + runs_.back().length == to && runs_.back().row + runs_.back().length == r) {
         ++runs_.back().length;
@@ -284,32 +347,40 @@ BlockLu::BlockLu(const CscPattern& pattern, Index num_multipliers, std::size_t i
       }
     }
   }
-  // The slots no entry writes (fill, and the structural zeros of the dense blocks), to zero.
-  std::vector<Run> by_slot = runs_;
-  std::sort(by_slot.begin(), by_slot.end(), [](const Run& x, const Run& y) { return x.to < y.to; });
-  Index covered = 0;
-  for (const Run& run : by_slot) {
-    if (run.to > covered) zeros_.push_back({0, covered, run.to - covered, 0});
-    covered = std::max(covered, run.to + run.length);
+  if (!in_place_) {
+    // The slots no entry writes (fill, and the structural zeros of the dense blocks), to zero.
+    std::vector<Run> by_slot = runs_;
+    std::sort(by_slot.begin(), by_slot.end(), [](const Run& x, const Run& y) { return x.to < y.to; });
+    Index covered = 0;
+    for (const Run& run : by_slot) {
+      if (run.to > covered) zeros_.push_back({0, covered, run.to - covered, 0});
+      covered = std::max(covered, run.to + run.length);
+    }
+    if (cursor > covered) zeros_.push_back({0, covered, cursor - covered, 0});
   }
-  if (cursor > covered) zeros_.push_back({0, covered, cursor - covered, 0});
   row_scale_.assign(static_cast<std::size_t>(n), 0.0);
-  plan_ = {num_blocks,           first_.data(),   size_.data(),  height_.data(), struct_begin_.data(),
-           struct_.data(),       offset_.data(),  diag_.data(),  lower_.data(),  upper_.data(),
-           target_begin_.data(), targets_.data(), kMaxMultiplier};
+  factors_ = data_.data();
+  plan_ = {num_blocks,    first_.data(), size_.data(),         struct_begin_.data(), struct_.data(), diag_.data(),
+           lower_.data(), upper_.data(), target_begin_.data(), targets_.data(),      kMaxMultiplier};
 }
 
-bool BlockLu::Factor(std::span<const double> values) {
+bool BlockLu::Factor(std::span<double> values) {
   if (!usable_) return false;
-  double* data = data_.data();
-  for (const Run& run : zeros_) std::fill_n(data + run.to, run.length, 0.0);
-  // The values into their blocks, and the row scales of the multiplier bound.
+  // The row scales of the multiplier bound; the values into their blocks unless in place.
   double* scale = row_scale_.data();
   std::fill(row_scale_.begin(), row_scale_.end(), 0.0);
-  for (const Run& run : runs_) CopyRun(values.data() + run.from, data + run.to, scale + run.row, run.length);
+  double* data = values.data();
+  if (in_place_) {
+    for (const Run& run : runs_) ScaleRun(data + run.from, scale + run.row, run.length);
+  } else {
+    data = data_.data();
+    for (const Run& run : zeros_) std::fill_n(data + run.to, run.length, 0.0);
+    for (const Run& run : runs_) CopyRun(values.data() + run.from, data + run.to, scale + run.row, run.length);
+  }
+  factors_ = data;
   return copy_->factor(plan_, data, scale);
 }
 
-void BlockLu::Solve(Eigen::Ref<Eigen::VectorXd> rhs) const { copy_->solve(plan_, data_.data(), rhs.data()); }
+void BlockLu::Solve(Eigen::Ref<Eigen::VectorXd> rhs) const { copy_->solve(plan_, factors_, rhs.data()); }
 
 }  // namespace ancf

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,16 +48,32 @@ class BlockLu {
   // Whether the blocks are large enough to use (see kMinMeanBlock).
   bool usable() const { return usable_; }
   Index num_blocks() const { return static_cast<Index>(size_.size()); }  // 0 when not usable
+  // Whether the factorization works in the values themselves: every entry of every dense block
+  // of the factors (diagonal, L and U blocks, Schur targets) is in the pattern, and each block's
+  // columns are equally spaced in the values (a node-structured pattern: a node's columns have the
+  // same rows). Otherwise the values are copied into the factors' own layout first.
+  bool in_place() const { return in_place_; }
+  // The entries (row, column) the dense blocks hold that the pattern lacks (structural zeros of
+  // the blocks and fill), sorted by column; empty when in_place(). A pattern with these added
+  // (as explicit zeros) may factorize in place.
+  const std::vector<std::pair<Index, Index>>& missing() const { return missing_; }
+
+  // Lays the same blocks (and elimination order) out on pattern, which holds the pattern analysed
+  // and possibly more entries (missing() added as explicit zeros): then in place if it holds every
+  // block. Values are then in this pattern's order.
+  void Relayout(const CscPattern& pattern);
 
   // Numerical factorization of values (pattern order); false when a pivot is zero or not finite
-  // or a multiplier exceeds kMaxMultiplier (nothing is allocated either way).
-  bool Factor(std::span<const double> values);
+  // or a multiplier exceeds kMaxMultiplier (nothing is allocated either way). When in_place(),
+  // the factors overwrite values, succeeded or not, and Solve reads them there: values must then
+  // stay as they are, and alive, until the last Solve.
+  bool Factor(std::span<double> values);
   // rhs <- A^-1 rhs with the last successful factorization.
   void Solve(Eigen::Ref<Eigen::VectorXd> rhs) const;
 
  private:
-  // A copy of entries values[from ... from + length) to data_[to ...].
-  // Pattern entries from ... from + length - 1, rows row ... row + length - 1, to data_[to ...].
+  // Pattern entries from ... from + length - 1 (rows row ... row + length - 1 of one column), to
+  // data_[to ...] (to unused when in place).
   struct Run {
     Index from;
     Index to;
@@ -65,25 +82,26 @@ class BlockLu {
   };
 
   bool usable_ = false;
+  bool in_place_ = false;
   Index n_ = 0;
   // Per elimination step k: its block's first unknown and size, the later blocks its L column
-  // and U row touch (as steps, ascending), the panel height (sum of their sizes), and the
-  // offsets of the diagonal block, the L panel (height x size) and the U panel (size x height)
-  // in data_, all column-major.
-  std::vector<Index> first_, size_, height_;
+  // and U row touch (as steps, ascending), and where its blocks are (block_lu::Plan).
+  std::vector<Index> first_, size_;
   std::vector<Index> struct_begin_;  // into struct_ (steps + 1 offsets)
   std::vector<Index> struct_;        // the later steps
-  std::vector<Index> offset_;        // parallel to struct_: the block's first row in the panel
-  std::vector<Index> diag_, lower_, upper_;
+  std::vector<Index> unknown_step_;  // the step of each unknown
+  std::vector<block_lu::Block> diag_, lower_, upper_;
   // Schur targets of step k: pairs (a, b) of its struct_ entries, row-major, from target_begin_.
   std::vector<Index> target_begin_;
-  std::vector<block_lu::Target> targets_;
+  std::vector<block_lu::Block> targets_;
+  std::vector<std::pair<Index, Index>> missing_;
   std::vector<Run> runs_;
-  std::vector<Run> zeros_;         // slots no run writes (from and row unused)
-  std::vector<double> row_scale_;  // max |entry| of each row of the last matrix
-  std::vector<double> data_;
-  block_lu::Plan plan_{};       // the arrays above, for the numerical copy
-  const block_lu::Copy* copy_;  // of this process's instruction set
+  std::vector<Run> zeros_;           // slots of data_ no run writes (from and row unused)
+  std::vector<double> row_scale_;    // max |entry| of each row of the last matrix
+  std::vector<double> data_;         // the factors, unless in place
+  const double* factors_ = nullptr;  // data_ or the values of the last factorization
+  block_lu::Plan plan_{};            // the arrays above, for the numerical copy
+  const block_lu::Copy* copy_;       // of this process's instruction set
 };
 
 }  // namespace ancf

@@ -6,8 +6,8 @@
 // checks the objects).
 //
 // The factors are kept as A = L D U with unit block triangles: per step k the inverse of its
-// Schur-complemented diagonal block D_k^-1, the multipliers L_jk = A_jk D_k^-1 (the L panel) and
-// the rows A_kj as they are (the U panel; U_kj = D_k^-1 A_kj is never formed). The Schur update
+// Schur-complemented diagonal block D_k^-1, the multipliers L_jk = A_jk D_k^-1 (its L blocks) and
+// the rows A_kj as they are (its U blocks; U_kj = D_k^-1 A_kj is never formed). The Schur update
 // is A_ij -= L_ik A_kj. Inverting the diagonal blocks costs a third more operations than
 // triangular solves with them, but then nearly all of them are products of small dense
 // matrices, which vectorize, where the triangular solves' short dependent loops did not
@@ -30,8 +30,6 @@ constexpr int kNodeBlock = 12;
 using NodeMatrix = Eigen::Matrix<double, kNodeBlock, kNodeBlock>;
 using NodeVector = Eigen::Matrix<double, kNodeBlock, 1>;
 
-inline Int MinInt(Int a, Int b) { return b < a ? b : a; }
-
 // t (rows x cols, leading dimension ldt) += s l (rows x depth, ldl) u (depth x cols, ldu).
 void AddProduct(double s, const double* l, Int ldl, const double* u, Int ldu, double* t, Int ldt, Int rows, Int depth,
                 Int cols) {
@@ -46,19 +44,17 @@ void AddProduct(double s, const double* l, Int ldl, const double* u, Int ldu, do
   }
 }
 
-// The multiplier bound on step k's L panel l (height x size, column-major): |l_il| r_l <=
-// bound r_i with the row scales r (false for a NaN).
-bool Bounded(const Plan& plan, Int k, const double* l, const double* row_scale) {
-  const Int b = plan.size[k], h = plan.height[k];
+// The multiplier bound on the L block of later step a of step k (rows x size, leading dimension
+// ld): |l_il| r_l <= bound r_i with the row scales r (false for a NaN).
+bool Bounded(const Plan& plan, Int k, Int a, const double* l, Int ld, const double* row_scale) {
+  const Int b = plan.size[k];
+  const double* rows = row_scale + plan.first[plan.later[a]];
+  const Int bi = plan.size[plan.later[a]];
   bool ok = true;
-  for (Int a = plan.struct_begin[k]; a < plan.struct_begin[k + 1]; ++a) {
-    const double* rows = row_scale + plan.first[plan.later[a]];
-    const Int bi = plan.size[plan.later[a]];
-    for (Int c = 0; c < b; ++c) {
-      const double* lc = l + plan.offset[a] + c * h;
-      const double column = row_scale[plan.first[k] + c];
-      for (Int i = 0; i < bi; ++i) ok &= __builtin_fabs(lc[i]) * column <= plan.max_multiplier * rows[i];
-    }
+  for (Int c = 0; c < b; ++c) {
+    const double* lc = l + c * ld;
+    const double column = row_scale[plan.first[k] + c];
+    for (Int i = 0; i < bi; ++i) ok &= __builtin_fabs(lc[i]) * column <= plan.max_multiplier * rows[i];
   }
   return ok;
 }
@@ -67,15 +63,18 @@ bool Bounded(const Plan& plan, Int k, const double* l, const double* row_scale) 
 using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBlock, kMaxBlock>;
 using Strided = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 using ConstStrided = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+using NodeStrided = Eigen::Map<NodeMatrix, 0, Eigen::OuterStride<>>;
+using ConstNodeStrided = Eigen::Map<const NodeMatrix, 0, Eigen::OuterStride<>>;
 
-// a <- a^-1 for a b x b block (column-major, b <= kMaxBlock; kB = b at compile time, or
-// Eigen::Dynamic), by Gauss-Jordan elimination with partial pivoting on its transpose, which is
-// a read row-major: its rows are contiguous, so that the row swaps, scalings and rank-one
-// updates vectorize. False for a zero or non-finite pivot.
+// a <- a^-1 for a b x b block (column-major, leading dimension ld, b <= kMaxBlock; kB = b at
+// compile time, or Eigen::Dynamic), by Gauss-Jordan elimination with partial pivoting on its
+// transpose, which is a read row-major: its rows are contiguous, so that the row swaps,
+// scalings and rank-one updates vectorize. False for a zero or non-finite pivot.
 template <int kB>
-bool InvertBlock(double* a, Int b) {
+bool InvertBlock(double* a, Int ld, Int b) {
   constexpr int kMax = kB == Eigen::Dynamic ? static_cast<int>(kMaxBlock) : kB;
-  Eigen::Map<Eigen::Matrix<double, kB, kB, Eigen::RowMajor>> m(a, b, b);
+  Eigen::Map<Eigen::Matrix<double, kB, kB, Eigen::RowMajor>, 0, Eigen::OuterStride<>> m(a, b, b,
+                                                                                        Eigen::OuterStride<>(ld));
   int pivot[kMax];
   for (Int k = 0; k < b; ++k) {
     Eigen::Index p = 0;
@@ -99,44 +98,31 @@ bool InvertBlock(double* a, Int b) {
   return m.allFinite();
 }
 
-// Step k for any sizes.
+// Step k for any sizes: D_k^-1, then per later step L_jk = A_jk D_k^-1 (bounded), then the
+// Schur updates A_ij -= L_ik A_kj of every pair.
 bool FactorStep(const Plan& plan, Int k, double* data, const double* row_scale) {
-  const Int b = plan.size[k], h = plan.height[k];
-  double* diag = data + plan.diag[k];
-  if (!(b == kNodeBlock ? InvertBlock<kNodeBlock>(diag, b) : InvertBlock<Eigen::Dynamic>(diag, b))) return false;
-  if (h == 0) return true;
-  const Eigen::Map<const Eigen::MatrixXd> inverse(diag, b, b);
-  // L panel <- A_jk D_k^-1, kMaxBlock rows at a time.
-  Eigen::Map<Eigen::MatrixXd> lower(data + plan.lower[k], h, b);
-  for (Int r0 = 0; r0 < h; r0 += kMaxBlock) {
-    const Int rows = MinInt(kMaxBlock, h - r0);
-    const SmallMatrix product = lower.middleRows(r0, rows).lazyProduct(inverse);
-    lower.middleRows(r0, rows) = product;
+  const Int b = plan.size[k];
+  const Block& d = plan.diag[k];
+  double* diag = data + d.offset;
+  if (!(b == kNodeBlock ? InvertBlock<kNodeBlock>(diag, d.ld, b) : InvertBlock<Eigen::Dynamic>(diag, d.ld, b)))
+    return false;
+  const ConstStrided inverse(diag, b, b, Eigen::OuterStride<>(d.ld));
+  const Int begin = plan.struct_begin[k], end = plan.struct_begin[k + 1];
+  for (Int a = begin; a < end; ++a) {
+    const Block& l = plan.lower[a];
+    Strided lower(data + l.offset, plan.size[plan.later[a]], b, Eigen::OuterStride<>(l.ld));
+    const SmallMatrix product = lower.lazyProduct(inverse);
+    lower = product;
+    if (!Bounded(plan, k, a, lower.data(), l.ld, row_scale)) return false;
   }
-  if (!Bounded(plan, k, lower.data(), row_scale)) return false;
-  // Schur updates A_ij -= L_ik A_kj: one product of the panels when it fits the stack, then its
-  // blocks subtracted from their targets; else block by block.
-  const double* upper = data + plan.upper[k];
-  const Target* target = plan.targets + plan.target_begin[k];
-  const Eigen::Map<const Eigen::MatrixXd> u(upper, b, h);
-  if (h <= kMaxBlock) {
-    const SmallMatrix update = lower.lazyProduct(u);
-    for (Int a = plan.struct_begin[k]; a < plan.struct_begin[k + 1]; ++a) {
-      const Int bi = plan.size[plan.later[a]];
-      for (Int c = plan.struct_begin[k]; c < plan.struct_begin[k + 1]; ++c, ++target) {
-        const Int bj = plan.size[plan.later[c]];
-        Strided(data + target->offset, bi, bj, Eigen::OuterStride<>(target->ld)) -=
-            update.block(plan.offset[a], plan.offset[c], bi, bj);
-      }
-    }
-    return true;
-  }
-  for (Int a = plan.struct_begin[k]; a < plan.struct_begin[k + 1]; ++a) {
+  const Block* target = plan.targets + plan.target_begin[k];
+  for (Int a = begin; a < end; ++a) {
     const Int bi = plan.size[plan.later[a]];
-    const ConstStrided li(lower.data() + plan.offset[a], bi, b, Eigen::OuterStride<>(h));
-    for (Int c = plan.struct_begin[k]; c < plan.struct_begin[k + 1]; ++c, ++target) {
+    const ConstStrided li(data + plan.lower[a].offset, bi, b, Eigen::OuterStride<>(plan.lower[a].ld));
+    for (Int c = begin; c < end; ++c, ++target) {
       const Int bj = plan.size[plan.later[c]];
-      const SmallMatrix update = li.lazyProduct(u.middleCols(plan.offset[c], bj));
+      const ConstStrided uc(data + plan.upper[c].offset, b, bj, Eigen::OuterStride<>(plan.upper[c].ld));
+      const SmallMatrix update = li.lazyProduct(uc);
       Strided(data + target->offset, bi, bj, Eigen::OuterStride<>(target->ld)) -= update;
     }
   }
@@ -145,17 +131,19 @@ bool FactorStep(const Plan& plan, Int k, double* data, const double* row_scale) 
 
 // Step k of a node inside a chain: a node block with one later node block, every size fixed.
 bool FactorNodeStep(const Plan& plan, Int k, double* data, const double* row_scale) {
-  double* diag = data + plan.diag[k];
-  if (!InvertBlock<kNodeBlock>(diag, kNodeBlock)) return false;
-  const Eigen::Map<const NodeMatrix> inverse(diag);
-  Eigen::Map<NodeMatrix> lower(data + plan.lower[k]);
+  const Block& d = plan.diag[k];
+  if (!InvertBlock<kNodeBlock>(data + d.offset, d.ld, kNodeBlock)) return false;
+  const ConstNodeStrided inverse(data + d.offset, Eigen::OuterStride<>(d.ld));
+  const Int a = plan.struct_begin[k];
+  const Block& l = plan.lower[a];
+  NodeStrided lower(data + l.offset, Eigen::OuterStride<>(l.ld));
   const NodeMatrix multipliers = lower.lazyProduct(inverse);
-  if (!Bounded(plan, k, multipliers.data(), row_scale)) return false;
+  if (!Bounded(plan, k, a, multipliers.data(), kNodeBlock, row_scale)) return false;
   lower = multipliers;
-  const Target& target = plan.targets[plan.target_begin[k]];
-  Eigen::Map<NodeMatrix, 0, Eigen::OuterStride<>> t(data + target.offset, Eigen::OuterStride<>(target.ld));
-  const NodeMatrix update = multipliers.lazyProduct(Eigen::Map<const NodeMatrix>(data + plan.upper[k]));
-  t -= update;
+  const Block& target = plan.targets[plan.target_begin[k]];
+  const Block& u = plan.upper[a];
+  const NodeMatrix update = multipliers.lazyProduct(ConstNodeStrided(data + u.offset, Eigen::OuterStride<>(u.ld)));
+  NodeStrided(data + target.offset, Eigen::OuterStride<>(target.ld)) -= update;
   return true;
 }
 
@@ -163,19 +151,19 @@ bool FactorNodeStep(const Plan& plan, Int k, double* data, const double* row_sca
 
 bool Factor(const Plan& plan, double* data, const double* row_scale) {
   for (Int k = 0; k < plan.steps; ++k) {
-    const bool node = plan.size[k] == kNodeBlock && plan.height[k] == kNodeBlock &&
-                      plan.struct_begin[k + 1] - plan.struct_begin[k] == 1;
+    const Int a = plan.struct_begin[k];
+    const bool node =
+        plan.size[k] == kNodeBlock && plan.struct_begin[k + 1] - a == 1 && plan.size[plan.later[a]] == kNodeBlock;
     if (!(node ? FactorNodeStep(plan, k, data, row_scale) : FactorStep(plan, k, data, row_scale))) return false;
   }
   return true;
 }
 
-// v -= a u for an m x n block a (leading dimension ld): fixed-size for node blocks.
+// v -= a u for an m x n block a (leading dimension ld): fixed-size (and inlined) for node blocks.
 void SubtractProduct(const double* a, Int ld, const double* u, double* v, Int m, Int n) {
   if (m == kNodeBlock && n == kNodeBlock) {
-    Eigen::Map<NodeVector>(v).noalias() -=
-        Eigen::Map<const NodeMatrix, 0, Eigen::OuterStride<>>(a, Eigen::OuterStride<>(ld)) *
-        Eigen::Map<const NodeVector>(u);
+    Eigen::Map<NodeVector>(v) -=
+        ConstNodeStrided(a, Eigen::OuterStride<>(ld)).lazyProduct(Eigen::Map<const NodeVector>(u));
   } else {
     AddProduct(-1.0, a, ld, u, n, v, 0, m, n, 1);
   }
@@ -184,11 +172,11 @@ void SubtractProduct(const double* a, Int ld, const double* u, double* v, Int m,
 void Solve(const Plan& plan, const double* data, double* x) {
   // L w = b: w_j -= L_jk w_k, block column by block column.
   for (Int k = 0; k < plan.steps; ++k) {
-    const Int b = plan.size[k], h = plan.height[k];
+    const Int b = plan.size[k];
     const double* xk = x + plan.first[k];
     for (Int a = plan.struct_begin[k]; a < plan.struct_begin[k + 1]; ++a) {
       const Int j = plan.later[a];
-      SubtractProduct(data + plan.lower[k] + plan.offset[a], h, xk, x + plan.first[j], plan.size[j], b);
+      SubtractProduct(data + plan.lower[a].offset, plan.lower[a].ld, xk, x + plan.first[j], plan.size[j], b);
     }
   }
   // D U x = w, backwards: x_k = D_k^-1 (w_k - sum_j A_kj x_j).
@@ -197,19 +185,20 @@ void Solve(const Plan& plan, const double* data, double* x) {
     double* xk = x + plan.first[k];
     for (Int a = plan.struct_begin[k]; a < plan.struct_begin[k + 1]; ++a) {
       const Int j = plan.later[a];
-      SubtractProduct(data + plan.upper[k] + plan.offset[a] * b, b, x + plan.first[j], xk, b, plan.size[j]);
+      SubtractProduct(data + plan.upper[a].offset, plan.upper[a].ld, x + plan.first[j], xk, b, plan.size[j]);
     }
+    const Block& d = plan.diag[k];
     if (b == kNodeBlock) {
       Eigen::Map<NodeVector> v(xk);
       const NodeVector t = v;
-      v.noalias() = Eigen::Map<const NodeMatrix>(data + plan.diag[k]) * t;
+      v = ConstNodeStrided(data + d.offset, Eigen::OuterStride<>(d.ld)).lazyProduct(t);
     } else {
       double t[kMaxBlock];
       for (Int i = 0; i < b; ++i) {
         t[i] = xk[i];
         xk[i] = 0.0;
       }
-      AddProduct(1.0, data + plan.diag[k], b, t, b, xk, 0, b, b, 1);
+      AddProduct(1.0, data + d.offset, d.ld, t, b, xk, 0, b, b, 1);
     }
   }
 }

@@ -12,32 +12,31 @@ using Int = std::int64_t;
 // Largest block: a longer run of equal columns is split, so that the dense kernels stay small.
 inline constexpr Int kMaxBlock = 48;
 
-// An update target of a Schur product: the block at data[offset], leading dimension ld.
-struct Target {
+// A dense block of the factorization: column-major at data[offset], leading dimension ld (the
+// block LU's own layout, or a sparse matrix's values when it factorizes them in place).
+struct Block {
   Int offset;
   Int ld;
 };
 
-// The layout of a factorization in one array data, column-major blocks. Per elimination step
-// k: its block's first unknown first[k] and size size[k]; the later steps its L column and U row
-// touch, later[struct_begin[k] ... struct_begin[k + 1]) ascending, with their first row offset[]
-// in the panel; the panel height height[k] (the sum of their sizes); the offsets of the
-// diagonal block (size x size), the L panel (height x size) and the U panel (size x height) in
-// data; the targets of the Schur products of the pairs of its later steps, row-major, from
+// The layout of a factorization in one array data. Per elimination step k: its block's first
+// unknown first[k] and size size[k]; the later steps its L column and U row touch,
+// later[struct_begin[k] ... struct_begin[k + 1]) ascending; its diagonal block diag[k]
+// (size x size); per later step a (an index into later): the L block lower[a] (rows of the later
+// step, columns of k) and the U block upper[a] (rows of k, columns of the later step); the
+// targets of the Schur products of the pairs of its later steps, row-major, from
 // targets[target_begin[k]].
 struct Plan {
   Int steps;
   const Int* first;
   const Int* size;
-  const Int* height;
   const Int* struct_begin;
   const Int* later;
-  const Int* offset;
-  const Int* diag;
-  const Int* lower;
-  const Int* upper;
+  const Block* diag;
+  const Block* lower;
+  const Block* upper;
   const Int* target_begin;
-  const Target* targets;
+  const Block* targets;
   double max_multiplier;  // largest |entry| of L accepted, relative to the row scales
 };
 

@@ -1,11 +1,13 @@
 // The KKT system (see kkt_system.hpp).
 #include "engine/linalg/kkt_system.hpp"
 
+#include <algorithm>
+
 namespace ancf {
 namespace {
 
-// Block indices of the placements: H, G below it, G^T beside it.
-enum Block { kH = 0, kG = 1, kGt = 2 };
+// Block indices of the placements: H, G below it, G^T beside it, and the padding.
+enum Block { kH = 0, kG = 1, kGt = 2, kPadding = 3 };
 
 }  // namespace
 
@@ -14,7 +16,21 @@ KktSystem::KktSystem(const CscPattern& h, const CscPattern& g, RowScaling scalin
       m_(g.rows),
       scaling_(scaling),
       system_(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}}),
-      use_blocks_(factorization == Factorization::kBlocks) {}
+      use_blocks_(factorization == Factorization::kBlocks) {
+  if (!use_blocks_) return;
+  blocks_ = std::make_unique<BlockLu>(system_.pattern(), m_);
+  // The entries the block LU's dense blocks hold outside the pattern, when they are all outside
+  // H (the joints' blocks: the structural zeros of G's blocks, the multipliers' diagonal blocks
+  // and their fill), become explicit zeros of the pattern, so that it factorizes in place. Fill
+  // inside H (bodies coupled by joints) would split H's columns: such patterns are copied.
+  const auto& missing = blocks_->missing();
+  const bool outside_h = std::all_of(missing.begin(), missing.end(),
+                                     [&](const auto& entry) { return entry.first >= n_ || entry.second >= n_; });
+  if (!blocks_->usable() || blocks_->in_place() || !outside_h) return;
+  padding_ = MakePattern(n_ + m_, n_ + m_, missing);
+  system_ = BlockSystem(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}, {&padding_, 0, 0, false}});
+  blocks_->Relayout(system_.pattern());
+}
 
 std::span<double> KktSystem::values() {
   if (values_.empty()) values_.assign(static_cast<std::size_t>(system_.pattern().nnz()), 0.0);
@@ -42,19 +58,21 @@ KluSolver& KktSystem::Klu() {
 
 // The block LU, while it is in use: on its first failure (a pivot it cannot take inside a
 // block, or multiplier growth) the system turns to KLU for good, so that a run does not pay
-// for a failed attempt at every matrix.
+// for a failed attempt at every matrix. The padding is zeroed first (no assembly writes it).
 bool KktSystem::TryBlocks() {
   blocks_ok_ = false;
+  values_consumed_ = false;
+  if (padding_.nnz() > 0) system_.Zero(kPadding, values());
   if (!use_blocks_) return false;
-  if (!blocks_) blocks_ = std::make_unique<BlockLu>(system_.pattern(), m_);
   blocks_ok_ = blocks_->Factor(values());
+  values_consumed_ = blocks_->in_place();
   use_blocks_ = blocks_ok_;
   return blocks_ok_;
 }
 
-bool KktSystem::Factor() { return TryBlocks() || Klu().Factor(values()); }
+bool KktSystem::Factor() { return TryBlocks() || (!values_consumed_ && Klu().Factor(values())); }
 
-bool KktSystem::Refactor() { return TryBlocks() || Klu().Refactor(values()); }
+bool KktSystem::Refactor() { return TryBlocks() || (!values_consumed_ && Klu().Refactor(values())); }
 
 bool KktSystem::Solve(Eigen::Ref<Eigen::VectorXd> rhs) const {
   if (blocks_ok_) {

@@ -58,11 +58,16 @@ class KktSystem {
 
   // Factorization of the own values: fresh with partial pivoting, or reusing the last pivot
   // order (KluSolver::Refactor); false when singular. With Factorization::kBlocks both try the
-  // block LU first.
+  // block LU first, and KLU when it fails, unless the block LU factorized in place
+  // (values_consumed()): then false, and the caller assembles the values again for KLU.
   bool Factor();
   bool Refactor();
   // Whether the last successful factorization is the block LU's.
   bool blocks_used() const { return blocks_ok_; }
+  // Whether the last Factor or Refactor overwrote the values with factors (the block LU in
+  // place, succeeded or not): they hold no matrix until assembled again, and must stay as they
+  // are until the last Solve with these factors.
+  bool values_consumed() const { return values_consumed_; }
   // rhs <- [x; y] for rhs = [b; c] with the last factorization; false if there is none. Const,
   // but it uses KLU's workspace: a system is solved on one thread at a time.
   bool Solve(Eigen::Ref<Eigen::VectorXd> rhs) const;
@@ -77,12 +82,14 @@ class KktSystem {
 
   Index n_, m_;
   RowScaling scaling_;
+  CscPattern padding_;  // explicit zeros for the block LU (kBlocks), zeroed before each factorization
   BlockSystem system_;
   std::vector<double> values_;       // allocated on first use
   std::unique_ptr<KluSolver> klu_;   // analysed on the first factorization
-  std::unique_ptr<BlockLu> blocks_;  // kBlocks: analysed on the first factorization
+  std::unique_ptr<BlockLu> blocks_;  // kBlocks: analysed with the pattern
   bool use_blocks_;                  // kBlocks and the block LU has not failed
   bool blocks_ok_ = false;           // the last factorization is the block LU's
+  bool values_consumed_ = false;     // the last factorization overwrote the values
   bool TryBlocks();
 };
 

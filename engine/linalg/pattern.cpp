@@ -134,4 +134,8 @@ void BlockSystem::Assign(int block, double w, std::span<const double> block_valu
   }
 }
 
+void BlockSystem::Zero(int block, std::span<double> values) const {
+  for (const Run& run : runs_[static_cast<std::size_t>(block)]) std::fill_n(values.data() + run.slot, run.length, 0.0);
+}
+
 }  // namespace ancf

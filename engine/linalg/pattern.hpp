@@ -69,6 +69,8 @@ class BlockSystem {
   // values[slot(block, k)] = w * block_values[k]: for slots no other block writes, which then
   // need no zeroing first.
   void Assign(int block, double w, std::span<const double> block_values, std::span<double> values) const;
+  // values[slot(block, k)] = 0 for every entry k of the block.
+  void Zero(int block, std::span<double> values) const;
   // Number of runs of block (entries k ... k + len - 1 to slots s ... s + len - 1).
   std::size_t runs(int block) const { return runs_[static_cast<std::size_t>(block)].size(); }
   // The system values in the entry order of block, which must be untransposed with each column

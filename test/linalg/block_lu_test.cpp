@@ -37,13 +37,14 @@ CscPattern ChainH(Index size) {
   return MakePattern(kNodes * size, kNodes * size, entries);
 }
 
-CscPattern ChainG(Index size) {
+// far: the second joint's other node (4; 3 is node 2's neighbour: no fill inside H).
+CscPattern ChainG(Index size, Index far = 4) {
   std::vector<std::pair<Index, Index>> entries;
   for (Index r = 0; r < 3; ++r) entries.emplace_back(r, r);
   for (Index r = 3; r < 5; ++r) {
     for (Index j = 0; j < 3; ++j) {
       entries.emplace_back(r, 2 * size + j);
-      entries.emplace_back(r, 4 * size + j);
+      entries.emplace_back(r, far * size + j);
     }
   }
   return MakePattern(kNm, kNodes * size, entries);
@@ -76,9 +77,21 @@ std::vector<double> ChainValues(KktSystem& kkt, const CscPattern& hp, const CscP
   return {kkt.values().begin(), kkt.values().end()};
 }
 
+// H = hv in the system's values (assigned through its placed block, as SetTangent does).
+void SetH(KktSystem& kkt, const CscPattern& hp, const std::vector<double>& hv) {
+  const BlockValues h = kkt.H();
+  for (Index c = 0; c < hp.cols; ++c) {
+    for (Index k = hp.colptr[c]; k < hp.colptr[c + 1]; ++k) h.column(c)[k] = hv[static_cast<std::size_t>(k)];
+  }
+}
+
+// Factorization of a copy of values (a block LU in place overwrites what it factorizes).
+bool FactorCopy(BlockLu& lu, std::vector<double> values) { return lu.Factor(values); }
+
 // || A x - b || / || b || after a factorization and solve, or -1 if the factorization failed.
 double SolveResidual(BlockLu& lu, const CscPattern& p, const std::vector<double>& values) {
-  if (!lu.Factor(values)) return -1.0;
+  std::vector<double> factors = values;
+  if (!lu.Factor(factors)) return -1.0;
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(p.rows, -1.0, 2.0);
   Eigen::VectorXd x = b;
   lu.Solve(x);
@@ -140,7 +153,8 @@ TEST(BlockLu, EveryInstructionSetAgreesWithTheBaseline) {
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(kkt.pattern().rows, -1.0, 2.0);
   const auto solve = [&](std::size_t copy) {
     BlockLu lu(kkt.pattern(), kNm, copy);
-    EXPECT_TRUE(lu.Factor(values));
+    std::vector<double> factors = values;
+    EXPECT_TRUE(lu.Factor(factors));
     Eigen::VectorXd x = b;
     lu.Solve(x);
     return x;
@@ -175,10 +189,10 @@ TEST(BlockLu, FailsWhenAPivotIsInAnotherBlock) {
   const CscPattern p = TwoBlocks(48);
   BlockLu lu(p, 0);
   ASSERT_TRUE(lu.usable());
-  EXPECT_FALSE(lu.Factor(TwoBlockValues(p, 48, 0.0, 0.0)));
+  EXPECT_FALSE(FactorCopy(lu, TwoBlockValues(p, 48, 0.0, 0.0)));
   // Near-singular diagonal blocks: multipliers of 1e10, past kMaxMultiplier, though the matrix
   // (eigenvalues about 1 and -1) is well conditioned.
-  EXPECT_FALSE(lu.Factor(TwoBlockValues(p, 48, 1e-10, 1e-10)));
+  EXPECT_FALSE(FactorCopy(lu, TwoBlockValues(p, 48, 1e-10, 1e-10)));
   // The same with well-conditioned diagonal blocks: a solve to round-off.
   const double r = SolveResidual(lu, p, TwoBlockValues(p, 48, 2.0, 3.0));
   EXPECT_GE(r, 0.0);
@@ -193,14 +207,15 @@ TEST(BlockLu, BoundsTheMultipliersOfTheRowScaledMatrix) {
   const CscPattern p = TwoBlocks(48);
   BlockLu lu(p, 0);
   const std::vector<double> values = TwoBlockValues(p, 48, 2.0, 3.0, 1e12);
-  ASSERT_TRUE(lu.Factor(values));
+  std::vector<double> factors = values;
+  ASSERT_TRUE(lu.Factor(factors));
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(p.rows, -1.0, 2.0);
   const Eigen::VectorXd expected = Eigen::MatrixXd(View(p, values)).partialPivLu().solve(b);
   Eigen::VectorXd x = b;
   lu.Solve(x);
   EXPECT_LT((x - expected).norm(), kSolveTolerance * expected.norm());
   // Near-singular diagonal blocks stay refused in any units.
-  EXPECT_FALSE(lu.Factor(TwoBlockValues(p, 48, 1e-10, 1e-10, 1e12)));
+  EXPECT_FALSE(FactorCopy(lu, TwoBlockValues(p, 48, 1e-10, 1e-10, 1e12)));
 }
 
 TEST(BlockLu, IsNotUsedOnScalarPatterns) {
@@ -212,28 +227,128 @@ TEST(BlockLu, IsNotUsedOnScalarPatterns) {
   const CscPattern p = MakePattern(10, 10, entries);
   BlockLu lu(p, 0);
   EXPECT_FALSE(lu.usable());
-  EXPECT_FALSE(lu.Factor(RandomValues(p, 6, 10.0)));
+  EXPECT_FALSE(FactorCopy(lu, RandomValues(p, 6, 10.0)));
+}
+
+TEST(BlockLu, FactorizesInPlaceWhenThePatternHoldsEveryBlock) {
+  // The chain's KKT pattern (the second joint between neighbours) lacks the joints' dense blocks
+  // (G's structural zeros, the multipliers' diagonal blocks, their fill): the values are copied
+  // into the blocks. With those entries added the same factorization works in the values, and
+  // gives the same solution to round-off.
+  const CscPattern hp = ChainH(12), gp = ChainG(12, 3);
+  KktSystem kkt(hp, gp);
+  BlockLu copied(kkt.pattern(), kNm);
+  ASSERT_TRUE(copied.usable());
+  EXPECT_FALSE(copied.in_place());
+  ASSERT_FALSE(copied.missing().empty());
+  for (const auto& [r, c] : copied.missing()) {
+    EXPECT_EQ(kkt.pattern().Find(r, c), -1) << r << ", " << c;
+    EXPECT_TRUE(r >= kNodes * 12 || c >= kNodes * 12) << "fill inside H at " << r << ", " << c;
+  }
+  const std::vector<double> values = ChainValues(kkt, hp, gp, 7, 48.0);
+  std::vector<std::pair<Index, Index>> entries = copied.missing();
+  for (Index c = 0; c < kkt.pattern().cols; ++c) {
+    for (Index e = kkt.pattern().colptr[c]; e < kkt.pattern().colptr[c + 1]; ++e)
+      entries.emplace_back(kkt.pattern().rowind[static_cast<std::size_t>(e)], c);
+  }
+  const CscPattern padded = MakePattern(kkt.pattern().rows, kkt.pattern().cols, entries);
+  std::vector<double> padded_values(static_cast<std::size_t>(padded.nnz()), 0.0);
+  for (Index c = 0; c < padded.cols; ++c) {
+    for (Index e = kkt.pattern().colptr[c]; e < kkt.pattern().colptr[c + 1]; ++e)
+      padded_values[static_cast<std::size_t>(padded.Find(kkt.pattern().rowind[static_cast<std::size_t>(e)], c))] =
+          values[static_cast<std::size_t>(e)];
+  }
+  // The padded pattern's own analysis may order it otherwise (its joints touch more columns):
+  // the analysed blocks are laid out on it.
+  BlockLu in_place(kkt.pattern(), kNm);
+  in_place.Relayout(padded);
+  ASSERT_TRUE(in_place.in_place());
+  EXPECT_TRUE(in_place.missing().empty());
+  EXPECT_EQ(in_place.num_blocks(), copied.num_blocks());
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(padded.rows, -1.0, 2.0);
+  std::vector<double> factors = values;
+  ASSERT_TRUE(copied.Factor(factors));
+  EXPECT_EQ(factors, values) << "the copying factorization left its input as it was";
+  Eigen::VectorXd expected = b;
+  copied.Solve(expected);
+  std::vector<double> in_values = padded_values;
+  ASSERT_TRUE(in_place.Factor(in_values));
+  EXPECT_NE(in_values, padded_values) << "the factors are in the values";
+  Eigen::VectorXd x = b;
+  in_place.Solve(x);
+  EXPECT_LT((x - expected).norm(), kSolveTolerance * expected.norm());
+  EXPECT_LT((View(padded, padded_values) * x - b).norm(), kSolveTolerance * b.norm());
+}
+
+TEST(KktSystem, BlockFactorizationPadsThePatternAndFactorizesInPlace) {
+  // Factorization::kBlocks adds the joints' blocks to the pattern as zeros (re-zeroed before each
+  // factorization, whatever the factors left there) and factorizes in place; H and G are placed as
+  // they were. With fill inside H (the second joint two nodes apart) it copies, as the pattern
+  // cannot be padded without splitting H's columns.
+  for (Index far : {3, 4}) {
+    const CscPattern hp = ChainH(12), gp = ChainG(12, far);
+    KktSystem plain(hp, gp);
+    KktSystem kkt(hp, gp, RowScaling::kNone, Factorization::kBlocks);
+    const bool in_place = far == 3;
+    if (in_place) {
+      EXPECT_GT(kkt.pattern().nnz(), plain.pattern().nnz());
+    } else {
+      EXPECT_EQ(kkt.pattern().nnz(), plain.pattern().nnz());
+    }
+    const std::vector<double> hv = RandomValues(hp, 11, 48.0), gv = RandomValues(gp, 12, 1.0);
+    std::fill(plain.values().begin(), plain.values().end(), 0.0);
+    plain.AddToH(1.0, hv);
+    plain.AddConstraintJacobian(gv);
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(kkt.pattern().rows, -1.0, 2.0);
+    for (int round = 0; round < 2; ++round) {
+      // Round 1 starts from the first round's factors: every value is assigned again.
+      SetH(kkt, hp, hv);
+      kkt.SetConstraintJacobian(gv);
+      ASSERT_TRUE(kkt.Refactor());
+      EXPECT_TRUE(kkt.blocks_used());
+      EXPECT_EQ(kkt.values_consumed(), in_place);
+      Eigen::VectorXd x = b;
+      ASSERT_TRUE(kkt.Solve(x));
+      EXPECT_LT((View(plain.pattern(), plain.values()) * x - b).norm(), kSolveTolerance * b.norm()) << round;
+    }
+  }
 }
 
 TEST(KktSystem, BlockFactorizationFallsBackToKluForGood) {
-  // H = [[0, I], [I, 0]] (no constraints): the block LU fails, KLU pivots across the blocks.
+  // H = [[0, I], [I, 0]] (no constraints): the block LU fails, KLU pivots across the blocks. The
+  // pattern is dense, so the block LU works in place: its failure leaves no matrix, which the
+  // caller assembles again for KLU.
   const CscPattern hp = TwoBlocks(48);
   const CscPattern gp = MakePattern(0, 96, {});
   KktSystem kkt(hp, gp, RowScaling::kNone, Factorization::kBlocks);
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(96, -1.0, 2.0);
-  const auto solve = [&](double a, double d) {
+  const auto assemble = [&](double a, double d) {
     std::fill(kkt.values().begin(), kkt.values().end(), 0.0);
     kkt.AddToH(1.0, TwoBlockValues(hp, 48, a, d));
-    EXPECT_TRUE(kkt.Refactor());
+    return std::vector<double>(kkt.values().begin(), kkt.values().end());
+  };
+  const auto solve = [&](double a, double d) {
+    const std::vector<double> matrix = assemble(a, d);
+    if (!kkt.Refactor()) {
+      EXPECT_TRUE(kkt.values_consumed());
+      assemble(a, d);
+      EXPECT_TRUE(kkt.Refactor());
+    }
     Eigen::VectorXd x = b;
     EXPECT_TRUE(kkt.Solve(x));
-    return (View(kkt.pattern(), kkt.values()) * x - b).norm() / b.norm();
+    return (View(kkt.pattern(), matrix) * x - b).norm() / b.norm();
   };
   // Blocks while they succeed.
   EXPECT_LT(solve(2.0, 3.0), kSolveTolerance);
   EXPECT_TRUE(kkt.blocks_used());
+  EXPECT_TRUE(kkt.values_consumed());
+  // The failure: Refactor false with the values consumed, then KLU on the matrix assembled again.
+  assemble(0.0, 0.0);
+  EXPECT_FALSE(kkt.Refactor());
+  EXPECT_TRUE(kkt.values_consumed());
   EXPECT_LT(solve(0.0, 0.0), kSolveTolerance);
   EXPECT_FALSE(kkt.blocks_used());
+  EXPECT_FALSE(kkt.values_consumed());
   // After the failure KLU stays, also for values the blocks could take.
   EXPECT_LT(solve(2.0, 3.0), kSolveTolerance);
   EXPECT_FALSE(kkt.blocks_used());
