@@ -99,7 +99,10 @@ bool InvertBlock(double* a, Int ld, Int b) {
 }
 
 // Step k for any sizes: D_k^-1, then per later step L_jk = A_jk D_k^-1 (bounded), then the
-// Schur updates A_ij -= L_ik A_kj of every pair.
+// Schur updates A_ij -= L_ik A_kj of every pair. When the later steps' rows add up to at most
+// kMaxBlock, their L and U blocks are gathered into two panels on the stack, so that the
+// multipliers and the updates are one product each (the blocks of a body's or a joint's step
+// are small: products of them one by one cost more than the gathering).
 bool FactorStep(const Plan& plan, Int k, double* data, const double* row_scale) {
   const Int b = plan.size[k];
   const Block& d = plan.diag[k];
@@ -108,6 +111,35 @@ bool FactorStep(const Plan& plan, Int k, double* data, const double* row_scale) 
     return false;
   const ConstStrided inverse(diag, b, b, Eigen::OuterStride<>(d.ld));
   const Int begin = plan.struct_begin[k], end = plan.struct_begin[k + 1];
+  const Block* target = plan.targets + plan.target_begin[k];
+  Int h = 0;
+  for (Int a = begin; a < end; ++a) h += plan.size[plan.later[a]];
+  if (h <= kMaxBlock) {
+    SmallMatrix lower(h, b), upper(b, h);
+    for (Int a = begin, row = 0; a < end; row += plan.size[plan.later[a]], ++a) {
+      const Int bi = plan.size[plan.later[a]];
+      lower.middleRows(row, bi) =
+          ConstStrided(data + plan.lower[a].offset, bi, b, Eigen::OuterStride<>(plan.lower[a].ld));
+      upper.middleCols(row, bi) =
+          ConstStrided(data + plan.upper[a].offset, b, bi, Eigen::OuterStride<>(plan.upper[a].ld));
+    }
+    const SmallMatrix multipliers = lower.lazyProduct(inverse);
+    for (Int a = begin, row = 0; a < end; row += plan.size[plan.later[a]], ++a) {
+      const Int bi = plan.size[plan.later[a]];
+      Strided l(data + plan.lower[a].offset, bi, b, Eigen::OuterStride<>(plan.lower[a].ld));
+      l = multipliers.middleRows(row, bi);
+      if (!Bounded(plan, k, a, l.data(), plan.lower[a].ld, row_scale)) return false;
+    }
+    const SmallMatrix update = multipliers.lazyProduct(upper);
+    for (Int a = begin, row = 0; a < end; row += plan.size[plan.later[a]], ++a) {
+      const Int bi = plan.size[plan.later[a]];
+      for (Int c = begin, col = 0; c < end; col += plan.size[plan.later[c]], ++c, ++target) {
+        const Int bj = plan.size[plan.later[c]];
+        Strided(data + target->offset, bi, bj, Eigen::OuterStride<>(target->ld)) -= update.block(row, col, bi, bj);
+      }
+    }
+    return true;
+  }
   for (Int a = begin; a < end; ++a) {
     const Block& l = plan.lower[a];
     Strided lower(data + l.offset, plan.size[plan.later[a]], b, Eigen::OuterStride<>(l.ld));
@@ -115,7 +147,6 @@ bool FactorStep(const Plan& plan, Int k, double* data, const double* row_scale) 
     lower = product;
     if (!Bounded(plan, k, a, lower.data(), l.ld, row_scale)) return false;
   }
-  const Block* target = plan.targets + plan.target_begin[k];
   for (Int a = begin; a < end; ++a) {
     const Int bi = plan.size[plan.later[a]];
     const ConstStrided li(data + plan.lower[a].offset, bi, b, Eigen::OuterStride<>(plan.lower[a].ld));
