@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <stdexcept>
 #include <utility>
 
 #include <amd.h>
@@ -52,15 +53,6 @@ constexpr block_lu::Copy kCopies[] = {{&block_lu::avx512::Factor, &block_lu::avx
                                       {&block_lu::avx2::Factor, &block_lu::avx2::Solve},
                                       {&block_lu::sse2::Factor, &block_lu::sse2::Solve}};
 #endif
-
-// to[i] = from[i] and scale[i] = max(scale[i], |from[i]|) for i < n.
-void CopyRun(const double* __restrict from, double* __restrict to, double* __restrict scale, Index n) {
-  for (Index i = 0; i < n; ++i) {
-    to[i] = from[i];
-    const double a = std::abs(from[i]);
-    scale[i] = scale[i] < a ? a : scale[i];
-  }
-}
 
 // scale[i] = max(scale[i], |from[i]|) for i < n.
 void ScaleRun(const double* __restrict from, double* __restrict scale, Index n) {
@@ -232,6 +224,7 @@ void BlockLu::Relayout(const CscPattern& pattern) {
   if (!usable_) return;
   const Index n = n_;
   const Index num_blocks = static_cast<Index>(size_.size());
+  nnz_ = pattern.nnz();
   diag_.clear();
   lower_.clear();
   upper_.clear();
@@ -245,7 +238,10 @@ void BlockLu::Relayout(const CscPattern& pattern) {
   const auto later_index = [&](Index k, Index j) {
     const auto* begin = struct_.data() + struct_begin_[static_cast<std::size_t>(k)];
     const auto* end = struct_.data() + struct_begin_[static_cast<std::size_t>(k) + 1];
-    return static_cast<std::size_t>(std::lower_bound(begin, end, j) - struct_.data());
+    const auto* it = std::lower_bound(begin, end, j);
+    if (it == end || *it != j)
+      throw std::logic_error("BlockLu::Relayout: the pattern couples blocks the analysis did not");
+    return static_cast<std::size_t>(it - struct_.data());
   };
 
   // The blocks: in the values when each lies in the pattern (in place), else in data_, one after
@@ -365,17 +361,16 @@ void BlockLu::Relayout(const CscPattern& pattern) {
 }
 
 bool BlockLu::Factor(std::span<double> values) {
-  if (!usable_) return false;
+  if (!usable_ || static_cast<Index>(values.size()) != nnz_) return false;
   // The row scales of the multiplier bound; the values into their blocks unless in place.
   double* scale = row_scale_.data();
   std::fill(row_scale_.begin(), row_scale_.end(), 0.0);
+  for (const Run& run : runs_) ScaleRun(values.data() + run.from, scale + run.row, run.length);
   double* data = values.data();
-  if (in_place_) {
-    for (const Run& run : runs_) ScaleRun(data + run.from, scale + run.row, run.length);
-  } else {
+  if (!in_place_) {
     data = data_.data();
     for (const Run& run : zeros_) std::fill_n(data + run.to, run.length, 0.0);
-    for (const Run& run : runs_) CopyRun(values.data() + run.from, data + run.to, scale + run.row, run.length);
+    for (const Run& run : runs_) std::copy_n(values.data() + run.from, run.length, data + run.to);
   }
   factors_ = data;
   return copy_->factor(plan_, data, scale);

@@ -64,7 +64,8 @@ class BlockLu {
   void Relayout(const CscPattern& pattern);
 
   // Numerical factorization of values (pattern order); false when a pivot is zero or not finite
-  // or a multiplier exceeds kMaxMultiplier (nothing is allocated either way). When in_place(),
+  // or a multiplier exceeds kMaxMultiplier, or values is not of the pattern's size (nothing is
+  // allocated either way). When in_place(),
   // the factors overwrite values, succeeded or not, and Solve reads them there: values must then
   // stay as they are, and alive, until the last Solve.
   bool Factor(std::span<double> values);
@@ -84,6 +85,7 @@ class BlockLu {
   bool usable_ = false;
   bool in_place_ = false;
   Index n_ = 0;
+  Index nnz_ = 0;  // of the pattern laid out
   // Per elimination step k: its block's first unknown and size, the later blocks its L column
   // and U row touch (as steps, ascending), and where its blocks are (block_lu::Plan).
   std::vector<Index> first_, size_;

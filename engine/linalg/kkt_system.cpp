@@ -9,13 +9,20 @@ namespace {
 // Block indices of the placements: H, G below it, G^T beside it, and the padding.
 enum Block { kH = 0, kG = 1, kGt = 2, kPadding = 3 };
 
+// The placements of H and G (n x n and m x n), and of the padding when there is one.
+std::vector<BlockSystem::Placement> Placements(const CscPattern& h, const CscPattern& g, const CscPattern* padding) {
+  std::vector<BlockSystem::Placement> blocks{{&h, 0, 0, false}, {&g, h.rows, 0, false}, {&g, 0, h.rows, true}};
+  if (padding != nullptr) blocks.push_back({padding, 0, 0, false});
+  return blocks;
+}
+
 }  // namespace
 
 KktSystem::KktSystem(const CscPattern& h, const CscPattern& g, RowScaling scaling, Factorization factorization)
     : n_(h.rows),
       m_(g.rows),
       scaling_(scaling),
-      system_(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}}),
+      system_(n_ + m_, Placements(h, g, nullptr)),
       use_blocks_(factorization == Factorization::kBlocks) {
   if (!use_blocks_) return;
   blocks_ = std::make_unique<BlockLu>(system_.pattern(), m_);
@@ -28,7 +35,7 @@ KktSystem::KktSystem(const CscPattern& h, const CscPattern& g, RowScaling scalin
                                      [&](const auto& entry) { return entry.first >= n_ || entry.second >= n_; });
   if (!blocks_->usable() || blocks_->in_place() || !outside_h) return;
   padding_ = MakePattern(n_ + m_, n_ + m_, missing);
-  system_ = BlockSystem(n_ + m_, {{&h, 0, 0, false}, {&g, n_, 0, false}, {&g, 0, n_, true}, {&padding_, 0, 0, false}});
+  system_ = BlockSystem(n_ + m_, Placements(h, g, &padding_));
   blocks_->Relayout(system_.pattern());
 }
 

@@ -263,8 +263,7 @@ TEST(BlockLu, FactorizesInPlaceWhenThePatternHoldsEveryBlock) {
   BlockLu in_place(kkt.pattern(), kNm);
   in_place.Relayout(padded);
   ASSERT_TRUE(in_place.in_place());
-  EXPECT_TRUE(in_place.missing().empty());
-  EXPECT_EQ(in_place.num_blocks(), copied.num_blocks());
+  EXPECT_FALSE(BlockLu(padded, kNm).in_place()) << "the padded pattern's own analysis";
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(padded.rows, -1.0, 2.0);
   std::vector<double> factors = values;
   ASSERT_TRUE(copied.Factor(factors));
@@ -315,9 +314,9 @@ TEST(KktSystem, BlockFactorizationPadsThePatternAndFactorizesInPlace) {
 }
 
 TEST(KktSystem, BlockFactorizationFallsBackToKluForGood) {
-  // H = [[0, I], [I, 0]] (no constraints): the block LU fails, KLU pivots across the blocks. The
-  // pattern is dense, so the block LU works in place: its failure leaves no matrix, which the
-  // caller assembles again for KLU.
+  // H = [[a I, I], [I, d I]] (no constraints) with tiny a and d: the block LU fails, KLU pivots
+  // across the blocks. The pattern is dense, so the block LU works in place: its failure leaves
+  // no matrix, which the caller assembles again for KLU.
   const CscPattern hp = TwoBlocks(48);
   const CscPattern gp = MakePattern(0, 96, {});
   KktSystem kkt(hp, gp, RowScaling::kNone, Factorization::kBlocks);
@@ -342,11 +341,14 @@ TEST(KktSystem, BlockFactorizationFallsBackToKluForGood) {
   EXPECT_LT(solve(2.0, 3.0), kSolveTolerance);
   EXPECT_TRUE(kkt.blocks_used());
   EXPECT_TRUE(kkt.values_consumed());
-  // The failure: Refactor false with the values consumed, then KLU on the matrix assembled again.
-  assemble(0.0, 0.0);
+  // Near-singular diagonal blocks: refused by the multiplier bound after the inverses and the L
+  // blocks are written, so Refactor is false with the values consumed; then KLU on the matrix
+  // assembled again.
+  const std::vector<double> matrix = assemble(1e-10, 1e-10);
   EXPECT_FALSE(kkt.Refactor());
   EXPECT_TRUE(kkt.values_consumed());
-  EXPECT_LT(solve(0.0, 0.0), kSolveTolerance);
+  EXPECT_NE(std::vector<double>(kkt.values().begin(), kkt.values().end()), matrix);
+  EXPECT_LT(solve(1e-10, 1e-10), kSolveTolerance);
   EXPECT_FALSE(kkt.blocks_used());
   EXPECT_FALSE(kkt.values_consumed());
   // After the failure KLU stays, also for values the blocks could take.
