@@ -29,7 +29,8 @@ KktSystem::KktSystem(const CscPattern& h, const CscPattern& g, RowScaling scalin
   // The entries the block LU's dense blocks hold outside the pattern, when they are all outside
   // H (the joints' blocks: the structural zeros of G's blocks, the multipliers' diagonal blocks
   // and their fill), become explicit zeros of the pattern, so that it factorizes in place. Fill
-  // inside H (bodies coupled by joints) would split H's columns: such patterns are copied.
+  // inside H (a joint between two blocks that a third block, eliminated before them, couples:
+  // two nodes of one beam two apart) would split H's columns: such patterns are copied.
   const auto& missing = blocks_->missing();
   const bool outside_h = std::all_of(missing.begin(), missing.end(),
                                      [&](const auto& entry) { return entry.first >= n_ || entry.second >= n_; });
