@@ -64,6 +64,11 @@ using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMa
 using Strided = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 using ConstStrided = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 using NodeStrided = Eigen::Map<NodeMatrix, 0, Eigen::OuterStride<>>;
+
+// Block b of data as a rows x cols matrix.
+Strided At(double* data, const Block& b, Int rows, Int cols) {
+  return Strided(data + b.offset, rows, cols, Eigen::OuterStride<>(b.ld));
+}
 using ConstNodeStrided = Eigen::Map<const NodeMatrix, 0, Eigen::OuterStride<>>;
 
 // a <- a^-1 for a b x b block (column-major, leading dimension ld, b <= kMaxBlock; kB = b at
@@ -118,15 +123,13 @@ bool FactorStep(const Plan& plan, Int k, double* data, const double* row_scale) 
     SmallMatrix lower(h, b), upper(b, h);
     for (Int a = begin, row = 0; a < end; row += plan.size[plan.later[a]], ++a) {
       const Int bi = plan.size[plan.later[a]];
-      lower.middleRows(row, bi) =
-          ConstStrided(data + plan.lower[a].offset, bi, b, Eigen::OuterStride<>(plan.lower[a].ld));
-      upper.middleCols(row, bi) =
-          ConstStrided(data + plan.upper[a].offset, b, bi, Eigen::OuterStride<>(plan.upper[a].ld));
+      lower.middleRows(row, bi) = At(data, plan.lower[a], bi, b);
+      upper.middleCols(row, bi) = At(data, plan.upper[a], b, bi);
     }
     const SmallMatrix multipliers = lower.lazyProduct(inverse);
     for (Int a = begin, row = 0; a < end; row += plan.size[plan.later[a]], ++a) {
       const Int bi = plan.size[plan.later[a]];
-      Strided l(data + plan.lower[a].offset, bi, b, Eigen::OuterStride<>(plan.lower[a].ld));
+      Strided l = At(data, plan.lower[a], bi, b);
       l = multipliers.middleRows(row, bi);
       if (!Bounded(plan, k, a, l.data(), plan.lower[a].ld, row_scale)) return false;
     }
@@ -135,26 +138,26 @@ bool FactorStep(const Plan& plan, Int k, double* data, const double* row_scale) 
       const Int bi = plan.size[plan.later[a]];
       for (Int c = begin, col = 0; c < end; col += plan.size[plan.later[c]], ++c, ++target) {
         const Int bj = plan.size[plan.later[c]];
-        Strided(data + target->offset, bi, bj, Eigen::OuterStride<>(target->ld)) -= update.block(row, col, bi, bj);
+        At(data, *target, bi, bj) -= update.block(row, col, bi, bj);
       }
     }
     return true;
   }
   for (Int a = begin; a < end; ++a) {
     const Block& l = plan.lower[a];
-    Strided lower(data + l.offset, plan.size[plan.later[a]], b, Eigen::OuterStride<>(l.ld));
+    Strided lower = At(data, l, plan.size[plan.later[a]], b);
     const SmallMatrix product = lower.lazyProduct(inverse);
     lower = product;
     if (!Bounded(plan, k, a, lower.data(), l.ld, row_scale)) return false;
   }
   for (Int a = begin; a < end; ++a) {
     const Int bi = plan.size[plan.later[a]];
-    const ConstStrided li(data + plan.lower[a].offset, bi, b, Eigen::OuterStride<>(plan.lower[a].ld));
+    const Strided li = At(data, plan.lower[a], bi, b);
     for (Int c = begin; c < end; ++c, ++target) {
       const Int bj = plan.size[plan.later[c]];
-      const ConstStrided uc(data + plan.upper[c].offset, b, bj, Eigen::OuterStride<>(plan.upper[c].ld));
+      const Strided uc = At(data, plan.upper[c], b, bj);
       const SmallMatrix update = li.lazyProduct(uc);
-      Strided(data + target->offset, bi, bj, Eigen::OuterStride<>(target->ld)) -= update;
+      At(data, *target, bi, bj) -= update;
     }
   }
   return true;
